@@ -1,0 +1,56 @@
+# pivol: a CPU renderer for light transport in participating media.
+cmake_minimum_required(VERSION 3.20)
+project(pivol VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+# --- dependencies (Debian 12 packages; the Makefile installs them) -------------------------
+find_package(TBB CONFIG REQUIRED)              # before OpenVDB: its folder ships a FindTBB
+find_package(embree 3 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's OpenImageIO target names /usr/include/opencv4, which libopenimageio-dev does not
+# install; drop it so that generation does not fail.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+# OpenVDB has no config package, only a Find module (which needs Boost iostreams).
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+
+# --- libraries -------------------------------------------------------------------------------
+file(GLOB PIVOL_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(pivol_core STATIC ${PIVOL_CORE_SOURCES})
+target_include_directories(pivol_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(pivol_core PUBLIC GLM_FORCE_XYZW_ONLY PIVOL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pivol_core PUBLIC glm::glm TBB::tbb nlohmann_json::nlohmann_json
+                      PRIVATE OpenImageIO::OpenImageIO OpenVDB::openvdb tinyobjloader::tinyobjloader)
+
+file(GLOB PIVOL_ACCEL_SOURCES CONFIGURE_DEPENDS accel/*.cpp)
+add_library(pivol_accel STATIC ${PIVOL_ACCEL_SOURCES})
+target_link_libraries(pivol_accel PUBLIC pivol_core PRIVATE embree)
+
+file(GLOB PIVOL_INTEGRATOR_SOURCES CONFIGURE_DEPENDS integrators/*.cpp)
+add_library(pivol_integrators STATIC ${PIVOL_INTEGRATOR_SOURCES})
+target_link_libraries(pivol_integrators PUBLIC pivol_accel)
+
+file(GLOB PIVOL_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
+add_executable(pivol ${PIVOL_APP_SOURCES})
+target_link_libraries(pivol PRIVATE pivol_integrators CLI11::CLI11)
+
+# --- tests -----------------------------------------------------------------------------------
+option(PIVOL_BUILD_TESTS "Build the test suite" ON)
+if(PIVOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

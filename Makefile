@@ -1,0 +1,28 @@
+# Thin wrapper around CMake (as OpenImageIO's Makefile is): installs missing Debian packages,
+# configures, builds, and runs. `cmake -S . -B build && cmake --build build` builds the same.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: all deps build demo test clean
+
+all: build
+
+deps:
+	@tools/install-deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# Renders the default scene (skim milk sphere, paper Fig. 4 setting).
+demo: build
+	@mkdir -p out
+	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json -o out/milk_sphere.exr --png out/milk_sphere.png
+	@echo "Images: $(CURDIR)/out/milk_sphere.exr (linear float) and $(CURDIR)/out/milk_sphere.png (sRGB preview)"
+
+# Builds and runs the whole test suite.
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD_DIR) out

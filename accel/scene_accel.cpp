@@ -1,0 +1,265 @@
+// Embree 3 scene construction and boundary-crossing queries.
+#include "accel/scene_accel.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+
+#include "core/stats.h"
+
+namespace pivol {
+
+namespace {
+
+constexpr int k_max_crossings = 4096;
+
+// Embree reports errors through a device callback, which must not throw: remember the first
+// message and raise it after the call that caused it.
+struct EmbreeError {
+    std::mutex mutex;
+    std::string message;
+};
+void on_embree_error(void* user, RTCError, const char* str) {
+    auto* err = static_cast<EmbreeError*>(user);
+    std::lock_guard lock(err->mutex);
+    if (err->message.empty()) err->message = str ? str : "unknown Embree error";
+}
+
+struct SphereData {
+    Vec3 center;
+    double radius;
+};
+
+// Exact ray-sphere intersection for Embree user geometry. The discriminant is formed from the
+// ray's closest approach (Haines et al., Ray Tracing Gems ch. 7), which keeps precision for
+// rays far from small spheres; the nearest root inside (tnear, tfar) is reported with the
+// outward normal.
+void sphere_bounds(const RTCBoundsFunctionArguments* args) {
+    const auto* s = static_cast<const SphereData*>(args->geometryUserPtr);
+    RTCBounds* b = args->bounds_o;
+    const float pad = float(s->radius * 1e-6);
+    b->lower_x = float(s->center.x - s->radius) - pad;
+    b->lower_y = float(s->center.y - s->radius) - pad;
+    b->lower_z = float(s->center.z - s->radius) - pad;
+    b->upper_x = float(s->center.x + s->radius) + pad;
+    b->upper_y = float(s->center.y + s->radius) + pad;
+    b->upper_z = float(s->center.z + s->radius) + pad;
+}
+
+void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    const auto* s = static_cast<const SphereData*>(args->geometryUserPtr);
+    RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N == 1: we only call rtcIntersect1
+    RTCRay& ray = rh->ray;
+    const Vec3 o(ray.org_x, ray.org_y, ray.org_z), d = glm::normalize(Vec3(ray.dir_x, ray.dir_y, ray.dir_z));
+    const double dir_len = glm::length(Vec3(ray.dir_x, ray.dir_y, ray.dir_z));
+    const Vec3 oc = o - s->center;
+    const double b = glm::dot(oc, d);
+    const Vec3 f = oc - b * d;
+    const double disc = s->radius * s->radius - glm::dot(f, f);
+    if (disc < 0.0) return;
+    const double c = glm::dot(oc, oc) - s->radius * s->radius;
+    const double q = -b - std::copysign(std::sqrt(disc), b);
+    double t0 = q != 0.0 ? c / q : 0.0, t1 = q;
+    if (t0 > t1) std::swap(t0, t1);
+    for (double t_unit : {t0, t1}) {
+        const double t = t_unit / dir_len;
+        if (t > ray.tnear && t < ray.tfar) {
+            const Vec3 n = (o + t_unit * d - s->center) / s->radius;
+            ray.tfar = float(t);
+            rh->hit.Ng_x = float(n.x);
+            rh->hit.Ng_y = float(n.y);
+            rh->hit.Ng_z = float(n.z);
+            rh->hit.u = rh->hit.v = 0.0f;
+            rh->hit.primID = args->primID;
+            rh->hit.geomID = args->geomID;
+            rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            return;
+        }
+    }
+}
+
+}  // namespace
+
+struct SceneAccel::EmbreeState {
+    EmbreeError error;
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    std::vector<SphereData> spheres;  // stable storage: Embree keeps pointers into it
+    std::vector<int> shape_of_geometry;
+
+    ~EmbreeState() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+    void check(const char* what) {
+        std::lock_guard lock(error.mutex);
+        if (!error.message.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + error.message);
+    }
+};
+
+SceneAccel::SceneAccel(const Scene& scene) : m_scene(scene), m_region_of_shape(scene.shapes.size(), -1) {
+    for (size_t r = 0; r < scene.regions.size(); ++r) {
+        if (scene.regions[r].shape >= 0) m_region_of_shape[scene.regions[r].shape] = int(r);
+        else m_standalone_regions.push_back(int(r));
+    }
+    if (scene.shapes.empty()) return;  // a scene without shapes pays for no BVH
+    const auto start = std::chrono::steady_clock::now();
+    m_embree = std::make_unique<EmbreeState>();
+    EmbreeState& e = *m_embree;
+    e.device = rtcNewDevice(nullptr);
+    if (!e.device) throw std::runtime_error("Embree: cannot create a device");
+    rtcSetDeviceErrorFunction(e.device, on_embree_error, &e.error);
+    e.scene = rtcNewScene(e.device);
+    // Robust mode: watertight triangle tests, so rays through shared edges and vertices
+    // cannot slip between two triangles of a closed mesh.
+    rtcSetSceneFlags(e.scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(e.scene, RTC_BUILD_QUALITY_HIGH);
+    e.spheres.reserve(scene.shapes.size());
+    for (size_t i = 0; i < scene.shapes.size(); ++i) {
+        const Shape& sh = scene.shapes[i];
+        RTCGeometry geom;
+        if (sh.type == ShapeType::sphere) {
+            e.spheres.push_back({sh.center, sh.radius});
+            geom = rtcNewGeometry(e.device, RTC_GEOMETRY_TYPE_USER);
+            rtcSetGeometryUserPrimitiveCount(geom, 1);
+            rtcSetGeometryUserData(geom, &e.spheres.back());
+            rtcSetGeometryBoundsFunction(geom, sphere_bounds, nullptr);
+            rtcSetGeometryIntersectFunction(geom, sphere_intersect);
+        } else {
+            geom = rtcNewGeometry(e.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                  3 * sizeof(float), sh.mesh.positions.size()));
+            auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                       3 * sizeof(unsigned), sh.mesh.triangles.size()));
+            e.check("allocating mesh buffers");
+            for (size_t k = 0; k < sh.mesh.positions.size(); ++k)
+                for (int a = 0; a < 3; ++a) v[3 * k + a] = float(sh.mesh.positions[k][a]);
+            for (size_t k = 0; k < sh.mesh.triangles.size(); ++k)
+                for (int a = 0; a < 3; ++a) idx[3 * k + a] = sh.mesh.triangles[k][a];
+            m_triangles += sh.mesh.triangles.size();
+        }
+        rtcCommitGeometry(geom);
+        const unsigned id = rtcAttachGeometry(e.scene, geom);
+        rtcReleaseGeometry(geom);  // the scene holds its own reference
+        if (e.shape_of_geometry.size() <= id) e.shape_of_geometry.resize(id + 1, -1);
+        e.shape_of_geometry[id] = int(i);
+    }
+    rtcCommitScene(e.scene);
+    e.check("building the scene");
+    m_build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+SceneAccel::~SceneAccel() = default;
+
+void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) const {
+    out.clear();
+    for (int r : m_standalone_regions) {
+        const DensityGrid& g = *m_scene.media[m_scene.regions[r].medium].grid()->density;
+        double t0, t1;
+        const Vec3 o = transform_point(g.world_to_index(), ray.origin), d = transform_vector(g.world_to_index(), ray.dir);
+        if (!g.index_bounds().intersect(o, d, t0, t1) || t1 <= 0.0) continue;
+        if (t0 > 0.0) out.push_back({t0, r, -1, true, Vec3(0.0)});
+        out.push_back({t1, r, -1, false, Vec3(0.0)});
+    }
+    if (!m_embree) return;
+    const double scale = max_abs_component(ray.origin) + 1.0;
+    double t_near = 0.0;
+    for (int i = 0; i < k_max_crossings; ++i) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRayHit rh;
+        rh.ray.org_x = float(ray.origin.x);
+        rh.ray.org_y = float(ray.origin.y);
+        rh.ray.org_z = float(ray.origin.z);
+        rh.ray.dir_x = float(ray.dir.x);
+        rh.ray.dir_y = float(ray.dir.y);
+        rh.ray.dir_z = float(ray.dir.z);
+        rh.ray.tnear = float(t_near);
+        rh.ray.tfar = std::numeric_limits<float>::infinity();
+        rh.ray.mask = ~0u;
+        rh.ray.flags = 0;
+        rh.ray.time = 0.0f;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(m_embree->scene, &context, &rh);
+        ++thread_counters().rays;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
+        const int shape = m_embree->shape_of_geometry[rh.hit.geomID];
+        const Shape& sh = m_scene.shapes[shape];
+        Vec3 n;
+        if (sh.type == ShapeType::sphere) {
+            n = Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+        } else {  // our own winding (outward after prepare_medium_boundary), not Embree's convention
+            const glm::uvec3 tri = sh.mesh.triangles[rh.hit.primID];
+            n = glm::cross(sh.mesh.positions[tri.y] - sh.mesh.positions[tri.x], sh.mesh.positions[tri.z] - sh.mesh.positions[tri.x]);
+        }
+        const double t = rh.ray.tfar;
+        const double len = glm::length(n);
+        if (len > 0.0) {
+            n /= len;
+            out.push_back({t, m_region_of_shape[shape], shape, glm::dot(n, ray.dir) < 0.0, n});
+        }
+        // Keep going past opaque surfaces too: an exit beyond one still tells that the
+        // origin is inside a medium (a diffuse object inside fog).
+        // Step past this hit by a few float ulps of the coordinates involved.
+        t_near = t + 4e-7 * (scale + t);
+    }
+    // Too many crossings (a pathological mesh): report what we have; the caller marks it.
+    out.push_back({k_infinity, -2, -1, false, Vec3(0.0)});
+}
+
+void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
+    out.clear();
+    thread_local std::vector<Crossing> crossings;
+    thread_local std::vector<int> stack;
+    thread_local std::vector<signed char> last_state;  // per region: -1 unknown, 0 outside, 1 inside
+    collect_crossings(ray, crossings);
+    if (!crossings.empty() && crossings.back().region == -2) {
+        out.truncated = true;
+        crossings.pop_back();
+    }
+    std::stable_sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) { return a.t < b.t; });
+
+    // A ray through a shared edge may report the same surface twice: drop a crossing that
+    // repeats the previous direction of the same region. A region whose first surviving
+    // crossing is an exit contains the origin.
+    const size_t n_regions = m_scene.regions.size();
+    last_state.assign(n_regions, -1);
+    stack.clear();
+    size_t kept = 0;
+    for (const Crossing& c : crossings) {
+        if (c.region >= 0) {
+            signed char& s = last_state[c.region];
+            if (s == -1 && !c.entering) stack.push_back(c.region);
+            if (s == (c.entering ? 1 : 0)) continue;  // duplicate
+            s = c.entering ? 1 : 0;
+        }
+        crossings[kept++] = c;
+    }
+    crossings.resize(kept);
+
+    double t_prev = 0.0;
+    auto emit = [&](double t_end) {
+        if (!stack.empty() && t_end > t_prev) out.segments.push_back({t_prev, t_end, stack.back()});
+    };
+    for (const Crossing& c : crossings) {
+        if (c.t >= t_max) break;
+        emit(c.t);
+        t_prev = c.t;
+        if (c.region < 0) {  // opaque surface: the ray ends here
+            out.surface_t = c.t;
+            out.surface_shape = c.shape;
+            out.surface_normal = glm::dot(c.normal, ray.dir) < 0.0 ? c.normal : -c.normal;
+            return;
+        }
+        if (c.entering) stack.push_back(c.region);
+        else stack.erase(std::remove(stack.begin(), stack.end(), c.region), stack.end());
+    }
+    if (std::isfinite(t_max)) emit(t_max);
+}
+
+}  // namespace pivol

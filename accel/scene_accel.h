@@ -1,0 +1,69 @@
+// Ray queries against the scene's boundaries: one Embree scene holds every mesh, box and
+// sphere (spheres as exact user geometry); grid media that no shape bounds add their own
+// box analytically. trace() turns the crossings along a ray into the intervals spent inside
+// each medium (innermost medium wins where regions nest) and the first opaque surface.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace pivol {
+
+struct MediumSegment {
+    double t0, t1;
+    int region;  // index into Scene::regions
+};
+
+struct RayPath {
+    std::vector<MediumSegment> segments;  // ordered, disjoint
+    double surface_t = k_infinity;        // first opaque surface, if any
+    int surface_shape = -1;
+    Vec3 surface_normal{0.0};             // unit, facing the ray's origin side
+    bool truncated = false;               // too many crossings: the ray was cut short
+
+    void clear() {
+        segments.clear();
+        surface_t = k_infinity;
+        surface_shape = -1;
+        truncated = false;
+    }
+};
+
+class SceneAccel {
+public:
+    explicit SceneAccel(const Scene& scene);
+    ~SceneAccel();
+    SceneAccel(const SceneAccel&) = delete;
+    SceneAccel& operator=(const SceneAccel&) = delete;
+
+    // Media intervals along the ray for t in (0, t_max), cut at the first opaque surface.
+    // The media containing the origin are found from the crossings themselves (a region whose
+    // first crossing along the ray is an exit contains the origin), so cameras and shadow-ray
+    // origins inside media need no special case.
+    void trace(const Ray& ray, double t_max, RayPath& out) const;
+
+    bool has_bvh() const { return m_embree != nullptr; }
+    double build_seconds() const { return m_build_seconds; }
+    size_t triangle_count() const { return m_triangles; }
+
+private:
+    struct Crossing {
+        double t;
+        int region;  // -1: opaque surface
+        int shape;
+        bool entering;
+        Vec3 normal;
+    };
+    void collect_crossings(const Ray& ray, std::vector<Crossing>& out) const;
+
+    const Scene& m_scene;
+    std::vector<int> m_region_of_shape;
+    std::vector<int> m_standalone_regions;
+    struct EmbreeState;
+    std::unique_ptr<EmbreeState> m_embree;
+    double m_build_seconds = 0.0;
+    size_t m_triangles = 0;
+};
+
+}  // namespace pivol

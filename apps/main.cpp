@@ -1,0 +1,24 @@
+// pivol: the command-line entry point; one subcommand per file.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "apps/render_command.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"pivol " PIVOL_VERSION ": path-integral and Monte Carlo light transport in participating media"};
+    app.set_version_flag("--version", std::string("pivol ") + PIVOL_VERSION);
+    app.require_subcommand(1);
+    pivol::RenderCommandOptions render;
+    pivol::add_render_command(app, render);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);  // --help, --version
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;  // bad arguments
+    }
+    if (app.got_subcommand("render")) return pivol::run_render_command(render);
+    return 2;
+}

@@ -1,0 +1,146 @@
+// `pivol render`: parse the scene, build only what it needs, render, write EXR (+ PNG).
+#include "apps/render_command.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "accel/scene_accel.h"
+#include "core/image_io.h"
+#include "core/render_loop.h"
+#include "core/stats.h"
+#include "integrators/integrator.h"
+
+namespace pivol {
+
+void add_render_command(CLI::App& app, RenderCommandOptions& o) {
+    CLI::App* cmd = app.add_subcommand("render", "Render a scene to a linear EXR (and optional PNG preview)");
+    cmd->add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
+    cmd->add_option("-o,--output", o.output, "Output EXR (overrides film.output)");
+    cmd->add_option("--png", o.png, "Also write an sRGB PNG preview here (overrides film.png)");
+    cmd->add_option("--integrator", o.integrator, "Integrator name (overrides integrator.type)");
+    cmd->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 65536));
+    cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 65536));
+    cmd->add_option("-t,--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+    cmd->add_option("--tile-size", o.tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096));
+    cmd->add_option("--seed", o.seed, "Random seed (overrides the scene's seed)")->check(CLI::Range(0ll, 2147483647ll));
+    cmd->add_option("-D,--define", o.defines, "Override any scene value: json/pointer=value, e.g. media/0/g=0.8");
+    cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or statistics");
+}
+
+namespace {
+
+std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
+    std::vector<std::string> ov;
+    if (o.spp > 0) ov.push_back("/film/spp=" + std::to_string(o.spp));
+    if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
+    if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
+    if (!o.output.empty()) ov.push_back("/film/output=" + Json(o.output).dump());
+    if (!o.png.empty()) ov.push_back("/film/png=" + Json(o.png).dump());
+    if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
+    ov.insert(ov.end(), o.defines.begin(), o.defines.end());
+    return ov;
+}
+
+std::string human_bytes(size_t b) {
+    char buf[32];
+    if (b >= (1u << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", b / 1048576.0);
+    else std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
+    return buf;
+}
+
+void print_statistics(const BuildLog& log, const RenderResult& result, const Film& film, int spp) {
+    const RenderCounters c = total_counters();
+    std::fprintf(stderr, "Built:\n");
+    if (log.records.empty()) std::fprintf(stderr, "  nothing (no BVH, grid or light cache needed)\n");
+    for (const BuildRecord& r : log.records)
+        std::fprintf(stderr, "  %-12s %-44s %8.3f s  %s\n", r.part.c_str(), r.detail.c_str(), r.seconds, human_bytes(r.bytes).c_str());
+    const double samples = double(film.width()) * film.height() * spp;
+    std::fprintf(stderr, "Render: %.3f s wall, %d threads, %.3g samples/s, %llu rays, %llu medium lookups, "
+                         "%llu samples discarded (NaN/Inf/negative)\n",
+                 result.seconds, result.threads, samples / std::max(result.seconds, 1e-9), (unsigned long long)c.rays,
+                 (unsigned long long)c.medium_lookups, (unsigned long long)c.discarded_samples);
+}
+
+void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    if (accel.has_bvh())
+        log.add("BVH", "Embree, " + std::to_string(scene.shapes.size()) + " shape(s), " +
+                           std::to_string(accel.triangle_count()) + " triangles",
+                accel.build_seconds(), accel.triangle_count() * 48);
+    for (const Medium& m : scene.media)
+        if (const GridMedium* g = m.grid()) {
+            const glm::ivec3 d = g->density->dims();
+            log.add("grid", g->source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
+                    g->load_seconds, g->density->memory_bytes());
+        }
+}
+
+ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r, int spp) {
+    return {{"pivol:version", std::string(PIVOL_VERSION)},
+            {"pivol:integrator", integ.name()},
+            {"pivol:parameters", integ.parameter_summary()},
+            {"pivol:scene", scene.file},
+            {"pivol:sceneHash", scene.content_hash},
+            {"pivol:seed", int(scene.seed)},
+            {"pivol:threads", r.threads},
+            {"samplesPerPixel", spp},
+            {"renderTimeSeconds", float(r.seconds)}};
+}
+
+int render(const RenderCommandOptions& o) {
+    const Scene scene = load_scene(o.scene, collect_overrides(o), o.integrator);
+    std::unique_ptr<Integrator> integrator = create_integrator(scene.integrator, scene.file);
+    for (const std::string& path : {scene.film.output, scene.film.png}) {
+        if (path.empty()) continue;
+        try {
+            check_writable_output(path);
+        } catch (const std::exception& e) {
+            throw InputError(scene.file, "/film", e.what());
+        }
+    }
+    std::optional<tbb::global_control> limit;
+    if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
+
+    reset_counters();
+    BuildLog log;
+    const SceneAccel accel(scene);
+    record_scene_parts(scene, accel, log);
+    integrator->prepare(scene, accel, log);
+
+    Film film(scene.film.width, scene.film.height);
+    const Camera camera(scene.camera, scene.film.width, scene.film.height);
+    RenderOptions ro;
+    ro.spp = scene.film.spp;
+    ro.tile_size = o.tile_size;
+    ro.seed = scene.seed;
+    ro.progress = !o.quiet;
+    const RenderResult result = render_image(
+        camera, [&](const Ray& ray, SampleStream& s) { return integrator->radiance(ray, s); }, ro, film);
+
+    const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
+    write_exr(scene.film.output, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}},
+              make_metadata(scene, *integrator, result, ro.spp));
+    if (!scene.film.png.empty()) write_png(scene.film.png, film.width(), film.height(), mean, scene.film.exposure);
+    if (!o.quiet) print_statistics(log, result, film, ro.spp);
+    std::printf("wrote %s%s%s\n", scene.film.output.c_str(), scene.film.png.empty() ? "" : " and ", scene.film.png.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int run_render_command(const RenderCommandOptions& o) {
+    try {
+        return render(o);
+    } catch (const InputError& e) {
+        std::cerr << "pivol: error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "pivol: render failed: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace pivol

@@ -1,0 +1,23 @@
+// `pivol render`: one scene to one image.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace pivol {
+
+struct RenderCommandOptions {
+    std::string scene;
+    std::string output, png, integrator;
+    int spp = 0, width = 0, height = 0, threads = 0, tile_size = 16;
+    long long seed = -1;
+    std::vector<std::string> defines;
+    bool quiet = false;
+};
+
+void add_render_command(CLI::App& app, RenderCommandOptions& options);
+// Returns the process exit code: 0 ok, 2 bad input, 1 runtime failure.
+int run_render_command(const RenderCommandOptions& options);
+
+}  // namespace pivol

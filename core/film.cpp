@@ -1,0 +1,59 @@
+// Film accumulation.
+#include "core/film.h"
+
+namespace pivol {
+
+Film::Film(int width, int height) : m_width(width), m_height(height), m_pixels(size_t(width) * height) {}
+
+void Film::add_sample(int x, int y, const RGB& v) {
+    Pixel& p = m_pixels[index(x, y)];
+    p.sum += v;
+    p.sum_sq += v * v;
+    ++p.count;
+}
+
+RGB Film::mean(int x, int y) const {
+    const Pixel& p = m_pixels[index(x, y)];
+    return p.count ? p.sum / double(p.count) : RGB(0.0);
+}
+
+RGB Film::variance_of_mean(int x, int y) const {
+    const Pixel& p = m_pixels[index(x, y)];
+    if (p.count < 2) return RGB(0.0);
+    const double n = double(p.count);
+    const RGB m = p.sum / n;
+    RGB var = (p.sum_sq / n - m * m) * (n / (n - 1.0)) / n;
+    for (int c = 0; c < 3; ++c) var[c] = std::max(0.0, var[c]);
+    return var;
+}
+
+std::vector<float> Film::mean_rgb() const {
+    std::vector<float> out(m_pixels.size() * 3);
+    for (int y = 0; y < m_height; ++y)
+        for (int x = 0; x < m_width; ++x) {
+            const RGB m = mean(x, y);
+            for (int c = 0; c < 3; ++c) out[index(x, y) * 3 + c] = float(m[c]);
+        }
+    return out;
+}
+
+std::vector<float> Film::variance_rgb() const {
+    std::vector<float> out(m_pixels.size() * 3);
+    for (int y = 0; y < m_height; ++y)
+        for (int x = 0; x < m_width; ++x) {
+            const RGB v = variance_of_mean(x, y);
+            for (int c = 0; c < 3; ++c) out[index(x, y) * 3 + c] = float(v[c]);
+        }
+    return out;
+}
+
+bool Film::operator==(const Film& o) const {
+    if (m_width != o.m_width || m_height != o.m_height) return false;
+    for (size_t i = 0; i < m_pixels.size(); ++i)
+        if (!(m_pixels[i].sum == o.m_pixels[i].sum) || !(m_pixels[i].sum_sq == o.m_pixels[i].sum_sq) ||
+            m_pixels[i].count != o.m_pixels[i].count)
+            return false;
+    return true;
+}
+
+}  // namespace pivol

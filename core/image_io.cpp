@@ -1,0 +1,112 @@
+// OpenImageIO-backed image reading and writing.
+#include "core/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+namespace pivol {
+
+namespace fs = std::filesystem;
+using namespace OIIO;
+
+namespace {
+std::string temporary_path(const std::string& path) {
+    const fs::path p(path);
+    return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(getpid()) + p.extension().string()))
+        .string();
+}
+
+void write_atomically(const std::string& path, const ImageSpec& spec, const void* data, TypeDesc type) {
+    const std::string tmp = temporary_path(path);
+    auto out = ImageOutput::create(path);
+    if (!out) throw std::runtime_error("cannot write \"" + path + "\": " + OIIO::geterror());
+    if (!out->open(tmp, spec) || !out->write_image(type, data)) {
+        const std::string err = out->geterror();
+        out->close();
+        fs::remove(tmp);
+        throw std::runtime_error("cannot write \"" + path + "\": " + err);
+    }
+    out->close();
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        fs::remove(tmp);
+        throw std::runtime_error("cannot move the finished image to \"" + path + "\": " + ec.message());
+    }
+}
+
+float srgb_encode(float v) {
+    v = std::clamp(v, 0.0f, 1.0f);
+    return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+}  // namespace
+
+void check_writable_output(const std::string& path) {
+    const fs::path p = fs::absolute(path);
+    if (fs::is_directory(p)) throw std::runtime_error("output \"" + path + "\" is a folder");
+    const fs::path dir = p.parent_path();
+    if (!fs::is_directory(dir)) throw std::runtime_error("output folder \"" + dir.string() + "\" does not exist");
+    if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error("output folder \"" + dir.string() + "\" is not writable");
+}
+
+void write_exr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
+               const ImageMetadata& metadata) {
+    const int nch = int(layers.size()) * 3;
+    ImageSpec spec(width, height, nch, TypeDesc::FLOAT);
+    spec.channelnames.clear();
+    for (const auto& layer : layers)
+        for (const char* c : {"R", "G", "B"}) spec.channelnames.push_back(layer.prefix + c);
+    spec.attribute("compression", "zip");
+    for (const auto& [key, value] : metadata) {
+        if (const auto* s = std::get_if<std::string>(&value)) spec.attribute(key, *s);
+        else if (const auto* i = std::get_if<int>(&value)) spec.attribute(key, *i);
+        else spec.attribute(key, std::get<float>(value));
+    }
+    std::vector<float> pixels(size_t(width) * height * nch);
+    for (size_t px = 0; px < size_t(width) * height; ++px)
+        for (size_t l = 0; l < layers.size(); ++l)
+            for (int c = 0; c < 3; ++c) pixels[px * nch + l * 3 + c] = (*layers[l].rgb)[px * 3 + c];
+    write_atomically(path, spec, pixels.data(), TypeDesc::FLOAT);
+}
+
+void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure) {
+    const float scale = float(std::exp2(exposure));
+    std::vector<unsigned char> bytes(rgb.size());
+    for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(rgb[i] * scale));
+    ImageSpec spec(width, height, 3, TypeDesc::UINT8);
+    write_atomically(path, spec, bytes.data(), TypeDesc::UINT8);
+}
+
+ImageRGB read_exr(const std::string& path) {
+    auto in = ImageInput::open(path);
+    if (!in) throw std::runtime_error("cannot read \"" + path + "\": " + OIIO::geterror());
+    const ImageSpec& spec = in->spec();
+    ImageRGB img;
+    img.width = spec.width;
+    img.height = spec.height;
+    std::vector<float> all(size_t(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, all.data()))
+        throw std::runtime_error("cannot read \"" + path + "\": " + in->geterror());
+    int ch[3];
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+        ch[c] = spec.channelindex(names[c]);
+        if (ch[c] < 0) throw std::runtime_error("\"" + path + "\" has no channel " + names[c]);
+    }
+    img.rgb.resize(size_t(spec.width) * spec.height * 3);
+    for (size_t px = 0; px < size_t(spec.width) * spec.height; ++px)
+        for (int c = 0; c < 3; ++c) img.rgb[px * 3 + c] = all[px * spec.nchannels + ch[c]];
+    for (const ParamValue& p : spec.extra_attribs) {
+        if (p.type() == TypeDesc::STRING) img.metadata[p.name().string()] = std::string(p.get_string());
+        else if (p.type() == TypeDesc::INT) img.metadata[p.name().string()] = p.get_int();
+        else if (p.type() == TypeDesc::FLOAT) img.metadata[p.name().string()] = p.get_float();
+    }
+    in->close();
+    return img;
+}
+
+}  // namespace pivol

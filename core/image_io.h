@@ -1,0 +1,39 @@
+// Image files, through OpenImageIO (the only file that includes it). Writes go to a temporary
+// file beside the target and are renamed over it only when complete, so a failed or
+// interrupted write never clobbers an existing image.
+#pragma once
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace pivol {
+
+using ImageAttribute = std::variant<std::string, int, float>;
+using ImageMetadata = std::map<std::string, ImageAttribute>;
+
+struct ImageLayer {
+    std::string prefix;        // "" for the beauty R,G,B; "variance." gives variance.R/G/B
+    const std::vector<float>* rgb;  // interleaved RGB, width*height*3
+};
+
+// Linear float EXR with the given layers and header attributes. Throws std::runtime_error.
+void write_exr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
+               const ImageMetadata& metadata);
+
+// 8-bit sRGB PNG preview of linear RGB, scaled by 2^exposure and clamped.
+void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure);
+
+struct ImageRGB {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  // interleaved
+    ImageMetadata metadata;
+};
+// Reads R,G,B (looked up by name) and the string/int/float header attributes.
+ImageRGB read_exr(const std::string& path);
+
+// Throws std::runtime_error unless `path` could be created: its folder exists and is
+// writable and `path` is not a folder.
+void check_writable_output(const std::string& path);
+
+}  // namespace pivol

@@ -1,0 +1,81 @@
+// The scene as the renderer sees it, after parsing and validation (scene_json.cpp).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/json_reader.h"
+#include "core/light.h"
+#include "core/medium.h"
+#include "core/mesh.h"
+
+namespace pivol {
+
+struct DiffuseMaterial {
+    RGB reflectance;
+};
+
+enum class ShapeType { mesh, sphere, box };
+
+struct Shape {
+    std::string name;
+    ShapeType type = ShapeType::sphere;
+    TriangleMesh mesh;  // mesh and box shapes
+    Vec3 center{0.0};   // sphere
+    double radius = 1.0;
+    int interior_medium = -1;                 // index into Scene::media, or -1
+    std::optional<DiffuseMaterial> material;  // none: an index-matched, invisible boundary
+    Bounds3 bounds;
+};
+
+// A volume of space filled by one medium: the inside of a shape, or, for a grid medium that
+// no shape bounds, the grid's own box.
+struct MediumRegion {
+    int medium = -1;
+    int shape = -1;  // -1: bounded by the grid medium's box
+    Bounds3 bounds;
+};
+
+struct FilmSettings {
+    int width = 512, height = 384, spp = 16;
+    std::string output = "out/image.exr";
+    std::string png;  // empty: no preview
+    double exposure = 0.0;
+};
+
+struct IntegratorSettings {
+    std::string name = "direct";
+    Json params = Json::object();  // the "integrator" object without "type"
+    std::string pointer = "/integrator";
+};
+
+struct Scene {
+    std::string file;
+    std::string units = "m";
+    std::string content_hash;
+    CameraSettings camera;
+    FilmSettings film;
+    std::vector<Medium> media;
+    std::vector<Shape> shapes;
+    std::vector<MediumRegion> regions;
+    std::vector<Light> lights;
+    std::optional<EnvironmentLight> environment;
+    IntegratorSettings integrator;
+    uint64_t seed = 0;
+
+    RGB environment_radiance() const { return environment ? environment->radiance : RGB(0.0); }
+};
+
+// Reads and validates a scene file after applying `overrides` ("json/pointer=value", the
+// value parsed as JSON when it parses, else taken as a string). A non-empty `integrator`
+// replaces the scene's integrator (with default parameters unless it is the same one) before
+// the overrides. Throws InputError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {},
+                 const std::string& integrator = "");
+
+// The same from JSON text already in memory; `file` names it in errors and anchors relative paths.
+Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {},
+                  const std::string& integrator = "");
+
+}  // namespace pivol

@@ -1,0 +1,28 @@
+// Render counters, kept per thread (no atomics in hot loops) and summed at the end.
+#pragma once
+#include <cstdint>
+
+namespace pivol {
+
+struct RenderCounters {
+    uint64_t rays = 0;               // boundary (Embree) queries, camera and shadow
+    uint64_t medium_lookups = 0;     // density / coefficient evaluations
+    uint64_t camera_samples = 0;
+    uint64_t discarded_samples = 0;  // NaN/Inf/negative radiance, never added to the film
+
+    RenderCounters& operator+=(const RenderCounters& o) {
+        rays += o.rays;
+        medium_lookups += o.medium_lookups;
+        camera_samples += o.camera_samples;
+        discarded_samples += o.discarded_samples;
+        return *this;
+    }
+};
+
+// This thread's counters.
+RenderCounters& thread_counters();
+// Sum over all threads, living and exited.
+RenderCounters total_counters();
+void reset_counters();
+
+}  // namespace pivol

@@ -1,0 +1,23 @@
+// Transmittance along a segment inside one medium: analytic for homogeneous media; for grid
+// media a deterministic quadrature of the optical depth, or unbiased ratio tracking over the
+// majorant grid (Novak, Selle, Jarosz 2014, "Residual Ratio Tracking", Sec. 3).
+#pragma once
+#include "core/medium.h"
+#include "core/rng.h"
+
+namespace pivol {
+
+enum class TransmittanceMethod { quadrature, ratio_tracking };
+
+// Optical depth tau = integral of sigma_t over [t0, t1] of the ray. Exact for homogeneous
+// media; for grids composite Simpson with steps of at most half a voxel (the trilinear
+// density is a cubic along a line inside each cell, so the error is small and smooth).
+RGB optical_depth(const Medium& medium, const Ray& ray, double t0, double t1);
+
+// Unbiased estimate of exp(-tau) by ratio tracking; exact for homogeneous media.
+RGB ratio_tracking_transmittance(const Medium& medium, const Ray& ray, double t0, double t1, SampleStream& stream);
+
+RGB segment_transmittance(const Medium& medium, const Ray& ray, double t0, double t1, TransmittanceMethod method,
+                          SampleStream& stream);
+
+}  // namespace pivol

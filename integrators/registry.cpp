@@ -1,0 +1,41 @@
+// The one table that maps integrator names to their factories: adding an integrator is its
+// own files plus one line here.
+#include <functional>
+#include <map>
+
+#include "integrators/integrator.h"
+#include "integrators/single_scatter.h"
+
+namespace pivol {
+
+namespace {
+using Factory = std::function<std::unique_ptr<Integrator>(JsonReader&)>;
+const std::map<std::string, Factory>& factories() {
+    static const std::map<std::string, Factory> table = {
+        {"direct", [](JsonReader& p) { return std::make_unique<SingleScatterIntegrator>(p); }},
+    };
+    return table;
+}
+}  // namespace
+
+std::vector<std::string> integrator_names() {
+    std::vector<std::string> names;
+    for (const auto& [name, f] : factories()) names.push_back(name);
+    return names;
+}
+
+std::unique_ptr<Integrator> create_integrator(const IntegratorSettings& settings, const std::string& scene_file) {
+    const auto it = factories().find(settings.name);
+    if (it == factories().end()) {
+        std::string known;
+        for (const auto& n : integrator_names()) known += (known.empty() ? "" : ", ") + n;
+        throw InputError(scene_file, settings.pointer + "/type",
+                         "unknown integrator \"" + settings.name + "\"; known integrators: " + known);
+    }
+    JsonReader params(settings.params, scene_file, settings.pointer);
+    std::unique_ptr<Integrator> integrator = it->second(params);
+    params.finish();
+    return integrator;
+}
+
+}  // namespace pivol

@@ -1,0 +1,169 @@
+// Single-scattering ("direct") integrator; see single_scatter.h for the estimator.
+#include "integrators/single_scatter.h"
+
+#include <sstream>
+
+#include "core/sampling.h"
+
+namespace pivol {
+
+SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p)
+    : m_use_cache(p.boolean("light_cache", true)),
+      m_cache_resolution(p.integer("light_cache_resolution", 0, 0, 1024)),
+      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("quadrature")) ==
+                              "ratio_tracking"
+                          ? TransmittanceMethod::ratio_tracking
+                          : TransmittanceMethod::quadrature),
+      m_scatter_samples(p.integer("scatter_samples", 4, 1, 4096)),
+      m_step(p.number("step", 0.0, 0.0, k_infinity)),
+      m_env_samples(p.integer("env_samples", 1, 0, 4096)) {}
+
+std::string SingleScatterIntegrator::parameter_summary() const {
+    std::ostringstream os;
+    os << "light_cache=" << (m_use_cache ? "true" : "false") << " light_cache_resolution=" << m_cache_resolution
+       << " transmittance=" << (m_shadow_method == TransmittanceMethod::quadrature ? "quadrature" : "ratio_tracking")
+       << " scatter_samples=" << m_scatter_samples << " step=" << m_step << " env_samples=" << m_env_samples;
+    return os.str();
+}
+
+void SingleScatterIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    m_scene = &scene;
+    m_accel = &accel;
+    m_caches.reset();
+    if (!m_use_cache || scene.lights.empty()) return;
+    m_caches = std::make_unique<LightCaches>(scene, accel, m_cache_resolution);
+    if (m_caches->count() == 0) return;
+    const glm::ivec3 r = m_caches->first_resolution();
+    log.add("light cache", std::to_string(m_caches->count()) + " grid(s), first " + std::to_string(r.x) + "x" +
+                               std::to_string(r.y) + "x" + std::to_string(r.z),
+            m_caches->build_seconds(), m_caches->memory_bytes());
+}
+
+RGB SingleScatterIntegrator::light_transmittance(const Vec3& x, int region, int light, const LightArrival& a,
+                                                 SampleStream& stream) const {
+    if (m_caches)
+        if (const LightCache* c = m_caches->get(light, region)) return c->transmittance(x);
+    return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
+}
+
+RGB SingleScatterIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
+    const Vec3 w_out = -ray.dir;  // towards the camera
+    RGB L;
+    for (size_t l = 0; l < m_scene->lights.size(); ++l) {
+        const LightArrival a = m_scene->lights[l].arrival(x);
+        if (a.irradiance.is_black()) continue;
+        const double phase = medium.phase().eval(-a.to_light, w_out);
+        L += a.irradiance * phase * light_transmittance(x, region, int(l), a, stream);
+    }
+    if (m_scene->environment && m_env_samples > 0) {
+        RGB env;
+        for (int i = 0; i < m_env_samples; ++i) {
+            // Incident propagation direction sampled from the phase function around w_out
+            // (symmetric), so phase/pdf = 1; look back along it for the environment.
+            const PhaseSample ps = medium.phase().sample(w_out, stream);
+            env += scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_shadow_method, stream);
+        }
+        L += m_scene->environment->radiance * env / double(m_env_samples);
+    }
+    return L;
+}
+
+RGB SingleScatterIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+    const Coefficients& sigma = medium.homogeneous()->sigma;
+    if (sigma.sigma_s.is_black()) return RGB(0.0);
+    const RGB sigma_t = sigma.sigma_t();
+    const double length = seg.t1 - seg.t0;
+    const double jitter = stream.next();
+    RGB L;
+    for (int i = 0; i < m_scatter_samples; ++i) {
+        // Stratum i of [0,1) picks the channel (first third: red, ...) and the distance.
+        const double u = 3.0 * (i + jitter) / m_scatter_samples;
+        const int channel = std::min(2, int(u));
+        const double t = sample_truncated_exponential(sigma_t[channel], length, u - channel);
+        double pdf = 0.0;
+        for (int c = 0; c < 3; ++c) pdf += truncated_exponential_pdf(sigma_t[c], length, t) / 3.0;
+        const RGB T_view = exp_neg(sigma_t * t);
+        L += T_view * sigma.sigma_s * in_scattered(ray.at(seg.t0 + t), seg.region, ray, stream) / pdf;
+    }
+    return L / double(m_scatter_samples);
+}
+
+RGB SingleScatterIntegrator::grid_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+    const GridMedium& grid = *medium.grid();
+    const DensityGrid& density = *grid.density;
+    if (grid.sigma_per_density.sigma_s.is_black()) return RGB(0.0);
+    const Vec3 o = transform_point(density.world_to_index(), ray.origin);
+    const Vec3 d = transform_vector(density.world_to_index(), ray.dir);
+    const double voxel_t = 1.0 / std::max(max_abs_component(d), 1e-300);  // one voxel along the ray
+    const double dt = m_step > 0.0 ? m_step : voxel_t;
+    const double jitter = stream.next();
+    const RGB sigma_t_unit = grid.sigma_per_density.sigma_t();
+    double tau_density = 0.0;  // optical depth per unit sigma_t_unit, from seg.t0
+    double t_prev = seg.t0, density_prev = 0.0;
+    RGB L;
+    walk_majorant_cells(density, o, d, seg.t0, seg.t1, [&](double ta, double tb, double maj) {
+        if (maj <= 0.0) {  // empty cell: no scattering, no extinction
+            t_prev = tb;
+            density_prev = 0.0;
+            return true;
+        }
+        for (double k = std::ceil((ta - seg.t0) / dt - jitter);; k += 1.0) {
+            const double t = seg.t0 + (k + jitter) * dt;
+            if (t >= tb) break;
+            if (t < ta) continue;
+            const double rho = density.lookup_index(o + t * d);
+            tau_density += 0.5 * (density_prev + rho) * (t - t_prev);  // trapezoid
+            t_prev = t;
+            density_prev = rho;
+            if (rho <= 0.0) continue;
+            const RGB T_view = exp_neg(sigma_t_unit * tau_density);
+            if (T_view.max() < 1e-12) return false;  // nothing further can be seen
+            L += T_view * grid.sigma_per_density.sigma_s * (rho * dt) *
+                 in_scattered(ray.at(t), seg.region, ray, stream);
+        }
+        return true;
+    });
+    return L;
+}
+
+RGB SingleScatterIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+    const Shape& shape = m_scene->shapes[path.surface_shape];
+    const RGB albedo = shape.material->reflectance;
+    const Vec3 n = path.surface_normal;
+    const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
+    RGB L;
+    for (const Light& light : m_scene->lights) {
+        const LightArrival a = light.arrival(p);
+        const double cos_theta = glm::dot(n, a.to_light);
+        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
+        L += a.irradiance * cos_theta * k_inv_pi *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream);
+    }
+    if (m_scene->environment) {
+        // Cosine-weighted direction: (albedo/pi) cos / pdf = albedo.
+        const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));
+        L += m_scene->environment->radiance *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_shadow_method, stream);
+    }
+    return albedo * L;
+}
+
+RGB SingleScatterIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
+    thread_local RayPath path;
+    m_accel->trace(ray, k_infinity, path);
+    RGB L, T_view(1.0);
+    for (const MediumSegment& seg : path.segments) {
+        const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        const RGB L_seg = medium.is_homogeneous() ? homogeneous_segment(ray, seg, stream) : grid_segment(ray, seg, stream);
+        L += T_view * L_seg;
+        T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
+        if (T_view.max() < 1e-300) return L;
+    }
+    if (path.surface_shape >= 0) return L + T_view * surface_radiance(ray, path, stream);
+    return L + T_view * m_scene->environment_radiance();  // eq. 15: background seen through the media
+}
+
+}  // namespace pivol

@@ -1,0 +1,57 @@
+// `direct`: unscattered light plus single scattering, emission-free.
+//
+//   L = L_un + L_ssc                                   (Premoze et al. 2003, eqs. 15-17)
+//   L_un  = L_bg(d_v) exp(-tau(x_in -> x_out))         eq. 15: background through the media
+//   L_ssc = int T_v(s) sigma_s(x_s) sum_i P(-w_i, -d_v) E_i T_i(x_s) ds    eqs. 16-17
+//           + the environment's single scattering, by phase-sampled directions.
+//
+// Homogeneous media: per segment, stratified distance samples drawn from the mixture of the
+// three channels' truncated exponentials (one-sample balance heuristic), unbiased.
+// Grid media: jittered ray marching over non-empty majorant cells; biased only through the
+// trapezoidal view transmittance at the step size. T_i comes from the light cache (biased by
+// its resolution) or, with light_cache = false, from an exact shadow ray per sample.
+//
+// | parameter              | type   | default    | meaning                                          |
+// |------------------------|--------|------------|--------------------------------------------------|
+// | light_cache            | bool   | true       | transmittance to lights from the light cache     |
+// | light_cache_resolution | int    | 0 (auto)   | cache nodes along the region's longest axis      |
+// | transmittance          | string | quadrature | shadow rays without cache: quadrature or ratio_tracking |
+// | scatter_samples        | int    | 4          | distance samples per homogeneous segment         |
+// | step                   | number | 0 (auto)   | grid march step in scene units (auto: 1 voxel)   |
+// | env_samples            | int    | 1          | phase-sampled environment directions per point   |
+#pragma once
+#include "accel/scene_transmittance.h"
+#include "integrators/integrator.h"
+
+namespace pivol {
+
+class SingleScatterIntegrator : public Integrator {
+public:
+    explicit SingleScatterIntegrator(JsonReader& params);
+    std::string name() const override { return "direct"; }
+    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    std::string parameter_summary() const override;
+
+private:
+    // Single scattering gathered along one medium segment, seen from the segment's start.
+    RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    RGB grid_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and environment.
+    RGB in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const;
+    RGB light_transmittance(const Vec3& x, int region, int light, const LightArrival& a, SampleStream& stream) const;
+    RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
+
+    bool m_use_cache;
+    int m_cache_resolution;
+    TransmittanceMethod m_shadow_method;
+    int m_scatter_samples;
+    double m_step;
+    int m_env_samples;
+
+    const Scene* m_scene = nullptr;
+    const SceneAccel* m_accel = nullptr;
+    std::unique_ptr<LightCaches> m_caches;
+};
+
+}  // namespace pivol

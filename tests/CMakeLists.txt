@@ -1,0 +1,12 @@
+# One gtest binary; each suite becomes its own ctest case (gtest_discover_tests).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB PIVOL_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(pivol_tests ${PIVOL_TEST_SOURCES})
+target_link_libraries(pivol_tests PRIVATE pivol_integrators GTest::gtest_main)
+target_link_libraries(pivol_tests PRIVATE OpenVDB::openvdb)
+target_compile_definitions(pivol_tests PRIVATE
+  PIVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  PIVOL_BINARY="$<TARGET_FILE:pivol>")
+add_dependencies(pivol_tests pivol)
+gtest_discover_tests(pivol_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,52 @@
+// Counter-based random numbers: determinism, range, and independence of streams.
+#include <gtest/gtest.h>
+
+#include "core/rng.h"
+
+using namespace pivol;
+
+TEST(Rng, SameCounterSameNumbers) {
+    SampleStream a(7, 123, 4), b(7, 123, 4);
+    for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next(), b.next());
+}
+
+TEST(Rng, UniformMeanAndRange) {
+    SampleStream s(1, 2, 3);
+    double sum = 0.0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+        const double u = s.next();
+        ASSERT_GE(u, 0.0);
+        ASSERT_LT(u, 1.0);
+        sum += u;
+    }
+    // mean of U(0,1): 0.5 with standard error 1/sqrt(12 n)
+    EXPECT_NEAR(sum / n, 0.5, 5.0 / std::sqrt(12.0 * n));
+}
+
+TEST(Rng, NeighbouringPixelsDecorrelated) {
+    double sxy = 0.0;
+    const int n = 100000;
+    for (int p = 0; p < n; ++p) {
+        SampleStream a(0, uint64_t(p), 0), b(0, uint64_t(p + 1), 0);
+        sxy += (a.next() - 0.5) * (b.next() - 0.5);
+    }
+    // correlation estimate ~ N(0, 1/n) after scaling by 12
+    EXPECT_NEAR(12.0 * sxy / n, 0.0, 5.0 / std::sqrt(double(n)));
+}
+
+TEST(Rng, PixelOffsetsStratify) {
+    // 16 R2 points in the unit square: every 4x4 stratum row/column gets at least one point.
+    int rows[4] = {0}, cols[4] = {0};
+    for (int s = 0; s < 16; ++s) {
+        const Vec2 u = pixel_sample_offset(3, 99, uint64_t(s));
+        ASSERT_GE(u.x, 0.0);
+        ASSERT_LT(u.x, 1.0);
+        ++cols[int(u.x * 4)];
+        ++rows[int(u.y * 4)];
+    }
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_GE(cols[i], 3);
+        EXPECT_GE(rows[i], 3);
+    }
+}

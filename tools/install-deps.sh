@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages pivol needs to build and test, if any are missing.
+# As root it runs apt-get itself; otherwise it prints the one command to run and fails.
+set -euo pipefail
+packages=(
+  cmake make g++ pkg-config
+  libembree-dev libtbb-dev libopenimageio-dev openimageio-tools
+  libopenvdb-dev libboost-iostreams-dev libglm-dev
+  nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+if [ "$(id -u)" -ne 0 ]; then
+  echo "pivol needs these Debian packages; install them with:" >&2
+  echo "  sudo apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+echo "Installing: ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
