@@ -64,11 +64,11 @@ int automatic_cache_resolution(const Scene& scene, int region) {
     return 64;
 }
 
-LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolution)
+LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolution, const std::vector<bool>& wanted)
     : m_regions(scene.regions.size()), m_caches(scene.lights.size() * scene.regions.size()) {
     for (size_t l = 0; l < scene.lights.size(); ++l)
         for (size_t r = 0; r < m_regions; ++r) {
-            if (!scene.media[scene.regions[r].medium].scatters()) continue;
+            if (!wanted[r] || !scene.media[scene.regions[r].medium].scatters()) continue;
             const Light& light = scene.lights[l];
             const int res = resolution > 0 ? resolution : automatic_cache_resolution(scene, int(r));
             const double reach = 6.0 * max_component(scene.regions[r].bounds.extent()) / std::max(res - 1, 1);

@@ -18,11 +18,12 @@ RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& 
 RGB scene_transmittance(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max,
                         TransmittanceMethod method, SampleStream& stream);
 
-// Light caches, one per (delta light, medium region) pair, built only for regions whose medium
-// scatters (a light cache serves single and multiple scattering only).
+// Light caches, one per (delta light, medium region) pair, built only for the regions in
+// `wanted` whose medium scatters (a light cache serves single and multiple scattering only).
 class LightCaches {
 public:
-    LightCaches(const Scene& scene, const SceneAccel& accel, int resolution);  // resolution 0: automatic
+    // resolution 0: automatic
+    LightCaches(const Scene& scene, const SceneAccel& accel, int resolution, const std::vector<bool>& wanted);
     const LightCache* get(int light, int region) const { return m_caches[size_t(light) * m_regions + region].get(); }
     size_t memory_bytes() const;
     double build_seconds() const;

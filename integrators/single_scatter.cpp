@@ -7,8 +7,21 @@
 
 namespace pivol {
 
+namespace {
+SingleScatterIntegrator::CacheMode read_cache_mode(JsonReader& p) {
+    using Mode = SingleScatterIntegrator::CacheMode;
+    if (p.has("light_cache") && p.json()["light_cache"].is_boolean()) return p.boolean("light_cache", true) ? Mode::on : Mode::off;
+    const std::string s = p.choice("light_cache", {"auto", "on", "off"}, std::string("auto"));
+    return s == "on" ? Mode::on : s == "off" ? Mode::off : Mode::automatic;
+}
+const char* cache_mode_name(SingleScatterIntegrator::CacheMode m) {
+    using Mode = SingleScatterIntegrator::CacheMode;
+    return m == Mode::on ? "on" : m == Mode::off ? "off" : "auto";
+}
+}  // namespace
+
 SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p)
-    : m_use_cache(p.boolean("light_cache", true)),
+    : m_cache_mode(read_cache_mode(p)),
       m_cache_resolution(p.integer("light_cache_resolution", 0, 0, 1024)),
       m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("quadrature")) ==
                               "ratio_tracking"
@@ -20,7 +33,7 @@ SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p)
 
 std::string SingleScatterIntegrator::parameter_summary() const {
     std::ostringstream os;
-    os << "light_cache=" << (m_use_cache ? "true" : "false") << " light_cache_resolution=" << m_cache_resolution
+    os << "light_cache=" << cache_mode_name(m_cache_mode) << " light_cache_resolution=" << m_cache_resolution
        << " transmittance=" << (m_shadow_method == TransmittanceMethod::quadrature ? "quadrature" : "ratio_tracking")
        << " scatter_samples=" << m_scatter_samples << " step=" << m_step << " env_samples=" << m_env_samples;
     return os.str();
@@ -30,8 +43,11 @@ void SingleScatterIntegrator::prepare(const Scene& scene, const SceneAccel& acce
     m_scene = &scene;
     m_accel = &accel;
     m_caches.reset();
-    if (!m_use_cache || scene.lights.empty()) return;
-    m_caches = std::make_unique<LightCaches>(scene, accel, m_cache_resolution);
+    if (m_cache_mode == CacheMode::off || scene.lights.empty()) return;
+    std::vector<bool> wanted(scene.regions.size());
+    for (size_t r = 0; r < wanted.size(); ++r)
+        wanted[r] = m_cache_mode == CacheMode::on || !scene.media[scene.regions[r].medium].is_homogeneous();
+    m_caches = std::make_unique<LightCaches>(scene, accel, m_cache_resolution, wanted);
     if (m_caches->count() == 0) return;
     const glm::ivec3 r = m_caches->first_resolution();
     log.add("light cache", std::to_string(m_caches->count()) + " grid(s), first " + std::to_string(r.x) + "x" +

@@ -9,11 +9,14 @@
 // three channels' truncated exponentials (one-sample balance heuristic), unbiased.
 // Grid media: jittered ray marching over non-empty majorant cells; biased only through the
 // trapezoidal view transmittance at the step size. T_i comes from the light cache (biased by
-// its resolution) or, with light_cache = false, from an exact shadow ray per sample.
+// its resolution) or from a shadow ray per sample. "auto" caches grid media only: a shadow
+// ray through a homogeneous medium costs one boundary query and is exact, while the cache's
+// trilinear depth cannot resolve skim milk's 0.05-0.14 mm mean free path at the terminator
+// (measured: see README, "Light cache").
 //
 // | parameter              | type   | default    | meaning                                          |
 // |------------------------|--------|------------|--------------------------------------------------|
-// | light_cache            | bool   | true       | transmittance to lights from the light cache     |
+// | light_cache            | bool or "auto" | auto | transmittance to lights from the light cache; auto: for grid media only |
 // | light_cache_resolution | int    | 0 (auto)   | cache nodes along the region's longest axis      |
 // | transmittance          | string | quadrature | shadow rays without cache: quadrature or ratio_tracking |
 // | scatter_samples        | int    | 4          | distance samples per homogeneous segment         |
@@ -27,6 +30,7 @@ namespace pivol {
 
 class SingleScatterIntegrator : public Integrator {
 public:
+    enum class CacheMode { automatic, on, off };
     explicit SingleScatterIntegrator(JsonReader& params);
     std::string name() const override { return "direct"; }
     void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
@@ -42,7 +46,7 @@ private:
     RGB light_transmittance(const Vec3& x, int region, int light, const LightArrival& a, SampleStream& stream) const;
     RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
 
-    bool m_use_cache;
+    CacheMode m_cache_mode;
     int m_cache_resolution;
     TransmittanceMethod m_shadow_method;
     int m_scatter_samples;

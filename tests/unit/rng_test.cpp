@@ -35,18 +35,23 @@ TEST(Rng, NeighbouringPixelsDecorrelated) {
     EXPECT_NEAR(12.0 * sxy / n, 0.0, 5.0 / std::sqrt(double(n)));
 }
 
-TEST(Rng, PixelOffsetsStratify) {
-    // 16 R2 points in the unit square: every 4x4 stratum row/column gets at least one point.
-    int rows[4] = {0}, cols[4] = {0};
-    for (int s = 0; s < 16; ++s) {
-        const Vec2 u = pixel_sample_offset(3, 99, uint64_t(s));
-        ASSERT_GE(u.x, 0.0);
-        ASSERT_LT(u.x, 1.0);
-        ++cols[int(u.x * 4)];
-        ++rows[int(u.y * 4)];
-    }
-    for (int i = 0; i < 4; ++i) {
-        EXPECT_GE(cols[i], 3);
-        EXPECT_GE(rows[i], 3);
+TEST(Rng, PixelOffsetsAreLowDiscrepancy) {
+    // 256 R2 points: each of 16 strips in x and in y holds 16 +- 2 points (a Kronecker
+    // sequence's 1-D projections have bounded discrepancy); random points would deviate by ~4.
+    for (uint64_t pixel : {0ull, 99ull, 123456ull}) {
+        int rows[16] = {0}, cols[16] = {0};
+        for (int s = 0; s < 256; ++s) {
+            const Vec2 u = pixel_sample_offset(3, pixel, uint64_t(s));
+            ASSERT_GE(u.x, 0.0);
+            ASSERT_LT(u.x, 1.0);
+            ASSERT_GE(u.y, 0.0);
+            ASSERT_LT(u.y, 1.0);
+            ++cols[int(u.x * 16)];
+            ++rows[int(u.y * 16)];
+        }
+        for (int i = 0; i < 16; ++i) {
+            EXPECT_NEAR(cols[i], 16, 2);
+            EXPECT_NEAR(rows[i], 16, 2);
+        }
     }
 }
