@@ -234,7 +234,8 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     for (const Crossing& c : crossings) {
         if (c.region >= 0) {
             signed char& s = last_state[c.region];
-            if (s == -1 && !c.entering) stack.push_back(c.region);
+            // The first exit belongs to the innermost region: it goes to the top (back).
+            if (s == -1 && !c.entering) stack.insert(stack.begin(), c.region);
             if (s == (c.entering ? 1 : 0)) continue;  // duplicate
             s = c.entering ? 1 : 0;
         }

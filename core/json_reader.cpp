@@ -199,6 +199,8 @@ Json parse_json_text(const std::string& text, const std::string& file) {
         const auto pos = what.find("syntax error");
         throw InputError(file, "", "line " + std::to_string(line) + ", column " + std::to_string(col) +
                                        ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    } catch (const Json::exception& e) {  // e.g. a number too large for a double
+        throw InputError(file, "", std::string("invalid JSON: ") + e.what());
     }
 }
 

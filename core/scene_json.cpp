@@ -301,8 +301,8 @@ void apply_override(Json& root, const std::string& assignment, const std::string
     Json value;
     try {
         value = Json::parse(text);
-    } catch (const Json::parse_error&) {
-        value = text;  // not JSON: a bare string such as an integrator name
+    } catch (const Json::exception&) {
+        value = text;  // not JSON (or a number out of range): kept as a string
     }
     try {
         const Json::json_pointer ptr(path);

@@ -1,0 +1,184 @@
+// Scene parsing: a valid scene round-trips into the expected structures, and every
+// documented error names the file, the JSON pointer and the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/scene.h"
+#include "integrators/integrator.h"
+
+using namespace pivol;
+
+namespace {
+
+const char* k_base = R"({
+  "version": 1,
+  "camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]},
+  "film": {"width": 8, "height": 6, "spp": 2, "output": "out.exr"},
+  "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.1, 0.2, 0.3], "sigma_s": 1.0,
+             "phase": "henyey_greenstein", "g": 0.5}],
+  "shapes": [{"type": "sphere", "radius": 1, "interior": "m"}],
+  "lights": [{"type": "directional", "to_light": [0, 2, 0], "irradiance": 3.14}]
+})";
+
+// The error message of parsing `text` with `overrides`, or "" if it parsed.
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    try {
+        parse_scene(text, "test.json", overrides);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(SceneJson, ParsesTheBaseScene) {
+    const Scene s = parse_scene(k_base, "test.json");
+    ASSERT_EQ(s.media.size(), 1u);
+    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_s, RGB(1.0));
+    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(0.1, 0.2, 0.3));
+    EXPECT_DOUBLE_EQ(s.media[0].phase().mean_cosine(), 0.5);
+    ASSERT_EQ(s.regions.size(), 1u);
+    EXPECT_EQ(s.regions[0].shape, 0);
+    const auto& d = std::get<DirectionalLight>(s.lights[0].kind);
+    EXPECT_NEAR(glm::length(d.to_light - Vec3(0, 1, 0)), 0.0, 1e-15);  // normalised
+    EXPECT_EQ(s.film.width, 8);
+    EXPECT_EQ(s.integrator.name, "direct");
+}
+
+TEST(SceneJson, OverridesUseJsonPointers) {
+    const Scene s = parse_scene(k_base, "test.json", {"media/0/g=0.8", "/film/spp=7", "media/0/sigma_a/1=2"});
+    EXPECT_DOUBLE_EQ(s.media[0].phase().mean_cosine(), 0.8);
+    EXPECT_EQ(s.film.spp, 7);
+    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(0.1, 2.0, 0.3));
+    // sigma_s is a single number, so /media/0/sigma_s/1 has no parent array to write into.
+    EXPECT_NE(error_of(k_base, {"media/0/sigma_s/1=2"}).find("/media/0/sigma_s/1: override target's parent"),
+              std::string::npos);
+}
+
+TEST(SceneJson, AlbedoAndSigmaT) {
+    const Scene s = parse_scene(k_base, "test.json",
+                                {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":0.75,\"sigma_t\":[4,8,2]}"});
+    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_s, RGB(3, 6, 1.5));
+    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(1, 2, 0.5));
+}
+
+struct ErrorCase {
+    const char* name;
+    std::vector<std::string> overrides;
+    const char* expected;  // a substring of the message: pointer and problem
+};
+
+TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
+    const std::vector<ErrorCase> cases = {
+        {"unknown top-level field", {"/colour=1"}, "/colour: unknown field"},
+        {"unknown medium field", {"/media/0/sigma_x=1"}, "/media/0/sigma_x: unknown field"},
+        {"wrong type", {"/film/width=\"wide\""}, "/film/width: expected an integer"},
+        {"zero resolution", {"/film/width=0"}, "/film/width: value 0 is out of range"},
+        {"negative spp", {"/film/spp=-4"}, "/film/spp: value -4 is out of range"},
+        {"absurd size", {"/film/width=60000", "/film/height=60000"}, "/film/width: the image has"},
+        {"negative coefficient", {"/media/0/sigma_a/1=-0.5"}, "/media/0/sigma_a/1: value -0.500000 is below the minimum"},
+        {"rgb of wrong length", {"/media/0/sigma_a=[1,2]"}, "/media/0/sigma_a: expected 3 numbers"},
+        {"g out of range", {"/media/0/g=1.0"}, "/media/0/g: value 1 is out of range"},
+        {"missing g", {"/media/0/g=null"}, "/media/0/g: expected a number"},
+        {"unknown phase", {"/media/0/phase=\"rayleigh\""}, "/media/0/phase: unknown value \"rayleigh\"; expected one of"},
+        {"unknown medium type", {"/media/0/type=\"fog\""}, "/media/0/type: unknown value \"fog\""},
+        {"albedo above one", {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":1.5,\"sigma_t\":1}"},
+         "/media/0/albedo: albedo must lie in [0, 1]"},
+        {"both parametrisations", {"/media/0/albedo=0.5"}, "give either sigma_a and sigma_s, or albedo and sigma_t"},
+        {"undefined medium", {"/shapes/0/interior=\"milk\""}, "/shapes/0/interior: no medium named \"milk\"; media defined: m"},
+        {"duplicate medium", {"/media/1={\"name\":\"m\",\"type\":\"homogeneous\",\"sigma_a\":0,\"sigma_s\":1}"},
+         "/media/1/name: a medium named \"m\" is already defined"},
+        {"unbounded homogeneous", {"/shapes=[]"}, "/media/0: homogeneous medium \"m\" is not the interior of any shape"},
+        {"negative radius", {"/shapes/0/radius=-1"}, "/shapes/0/radius: expected a positive number"},
+        {"zero direction", {"/lights/0/to_light=[0,0,0]"}, "/lights/0/to_light: expected a non-zero direction"},
+        {"two environments", {"/lights/1={\"type\":\"environment\",\"radiance\":1}", "/lights/2={\"type\":\"environment\",\"radiance\":1}"},
+         "/lights/2/type: only one environment light"},
+        {"eye equals look_at", {"/camera/look_at=[0,0,5]"}, "/camera/look_at: look_at equals eye"},
+        {"up along view", {"/camera/up=[0,0,1]"}, "/camera/up: up is parallel to the view direction"},
+        {"bad fov", {"/camera/fov_y=180"}, "/camera/fov_y: expected a field of view in (0, 180)"},
+        {"orthographic without height", {"/camera/type=\"orthographic\""}, "/camera/view_height: required"},
+        {"missing film", {"/film=null"}, "/film: expected an object"},
+        {"missing mesh file", {"/shapes/0={\"type\":\"mesh\",\"file\":\"nope.obj\",\"interior\":\"m\"}"},
+         "/shapes/0/file: mesh file \"nope.obj\" does not exist"},
+        {"missing vdb file", {"/media/0={\"name\":\"m\",\"type\":\"vdb\",\"file\":\"nope.vdb\",\"sigma_a\":0,\"sigma_s\":1}"},
+         "/media/0/file: VDB file \"nope.vdb\" does not exist"},
+        {"inert shape", {"/shapes/0/interior=null"}, "/shapes/0/interior: expected a string"},
+        {"opaque boundary", {"/shapes/0/material={\"type\":\"diffuse\"}"}, "/shapes/0/material: an opaque (diffuse) surface cannot bound"},
+        {"override without parent", {"/nothing/here=1"}, "/nothing/here: override target's parent does not exist"},
+        {"override without =", {"film/spp"}, "is not of the form path=value"},
+        {"bad version", {"/version=2"}, "/version: value 2 is out of range [1, 1]"},
+    };
+    for (const ErrorCase& c : cases) {
+        const std::string msg = error_of(k_base, c.overrides);
+        EXPECT_NE(msg.find(c.expected), std::string::npos) << c.name << ": got \"" << msg << "\"";
+        EXPECT_EQ(msg.rfind("test.json: ", 0), 0u) << c.name << ": " << msg;
+    }
+}
+
+TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {
+    const std::string msg = error_of("{\n  \"version\": 1,\n  \"film\": {\"width\": 8,,}\n}");
+    EXPECT_NE(msg.find("test.json: line 3, column"), std::string::npos) << msg;
+    EXPECT_NE(error_of("{\"version\": 1").find("invalid JSON"), std::string::npos);
+    EXPECT_NE(error_of("").find("invalid JSON"), std::string::npos);
+    EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
+}
+
+TEST(SceneJson, NonFiniteNumbersAreRejected) {
+    // JSON has no NaN; 1e999 overflows to infinity in the parser and must not get through.
+    EXPECT_NE(error_of(k_base, {"/media/0/sigma_s=1e999"}).find("/media/0/sigma_s: expected"), std::string::npos);
+    const std::string in_file = std::string(k_base).replace(std::string(k_base).find("1.0"), 3, "1e999");
+    EXPECT_NE(error_of(in_file).find("invalid JSON"), std::string::npos);
+}
+
+TEST(SceneJson, MissingAndFolderSceneFiles) {
+    try {
+        load_scene("/nonexistent/scene.json");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: cannot open"), std::string::npos);
+    }
+    try {
+        load_scene(PIVOL_SOURCE_DIR "/scenes");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos);
+    }
+}
+
+TEST(SceneJson, IntegratorParametersAreChecked) {
+    auto integrator_error = [](const std::vector<std::string>& ov) -> std::string {
+        try {
+            const Scene s = parse_scene(k_base, "test.json", ov);
+            create_integrator(s.integrator, s.file);
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_EQ(integrator_error({"/integrator={\"type\":\"direct\",\"scatter_samples\":8}"}), "");
+    EXPECT_NE(integrator_error({"/integrator={\"type\":\"magic\"}"}).find("/integrator/type: unknown integrator \"magic\"; known integrators: direct"),
+              std::string::npos);
+    EXPECT_NE(integrator_error({"/integrator={\"type\":\"direct\",\"spp\":8}"}).find("/integrator/spp: unknown field"),
+              std::string::npos);
+    EXPECT_NE(integrator_error({"/integrator={\"type\":\"direct\",\"scatter_samples\":0}"}).find("/integrator/scatter_samples"),
+              std::string::npos);
+}
+
+TEST(SceneJson, CommandLineIntegratorStartsFromDefaults) {
+    const std::string with_params =
+        std::string(k_base).insert(1, "\"integrator\": {\"type\": \"direct\", \"scatter_samples\": 8},");
+    const Scene same = parse_scene(with_params, "t.json", {}, "direct");
+    EXPECT_EQ(same.integrator.params.value("scatter_samples", 0), 8);
+}
+
+TEST(SceneJson, ReferenceScenesParse) {
+    for (const char* name : {"milk_sphere", "cloud_vdb", "cloud_sky"}) {
+        const Scene s = load_scene(std::string(PIVOL_SOURCE_DIR) + "/scenes/" + name + ".json");
+        EXPECT_EQ(s.film.width, 512);
+        EXPECT_EQ(s.film.height, 384);
+        EXPECT_EQ(s.lights.size(), 1u);
+    }
+}

@@ -1,0 +1,73 @@
+// Helpers that build small scenes in code for tests: a medium, boundaries, lights.
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "core/scene.h"
+
+namespace pivol::test {
+
+inline Medium homogeneous_medium(const std::string& name, RGB sigma_a, RGB sigma_s, double g = 0.0) {
+    const PhaseFunction phase = g == 0.0 ? PhaseFunction(IsotropicPhase{}) : PhaseFunction(HenyeyGreensteinPhase{g});
+    return Medium(name, phase, HomogeneousMedium{{sigma_a, sigma_s}});
+}
+
+// Adds a shape bounding medium `medium` and its region.
+inline void add_bounded_shape(Scene& s, Shape shape, int medium) {
+    shape.interior_medium = medium;
+    if (shape.type == ShapeType::sphere) shape.bounds = {shape.center - Vec3(shape.radius), shape.center + Vec3(shape.radius)};
+    else for (const Vec3& p : shape.mesh.positions) shape.bounds.expand(p);
+    s.shapes.push_back(shape);
+    s.regions.push_back({medium, int(s.shapes.size()) - 1, s.shapes.back().bounds});
+}
+
+inline Shape sphere_shape(Vec3 c, double r) {
+    Shape s;
+    s.type = ShapeType::sphere;
+    s.center = c;
+    s.radius = r;
+    return s;
+}
+
+inline Shape mesh_shape(TriangleMesh m) {
+    Shape s;
+    s.type = ShapeType::mesh;
+    s.mesh = std::move(m);
+    return s;
+}
+
+// A convex polyhedron approximating the unit sphere: an octahedron subdivided `levels` times.
+inline TriangleMesh icosphere(int levels) {
+    TriangleMesh m;
+    m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    for (int l = 0; l < levels; ++l) {
+        std::vector<glm::uvec3> tris;
+        std::map<std::pair<unsigned, unsigned>, unsigned> mid;
+        auto midpoint = [&](unsigned a, unsigned b) {
+            const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+            auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            m.positions.push_back(glm::normalize(m.positions[a] + m.positions[b]));
+            return mid[key] = unsigned(m.positions.size() - 1);
+        };
+        for (const auto& t : m.triangles) {
+            const unsigned a = midpoint(t.x, t.y), b = midpoint(t.y, t.z), c = midpoint(t.z, t.x);
+            tris.insert(tris.end(), {{t.x, a, c}, {a, t.y, b}, {c, b, t.z}, {a, b, c}});
+        }
+        m.triangles = tris;
+    }
+    return m;
+}
+
+inline std::string temp_path(const std::string& name) {
+    const auto dir = std::filesystem::temp_directory_path() / "pivol_tests";
+    std::filesystem::create_directories(dir);
+    return (dir / name).string();
+}
+
+inline void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace pivol::test
