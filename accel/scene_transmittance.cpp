@@ -27,30 +27,37 @@ RGB scene_transmittance(const Scene& scene, const SceneAccel& accel, const Ray& 
 }
 
 namespace {
-// Optical depth towards the light at a cache node. Nodes outside the region on its lit side
-// would all read 0, putting a kink at the surface exactly where single scattering happens
-// (within a mean free path, often far less than a node spacing). There the depth is
-// continued linearly to negative values, -sigma_t(entry) * (distance to the surface away
-// from the light), so that trilinear interpolation is exact across a flat lit surface of a
-// homogeneous medium; lookups clamp at 0. Only nodes within `reach` of the surface (along
-// the light direction) are continued: farther ones, near the terminator, would extrapolate
-// over long grazing distances into large negative depths and light up shadowed cells.
+// The first segment of `region` along the ray, or nullptr.
+const MediumSegment* first_segment_of(const RayPath& path, int region) {
+    for (const MediumSegment& s : path.segments)
+        if (s.region == region) return &s;
+    return nullptr;
+}
+
+// Optical depth towards the light at a cache node. Inside the region it is the true depth.
+// Outside, the true depth has a kink at the boundary (0 on the lit side, flat on the shadow
+// side), right where single scattering happens: within a mean free path of the surface, often
+// far less than a node spacing. So nodes outside within `reach` of the region's boundary
+// along the light direction hold the depth continued linearly from the nearer boundary
+// point b, tau(b) -/+ sigma_t(b) * |p - b| (negative on the lit side), which makes trilinear
+// interpolation exact across flat faces of a homogeneous medium; lookups clamp at 0.
 RGB signed_optical_depth(const Scene& scene, const SceneAccel& accel, const Light& light, int region, const Vec3& p,
                          double reach) {
     const LightArrival a = light.arrival(p);
     if (a.distance == 0.0) return RGB(0.0);
-    const RGB tau = scene_optical_depth(scene, accel, Ray{p, a.to_light}, a.distance);
-    if (tau.max() > 0.0) return tau;
-    thread_local RayPath path;
-    const Ray away{p, -a.to_light};
-    accel.trace(away, k_infinity, path);
-    for (const MediumSegment& s : path.segments) {
-        if (s.t0 <= 0.0) return tau;  // p is inside a medium that does not attenuate: keep 0
-        if (s.region != region) continue;
-        if (s.t0 > reach) return tau;
-        const RGB sigma_t = scene.media[scene.regions[region].medium].at(away.at(s.t0 + 1e-9 * (1.0 + s.t0))).sigma_t();
-        return sigma_t * (-s.t0);
-    }
+    thread_local RayPath toward, away;
+    const Ray to_light{p, a.to_light}, from_light{p, -a.to_light};
+    accel.trace(to_light, a.distance, toward);
+    const RGB tau = scene_optical_depth(scene, accel, to_light, a.distance);
+    const MediumSegment* ahead = first_segment_of(toward, region);
+    if (ahead && ahead->t0 <= 0.0) return tau;  // inside the region
+    accel.trace(from_light, k_infinity, away);
+    const MediumSegment* behind = first_segment_of(away, region);
+    const double s_ahead = ahead ? ahead->t0 : k_infinity, s_behind = behind ? behind->t0 : k_infinity;
+    const Medium& medium = scene.media[scene.regions[region].medium];
+    auto sigma_t_just_inside = [&](const Ray& ray, double t) { return medium.at(ray.at(t + 1e-9 * (1.0 + t))).sigma_t(); };
+    if (s_ahead <= s_behind && s_ahead <= reach) return tau + sigma_t_just_inside(to_light, s_ahead) * s_ahead;
+    if (s_behind < s_ahead && s_behind <= reach) return tau - sigma_t_just_inside(from_light, s_behind) * s_behind;
     return tau;
 }
 }  // namespace
