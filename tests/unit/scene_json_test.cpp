@@ -110,6 +110,8 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         {"override without parent", {"/nothing/here=1"}, "/nothing/here: override target's parent does not exist"},
         {"override without =", {"film/spp"}, "is not of the form path=value"},
         {"bad version", {"/version=2"}, "/version: value 2 is out of range [1, 1]"},
+        {"open mesh", {"/shapes/0={\"type\":\"mesh\",\"file\":\"" PIVOL_SOURCE_DIR "/scenes/tests/open_box.obj\",\"interior\":\"m\"}"},
+         "/shapes/0/file: the mesh bounds a medium but is not closed: 4 open edges, e.g. ("},
     };
     for (const ErrorCase& c : cases) {
         const std::string msg = error_of(k_base, c.overrides);

@@ -1,0 +1,104 @@
+// The pivol binary end to end: exit codes (0 ok, 2 bad input, 1 runtime failure), error
+// messages, and that no output is written or overwritten when a render fails.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/image_io.h"
+#include "tests/unit/test_scenes.h"
+
+using namespace pivol;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+    int exit_code;
+    std::string output;  // stdout and stderr
+};
+
+RunResult run_pivol(const std::string& args) {
+    const std::string cmd = std::string(PIVOL_BINARY) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    return {WEXITSTATUS(status), out};
+}
+
+std::string tiny_scene(const std::string& output, const std::string& extra = "") {
+    return R"({"version":1, "camera":{"eye":[0,0,40],"look_at":[0,0,0],"fov_y":35},
+      "film":{"width":12,"height":8,"spp":2,"output":")" + output + R"("},
+      "media":[{"name":"m","type":"homogeneous","sigma_a":0.01,"sigma_s":1,"phase":"henyey_greenstein","g":0.9}],
+      "shapes":[{"type":"sphere","radius":10,"interior":"m"}],
+      "lights":[{"type":"directional","to_light":[-1,1,1],"irradiance":3.14}])" + extra + "}";
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+    const RunResult v = run_pivol("--version");
+    EXPECT_EQ(v.exit_code, 0);
+    EXPECT_NE(v.output.find("pivol " PIVOL_VERSION), std::string::npos);
+    const RunResult h = run_pivol("render --help");
+    EXPECT_EQ(h.exit_code, 0);
+    EXPECT_NE(h.output.find("--spp"), std::string::npos);
+}
+
+TEST(Cli, RendersATinySceneWithMetadata) {
+    const std::string exr = test::temp_path("tiny.exr"), png = test::temp_path("tiny.png"), scene = test::temp_path("tiny.json");
+    fs::remove(exr);
+    fs::remove(png);
+    test::write_text(scene, tiny_scene(exr));
+    const RunResult r = run_pivol(scene + " --png " + png + " --spp 3 --threads 2 -D media/0/g=0.5 --quiet");
+    ASSERT_NE(r.exit_code, 0) << "a scene path alone is not a subcommand";
+    const RunResult ok = run_pivol("render " + scene + " --png " + png + " --spp 3 --threads 2 -D media/0/g=0.5");
+    ASSERT_EQ(ok.exit_code, 0) << ok.output;
+    EXPECT_NE(ok.output.find("Built:"), std::string::npos);
+    EXPECT_NE(ok.output.find("samples/s"), std::string::npos);
+    const ImageRGB img = read_exr(exr);
+    EXPECT_EQ(img.width, 12);
+    EXPECT_EQ(img.height, 8);
+    EXPECT_EQ(std::get<int>(img.metadata.at("samplesPerPixel")), 3);
+    EXPECT_EQ(std::get<std::string>(img.metadata.at("pivol:integrator")), "direct");
+    EXPECT_TRUE(fs::exists(png));
+    // No temporary files left beside the outputs.
+    for (const auto& e : fs::directory_iterator(fs::path(exr).parent_path()))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(Cli, BadInputExitsTwoAndWritesNothing) {
+    const std::string exr = test::temp_path("keep.exr");
+    test::write_text(exr, "precious");  // an existing output that must survive
+    const std::string good = test::temp_path("good.json");
+    test::write_text(good, tiny_scene(exr));
+    const std::string truncated = test::temp_path("truncated.json");
+    test::write_text(truncated, tiny_scene(exr).substr(0, 80));
+    const std::string bad_value = test::temp_path("bad_value.json");
+    test::write_text(bad_value, tiny_scene(exr, R"(,"integrator":{"type":"direct","scatter_samples":-1})"));
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"render " + truncated, "truncated.json: line 2"},
+        {"render " + bad_value, "bad_value.json: /integrator/scatter_samples: value -1 is out of range"},
+        {"render " + good + " --integrator magic", "/integrator/type: unknown integrator \"magic\""},
+        {"render " + good + " -D film/width=0", "/film/width: value 0 is out of range"},
+        {"render " + good + " -D film/width=1000000000 -D film/height=1000000000", "/film/width"},
+        {"render " + good + " -D media/0/sigma_s=-3", "/media/0/sigma_s: value -3.000000 is below the minimum"},
+        {"render " + test::temp_path("missing.json"), "missing.json: cannot open the scene file"},
+        {"render " + fs::path(exr).parent_path().string(), "is a folder, not a scene file"},
+        {"render " + good + " -o /nonexistent/dir/out.exr", "output folder \"/nonexistent/dir\" does not exist"},
+        {"render " + good + " -o " + fs::path(exr).parent_path().string(), "is a folder"},
+        {"render " + good + " --spp 0", "--spp"},
+        {"render " + good + " --frobnicate", "frobnicate"},
+    };
+    for (const auto& [args, expected] : cases) {
+        const RunResult r = run_pivol(args);
+        EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
+    }
+    std::ifstream in(exr);
+    std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(content, "precious");
+}

@@ -1,0 +1,56 @@
+// Every shipped scene (scenes/*.json, scenes/tests/*.json) renders at a tiny size with no
+// NaN, infinite, negative or discarded samples, and shows some light.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/render_loop.h"
+#include "core/stats.h"
+#include "integrators/integrator.h"
+
+using namespace pivol;
+namespace fs = std::filesystem;
+
+namespace {
+std::vector<std::string> shipped_scenes() {
+    std::vector<std::string> out;
+    for (const char* dir : {"/scenes", "/scenes/tests"})
+        for (const auto& e : fs::directory_iterator(std::string(PIVOL_SOURCE_DIR) + dir))
+            if (e.path().extension() == ".json") out.push_back(e.path().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+}  // namespace
+
+class ShippedScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedScene, RendersFiniteAndLit) {
+    const Scene scene = load_scene(GetParam(), {"/film/width=24", "/film/height=18", "/film/spp=2"});
+    const SceneAccel accel(scene);
+    auto integrator = create_integrator(scene.integrator, scene.file);
+    BuildLog log;
+    integrator->prepare(scene, accel, log);
+    Film film(scene.film.width, scene.film.height);
+    RenderOptions o;
+    o.spp = scene.film.spp;
+    o.progress = false;
+    reset_counters();
+    render_image(Camera(scene.camera, film.width(), film.height()),
+                 [&](const Ray& r, SampleStream& s) { return integrator->radiance(r, s); }, o, film);
+    EXPECT_EQ(total_counters().discarded_samples, 0u);
+    double max_value = 0.0;
+    for (float v : film.mean_rgb()) {
+        ASSERT_TRUE(std::isfinite(v));
+        ASSERT_GE(v, 0.0f);
+        max_value = std::max(max_value, double(v));
+    }
+    EXPECT_GT(max_value, 1e-4) << "the image is black";
+}
+
+INSTANTIATE_TEST_SUITE_P(All, ShippedScene, ::testing::ValuesIn(shipped_scenes()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                             std::string name = fs::path(info.param).stem().string();
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return name;
+                         });
