@@ -56,9 +56,14 @@ RGB ratio_tracking_transmittance(const Medium& medium, const Ray& ray, double t0
             if (t >= tb) return true;
             const double density = g.density->lookup_index(o + t * d);
             tr *= RGB(1.0) - sigma_t_unit * (density / (sigma_maj));
-            if (tr.max() < 1e-12) {  // negligible: stop without bias by Russian roulette
-                if (stream.next() < 0.5) { tr = RGB(0.0); return false; }
-                tr *= 2.0;
+            // Little light left: Russian roulette (unbiased) ends most of these walks early,
+            // as pbrt-v4's shadow rays do.
+            if (tr.max() < 0.05) {
+                if (stream.next() < 0.75) {
+                    tr = RGB(0.0);
+                    return false;
+                }
+                tr *= 4.0;
             }
         }
     });

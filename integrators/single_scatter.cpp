@@ -23,7 +23,7 @@ const char* cache_mode_name(SingleScatterIntegrator::CacheMode m) {
 SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p)
     : m_cache_mode(read_cache_mode(p)),
       m_cache_resolution(p.integer("light_cache_resolution", 0, 0, 1024)),
-      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("quadrature")) ==
+      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("ratio_tracking")) ==
                               "ratio_tracking"
                           ? TransmittanceMethod::ratio_tracking
                           : TransmittanceMethod::quadrature),
