@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test clean
+.PHONY: all deps build demo test bench clean
 
 all: build
 
@@ -23,6 +23,11 @@ demo: build
 # Builds and runs the whole test suite.
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# Micro-benchmarks and the whole-render benchmark (writes BENCHMARKS.md); minutes, not CI.
+bench: build
+	@$(BUILD_DIR)/bin/pivol_bench
+	@tools/bench_render.py
 
 clean:
 	rm -rf $(BUILD_DIR) out

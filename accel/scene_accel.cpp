@@ -222,7 +222,11 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
         out.truncated = true;
         crossings.pop_back();
     }
-    std::stable_sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) { return a.t < b.t; });
+    // Embree reports hits in order and the few analytic box crossings come first, so the list
+    // is nearly sorted: insertion sort, stable and allocation-free (std::stable_sort allocates
+    // a buffer on every call).
+    for (size_t i = 1; i < crossings.size(); ++i)
+        for (size_t j = i; j > 0 && crossings[j].t < crossings[j - 1].t; --j) std::swap(crossings[j], crossings[j - 1]);
 
     // A ray through a shared edge may report the same surface twice: drop a crossing that
     // repeats the previous direction of the same region. A region whose first surviving

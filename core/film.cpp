@@ -27,25 +27,18 @@ RGB Film::variance_of_mean(int x, int y) const {
     return var;
 }
 
-std::vector<float> Film::mean_rgb() const {
+std::vector<float> Film::interleave(RGB (Film::*per_pixel)(int, int) const) const {
     std::vector<float> out(m_pixels.size() * 3);
     for (int y = 0; y < m_height; ++y)
         for (int x = 0; x < m_width; ++x) {
-            const RGB m = mean(x, y);
-            for (int c = 0; c < 3; ++c) out[index(x, y) * 3 + c] = float(m[c]);
-        }
-    return out;
-}
-
-std::vector<float> Film::variance_rgb() const {
-    std::vector<float> out(m_pixels.size() * 3);
-    for (int y = 0; y < m_height; ++y)
-        for (int x = 0; x < m_width; ++x) {
-            const RGB v = variance_of_mean(x, y);
+            const RGB v = (this->*per_pixel)(x, y);
             for (int c = 0; c < 3; ++c) out[index(x, y) * 3 + c] = float(v[c]);
         }
     return out;
 }
+
+std::vector<float> Film::mean_rgb() const { return interleave(&Film::mean); }
+std::vector<float> Film::variance_rgb() const { return interleave(&Film::variance_of_mean); }
 
 bool Film::operator==(const Film& o) const {
     if (m_width != o.m_width || m_height != o.m_height) return false;

@@ -29,6 +29,7 @@ private:
         uint64_t count = 0;
     };
     size_t index(int x, int y) const { return size_t(y) * m_width + x; }
+    std::vector<float> interleave(RGB (Film::*per_pixel)(int, int) const) const;
     int m_width, m_height;
     std::vector<Pixel> m_pixels;
 };

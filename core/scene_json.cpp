@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr long k_max_dimension = 65536;
-constexpr double k_max_pixels = double(1 << 28);
+constexpr double k_max_pixels = double(1 << 27);  // the film holds 56 bytes per pixel: 7.5 GB
 constexpr long k_max_spp = 1 << 24;
 
 class SceneParser {

@@ -10,3 +10,9 @@ target_compile_definitions(pivol_tests PRIVATE
   PIVOL_BINARY="$<TARGET_FILE:pivol>")
 add_dependencies(pivol_tests pivol)
 gtest_discover_tests(pivol_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Micro-benchmarks (Google Benchmark); built with the tests, run by `make bench`, never by ctest.
+find_package(benchmark REQUIRED)
+add_executable(pivol_bench bench/micro_bench.cpp)
+target_link_libraries(pivol_bench PRIVATE pivol_integrators benchmark::benchmark)
+target_compile_definitions(pivol_bench PRIVATE PIVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,75 @@
+// Google Benchmark micro-benchmarks of the hot loops: density lookup, phase sampling,
+// transmittance estimators through the reference cloud, boundary queries.
+// Run: build/bin/pivol_bench (make bench); not part of the test suite.
+#include <benchmark/benchmark.h>
+
+#include "accel/scene_transmittance.h"
+#include "core/grid_sources.h"
+#include "core/phase.h"
+
+using namespace pivol;
+
+namespace {
+std::shared_ptr<const DensityGrid> cloud_density() {
+    static auto grid = load_vdb_density(PIVOL_SOURCE_DIR "/scenes/cloud.vdb", "density", Mat4(1.0),
+                                        BadVoxelPolicy::reject, "bench", "/");
+    return grid;
+}
+Medium cloud_medium() {
+    GridMedium g;
+    g.density = cloud_density();
+    g.sigma_per_density = {RGB(0.2), RGB(19.8)};
+    return Medium("cloud", PhaseFunction(HenyeyGreensteinPhase{0.85}), g);
+}
+}  // namespace
+
+static void BM_DensityLookup(benchmark::State& state) {
+    const auto grid = cloud_density();
+    SampleStream s(1);
+    const Vec3 ext = grid->index_bounds().extent();
+    double sum = 0.0;
+    for (auto _ : state) sum += grid->lookup_index(Vec3(s.next(), s.next(), s.next()) * ext);
+    benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_DensityLookup);
+
+static void BM_HenyeyGreensteinSample(benchmark::State& state) {
+    const PhaseFunction p(HenyeyGreensteinPhase{0.9});
+    SampleStream s(2);
+    Vec3 w(0, 0, 1);
+    for (auto _ : state) w = p.sample(w, s).dir;
+    benchmark::DoNotOptimize(w);
+}
+BENCHMARK(BM_HenyeyGreensteinSample);
+
+static void BM_CloudTransmittance(benchmark::State& state) {
+    const Medium m = cloud_medium();
+    const bool ratio = state.range(0) == 1;
+    SampleStream s(3);
+    RGB sum;
+    for (auto _ : state) {
+        const Vec3 d = glm::normalize(Vec3(s.next() - 0.5, 1.0, s.next() - 0.5));
+        const Ray r{Vec3(s.next() - 0.5, -1.5, s.next() - 0.5), d};
+        sum += segment_transmittance(m, r, 0.0, 4.0, ratio ? TransmittanceMethod::ratio_tracking : TransmittanceMethod::quadrature, s);
+    }
+    benchmark::DoNotOptimize(sum);
+    state.SetLabel(ratio ? "ratio tracking" : "quadrature");
+}
+BENCHMARK(BM_CloudTransmittance)->Arg(0)->Arg(1);
+
+static void BM_SphereBoundaryTrace(benchmark::State& state) {
+    const Scene scene = load_scene(PIVOL_SOURCE_DIR "/scenes/milk_sphere.json");
+    const SceneAccel accel(scene);
+    SampleStream s(4);
+    RayPath path;
+    size_t segments = 0;
+    for (auto _ : state) {
+        const Ray r{Vec3(0, 0, 50), glm::normalize(Vec3(s.next() - 0.5, s.next() - 0.5, -2.5))};
+        accel.trace(r, k_infinity, path);
+        segments += path.segments.size();
+    }
+    benchmark::DoNotOptimize(segments);
+}
+BENCHMARK(BM_SphereBoundaryTrace);
+
+BENCHMARK_MAIN();
