@@ -15,9 +15,15 @@ using namespace OIIO;
 
 namespace {
 std::string temporary_path(const std::string& path) {
+    // A hidden name beside the target (same file system, so rename is atomic), keeping the
+    // extension that tells OpenImageIO the format.
     const fs::path p(path);
-    return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(getpid()) + p.extension().string()))
-        .string();
+    std::string name = ".";
+    name += p.filename().string();
+    name += ".tmp";
+    name += std::to_string(getpid());
+    name += p.extension().string();
+    return (p.parent_path() / name).string();
 }
 
 void write_atomically(const std::string& path, const ImageSpec& spec, const void* data, TypeDesc type) {
