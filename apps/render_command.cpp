@@ -63,6 +63,9 @@ void print_statistics(const BuildLog& log, const RenderResult& result, const Fil
                          "%llu samples discarded (NaN/Inf/negative)\n",
                  result.seconds, result.threads, samples / std::max(result.seconds, 1e-9), (unsigned long long)c.rays,
                  (unsigned long long)c.medium_lookups, (unsigned long long)c.discarded_samples);
+    if (c.path_cap_hits > 0)
+        std::fprintf(stderr, "Warning: %llu paths reached the safety cap of 1e6 vertices and were cut short (biased)\n",
+                     (unsigned long long)c.path_cap_hits);
 }
 
 void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& log) {

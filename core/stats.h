@@ -9,12 +9,14 @@ struct RenderCounters {
     uint64_t medium_lookups = 0;     // density / coefficient evaluations
     uint64_t camera_samples = 0;
     uint64_t discarded_samples = 0;  // NaN/Inf/negative radiance, never added to the film
+    uint64_t path_cap_hits = 0;      // paths stopped by a safety cap on their vertex count
 
     RenderCounters& operator+=(const RenderCounters& o) {
         rays += o.rays;
         medium_lookups += o.medium_lookups;
         camera_samples += o.camera_samples;
         discarded_samples += o.discarded_samples;
+        path_cap_hits += o.path_cap_hits;
         return *this;
     }
 };

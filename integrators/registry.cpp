@@ -5,6 +5,7 @@
 
 #include "integrators/integrator.h"
 #include "integrators/single_scatter.h"
+#include "integrators/volpath.h"
 
 namespace pivol {
 
@@ -13,6 +14,7 @@ using Factory = std::function<std::unique_ptr<Integrator>(JsonReader&)>;
 const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
         {"direct", [](JsonReader& p) { return std::make_unique<SingleScatterIntegrator>(p); }},
+        {"volpath", [](JsonReader& p) { return std::make_unique<VolPathIntegrator>(p); }},
     };
     return table;
 }

@@ -1,0 +1,170 @@
+// Unbiased volumetric path tracing; see volpath.h for the estimator.
+#include "integrators/volpath.h"
+
+#include <sstream>
+
+#include "accel/scene_transmittance.h"
+#include "core/sampling.h"
+#include "core/stats.h"
+
+namespace pivol {
+
+namespace {
+constexpr int k_vertex_cap = 1000000;
+
+// Balance heuristic between two one-sample techniques.
+double balance(double pdf_a, double pdf_b) { return pdf_a / (pdf_a + pdf_b); }
+}  // namespace
+
+struct VolPathIntegrator::Collision {
+    double t;
+    int region;
+};
+
+VolPathIntegrator::VolPathIntegrator(JsonReader& p)
+    : m_max_depth(p.integer("max_depth", -1, -1, k_vertex_cap)), m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap)) {}
+
+std::string VolPathIntegrator::parameter_summary() const {
+    std::ostringstream os;
+    os << "max_depth=" << m_max_depth << " rr_depth=" << m_rr_depth;
+    return os.str();
+}
+
+void VolPathIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog&) {
+    m_scene = &scene;
+    m_accel = &accel;
+}
+
+bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, RGB& beta, SampleStream& stream,
+                                         Collision& out) const {
+    bool collided = false;
+    for (const MediumSegment& seg : path.segments) {
+        const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        // One tentative-collision walk over [ta, tb] with majorant sigma_maj (the same for all
+        // channels); `coefficients(t)` gives sigma_a/sigma_s there. Returns false to stop.
+        auto track = [&](double ta, double tb, double sigma_maj, auto&& coefficients) {
+            if (sigma_maj <= 0.0) return true;
+            double t = ta;
+            while (true) {
+                t -= std::log1p(-stream.next()) / sigma_maj;
+                if (t >= tb) return true;
+                const Coefficients c = coefficients(t);
+                const RGB sigma_n = RGB(sigma_maj) - c.sigma_t();
+                const double a_s = (beta * c.sigma_s).mean(), a_n = (beta * sigma_n).mean();
+                if (!(a_s + a_n > 0.0)) {  // a pure absorber at the majorant: nothing gets through
+                    beta = RGB(0.0);
+                    return false;
+                }
+                const double p_s = a_s / (a_s + a_n);
+                if (stream.next() < p_s) {
+                    beta *= c.sigma_s / (sigma_maj * p_s);
+                    out = {t, seg.region};
+                    collided = true;
+                    return false;
+                }
+                beta *= sigma_n / (sigma_maj * (1.0 - p_s));
+            }
+        };
+        if (const auto* h = medium.homogeneous()) {
+            track(seg.t0, seg.t1, h->sigma.sigma_t().max(), [&](double) { return h->sigma; });
+        } else {
+            const GridMedium& g = *medium.grid();
+            const DensityGrid& grid = *g.density;
+            const Vec3 o = transform_point(grid.world_to_index(), ray.origin);
+            const Vec3 d = transform_vector(grid.world_to_index(), ray.dir);
+            const double unit_max = g.sigma_per_density.sigma_t().max();
+            walk_majorant_cells(grid, o, d, seg.t0, seg.t1, [&](double ta, double tb, double maj) {
+                return track(ta, tb, maj * unit_max, [&](double t) {
+                    const double rho = grid.lookup_index(o + t * d);
+                    return Coefficients{g.sigma_per_density.sigma_a * rho, g.sigma_per_density.sigma_s * rho};
+                });
+            });
+        }
+        if (collided || beta.is_black()) return collided;
+    }
+    return false;
+}
+
+RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const {
+    const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
+    RGB L;
+    for (const Light& light : m_scene->lights) {
+        const LightArrival a = light.arrival(x);
+        if (a.irradiance.is_black()) continue;
+        const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance,
+                                          TransmittanceMethod::ratio_tracking, stream);
+        L += a.irradiance * phase.eval(-a.to_light, w_out) * T;
+    }
+    if (m_scene->environment) {
+        // Light sampling half of the environment MIS: a uniform direction to look along.
+        const Vec3 v = sample_uniform_sphere(stream.next2());
+        const double p_phase = phase.eval(-v, w_out);
+        const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, v}, k_infinity, TransmittanceMethod::ratio_tracking,
+                                          stream);
+        L += m_scene->environment->radiance * T * (p_phase * balance(uniform_sphere_pdf(), p_phase) / uniform_sphere_pdf());
+    }
+    return L;
+}
+
+RGB VolPathIntegrator::surface_next_event(const Vec3& p, const Vec3& n, SampleStream& stream) const {
+    RGB L;
+    for (const Light& light : m_scene->lights) {
+        const LightArrival a = light.arrival(p);
+        const double cos_theta = glm::dot(n, a.to_light);
+        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
+        L += a.irradiance * (cos_theta * k_inv_pi) *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, TransmittanceMethod::ratio_tracking,
+                                 stream);
+    }
+    return L;
+}
+
+RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) const {
+    thread_local RayPath path;
+    RGB L, beta(1.0);
+    Ray ray = camera_ray;
+    double env_phase_pdf = 0.0;  // > 0: the ray was phase-sampled, so escaping is MIS-weighted
+    for (int vertices = 0;;) {
+        m_accel->trace(ray, k_infinity, path);
+        Collision c{};
+        const bool scattered = sample_collision(ray, path, beta, stream, c);
+        if (beta.is_black()) break;
+        if (!scattered && path.surface_shape < 0) {  // left the scene
+            if (m_scene->environment) {
+                const double w = env_phase_pdf > 0.0 ? balance(env_phase_pdf, uniform_sphere_pdf()) : 1.0;
+                L += beta * m_scene->environment->radiance * w;
+            }
+            break;
+        }
+        if (m_max_depth >= 0 && vertices >= m_max_depth) break;
+        if (++vertices >= k_vertex_cap) {
+            ++thread_counters().path_cap_hits;
+            break;
+        }
+        if (scattered) {
+            const Vec3 x = ray.at(c.t), w_out = -ray.dir;
+            L += beta * next_event(x, w_out, c.region, stream);
+            // Continue along a direction sampled from the phase function around the ray (the
+            // adjoint direction; phase/pdf = 1).
+            const PhaseSample ps = m_scene->media[m_scene->regions[c.region].medium].phase().sample(ray.dir, stream);
+            ray = Ray{x, ps.dir};
+            env_phase_pdf = ps.value;
+        } else {  // an opaque diffuse surface
+            const Shape& shape = m_scene->shapes[path.surface_shape];
+            const Vec3 n = path.surface_normal;
+            const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
+            beta *= shape.material->reflectance;
+            L += beta * surface_next_event(p, n, stream);
+            ray = Ray{p, Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()))};
+            env_phase_pdf = 0.0;  // no environment light sampling at surfaces: weight 1 on escape
+        }
+        if (vertices >= m_rr_depth) {
+            const double q = std::max(0.0, 1.0 - beta.max());
+            if (stream.next() < q) break;
+            beta *= 1.0 / (1.0 - q);
+        }
+    }
+    return L;
+}
+
+}  // namespace pivol
