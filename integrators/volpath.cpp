@@ -35,52 +35,59 @@ void VolPathIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Bui
     m_accel = &accel;
 }
 
-bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, RGB& beta, SampleStream& stream,
+bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,
                                          Collision& out) const {
-    bool collided = false;
+    const int h = w.hero;
+    // Records a sampled event whose per-channel density is pdf and value f (both RGB).
+    auto record = [&](const RGB& f, const RGB& pdf) {
+        w.beta *= f / pdf[h];
+        w.ratio *= pdf / pdf[h];
+    };
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-        // One tentative-collision walk over [ta, tb] with majorant sigma_maj (the same for all
-        // channels); `coefficients(t)` gives sigma_a/sigma_s there. Returns false to stop.
-        auto track = [&](double ta, double tb, double sigma_maj, auto&& coefficients) {
+        if (const auto* hm = medium.homogeneous()) {
+            // Exponential distance with the hero's extinction; absorption folded into f.
+            const RGB sigma_t = hm->sigma.sigma_t();
+            const double length = seg.t1 - seg.t0;
+            const double t = sigma_t[h] > 0.0 ? -std::log1p(-stream.next()) / sigma_t[h] : k_infinity;
+            if (t < length) {
+                const RGB T = exp_neg(sigma_t * t);
+                record(hm->sigma.sigma_s * T, sigma_t * T);
+                out = {seg.t0 + t, seg.region};
+                return true;
+            }
+            const RGB T = exp_neg(sigma_t * length);
+            record(T, T);
+            if (w.beta.is_black()) return false;
+            continue;
+        }
+        // Grid: delta tracking against one majorant for all channels; at each tentative
+        // collision a real (scattering) or null event, chosen with the hero's probabilities.
+        const GridMedium& g = *medium.grid();
+        const DensityGrid& grid = *g.density;
+        const Vec3 o = transform_point(grid.world_to_index(), ray.origin);
+        const Vec3 d = transform_vector(grid.world_to_index(), ray.dir);
+        const double unit_max = g.sigma_per_density.sigma_t().max();
+        bool collided = false;
+        walk_majorant_cells(grid, o, d, seg.t0, seg.t1, [&](double ta, double tb, double maj) {
+            const double sigma_maj = maj * unit_max;
             if (sigma_maj <= 0.0) return true;
-            double t = ta;
-            while (true) {
+            for (double t = ta;;) {
                 t -= std::log1p(-stream.next()) / sigma_maj;
                 if (t >= tb) return true;
-                const Coefficients c = coefficients(t);
-                const RGB sigma_n = RGB(sigma_maj) - c.sigma_t();
-                const double a_s = (beta * c.sigma_s).mean(), a_n = (beta * sigma_n).mean();
-                if (!(a_s + a_n > 0.0)) {  // a pure absorber at the majorant: nothing gets through
-                    beta = RGB(0.0);
-                    return false;
-                }
-                const double p_s = a_s / (a_s + a_n);
-                if (stream.next() < p_s) {
-                    beta *= c.sigma_s / (sigma_maj * p_s);
+                const double rho = grid.lookup_index(o + t * d);
+                const RGB sigma_t = g.sigma_per_density.sigma_t() * rho;
+                if (stream.next() * sigma_maj < sigma_t[h]) {
+                    record(g.sigma_per_density.sigma_s * rho, sigma_t);
                     out = {t, seg.region};
                     collided = true;
                     return false;
                 }
-                beta *= sigma_n / (sigma_maj * (1.0 - p_s));
+                const RGB sigma_n = RGB(sigma_maj) - sigma_t;
+                record(sigma_n, sigma_n);
             }
-        };
-        if (const auto* h = medium.homogeneous()) {
-            track(seg.t0, seg.t1, h->sigma.sigma_t().max(), [&](double) { return h->sigma; });
-        } else {
-            const GridMedium& g = *medium.grid();
-            const DensityGrid& grid = *g.density;
-            const Vec3 o = transform_point(grid.world_to_index(), ray.origin);
-            const Vec3 d = transform_vector(grid.world_to_index(), ray.dir);
-            const double unit_max = g.sigma_per_density.sigma_t().max();
-            walk_majorant_cells(grid, o, d, seg.t0, seg.t1, [&](double ta, double tb, double maj) {
-                return track(ta, tb, maj * unit_max, [&](double t) {
-                    const double rho = grid.lookup_index(o + t * d);
-                    return Coefficients{g.sigma_per_density.sigma_a * rho, g.sigma_per_density.sigma_s * rho};
-                });
-            });
-        }
-        if (collided || beta.is_black()) return collided;
+        });
+        if (collided || w.beta.is_black()) return collided;
     }
     return false;
 }
@@ -121,18 +128,23 @@ RGB VolPathIntegrator::surface_next_event(const Vec3& p, const Vec3& n, SampleSt
 
 RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) const {
     thread_local RayPath path;
-    RGB L, beta(1.0);
+    RGB L;
+    // Spectral MIS (Wilkie et al. 2014; Miller et al. 2019): distances are sampled with one
+    // "hero" channel per path; the path's value per channel is beta / mean(ratio), the one-
+    // sample balance heuristic over the three channels' path densities.
+    PathWeights w{RGB(1.0), RGB(1.0), std::min(2, int(stream.next() * 3.0))};
+    auto throughput = [&w] { return w.beta / w.ratio.mean(); };
     Ray ray = camera_ray;
     double env_phase_pdf = 0.0;  // > 0: the ray was phase-sampled, so escaping is MIS-weighted
     for (int vertices = 0;;) {
         m_accel->trace(ray, k_infinity, path);
         Collision c{};
-        const bool scattered = sample_collision(ray, path, beta, stream, c);
-        if (beta.is_black()) break;
+        const bool scattered = sample_collision(ray, path, w, stream, c);
+        if (w.beta.is_black()) break;
         if (!scattered && path.surface_shape < 0) {  // left the scene
             if (m_scene->environment) {
-                const double w = env_phase_pdf > 0.0 ? balance(env_phase_pdf, uniform_sphere_pdf()) : 1.0;
-                L += beta * m_scene->environment->radiance * w;
+                const double mis = env_phase_pdf > 0.0 ? balance(env_phase_pdf, uniform_sphere_pdf()) : 1.0;
+                L += throughput() * m_scene->environment->radiance * mis;
             }
             break;
         }
@@ -143,7 +155,7 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
         }
         if (scattered) {
             const Vec3 x = ray.at(c.t), w_out = -ray.dir;
-            L += beta * next_event(x, w_out, c.region, stream);
+            L += throughput() * next_event(x, w_out, c.region, stream);
             // Continue along a direction sampled from the phase function around the ray (the
             // adjoint direction; phase/pdf = 1).
             const PhaseSample ps = m_scene->media[m_scene->regions[c.region].medium].phase().sample(ray.dir, stream);
@@ -153,15 +165,15 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             const Shape& shape = m_scene->shapes[path.surface_shape];
             const Vec3 n = path.surface_normal;
             const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
-            beta *= shape.material->reflectance;
-            L += beta * surface_next_event(p, n, stream);
+            w.beta *= shape.material->reflectance;
+            L += throughput() * surface_next_event(p, n, stream);
             ray = Ray{p, Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()))};
             env_phase_pdf = 0.0;  // no environment light sampling at surfaces: weight 1 on escape
         }
         if (vertices >= m_rr_depth) {
-            const double q = std::max(0.0, 1.0 - beta.max());
+            const double q = std::max(0.0, 1.0 - throughput().max());
             if (stream.next() < q) break;
-            beta *= 1.0 / (1.0 - q);
+            w.beta *= 1.0 / (1.0 - q);
         }
     }
     return L;

@@ -1,12 +1,15 @@
 // `volpath`: unbiased volumetric path tracer, the reference every approximation is measured
 // against (Novak et al. 2018 STAR, Sec. 4-5; Miller et al. 2019).
 //
-// - Free flights by delta tracking against the majorant (homogeneous: one constant majorant;
-//   grids: the 16^3 majorant grid, empty cells skipped), one majorant for all channels.
-// - Chromatic media by spectral tracking (Kutz et al. 2017, Sec. 4): at each tentative
-//   collision, scatter or null event with probabilities from the throughput-weighted average
-//   of sigma_s and sigma_n over R, G, B, and per-channel weights sigma/(sigma_maj P). Absorption
-//   is folded into those weights (no absorption event), so paths end by Russian roulette only.
+// - Chromatic media by spectral MIS over R, G, B (hero-channel sampling, Wilkie et al. 2014,
+//   with the path-space balance heuristic of Miller et al. 2019): one channel per path drives
+//   every distance decision; each channel's value is divided by the mean of the three
+//   channels' path densities, so no channel's weight can explode (skim milk's sigma_t differs
+//   by 2.7x between red and blue).
+// - Free flights: homogeneous media by exact exponential sampling with the hero's sigma_t;
+//   grids by delta tracking against the 16^3 majorant grid (empty cells skipped), one majorant
+//   for all channels, real or null events chosen with the hero's probabilities. Absorption is
+//   folded into the weights (no absorption event), so paths end by Russian roulette only.
 // - Next-event estimation to every delta light at every scattering vertex, shadow rays by
 //   ratio tracking; the uniform environment by light sampling (uniform sphere) and phase
 //   sampling combined with the balance heuristic.
@@ -32,9 +35,15 @@ public:
 
 private:
     struct Collision;
-    // Samples the next real (scattering) collision along the ray, updating the throughput for
-    // every null event passed; false when the ray leaves all media without one.
-    bool sample_collision(const Ray& ray, const RayPath& path, RGB& beta, SampleStream& stream, Collision& out) const;
+    // Per-channel path value over the hero channel's path density (beta) and per-channel path
+    // density over the hero's (ratio).
+    struct PathWeights {
+        RGB beta, ratio;
+        int hero;
+    };
+    // Samples the next real (scattering) collision along the ray, updating the weights for
+    // every event on the way; false when the ray leaves all media without one.
+    bool sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream, Collision& out) const;
     RGB next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
     RGB surface_next_event(const Vec3& p, const Vec3& n, SampleStream& stream) const;
 
