@@ -7,78 +7,35 @@
 
 namespace pivol {
 
-namespace {
-SingleScatterIntegrator::CacheMode read_cache_mode(JsonReader& p) {
-    using Mode = SingleScatterIntegrator::CacheMode;
-    if (p.has("light_cache") && p.json()["light_cache"].is_boolean()) return p.boolean("light_cache", true) ? Mode::on : Mode::off;
-    const std::string s = p.choice("light_cache", {"auto", "on", "off"}, std::string("auto"));
-    return s == "on" ? Mode::on : s == "off" ? Mode::off : Mode::automatic;
-}
-const char* cache_mode_name(SingleScatterIntegrator::CacheMode m) {
-    using Mode = SingleScatterIntegrator::CacheMode;
-    return m == Mode::on ? "on" : m == Mode::off ? "off" : "auto";
-}
-}  // namespace
-
 SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p)
-    : m_cache_mode(read_cache_mode(p)),
-      m_cache_resolution(p.integer("light_cache_resolution", 0, 0, 1024)),
-      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("ratio_tracking")) ==
-                              "ratio_tracking"
-                          ? TransmittanceMethod::ratio_tracking
-                          : TransmittanceMethod::quadrature),
+    : m_lights(p),
       m_scatter_samples(p.integer("scatter_samples", 4, 1, 4096)),
       m_step(p.number("step", 0.0, 0.0, k_infinity)),
       m_env_samples(p.integer("env_samples", 1, 0, 4096)) {}
 
 std::string SingleScatterIntegrator::parameter_summary() const {
     std::ostringstream os;
-    os << "light_cache=" << cache_mode_name(m_cache_mode) << " light_cache_resolution=" << m_cache_resolution
-       << " transmittance=" << (m_shadow_method == TransmittanceMethod::quadrature ? "quadrature" : "ratio_tracking")
-       << " scatter_samples=" << m_scatter_samples << " step=" << m_step << " env_samples=" << m_env_samples;
+    os << m_lights.summary() << " scatter_samples=" << m_scatter_samples << " step=" << m_step << " env_samples=" << m_env_samples;
     return os.str();
 }
 
 void SingleScatterIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
     m_scene = &scene;
     m_accel = &accel;
-    m_caches.reset();
-    if (m_cache_mode == CacheMode::off || scene.lights.empty()) return;
-    std::vector<bool> wanted(scene.regions.size());
-    for (size_t r = 0; r < wanted.size(); ++r)
-        wanted[r] = m_cache_mode == CacheMode::on || !scene.media[scene.regions[r].medium].is_homogeneous();
-    m_caches = std::make_unique<LightCaches>(scene, accel, m_cache_resolution, wanted);
-    if (m_caches->count() == 0) return;
-    const glm::ivec3 r = m_caches->first_resolution();
-    log.add("light cache", std::to_string(m_caches->count()) + " grid(s), first " + std::to_string(r.x) + "x" +
-                               std::to_string(r.y) + "x" + std::to_string(r.z),
-            m_caches->build_seconds(), m_caches->memory_bytes());
-}
-
-RGB SingleScatterIntegrator::light_transmittance(const Vec3& x, int region, int light, const LightArrival& a,
-                                                 SampleStream& stream) const {
-    if (m_caches)
-        if (const LightCache* c = m_caches->get(light, region)) return c->transmittance(x);
-    return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
+    m_lights.prepare(scene, accel, log);
 }
 
 RGB SingleScatterIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     const Vec3 w_out = -ray.dir;  // towards the camera
-    RGB L;
-    for (size_t l = 0; l < m_scene->lights.size(); ++l) {
-        const LightArrival a = m_scene->lights[l].arrival(x);
-        if (a.irradiance.is_black()) continue;
-        const double phase = medium.phase().eval(-a.to_light, w_out);
-        L += a.irradiance * phase * light_transmittance(x, region, int(l), a, stream);
-    }
+    RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
     if (m_scene->environment && m_env_samples > 0) {
         RGB env;
         for (int i = 0; i < m_env_samples; ++i) {
             // Incident propagation direction sampled from the phase function around w_out
             // (symmetric), so phase/pdf = 1; look back along it for the environment.
             const PhaseSample ps = medium.phase().sample(w_out, stream);
-            env += scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_shadow_method, stream);
+            env += scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_lights.shadow_method(), stream);
         }
         L += m_scene->environment->radiance * env / double(m_env_samples);
     }
@@ -156,13 +113,13 @@ RGB SingleScatterIntegrator::surface_radiance(const Ray& ray, const RayPath& pat
         const double cos_theta = glm::dot(n, a.to_light);
         if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
         L += a.irradiance * cos_theta * k_inv_pi *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream);
+             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_lights.shadow_method(), stream);
     }
     if (m_scene->environment) {
         // Cosine-weighted direction: (albedo/pi) cos / pdf = albedo.
         const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));
         L += m_scene->environment->radiance *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_shadow_method, stream);
+             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_lights.shadow_method(), stream);
     }
     return albedo * L;
 }

@@ -23,14 +23,13 @@
 // | step                   | number | 0 (auto)   | grid march step in scene units (auto: 1 voxel)   |
 // | env_samples            | int    | 1          | phase-sampled environment directions per point   |
 #pragma once
-#include "accel/scene_transmittance.h"
 #include "integrators/integrator.h"
+#include "integrators/light_transmittance.h"
 
 namespace pivol {
 
 class SingleScatterIntegrator : public Integrator {
 public:
-    enum class CacheMode { automatic, on, off };
     explicit SingleScatterIntegrator(JsonReader& params);
     std::string name() const override { return "direct"; }
     void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
@@ -43,19 +42,15 @@ private:
     RGB grid_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
     // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and environment.
     RGB in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const;
-    RGB light_transmittance(const Vec3& x, int region, int light, const LightArrival& a, SampleStream& stream) const;
     RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
 
-    CacheMode m_cache_mode;
-    int m_cache_resolution;
-    TransmittanceMethod m_shadow_method;
+    LightTransmittance m_lights;
     int m_scatter_samples;
     double m_step;
     int m_env_samples;
 
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
-    std::unique_ptr<LightCaches> m_caches;
 };
 
 }  // namespace pivol
