@@ -4,6 +4,7 @@
 #include <map>
 
 #include "integrators/integrator.h"
+#include "integrators/mc_raymarch.h"
 #include "integrators/single_scatter.h"
 #include "integrators/volpath.h"
 
@@ -14,6 +15,7 @@ using Factory = std::function<std::unique_ptr<Integrator>(JsonReader&)>;
 const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
         {"direct", [](JsonReader& p) { return std::make_unique<SingleScatterIntegrator>(p); }},
+        {"mc-raymarch", [](JsonReader& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
         {"volpath", [](JsonReader& p) { return std::make_unique<VolPathIntegrator>(p); }},
     };
     return table;

@@ -160,3 +160,30 @@ TEST(VolPath, ConstantGridEqualsHomogeneous) {
         EXPECT_GT(a.mean, 0.05);
     }
 }
+
+TEST(McRaymarch, DepthZeroIsSingleScatteringAndDepthConvergesUpToVolpath) {
+    // Homogeneous medium: depth 0 is unbiased single scattering, so it agrees with `direct`;
+    // each recursion level adds an order, so the image mean rises towards volpath's.
+    Json j = {{"version", 1},
+              {"camera", {{"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
+              {"film", {{"width", 6}, {"height", 6}, {"spp", 64}, {"output", "u.exr"}}},
+              {"media", {{{"name", "m"}, {"type", "homogeneous"}, {"albedo", 0.9}, {"sigma_t", 2.0},
+                          {"phase", "henyey_greenstein"}, {"g", 0.5}}}},
+              {"shapes", {{{"type", "sphere"}, {"radius", 1.0}, {"interior", "m"}}}},
+              {"lights", {{{"type", "directional"}, {"to_light", {0.5, 1, 0.5}}, {"irradiance", 3.0}}}},
+              {"integrator", {{"type", "mc-raymarch"}, {"depth", 0}, {"dx", 0.1}}}};
+    const Estimate march0 = image_mean(render_film(prepare_scene(j.dump())), 1);
+    j["integrator"] = {{"type", "direct"}};
+    const Estimate direct = image_mean(render_film(prepare_scene(j.dump())), 1);
+    EXPECT_NEAR(march0.mean, direct.mean, 4 * std::hypot(march0.standard_error, direct.standard_error));
+    j["integrator"] = {{"type", "mc-raymarch"}, {"depth", 1}, {"dx", 0.1}, {"directions", "phase"}};
+    j["film"]["spp"] = 16;
+    const Estimate march1 = image_mean(render_film(prepare_scene(j.dump())), 1);
+    j["integrator"] = {{"type", "volpath"}};
+    j["film"]["spp"] = 1024;
+    const Estimate path = image_mean(render_film(prepare_scene(j.dump())), 1);
+    EXPECT_GT(march1.mean, march0.mean + 4 * std::hypot(march1.standard_error, march0.standard_error));
+    EXPECT_LT(march1.mean, path.mean + 4 * std::hypot(march1.standard_error, path.standard_error));
+    std::printf("mc-raymarch depth 0 %.5f, depth 1 %.5f, direct %.5f, volpath %.5f (+- %.5f)\n", march0.mean, march1.mean,
+                direct.mean, path.mean, path.standard_error);
+}

@@ -1,0 +1,100 @@
+// The paper's recursive Monte Carlo ray marcher; see mc_raymarch.h.
+#include "integrators/mc_raymarch.h"
+
+#include <sstream>
+
+#include "core/sampling.h"
+
+namespace pivol {
+
+McRaymarchIntegrator::McRaymarchIntegrator(JsonReader& p)
+    : m_lights(p),
+      m_dx(p.number("dx", 0.0, 0.0, k_infinity)),
+      m_directions(p.integer("directions_per_step", 4, 1, 1024)),
+      m_depth(p.integer("depth", 1, 0, 16)),
+      m_phase_sampling(p.choice("directions", {"uniform", "phase"}, std::string("uniform")) == "phase") {}
+
+std::string McRaymarchIntegrator::parameter_summary() const {
+    std::ostringstream os;
+    os << m_lights.summary() << " dx=" << m_dx << " directions_per_step=" << m_directions << " depth=" << m_depth
+       << " directions=" << (m_phase_sampling ? "phase" : "uniform");
+    return os.str();
+}
+
+void McRaymarchIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    m_scene = &scene;
+    m_accel = &accel;
+    m_lights.prepare(scene, accel, log);
+    m_region_dx.clear();
+    for (const MediumRegion& r : scene.regions)
+        m_region_dx.push_back(m_dx > 0.0 ? m_dx : glm::length(r.bounds.extent()) / 32.0);
+}
+
+RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int depth_left, SampleStream& stream) const {
+    const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
+    const Vec3 w_out = -dir;
+    RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
+    if (depth_left <= 0) {
+        // No recursion left: the environment still arrives unscattered (one direction).
+        if (!m_scene->environment) return L;
+        const PhaseSample ps = phase.sample(dir, stream);
+        return L + m_scene->environment->radiance *
+                       scene_transmittance(*m_scene, *m_accel, Ray{x, ps.dir}, k_infinity, m_lights.shadow_method(), stream);
+    }
+    RGB sum;
+    for (int j = 0; j < m_directions; ++j) {
+        if (m_phase_sampling) {
+            sum += march(Ray{x, phase.sample(dir, stream).dir}, depth_left - 1, stream);
+        } else {
+            const Vec3 d = sample_uniform_sphere(stream.next2());
+            sum += march(Ray{x, d}, depth_left - 1, stream) * (phase.eval(-d, w_out) / uniform_sphere_pdf());
+        }
+    }
+    return L + sum / double(m_directions);
+}
+
+RGB McRaymarchIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+    const Shape& shape = m_scene->shapes[path.surface_shape];
+    const Vec3 n = path.surface_normal;
+    const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
+    RGB L;
+    for (const Light& light : m_scene->lights) {
+        const LightArrival a = light.arrival(p);
+        const double cos_theta = glm::dot(n, a.to_light);
+        if (cos_theta <= 0.0) continue;
+        L += a.irradiance * (cos_theta * k_inv_pi) *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_lights.shadow_method(), stream);
+    }
+    return shape.material->reflectance * L;
+}
+
+RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& stream) const {
+    RayPath path;  // not thread_local: march recurses
+    m_accel->trace(ray, k_infinity, path);
+    RGB L, T_view(1.0);
+    for (const MediumSegment& seg : path.segments) {
+        const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        if (!medium.scatters()) {
+            T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
+            continue;
+        }
+        const double dx = m_region_dx[seg.region];
+        const int steps = std::max(1, int(std::ceil((seg.t1 - seg.t0) / dx)));
+        const double h = (seg.t1 - seg.t0) / steps;
+        double t_prev = seg.t0;
+        for (int k = 0; k < steps; ++k) {
+            const double t = seg.t0 + (k + stream.next()) * h;  // jittered within step k
+            T_view *= exp_neg(optical_depth(medium, ray, t_prev, t));
+            t_prev = t;
+            if (T_view.max() < 1e-8) return L;  // nothing further is visible
+            const Vec3 x = ray.at(t);
+            const RGB sigma_s = medium.at(x).sigma_s;
+            if (!sigma_s.is_black()) L += T_view * sigma_s * h * gather(x, seg.region, ray.dir, depth_left, stream);
+        }
+        T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
+    }
+    if (path.surface_shape >= 0) return L + T_view * surface_radiance(ray, path, stream);
+    return L + T_view * m_scene->environment_radiance();
+}
+
+}  // namespace pivol
