@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "apps/diff_command.h"
 #include "apps/render_command.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     pivol::RenderCommandOptions render;
     pivol::add_render_command(app, render);
+    pivol::DiffCommandOptions diff;
+    pivol::add_diff_command(app, diff);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
@@ -20,5 +23,6 @@ int main(int argc, char** argv) {
         return 2;  // bad arguments
     }
     if (app.got_subcommand("render")) return pivol::run_render_command(render);
+    if (app.got_subcommand("diff")) return pivol::run_diff_command(diff);
     return 2;
 }
