@@ -28,6 +28,7 @@ test: build
 bench: build
 	@$(BUILD_DIR)/bin/pivol_bench
 	@tools/bench_render.py
+	@tools/bench_volpath.py
 
 clean:
 	rm -rf $(BUILD_DIR) out

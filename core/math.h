@@ -63,9 +63,6 @@ struct Bounds3 {
     }
     bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
     Vec3 extent() const { return hi - lo; }
-    bool contains(const Vec3& p) const {
-        return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
-    }
     // Slab test; returns false when the ray misses. t0/t1 may be negative (origin inside).
     bool intersect(const Vec3& origin, const Vec3& dir, double& t0, double& t1) const {
         t0 = -k_infinity;

@@ -45,12 +45,6 @@ public:
         const double d = g.density->lookup_world(p);
         return {g.sigma_per_density.sigma_a * d, g.sigma_per_density.sigma_s * d};
     }
-    // Largest sigma_t anywhere, per channel.
-    RGB max_sigma_t() const {
-        if (const auto* h = homogeneous()) return h->sigma.sigma_t();
-        const GridMedium& g = std::get<GridMedium>(m_kind);
-        return g.sigma_per_density.sigma_t() * g.density->max_value();
-    }
     bool scatters() const { return max_sigma_s().max() > 0.0; }
     RGB max_sigma_s() const {
         if (const auto* h = homogeneous()) return h->sigma.sigma_s;

@@ -17,12 +17,6 @@ double HenyeyGreensteinPhase::eval(const Vec3& w_in, const Vec3& w_out) const {
     return (1.0 - g * g) * k_inv_4pi / (denom * std::sqrt(denom));
 }
 
-double HenyeyGreensteinPhase::eval_cos(double cos_theta) const {
-    const double one_minus_g = 1.0 - g;
-    const double denom = one_minus_g * one_minus_g + g * 2.0 * (1.0 - cos_theta);
-    return (1.0 - g * g) * k_inv_4pi / (denom * std::sqrt(denom));
-}
-
 // Inversion of the HG cdf, rewritten as 1 - cos(theta) = (1-g)(1-u)(s+1-g)/(1-g+2gu) with
 // s = (1-g^2)/(1-g+2gu): no cancellation as g -> 1 (PHYSICS.md section 2).
 PhaseSample HenyeyGreensteinPhase::sample(const Vec3& w_in, const Vec2& u) const {

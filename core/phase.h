@@ -29,7 +29,6 @@ struct IsotropicPhase {
 struct HenyeyGreensteinPhase {
     double g;
     double eval(const Vec3& w_in, const Vec3& w_out) const;
-    double eval_cos(double cos_theta) const;
     PhaseSample sample(const Vec3& w_in, const Vec2& u) const;
     double mean_cosine() const { return g; }
 };

@@ -31,7 +31,6 @@ public:
         const double u = next();
         return {u, next()};
     }
-    uint64_t dimension() const { return m_dimension; }
 
 private:
     uint64_t m_key;
