@@ -1,0 +1,94 @@
+// Multiply-scattered phase function (paper eq. 12 and the exact Poisson-HG mixture).
+#include "core/ms_phase.h"
+
+#include <cmath>
+
+namespace pivol {
+
+namespace {
+constexpr double k_log_ell_min = -6.0 * 2.302585092994046;  // l = 1e-6
+constexpr double k_log_ell_max = 6.0 * 2.302585092994046;   // l = 1e6
+constexpr int k_norm_entries = 481;                          // 40 per decade
+
+double hg_value(double g, double cos_theta) {
+    const double one_minus_g = 1.0 - g;
+    const double denom = one_minus_g * one_minus_g + 2.0 * g * (1.0 - cos_theta);
+    return (1.0 - g * g) * k_inv_4pi / (denom * std::sqrt(denom));
+}
+}  // namespace
+
+double log1mexp(double x) { return x <= 0.6931471805599453 ? std::log(-std::expm1(-x)) : std::log1p(-std::exp(-x)); }
+
+double expected_events_given_one(double ell) {
+    if (ell < 1e-6) return 1.0 + ell / 2.0 + ell * ell / 12.0;
+    return ell / -std::expm1(-ell);
+}
+
+double ms_mean_cosine_exact(double g, double ell) {
+    if (ell < 1e-12) return g;
+    // e^{-l(1-g)} expm1(-l g) / expm1(-l): no cancellation for small l or g near 1.
+    if (g == 0.0) return 0.0;
+    return std::exp(-ell * (1.0 - g)) * std::expm1(-ell * g) / std::expm1(-ell);
+}
+
+MultipleScatteringPhase::MultipleScatteringPhase(const PhaseFunction& single, MsPhaseMode mode)
+    : m_single(single), m_mode(mode) {
+    if (const auto* hg = std::get_if<HenyeyGreensteinPhase>(&single.kind())) m_g = hg->g;
+    m_isotropic = std::holds_alternative<IsotropicPhase>(single.kind());
+    m_gaussian = std::holds_alternative<GaussianPhase>(single.kind());
+    if (m_isotropic || (m_mode == MsPhaseMode::exact && !m_gaussian)) return;
+    m_log_norm.resize(k_norm_entries);
+    for (int i = 0; i < k_norm_entries; ++i) {
+        const double ell = std::exp(k_log_ell_min + (k_log_ell_max - k_log_ell_min) * i / (k_norm_entries - 1));
+        const double k = std::sqrt(expected_events_given_one(ell));
+        // N(l) = 2 pi int_0^pi P(theta/k) sin(theta) dtheta, on theta = pi x^3 (dense near the
+        // forward peak, whose width is about (1-g) k), midpoint rule in x.
+        const int n = 20000;
+        double sum = 0.0;
+        for (int j = 0; j < n; ++j) {
+            const double x = (j + 0.5) / n;
+            const double theta = k_pi * x * x * x, dtheta = 3.0 * k_pi * x * x / n;
+            sum += single_at_angle(theta / k) * std::sin(theta) * dtheta;
+        }
+        m_log_norm[i] = std::log(2.0 * k_pi * sum);
+    }
+}
+
+double MultipleScatteringPhase::single_at_angle(double theta) const {
+    if (m_gaussian) return std::get<GaussianPhase>(m_single.kind()).eval_theta(theta);
+    return hg_value(m_g, std::cos(theta));
+}
+
+double MultipleScatteringPhase::normalisation(double ell) const {
+    const double u = (std::log(std::max(ell, 1e-6)) - k_log_ell_min) / (k_log_ell_max - k_log_ell_min) * (k_norm_entries - 1);
+    const double c = std::clamp(u, 0.0, double(k_norm_entries - 1) - 1e-9);
+    const int i = int(c);
+    const double f = c - i;
+    // Catmull-Rom in log l: log N is smooth, and linear interpolation left 3e-5 errors.
+    const double p0 = m_log_norm[std::max(i - 1, 0)], p1 = m_log_norm[i], p2 = m_log_norm[i + 1],
+                 p3 = m_log_norm[std::min(i + 2, k_norm_entries - 1)];
+    const double v = p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
+    return std::exp(v);
+}
+
+double MultipleScatteringPhase::eval_stretched(double theta, double ell) const {
+    const double k = std::sqrt(expected_events_given_one(ell));
+    return single_at_angle(theta / k) / normalisation(ell);
+}
+
+double MultipleScatteringPhase::eval(double cos_theta, double ell) const {
+    if (m_isotropic) return k_inv_4pi;
+    cos_theta = std::clamp(cos_theta, -1.0, 1.0);
+    if (m_mode == MsPhaseMode::paper || m_gaussian) return eval_stretched(std::acos(cos_theta), ell);
+    // Exact Poisson mixture of HG(g^n), n >= 1, weights in log space over the Poisson bulk.
+    if (ell * (1.0 - m_g) > 40.0) return k_inv_4pi;  // fully diffused: error ~ e^-40
+    const double log_ell = std::log(std::max(ell, 1e-300)), norm = log1mexp(std::max(ell, 1e-300));
+    const double spread = 8.0 * std::sqrt(ell);
+    const int n_lo = std::max(1, int(ell - spread)), n_hi = int(ell + spread) + 10;
+    double sum = 0.0, g_n = std::pow(m_g, n_lo);
+    for (int n = n_lo; n <= n_hi; ++n, g_n *= m_g)
+        sum += std::exp(n * log_ell - ell - std::lgamma(n + 1.0) - norm) * hg_value(g_n, cos_theta);
+    return sum;
+}
+
+}  // namespace pivol
