@@ -12,9 +12,9 @@ using namespace pivol;
 using namespace pivol::test;
 
 namespace {
-Json furnace_scene(const Json& medium, bool with_shape) {
+Json furnace_scene(const Json& medium, bool with_shape, double eye_z = 4.0) {
     Json j = {{"version", 1},
-              {"camera", {{"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
+              {"camera", {{"eye", {0, 0, eye_z}}, {"look_at", {0, 0, eye_z - 1}}, {"fov_y", 30}}},
               {"film", {{"width", 8}, {"height", 8}, {"spp", 64}, {"output", "u.exr"}}},
               {"media", {medium}},
               {"lights", {{{"type", "environment"}, {"radiance", 1.0}}}},
@@ -45,6 +45,19 @@ TEST(VolPath, WhiteFurnaceIsOneEverywhere) {
             for (int x = 0; x < f.width(); ++x)
                 outliers += std::abs(f.mean(x, y).g - 1.0) > 5 * std::sqrt(f.variance_of_mean(x, y).g) + 1e-9;
         EXPECT_EQ(outliers, 0) << medium["name"];
+    }
+}
+
+TEST(VolPath, FurnaceWithTheCameraInsideTheMedium) {
+    const Json medium = {{"name", "m"}, {"type", "homogeneous"}, {"albedo", 1.0}, {"sigma_t", {2.0, 3.0, 5.0}},
+                         {"phase", "henyey_greenstein"}, {"g", 0.6}};
+    const Film f = render_film(prepare_scene(furnace_scene(medium, true, 0.3).dump()));
+    for (int c = 0; c < 3; ++c) {
+        const Estimate e = image_mean(f, c);
+        EXPECT_NEAR(e.mean, 1.0, 4 * e.standard_error + 1e-9) << "channel " << c;
+        // Every camera ray starts in the medium and scatters: a renderer that missed the
+        // medium around the camera would see the sky directly, 1 with no variance at all.
+        EXPECT_GT(e.standard_error, 1e-4) << "channel " << c;
     }
 }
 
