@@ -22,6 +22,13 @@ struct RayPath {
     Vec3 surface_normal{0.0};             // unit, facing the ray's origin side
     bool truncated = false;               // too many crossings: the ray was cut short
 
+    // The surface hit, moved off the surface towards the ray's side so that rays leaving it
+    // do not hit it again.
+    Vec3 surface_point(const Ray& ray) const {
+        const double offset = 1e-6 * (max_abs_component(ray.origin) + surface_t + 1e-3);
+        return ray.at(surface_t) + surface_normal * offset;
+    }
+
     void clear() {
         segments.clear();
         surface_t = k_infinity;

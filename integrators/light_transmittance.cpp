@@ -48,6 +48,18 @@ RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x,
     return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
 }
 
+RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
+                           TransmittanceMethod method, SampleStream& stream) {
+    RGB L;
+    for (const Light& light : scene.lights) {
+        const LightArrival a = light.arrival(p);
+        const double cos_theta = glm::dot(n, a.to_light);
+        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
+        L += a.irradiance * (cos_theta * k_inv_pi) * scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream);
+    }
+    return L;
+}
+
 RGB LightTransmittance::delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const {
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     RGB L;

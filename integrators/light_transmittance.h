@@ -9,6 +9,11 @@
 
 namespace pivol {
 
+// Radiance per unit albedo leaving a Lambertian surface point p (normal n) lit by the delta
+// lights: sum of E cos / pi times the transmittance of a shadow ray.
+RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
+                           TransmittanceMethod method, SampleStream& stream);
+
 class LightTransmittance {
 public:
     enum class CacheMode { automatic, on, off };

@@ -53,21 +53,6 @@ RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int
     return L + sum / double(m_directions);
 }
 
-RGB McRaymarchIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
-    const Shape& shape = m_scene->shapes[path.surface_shape];
-    const Vec3 n = path.surface_normal;
-    const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
-    RGB L;
-    for (const Light& light : m_scene->lights) {
-        const LightArrival a = light.arrival(p);
-        const double cos_theta = glm::dot(n, a.to_light);
-        if (cos_theta <= 0.0) continue;
-        L += a.irradiance * (cos_theta * k_inv_pi) *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_lights.shadow_method(), stream);
-    }
-    return shape.material->reflectance * L;
-}
-
 RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& stream) const {
     RayPath path;  // not thread_local: march recurses
     m_accel->trace(ray, k_infinity, path);
@@ -93,7 +78,10 @@ RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& st
         }
         T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
     }
-    if (path.surface_shape >= 0) return L + T_view * surface_radiance(ray, path, stream);
+    if (path.surface_shape >= 0)  // diffuse surfaces: direct lighting only, no recursion
+        return L + T_view * m_scene->shapes[path.surface_shape].material->reflectance *
+                       diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
+                                              m_lights.shadow_method(), stream);
     return L + T_view * m_scene->environment_radiance();
 }
 

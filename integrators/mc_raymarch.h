@@ -39,7 +39,6 @@ public:
 private:
     RGB march(const Ray& ray, int depth_left, SampleStream& stream) const;
     RGB gather(const Vec3& x, int region, const Vec3& dir, int depth_left, SampleStream& stream) const;
-    RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
 
     LightTransmittance m_lights;
     double m_dx;

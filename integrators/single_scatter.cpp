@@ -103,18 +103,9 @@ RGB SingleScatterIntegrator::grid_segment(const Ray& ray, const MediumSegment& s
 }
 
 RGB SingleScatterIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
-    const Shape& shape = m_scene->shapes[path.surface_shape];
-    const RGB albedo = shape.material->reflectance;
-    const Vec3 n = path.surface_normal;
-    const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
-    RGB L;
-    for (const Light& light : m_scene->lights) {
-        const LightArrival a = light.arrival(p);
-        const double cos_theta = glm::dot(n, a.to_light);
-        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
-        L += a.irradiance * cos_theta * k_inv_pi *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_lights.shadow_method(), stream);
-    }
+    const RGB albedo = m_scene->shapes[path.surface_shape].material->reflectance;
+    const Vec3 n = path.surface_normal, p = path.surface_point(ray);
+    RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream);
     if (m_scene->environment) {
         // Cosine-weighted direction: (albedo/pi) cos / pdf = albedo.
         const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));

@@ -3,7 +3,7 @@
 
 #include <sstream>
 
-#include "accel/scene_transmittance.h"
+#include "integrators/light_transmittance.h"
 #include "core/sampling.h"
 #include "core/stats.h"
 
@@ -113,19 +113,6 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
     return L;
 }
 
-RGB VolPathIntegrator::surface_next_event(const Vec3& p, const Vec3& n, SampleStream& stream) const {
-    RGB L;
-    for (const Light& light : m_scene->lights) {
-        const LightArrival a = light.arrival(p);
-        const double cos_theta = glm::dot(n, a.to_light);
-        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
-        L += a.irradiance * (cos_theta * k_inv_pi) *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, TransmittanceMethod::ratio_tracking,
-                                 stream);
-    }
-    return L;
-}
-
 RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) const {
     thread_local RayPath path;
     RGB L;
@@ -162,11 +149,9 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             ray = Ray{x, ps.dir};
             env_phase_pdf = ps.value;
         } else {  // an opaque diffuse surface
-            const Shape& shape = m_scene->shapes[path.surface_shape];
-            const Vec3 n = path.surface_normal;
-            const Vec3 p = ray.at(path.surface_t) + n * (1e-6 * (max_abs_component(ray.origin) + path.surface_t + 1e-3));
-            w.beta *= shape.material->reflectance;
-            L += throughput() * surface_next_event(p, n, stream);
+            const Vec3 n = path.surface_normal, p = path.surface_point(ray);
+            w.beta *= m_scene->shapes[path.surface_shape].material->reflectance;
+            L += throughput() * diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream);
             ray = Ray{p, Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()))};
             env_phase_pdf = 0.0;  // no environment light sampling at surfaces: weight 1 on escape
         }

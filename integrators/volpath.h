@@ -45,7 +45,6 @@ private:
     // every event on the way; false when the ray leaves all media without one.
     bool sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream, Collision& out) const;
     RGB next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
-    RGB surface_next_event(const Vec3& p, const Vec3& n, SampleStream& stream) const;
 
     int m_max_depth;
     int m_rr_depth;

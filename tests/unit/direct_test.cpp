@@ -6,9 +6,11 @@
 #include "accel/scene_transmittance.h"
 #include "core/render_loop.h"
 #include "integrators/integrator.h"
+#include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
+using namespace pivol::test;
 
 namespace {
 
@@ -33,32 +35,6 @@ std::string slab_scene(double light_theta_deg, bool from_below, const std::strin
 
 double hg(double g, double cos_theta) { return (1 - g * g) / (4 * k_pi * std::pow(1 + g * g - 2 * g * cos_theta, 1.5)); }
 
-struct Rendered {
-    Scene scene;
-    std::unique_ptr<SceneAccel> accel;
-    std::unique_ptr<Integrator> integrator;
-};
-
-Rendered prepare(const std::string& text) {
-    Rendered r{parse_scene(text, "test.json"), nullptr, nullptr};
-    r.accel = std::make_unique<SceneAccel>(r.scene);
-    r.integrator = create_integrator(r.scene.integrator, r.scene.file);
-    BuildLog log;
-    r.integrator->prepare(r.scene, *r.accel, log);
-    return r;
-}
-
-Film render(const Rendered& r, uint64_t seed = 0) {
-    Film film(r.scene.film.width, r.scene.film.height);
-    RenderOptions o;
-    o.spp = r.scene.film.spp;
-    o.seed = seed;
-    o.progress = false;
-    render_image(Camera(r.scene.camera, film.width(), film.height()),
-                 [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
-    return film;
-}
-
 double film_mean(const Film& f, int channel) {
     double sum = 0.0;
     for (int y = 0; y < f.height(); ++y)
@@ -76,7 +52,7 @@ TEST(Direct, SlabReflectionMatchesClosedForm) {
             const double mu0 = std::cos(theta * k_pi / 180.0);
             // Light arrives along -to_light, leaves towards +z: cos(Theta) = -mu0.
             const double expected = E * a * hg(g, -mu0) * mu0 / (mu0 + mu) * (1 - std::exp(-tau * (1 / mu0 + 1 / mu)));
-            const Film f = render(prepare(slab_scene(theta, false, integ)));
+            const Film f = render_film(prepare_scene(slab_scene(theta, false, integ)));
             EXPECT_NEAR(film_mean(f, 1) / expected, 1.0, 1e-3) << integ << " theta " << theta;
         }
 }
@@ -86,7 +62,7 @@ TEST(Direct, SlabTransmissionMatchesClosedForm) {
     // plus nothing unscattered (a directional light is not seen directly).
     const double E = 3.0, a = 0.6, tau = 1.0, g = 0.3;
     const double expected = E * a * hg(g, 1.0) * tau * std::exp(-tau);
-    const Film f = render(prepare(slab_scene(0.0, true, R"({"type":"direct","light_cache":"on","scatter_samples":32})")));
+    const Film f = render_film(prepare_scene(slab_scene(0.0, true, R"({"type":"direct","light_cache":"on","scatter_samples":32})")));
     EXPECT_NEAR(film_mean(f, 0) / expected, 1.0, 1e-3);
 }
 
@@ -95,7 +71,7 @@ TEST(Direct, AlbedoZeroScattersNothingAndBackgroundIsAttenuated) {
     Json j = Json::parse(text);
     j["media"][0]["albedo"] = 0.0;
     j["lights"].push_back({{"type", "environment"}, {"radiance", 2.0}});
-    const Film f = render(prepare(j.dump()));
+    const Film f = render_film(prepare_scene(j.dump()));
     // Only the environment seen through the slab: 2 e^{-1}, exactly (no sampling involved).
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(film_mean(f, c), 2.0 * std::exp(-1.0), 1e-12);
 }
@@ -114,11 +90,11 @@ TEST(Direct, GridSlabAgreesWithHomogeneousSlab) {
         {"lights", {{{"type", "directional"}, {"to_light", {0.3, 1, 0.2}}, {"irradiance", 3.14}}}},
         {"integrator", {{"type", "direct"}, {"light_cache", "off"}}},
     };
-    const double quadrature = film_mean(render(prepare(j.dump())), 0);
+    const double quadrature = film_mean(render_film(prepare_scene(j.dump())), 0);
     j["integrator"]["transmittance"] = "ratio_tracking";
-    const double ratio = film_mean(render(prepare(j.dump())), 0);
+    const double ratio = film_mean(render_film(prepare_scene(j.dump())), 0);
     j["integrator"] = {{"type", "direct"}, {"light_cache", "on"}, {"light_cache_resolution", 64}};
-    const double cached = film_mean(render(prepare(j.dump())), 0);
+    const double cached = film_mean(render_film(prepare_scene(j.dump())), 0);
     ASSERT_GT(quadrature, 0.0);
     EXPECT_NEAR(ratio / quadrature, 1.0, 0.02);
     EXPECT_NEAR(cached / quadrature, 1.0, 0.02);
@@ -173,16 +149,16 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalImages) {
       "lights":[{"type":"directional","to_light":[-1,1,1],"irradiance":3.14},
                 {"type":"environment","radiance":[0.1,0.2,0.3]}],
       "integrator":{"type":"direct","transmittance":"ratio_tracking"}})";
-    const Rendered r = prepare(text);
+    const PreparedScene r = prepare_scene(text);
     Film one(1, 1), two(1, 1);
     {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-        one = render(r, 11);
+        one = render_film(r, 11);
     }
     {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-        two = render(r, 11);
+        two = render_film(r, 11);
     }
     EXPECT_TRUE(one == two);
-    EXPECT_FALSE(one == render(r, 12));  // and the seed matters
+    EXPECT_FALSE(one == render_film(r, 12));  // and the seed matters
 }
