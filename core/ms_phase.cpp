@@ -2,6 +2,7 @@
 #include "core/ms_phase.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace pivol {
 
@@ -80,15 +81,47 @@ double MultipleScatteringPhase::eval(double cos_theta, double ell) const {
     if (m_isotropic) return k_inv_4pi;
     cos_theta = std::clamp(cos_theta, -1.0, 1.0);
     if (m_mode == MsPhaseMode::paper || m_gaussian) return eval_stretched(std::acos(cos_theta), ell);
-    // Exact Poisson mixture of HG(g^n), n >= 1, weights in log space over the Poisson bulk.
-    if (ell * (1.0 - m_g) > 40.0) return k_inv_4pi;  // fully diffused: error ~ e^-40
+    return poisson_hg_mixture(m_g, 0, cos_theta, ell);
+}
+
+double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell) {
+    if (ell * (1.0 - g) > 40.0) return k_inv_4pi;  // fully diffused: error ~ e^-40
+    // Weights Pois(n | n >= 1; l) in log space, summed over the Poisson bulk only.
     const double log_ell = std::log(std::max(ell, 1e-300)), norm = log1mexp(std::max(ell, 1e-300));
     const double spread = 8.0 * std::sqrt(ell);
     const int n_lo = std::max(1, int(ell - spread)), n_hi = int(ell + spread) + 10;
-    double sum = 0.0, g_n = std::pow(m_g, n_lo);
-    for (int n = n_lo; n <= n_hi; ++n, g_n *= m_g)
+    double sum = 0.0, g_n = std::pow(g, n_lo + extra_orders);
+    for (int n = n_lo; n <= n_hi; ++n, g_n *= g)
         sum += std::exp(n * log_ell - ell - std::lgamma(n + 1.0) - norm) * hg_value(g_n, cos_theta);
     return sum;
+}
+
+MsAngularTable::MsAngularTable(const PhaseFunction& single) {
+    if (std::holds_alternative<IsotropicPhase>(single.kind())) return;
+    const auto* hg = std::get_if<HenyeyGreensteinPhase>(&single.kind());
+    if (!hg) throw std::invalid_argument("the zonal convolution table supports isotropic and Henyey-Greenstein phase functions");
+    m_g = hg->g;
+    m_values.resize(size_t(k_gamma_entries) * k_ell_entries);
+    for (int j = 0; j < k_ell_entries; ++j) {
+        const double ell = std::exp(k_table_log_min + (k_table_log_max - k_table_log_min) * j / (k_ell_entries - 1));
+        for (int i = 0; i < k_gamma_entries; ++i) {
+            const double x = double(i) / (k_gamma_entries - 1), gamma = k_pi * x * x;
+            m_values[size_t(j) * k_gamma_entries + i] = poisson_hg_mixture(m_g, 1, std::cos(gamma), ell);
+        }
+    }
+}
+
+double MsAngularTable::eval(double cos_gamma, double ell) const {
+    if (m_values.empty()) return k_inv_4pi;
+    if (ell * (1.0 - m_g) > 40.0) return k_inv_4pi;
+    const double gamma = std::acos(std::clamp(cos_gamma, -1.0, 1.0));
+    const double u = std::sqrt(gamma / k_pi) * (k_gamma_entries - 1);
+    const double v = std::clamp((std::log(std::max(ell, 1e-300)) - k_table_log_min) / (k_table_log_max - k_table_log_min), 0.0, 1.0) *
+                     (k_ell_entries - 1);
+    const int i = std::min(int(u), k_gamma_entries - 2), j = std::min(int(v), k_ell_entries - 2);
+    const double fu = u - i, fv = v - j;
+    auto at = [&](int a, int b) { return m_values[size_t(b) * k_gamma_entries + a]; };
+    return (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i + 1, j)) + fv * ((1 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
 }
 
 }  // namespace pivol

@@ -24,6 +24,25 @@ double expected_events_given_one(double ell);
 // Mean cosine of HG^(n) mixed by Pois(n | n>=1; l): (e^{-l(1-g)} - e^{-l}) / (1 - e^{-l}).
 double ms_mean_cosine_exact(double g, double ell);
 
+// sum_{n>=1} Pois(n | n>=1; l) HG(cos theta; g^(n + extra_orders)).
+double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell);
+
+// The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of PHYSICS.md
+// 1.7 (cos gamma = w_L . d_v), for the exact mixture: closed form sum Pois(n|n>=1) HG(g^(n+1)),
+// tabulated on gamma = pi x^2 (dense where the lobe is narrow) and log l in [1e-4, 1e4]
+// (bilinear). Isotropic: 1/(4 pi). Throws std::invalid_argument for other phase functions.
+class MsAngularTable {
+public:
+    explicit MsAngularTable(const PhaseFunction& single);
+    double eval(double cos_gamma, double ell) const;
+
+private:
+    static constexpr int k_gamma_entries = 257, k_ell_entries = 161;
+    static constexpr double k_table_log_min = -9.210340371976184, k_table_log_max = 9.210340371976184;
+    double m_g = 0.0;
+    std::vector<float> m_values;
+};
+
 class MultipleScatteringPhase {
 public:
     MultipleScatteringPhase(const PhaseFunction& single, MsPhaseMode mode);

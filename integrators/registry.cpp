@@ -5,6 +5,7 @@
 
 #include "integrators/integrator.h"
 #include "integrators/mc_raymarch.h"
+#include "integrators/pi_wkb.h"
 #include "integrators/single_scatter.h"
 #include "integrators/volpath.h"
 
@@ -16,6 +17,7 @@ const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
         {"direct", [](JsonReader& p) { return std::make_unique<SingleScatterIntegrator>(p); }},
         {"mc-raymarch", [](JsonReader& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
+        {"pi-wkb", [](JsonReader& p) { return std::make_unique<PiWkbIntegrator>(p); }},
         {"volpath", [](JsonReader& p) { return std::make_unique<VolPathIntegrator>(p); }},
     };
     return table;

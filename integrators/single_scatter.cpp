@@ -7,11 +7,11 @@
 
 namespace pivol {
 
-SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p)
+SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p, bool environment_single_scattering)
     : m_lights(p),
       m_scatter_samples(p.integer("scatter_samples", 4, 1, 4096)),
       m_step(p.number("step", 0.0, 0.0, k_infinity)),
-      m_env_samples(p.integer("env_samples", 1, 0, 4096)) {}
+      m_env_samples(environment_single_scattering ? p.integer("env_samples", 1, 0, 4096) : 0) {}
 
 std::string SingleScatterIntegrator::parameter_summary() const {
     std::ostringstream os;

@@ -30,7 +30,10 @@ namespace pivol {
 
 class SingleScatterIntegrator : public Integrator {
 public:
-    explicit SingleScatterIntegrator(JsonReader& params);
+    // Without environment single scattering (pi-wkb's eq. 20 term carries all its orders),
+    // env_samples is not a parameter.
+    explicit SingleScatterIntegrator(JsonReader& params, bool environment_single_scattering = true);
+    const LightTransmittance& lights() const { return m_lights; }
     std::string name() const override { return "direct"; }
     void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
