@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra)
+# Sanitizer builds (make check-sanitize): address + undefined behaviour, or thread.
+set(PIVOL_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+if(PIVOL_SANITIZE)
+  add_compile_options(-fsanitize=${PIVOL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${PIVOL_SANITIZE})
+endif()
 
 # --- dependencies (Debian 12 packages; the Makefile installs them) -------------------------
 find_package(TBB CONFIG REQUIRED)              # before OpenVDB: its folder ships a FindTBB

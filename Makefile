@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test bench check-sanitize clean
 
 all: build
 
@@ -23,6 +23,13 @@ demo: build
 # Builds and runs the whole test suite.
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (a separate build folder,
+# RelWithDebInfo); about 10 minutes on 2 cores, so not part of `make test`.
+check-sanitize: deps
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_SANITIZE=address,undefined > /dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
 # Micro-benchmarks and the whole-render benchmark (writes BENCHMARKS.md); minutes, not CI.
 bench: build
