@@ -66,6 +66,12 @@ def main():
                 if e0 <= 1e-3:
                     reach = f"<= {t0:.2f} s"
                     break
+            if reach == "not reached":
+                # Extrapolation with relMSE ~ c / spp from the first row, at the last row's speed.
+                c = rows[0][0] * rows[0][2]
+                spp_needed = c / 1e-3
+                reach = (f"not reached; extrapolated (relMSE ~ {c:.3g}/spp): about {spp_needed:.3g} spp, "
+                         f"{rows[-1][1] / rows[-1][0] * spp_needed:.3g} s")
             ref_own = rows[0][2] * rows[0][0] / ref_spp
             lines.append(f"`{scene}` at {w}x{h}, ref spp {ref_spp} (its own relMSE about {ref_own:.2g}); "
                          f"time to relMSE 1e-3: {reach}")
