@@ -22,6 +22,9 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     cmd->add_option("--png", o.png, "Also write an sRGB PNG preview here (overrides film.png)");
     cmd->add_option("--integrator", o.integrator, "Integrator name (overrides integrator.type)");
     cmd->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--time-budget", o.time_budget,
+                    "Render progressively until this many seconds have passed (the spp cap is then 2^24 unless --spp)")
+        ->check(CLI::Range(1e-3, 1e7));
     cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 65536));
     cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 65536));
     cmd->add_option("-t,--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
@@ -59,9 +62,10 @@ void print_statistics(const BuildLog& log, const RenderResult& result, const Fil
     for (const BuildRecord& r : log.records)
         std::fprintf(stderr, "  %-12s %-44s %8.3f s  %s\n", r.part.c_str(), r.detail.c_str(), r.seconds, human_bytes(r.bytes).c_str());
     const double samples = double(film.width()) * film.height() * spp;
-    std::fprintf(stderr, "Render: %.3f s wall, %d threads, %.3g samples/s, %llu rays, %llu medium lookups, "
-                         "%llu samples discarded (NaN/Inf/negative)\n",
-                 result.seconds, result.threads, samples / std::max(result.seconds, 1e-9), (unsigned long long)c.rays,
+    std::fprintf(stderr, "Render: %.3f s wall, %d spp in %d pass(es), %d threads, %.3g samples/s, %llu rays, "
+                         "%llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
+                 result.seconds, spp, result.passes, result.threads, samples / std::max(result.seconds, 1e-9),
+                 (unsigned long long)c.rays,
                  (unsigned long long)c.medium_lookups, (unsigned long long)c.discarded_samples);
     if (c.path_cap_hits > 0)
         std::fprintf(stderr, "Warning: %llu paths reached the safety cap of 1e6 vertices and were cut short (biased)\n",
@@ -90,6 +94,7 @@ ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const R
             {"pivol:seed", int(scene.seed)},
             {"pivol:threads", r.threads},
             {"samplesPerPixel", spp},
+            {"pivol:passes", r.passes},
             {"renderTimeSeconds", float(r.seconds)}};
 }
 
@@ -116,7 +121,8 @@ int render(const RenderCommandOptions& o) {
     Film film(scene.film.width, scene.film.height);
     const Camera camera(scene.camera, scene.film.width, scene.film.height);
     RenderOptions ro;
-    ro.spp = scene.film.spp;
+    ro.spp = o.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
+    ro.time_budget = o.time_budget;
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
@@ -125,9 +131,9 @@ int render(const RenderCommandOptions& o) {
 
     const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
     write_exr(scene.film.output, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}},
-              make_metadata(scene, *integrator, result, ro.spp));
+              make_metadata(scene, *integrator, result, result.spp));
     if (!scene.film.png.empty()) write_png(scene.film.png, film.width(), film.height(), mean, scene.film.exposure);
-    if (!o.quiet) print_statistics(log, result, film, ro.spp);
+    if (!o.quiet) print_statistics(log, result, film, result.spp);
     std::printf("wrote %s%s%s\n", scene.film.output.c_str(), scene.film.png.empty() ? "" : " and ", scene.film.png.c_str());
     return 0;
 }

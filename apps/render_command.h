@@ -11,6 +11,7 @@ struct RenderCommandOptions {
     std::string scene;
     std::string output, png, integrator;
     int spp = 0, width = 0, height = 0, threads = 0, tile_size = 16;
+    double time_budget = 0.0;
     long long seed = -1;
     std::vector<std::string> defines;
     bool quiet = false;

@@ -15,16 +15,17 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
     const int W = film.width(), H = film.height(), ts = opt.tile_size;
     const int tiles_x = (W + ts - 1) / ts, tiles_y = (H + ts - 1) / ts;
     const int n_tiles = tiles_x * tiles_y;
-    const int threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-    Progress progress(n_tiles, opt.progress);
+    RenderResult result;
+    result.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     const auto start = std::chrono::steady_clock::now();
-    auto render_tile = [&](int tile) {
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    auto render_tile = [&](int tile, int first_sample, int samples) {
         const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
         RenderCounters& counters = thread_counters();
         for (int y = y0; y < std::min(y0 + ts, H); ++y)
             for (int x = x0; x < std::min(x0 + ts, W); ++x) {
                 const uint64_t pixel = uint64_t(y) * W + x;
-                for (int s = 0; s < opt.spp; ++s) {
+                for (int s = first_sample; s < first_sample + samples; ++s) {
                     SampleStream stream(opt.seed, pixel, uint64_t(s));
                     const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, uint64_t(s));
                     const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
@@ -37,13 +38,27 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
                     film.add_sample(x, y, L);
                 }
             }
-        progress.advance();
     };
-    // Tiles are enumerated by index (not blocked_range2d, whose grain is only an upper bound)
-    // so each tile has a fixed identity. The caller limits threads with tbb::global_control.
-    tbb::parallel_for(0, n_tiles, 1, render_tile, tbb::simple_partitioner());
-    progress.finish();
-    return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), threads};
+    int pass_spp = opt.time_budget > 0.0 ? 1 : opt.spp;
+    while (result.spp < opt.spp) {
+        const int n = std::min(pass_spp, opt.spp - result.spp);
+        const double pass_start = elapsed();
+        Progress progress(n_tiles, opt.progress);
+        // Tiles are enumerated by index (not blocked_range2d, whose grain is only an upper
+        // bound) so each tile has a fixed identity. The caller limits threads (global_control).
+        tbb::parallel_for(0, n_tiles, 1, [&](int tile) {
+            render_tile(tile, result.spp, n);
+            progress.advance();
+        }, tbb::simple_partitioner());
+        progress.finish();
+        result.spp += n;
+        ++result.passes;
+        result.last_pass_seconds = elapsed() - pass_start;
+        if (opt.time_budget > 0.0 && elapsed() >= opt.time_budget) break;
+        if (result.passes > 1) pass_spp = std::min(2 * pass_spp, 64);
+    }
+    result.seconds = elapsed();
+    return result;
 }
 
 }  // namespace pivol

@@ -1,6 +1,10 @@
 // The render loop: fixed square tiles enumerated by index and distributed by oneTBB, every
 // sample's random numbers derived from (seed, pixel, sample), so the image is bit-identical
 // whatever the thread count. NaN, infinite and negative samples are counted and dropped.
+// With a time budget it renders progressively, in passes of 1, 1, 2, 4, ... 64 samples per
+// pixel over the whole image, and stops after the pass during which the budget ran out;
+// samples are added in the same order as in one pass, so N samples rendered progressively
+// give the same image, bit for bit, as N samples rendered at once.
 #pragma once
 #include <functional>
 
@@ -11,7 +15,8 @@
 namespace pivol {
 
 struct RenderOptions {
-    int spp = 1;
+    int spp = 1;               // samples per pixel, or the cap with a time budget
+    double time_budget = 0.0;  // seconds; 0: render all spp in one pass
     int tile_size = 16;
     uint64_t seed = 0;
     bool progress = true;
@@ -21,6 +26,9 @@ using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
 
 struct RenderResult {
     double seconds = 0.0;
+    double last_pass_seconds = 0.0;
+    int spp = 0;  // samples per pixel actually rendered
+    int passes = 0;
     int threads = 0;
 };
 
