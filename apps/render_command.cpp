@@ -3,7 +3,9 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 
@@ -15,6 +17,8 @@
 
 namespace pivol {
 
+namespace fs = std::filesystem;
+
 void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to a linear EXR (and optional PNG preview)");
     cmd->add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
@@ -24,6 +28,11 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     cmd->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
     cmd->add_option("--time-budget", o.time_budget,
                     "Render progressively until this many seconds have passed (the spp cap is then 2^24 unless --spp)")
+        ->check(CLI::Range(1e-3, 1e7));
+    cmd->add_option("--snapshots", o.snapshots,
+                    "Write the image as OUT_<t>s.exr at each of these moments (seconds) of one progressive run; "
+                    "the time budget defaults to the last one")
+        ->delimiter(',')
         ->check(CLI::Range(1e-3, 1e7));
     cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 65536));
     cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 65536));
@@ -85,6 +94,14 @@ void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& l
         }
 }
 
+// out/cloud.exr at 2 s -> out/cloud_2s.exr
+std::string snapshot_path(const std::string& output, double seconds) {
+    const fs::path p(output);
+    char t[32];
+    std::snprintf(t, sizeof t, "_%gs", seconds);
+    return (p.parent_path() / (p.stem().string() + t + p.extension().string())).string();
+}
+
 ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r, int spp) {
     return {{"pivol:version", std::string(PIVOL_VERSION)},
             {"pivol:integrator", integ.name()},
@@ -121,13 +138,26 @@ int render(const RenderCommandOptions& o) {
     Film film(scene.film.width, scene.film.height);
     const Camera camera(scene.camera, scene.film.width, scene.film.height);
     RenderOptions ro;
-    ro.spp = o.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
-    ro.time_budget = o.time_budget;
+    std::vector<double> snapshots = o.snapshots;
+    std::sort(snapshots.begin(), snapshots.end());
+    ro.time_budget = o.time_budget > 0.0 ? o.time_budget : (snapshots.empty() ? 0.0 : snapshots.back());
+    ro.spp = ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
+    // Snapshots: the film as it stands after the first pass that ends past each moment.
+    size_t next_snapshot = 0;
+    auto write_snapshots = [&](const RenderResult& r) {
+        while (next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]) {
+            const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
+            write_exr(snapshot_path(scene.film.output, snapshots[next_snapshot]), film.width(), film.height(),
+                      {{"", &mean}, {"variance.", &variance}}, make_metadata(scene, *integrator, r, r.spp));
+            ++next_snapshot;
+        }
+    };
     const RenderResult result = render_image(
-        camera, [&](const Ray& ray, SampleStream& s) { return integrator->radiance(ray, s); }, ro, film);
+        camera, [&](const Ray& ray, SampleStream& s) { return integrator->radiance(ray, s); }, ro, film,
+        snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
     const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
     write_exr(scene.film.output, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}},

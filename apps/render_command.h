@@ -12,6 +12,7 @@ struct RenderCommandOptions {
     std::string output, png, integrator;
     int spp = 0, width = 0, height = 0, threads = 0, tile_size = 16;
     double time_budget = 0.0;
+    std::vector<double> snapshots;  // seconds
     long long seed = -1;
     std::vector<std::string> defines;
     bool quiet = false;

@@ -11,7 +11,8 @@
 
 namespace pivol {
 
-RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film) {
+RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film,
+                          const PassCallback& after_pass) {
     const int W = film.width(), H = film.height(), ts = opt.tile_size;
     const int tiles_x = (W + ts - 1) / ts, tiles_y = (H + ts - 1) / ts;
     const int n_tiles = tiles_x * tiles_y;
@@ -54,6 +55,8 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
         result.spp += n;
         ++result.passes;
         result.last_pass_seconds = elapsed() - pass_start;
+        result.seconds = elapsed();
+        if (after_pass) after_pass(result);
         if (opt.time_budget > 0.0 && elapsed() >= opt.time_budget) break;
         if (result.passes > 1) pass_spp = std::min(2 * pass_spp, 64);
     }

@@ -24,6 +24,10 @@ struct RenderOptions {
 
 using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
 
+struct RenderResult;
+// Called after every pass with the progress so far (e.g. to write snapshots).
+using PassCallback = std::function<void(const RenderResult&)>;
+
 struct RenderResult {
     double seconds = 0.0;
     double last_pass_seconds = 0.0;
@@ -32,6 +36,7 @@ struct RenderResult {
     int threads = 0;
 };
 
-RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film);
+RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film,
+                          const PassCallback& after_pass = {});
 
 }  // namespace pivol

@@ -102,3 +102,21 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
     std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_EQ(content, "precious");
 }
+
+TEST(Cli, SnapshotsOfOneProgressiveRunAreMonotoneInSpp) {
+    const std::string exr = test::temp_path("snap.exr"), scene = test::temp_path("snap.json");
+    for (const char* t : {"_0.2s", "_0.4s", "_0.8s"}) fs::remove(test::temp_path(std::string("snap") + t + ".exr"));
+    test::write_text(scene, tiny_scene(exr, R"(,"integrator":{"type":"volpath"})"));
+    const RunResult r = run_pivol("render " + scene + " --snapshots 0.2,0.4,0.8 --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    int previous = 0;
+    for (const char* t : {"_0.2s", "_0.4s", "_0.8s"}) {
+        const ImageRGB img = read_exr(test::temp_path(std::string("snap") + t + ".exr"));
+        const int spp = std::get<int>(img.metadata.at("samplesPerPixel"));
+        EXPECT_GE(spp, previous) << t;
+        EXPECT_GE(std::get<float>(img.metadata.at("renderTimeSeconds")), 0.0f);
+        previous = spp;
+    }
+    EXPECT_GE(std::get<int>(read_exr(exr).metadata.at("samplesPerPixel")), previous);
+    EXPECT_GT(previous, 1);
+}
