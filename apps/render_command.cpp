@@ -11,6 +11,7 @@
 
 #include "accel/scene_accel.h"
 #include "core/image_io.h"
+#include "core/interrupt.h"
 #include "core/render_loop.h"
 #include "core/stats.h"
 #include "integrators/integrator.h"
@@ -102,6 +103,12 @@ std::string snapshot_path(const std::string& output, double seconds) {
     return (p.parent_path() / (p.stem().string() + t + p.extension().string())).string();
 }
 
+// out/cloud.exr -> out/cloud.partial.exr
+std::string partial_path(const std::string& output) {
+    const fs::path p(output);
+    return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
+}
+
 ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r, int spp) {
     return {{"pivol:version", std::string(PIVOL_VERSION)},
             {"pivol:integrator", integ.name()},
@@ -145,6 +152,8 @@ int render(const RenderCommandOptions& o) {
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
+    install_interrupt_handlers();
+    ro.stop = &interrupt_flag();
     // Snapshots: the film as it stands after the first pass that ends past each moment.
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
@@ -159,6 +168,17 @@ int render(const RenderCommandOptions& o) {
         camera, [&](const Ray& ray, SampleStream& s) { return integrator->radiance(ray, s); }, ro, film,
         snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
+    if (result.interrupted) {
+        // Keep what was rendered beside the requested output, which stays untouched.
+        const std::string partial = partial_path(scene.film.output);
+        const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
+        ImageMetadata meta = make_metadata(scene, *integrator, result, result.spp);
+        meta["pivol:partial"] = 1;
+        write_exr(partial, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}}, meta);
+        std::fprintf(stderr, "pivol: interrupted after %.2f s; the samples so far are in %s\n", result.seconds,
+                     partial.c_str());
+        return 130;
+    }
     const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
     write_exr(scene.film.output, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}},
               make_metadata(scene, *integrator, result, result.spp));

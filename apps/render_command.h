@@ -19,7 +19,8 @@ struct RenderCommandOptions {
 };
 
 void add_render_command(CLI::App& app, RenderCommandOptions& options);
-// Returns the process exit code: 0 ok, 2 bad input, 1 runtime failure.
+// Returns the process exit code: 0 ok, 2 bad input, 1 runtime failure, 130 interrupted
+// (SIGINT/SIGTERM; the samples so far are then written to OUT.partial.exr).
 int run_render_command(const RenderCommandOptions& options);
 
 }  // namespace pivol

@@ -27,6 +27,7 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
             for (int x = x0; x < std::min(x0 + ts, W); ++x) {
                 const uint64_t pixel = uint64_t(y) * W + x;
                 for (int s = first_sample; s < first_sample + samples; ++s) {
+                    if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
                     SampleStream stream(opt.seed, pixel, uint64_t(s));
                     const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, uint64_t(s));
                     const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
@@ -52,6 +53,11 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
             progress.advance();
         }, tbb::simple_partitioner());
         progress.finish();
+        if (opt.stop && opt.stop->load()) {
+            result.interrupted = true;
+            result.seconds = elapsed();
+            return result;
+        }
         result.spp += n;
         ++result.passes;
         result.last_pass_seconds = elapsed() - pass_start;

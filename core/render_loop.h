@@ -6,6 +6,7 @@
 // samples are added in the same order as in one pass, so N samples rendered progressively
 // give the same image, bit for bit, as N samples rendered at once.
 #pragma once
+#include <atomic>
 #include <functional>
 
 #include "core/camera.h"
@@ -20,6 +21,7 @@ struct RenderOptions {
     int tile_size = 16;
     uint64_t seed = 0;
     bool progress = true;
+    const std::atomic<bool>* stop = nullptr;  // raised: finish the current sample and return
 };
 
 using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
@@ -34,6 +36,7 @@ struct RenderResult {
     int spp = 0;  // samples per pixel actually rendered
     int passes = 0;
     int threads = 0;
+    bool interrupted = false;  // stopped early: pixels may hold different sample counts
 };
 
 RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film,

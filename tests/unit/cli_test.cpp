@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -119,4 +120,25 @@ TEST(Cli, SnapshotsOfOneProgressiveRunAreMonotoneInSpp) {
     }
     EXPECT_GE(std::get<int>(read_exr(exr).metadata.at("samplesPerPixel")), previous);
     EXPECT_GT(previous, 1);
+}
+
+TEST(Cli, InterruptWritesAPartialImageAndKeepsTheOutput) {
+    const std::string exr = test::temp_path("interrupted.exr"), scene = test::temp_path("interrupted.json");
+    const std::string partial = test::temp_path("interrupted.partial.exr");
+    test::write_text(exr, "precious");
+    fs::remove(partial);
+    test::write_text(scene, tiny_scene(exr, R"(,"integrator":{"type":"volpath"})"));
+    // SIGINT after 1.5 s (well after start-up) of a render that would take minutes; it must
+    // stop within a second.
+    const auto start = std::chrono::steady_clock::now();
+    const std::string cmd = "timeout --preserve-status -s INT 1.5 " + std::string(PIVOL_BINARY) + " render " + scene +
+                            " --spp 10000000 -D film/width=64 -D film/height=64 --quiet 2>&1";
+    const int status = std::system(cmd.c_str());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_LT(seconds, 1.5 + 1.0);
+    const ImageRGB img = read_exr(partial);
+    EXPECT_EQ(std::get<int>(img.metadata.at("pivol:partial")), 1);
+    std::ifstream in(exr);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "precious");
 }
