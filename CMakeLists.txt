@@ -54,6 +54,19 @@ file(GLOB PIVOL_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(pivol ${PIVOL_APP_SOURCES})
 target_link_libraries(pivol PRIVATE pivol_integrators CLI11::CLI11)
 
+# --- fuzz targets (make fuzz; clang only) ---------------------------------------------------
+option(PIVOL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(PIVOL_FUZZ)
+  # Coverage instrumentation for the libraries too, or the fuzzer is blind to them.
+  target_compile_options(pivol_core PRIVATE -fsanitize=fuzzer-no-link)
+  foreach(target fuzz_scene fuzz_ply)
+    add_executable(${target} tests/fuzz/${target}.cpp)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${target} PRIVATE pivol_core)
+  endforeach()
+endif()
+
 # --- tests -----------------------------------------------------------------------------------
 option(PIVOL_BUILD_TESTS "Build the test suite" ON)
 if(PIVOL_BUILD_TESTS)

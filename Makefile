@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench check-sanitize clean
+.PHONY: all deps build demo test bench check-sanitize fuzz clean
 
 all: build
 
@@ -30,6 +30,23 @@ check-sanitize: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_SANITIZE=address,undefined > /dev/null
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer on the scene parser and the PLY reader (clang, ASan + UBSan), FUZZ_SECONDS each,
+# seeded from the shipped scenes and meshes. Crashers land in build-fuzz/crashes/; keep each as
+# a regression file in tests/fuzz/regressions/ (the test suite replays them).
+FUZZ_SECONDS ?= 120
+fuzz:
+	@PIVOL_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" tools/install-deps.sh
+	@CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_FUZZ=ON \
+	  -DPIVOL_BUILD_TESTS=OFF -DPIVOL_SANITIZE=address,undefined > /dev/null
+	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply
+	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/crashes
+	@cp scenes/*.json scenes/tests/*.json scenes/stress/*.json tests/fuzz/regressions/* build-fuzz/corpus_scene/ 2>/dev/null || true
+	@cp scenes/tests/*.ply build-fuzz/corpus_ply/
+	@build-fuzz/bin/fuzz_scene build-fuzz/corpus_scene -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
+	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
+	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
+	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
 
 # Micro-benchmarks and the whole-render benchmark (writes BENCHMARKS.md); minutes, not CI.
 bench: build

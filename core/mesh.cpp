@@ -19,16 +19,19 @@ TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, c
         else if (ext == ".ply" || ext == ".PLY") mesh = load_ply(path);
         else throw std::runtime_error("unknown mesh format \"" + ext + "\"; expected .obj or .ply");
         if (mesh.triangles.empty()) throw std::runtime_error("the mesh has no triangles");
-        for (const auto& t : mesh.triangles)
-            for (int k = 0; k < 3; ++k)
-                if (t[k] >= mesh.positions.size()) throw std::runtime_error("a face refers to a vertex that does not exist");
-        for (const auto& p : mesh.positions)
-            if (!is_finite(p)) throw std::runtime_error("a vertex position is not finite");
         return mesh;
     } catch (const std::exception& e) {
         if (dynamic_cast<const InputError*>(&e)) throw;
         throw InputError(scene_file, pointer, "mesh \"" + path + "\": " + e.what());
     }
+}
+
+void validate_mesh(const TriangleMesh& mesh) {
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k)
+            if (t[k] >= mesh.positions.size()) throw std::runtime_error("a face refers to a vertex that does not exist");
+    for (const auto& p : mesh.positions)
+        if (!is_finite(p)) throw std::runtime_error("a vertex position is not finite");
 }
 
 void weld_vertices(TriangleMesh& mesh) {

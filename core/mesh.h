@@ -18,7 +18,12 @@ struct TriangleMesh {
 // Throws InputError naming `scene_file` and `pointer` (the scene field that named the mesh).
 TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& pointer);
 TriangleMesh load_ply(const std::string& path);  // throws std::runtime_error
+TriangleMesh read_ply(std::istream& in);         // the same from a stream
 TriangleMesh load_obj(const std::string& path);  // throws std::runtime_error
+
+// Throws std::runtime_error for a face index past the vertices or a non-finite position; the
+// readers call it, so every mesh they return is safe to index.
+void validate_mesh(const TriangleMesh& mesh);
 
 // Merges vertices at identical positions and drops triangles with a repeated vertex.
 void weld_vertices(TriangleMesh& mesh);

@@ -31,6 +31,7 @@ TriangleMesh load_obj(const std::string& path) {
             mesh.triangles.push_back(t);
         }
     }
+    validate_mesh(mesh);
     return mesh;
 }
 
@@ -133,6 +134,10 @@ std::vector<PlyElement> read_ply_header(std::istream& in, PlyFormat& format) {
 TriangleMesh load_ply(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open file");
+    return read_ply(in);
+}
+
+TriangleMesh read_ply(std::istream& in) {
     PlyFormat format = PlyFormat::ascii;
     const std::vector<PlyElement> elements = read_ply_header(in, format);
     PlyValueReader reader(in, format);
@@ -164,6 +169,7 @@ TriangleMesh load_ply(const std::string& path) {
             if (e.name == "vertex") mesh.positions.push_back(p);
         }
     }
+    validate_mesh(mesh);
     return mesh;
 }
 

@@ -178,7 +178,7 @@ private:
             p.box.hi = r.vec3("box_max", Vec3(1.0));
             if (p.box.empty() || !(p.box.extent().x > 0 && p.box.extent().y > 0 && p.box.extent().z > 0))
                 r.fail("box_max", "box_max must exceed box_min on every axis");
-            p.resolution = r.integer("resolution", 64, 2, 1024);
+            p.resolution = r.integer("resolution", 64, 2, 512);  // 512^3 floats: 0.5 GB
             p.octaves = r.integer("octaves", 4, 1, 12);
             p.frequency = r.positive("frequency", 4.0);
             p.coverage = r.number("coverage", 0.5, 0.0, 1.0);

@@ -9,6 +9,9 @@ packages=(
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# Targets that need more (make fuzz) name their extra packages here.
+# shellcheck disable=SC2206
+packages+=(${PIVOL_EXTRA_PACKAGES:-})
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
