@@ -129,6 +129,32 @@ std::vector<PlyElement> read_ply_header(std::istream& in, PlyFormat& format) {
     throw std::runtime_error("PLY header has no end_header");
 }
 
+// A header can claim two billion elements in a file of a few bytes: refuse counts the data
+// cannot hold (each property takes at least its type's size, or two characters in ASCII), so
+// the work and memory of reading stay bounded by the file's size. A vertex element must have
+// x, y and z.
+void check_element_counts(std::istream& in, const std::vector<PlyElement>& elements, PlyFormat format) {
+    const std::streampos start = in.tellg();
+    in.seekg(0, std::ios::end);
+    const double remaining = double(in.tellg() - start);
+    in.seekg(start);
+    double needed = 0.0;
+    for (const PlyElement& e : elements) {
+        double per_element = 0.0;
+        for (const PlyProperty& p : e.properties)
+            per_element += format == PlyFormat::ascii ? 2.0 : double(type_size(p.count_type.empty() ? p.type : p.count_type));
+        needed += per_element * double(e.count);
+        if (e.name == "vertex" && e.count > 0) {
+            int xyz = 0;
+            for (const PlyProperty& p : e.properties) xyz += p.count_type.empty() && (p.name == "x" || p.name == "y" || p.name == "z");
+            if (xyz != 3) throw std::runtime_error("the PLY vertex element lacks x, y or z");
+        }
+    }
+    if (needed > remaining + 1.0)
+        throw std::runtime_error("the PLY header announces more data than the file holds (" + std::to_string(long(needed)) +
+                                 " bytes at least, " + std::to_string(long(remaining)) + " present)");
+}
+
 }  // namespace
 
 TriangleMesh load_ply(const std::string& path) {
@@ -140,9 +166,11 @@ TriangleMesh load_ply(const std::string& path) {
 TriangleMesh read_ply(std::istream& in) {
     PlyFormat format = PlyFormat::ascii;
     const std::vector<PlyElement> elements = read_ply_header(in, format);
+    check_element_counts(in, elements, format);
     PlyValueReader reader(in, format);
     TriangleMesh mesh;
     for (const PlyElement& e : elements) {
+        if (e.properties.empty()) continue;  // nothing stored: skip without looping over the count
         for (size_t i = 0; i < e.count; ++i) {
             Vec3 p(0.0);
             for (const PlyProperty& prop : e.properties) {

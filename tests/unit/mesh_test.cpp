@@ -86,13 +86,21 @@ TEST(Mesh, ObjAndPlyReadersAgree) {
 }
 
 TEST(Mesh, CorruptFilesGiveClearErrors) {
-    write_text(temp_path("truncated.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n0 1\n");
+    // 8 of the 9 numbers, padded so the byte count alone does not give it away.
+    write_text(temp_path("truncated.ply"),
+               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+               "end_header\n0 1 2 3 4 5 6 7              \n");
+    write_text(temp_path("overclaiming.ply"),
+               "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+               "property float z\nend_header\n0000");
+    write_text(temp_path("no_xyz.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty float u\nend_header\n0\n");
     write_text(temp_path("garbage.ply"), "this is not a mesh");
     write_text(temp_path("bad_index.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
     write_text(temp_path("empty.obj"), "");
     write_text(temp_path("mesh.stl"), "solid");
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"truncated.ply", "ends early"},       {"garbage.ply", "not a PLY file"},
+        {"overclaiming.ply", "announces more data than the file holds"}, {"no_xyz.ply", "lacks x, y or z"},
         {"bad_index.obj", "vertex"},           {"empty.obj", "no triangles"},
         {"mesh.stl", "unknown mesh format"},   {"missing.obj", "does not exist"},
     };
