@@ -128,15 +128,16 @@ TEST(Cli, InterruptWritesAPartialImageAndKeepsTheOutput) {
     test::write_text(exr, "precious");
     fs::remove(partial);
     test::write_text(scene, tiny_scene(exr, R"(,"integrator":{"type":"volpath"})"));
-    // SIGINT after 1.5 s (well after start-up) of a render that would take minutes; it must
+    // SIGINT after 3 s (well after start-up, even on a loaded machine) of a render that would
+    // take minutes; it must
     // stop within a second.
     const auto start = std::chrono::steady_clock::now();
-    const std::string cmd = "timeout --preserve-status -s INT 1.5 " + std::string(PIVOL_BINARY) + " render " + scene +
+    const std::string cmd = "timeout --preserve-status -s INT 3 " + std::string(PIVOL_BINARY) + " render " + scene +
                             " --spp 10000000 -D film/width=64 -D film/height=64 --quiet 2>&1";
     const int status = std::system(cmd.c_str());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_EQ(WEXITSTATUS(status), 130);
-    EXPECT_LT(seconds, 1.5 + 1.0);
+    EXPECT_LT(seconds, 3.0 + 1.0);
     const ImageRGB img = read_exr(partial);
     EXPECT_EQ(std::get<int>(img.metadata.at("pivol:partial")), 1);
     std::ifstream in(exr);
