@@ -7,20 +7,10 @@
 #include "core/render_loop.h"
 #include "core/stats.h"
 #include "integrators/integrator.h"
+#include "tests/unit/test_scenes.h"
 
 using namespace pivol;
 namespace fs = std::filesystem;
-
-namespace {
-std::vector<std::string> shipped_scenes() {
-    std::vector<std::string> out;
-    for (const char* dir : {"/scenes", "/scenes/tests"})
-        for (const auto& e : fs::directory_iterator(std::string(PIVOL_SOURCE_DIR) + dir))
-            if (e.path().extension() == ".json") out.push_back(e.path().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
-}  // namespace
 
 class ShippedScene : public ::testing::TestWithParam<std::string> {};
 
@@ -47,10 +37,5 @@ TEST_P(ShippedScene, RendersFiniteAndLit) {
     EXPECT_GT(max_value, 1e-4) << "the image is black";
 }
 
-INSTANTIATE_TEST_SUITE_P(All, ShippedScene, ::testing::ValuesIn(shipped_scenes()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                             std::string name = fs::path(info.param).stem().string();
-                             for (char& c : name)
-                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(All, ShippedScene, ::testing::ValuesIn(test::scene_files({"/scenes", "/scenes/tests"})),
+                         test::test_name_of_file);

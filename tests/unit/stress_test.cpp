@@ -7,20 +7,11 @@
 
 #include "core/stats.h"
 #include "tests/unit/render_harness.h"
+#include "tests/unit/test_scenes.h"
 
 using namespace pivol;
 using namespace pivol::test;
 namespace fs = std::filesystem;
-
-namespace {
-std::vector<std::string> stress_scenes() {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(PIVOL_SOURCE_DIR "/scenes/stress"))
-        if (e.path().extension() == ".json") out.push_back(e.path().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
-}  // namespace
 
 class StressScene : public ::testing::TestWithParam<std::string> {};
 
@@ -45,10 +36,5 @@ TEST_P(StressScene, EveryIntegratorStaysFiniteAndNonNegative) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Stress, StressScene, ::testing::ValuesIn(stress_scenes()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                             std::string name = fs::path(info.param).stem().string();
-                             for (char& c : name)
-                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Stress, StressScene, ::testing::ValuesIn(test::scene_files({"/scenes/stress"})),
+                         test::test_name_of_file);

@@ -1,5 +1,8 @@
 // Helpers that build small scenes in code for tests: a medium, boundaries, lights.
 #pragma once
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -69,5 +72,23 @@ inline std::string temp_path(const std::string& name) {
 }
 
 inline void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// The .json files in the given folders of the source tree (e.g. "/scenes"), sorted.
+inline std::vector<std::string> scene_files(std::initializer_list<const char*> folders) {
+    std::vector<std::string> out;
+    for (const char* dir : folders)
+        for (const auto& e : std::filesystem::directory_iterator(std::string(PIVOL_SOURCE_DIR) + dir))
+            if (e.path().extension() == ".json") out.push_back(e.path().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// A gtest parameter name from a file's stem ("hg_g_0.99" -> "hg_g_0_99").
+inline std::string test_name_of_file(const ::testing::TestParamInfo<std::string>& info) {
+    std::string name = std::filesystem::path(info.param).stem().string();
+    for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return name;
+}
 
 }  // namespace pivol::test
