@@ -2,7 +2,6 @@
 // NaN, infinite, negative or discarded samples, and shows some light.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 
 #include "core/render_loop.h"
 #include "core/stats.h"
@@ -10,7 +9,6 @@
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
-namespace fs = std::filesystem;
 
 class ShippedScene : public ::testing::TestWithParam<std::string> {};
 

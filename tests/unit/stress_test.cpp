@@ -2,7 +2,6 @@
 // non-negative pixels and no discarded (NaN/Inf/negative) sample.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
 
 #include "core/stats.h"
@@ -11,7 +10,6 @@
 
 using namespace pivol;
 using namespace pivol::test;
-namespace fs = std::filesystem;
 
 class StressScene : public ::testing::TestWithParam<std::string> {};
 
