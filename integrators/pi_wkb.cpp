@@ -139,9 +139,9 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
 }
 
 RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
-    RGB L = m_direct.radiance(ray, stream);
     thread_local RayPath path;
     m_accel->trace(ray, k_infinity, path);
+    RGB L = m_direct.radiance_along(ray, path, stream);
     RGB T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];

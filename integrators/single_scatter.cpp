@@ -118,6 +118,10 @@ RGB SingleScatterIntegrator::surface_radiance(const Ray& ray, const RayPath& pat
 RGB SingleScatterIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
     m_accel->trace(ray, k_infinity, path);
+    return radiance_along(ray, path, stream);
+}
+
+RGB SingleScatterIntegrator::radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const {
     RGB L, T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];

@@ -37,6 +37,8 @@ public:
     std::string name() const override { return "direct"; }
     void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    // The same for a ray whose boundary crossings are already traced (pi-wkb reuses them).
+    RGB radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const;
     std::string parameter_summary() const override;
 
 private:
