@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "accel/scene_accel.h"
+#include "core/film_state.h"
 #include "core/image_io.h"
 #include "core/interrupt.h"
 #include "core/render_loop.h"
@@ -41,6 +42,9 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     cmd->add_option("--tile-size", o.tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096));
     cmd->add_option("--seed", o.seed, "Random seed (overrides the scene's seed)")->check(CLI::Range(0ll, 2147483647ll));
     cmd->add_option("-D,--define", o.defines, "Override any scene value: json/pointer=value, e.g. media/0/g=0.8");
+    cmd->add_option("--resume", o.resume,
+                    "Continue the interrupted render saved in this OUT.partial.exr (same scene, options and seed) "
+                    "to the requested spp; the result equals an uninterrupted render bit for bit");
     cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or statistics");
 }
 
@@ -109,7 +113,9 @@ std::string partial_path(const std::string& output) {
     return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
 }
 
-ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r, int spp) {
+// `earlier_seconds`: the render time of the partial image this render resumed.
+ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r, int spp,
+                            double earlier_seconds) {
     return {{"pivol:version", std::string(PIVOL_VERSION)},
             {"pivol:integrator", integ.name()},
             {"pivol:parameters", integ.parameter_summary()},
@@ -119,7 +125,36 @@ ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const R
             {"pivol:threads", r.threads},
             {"samplesPerPixel", spp},
             {"pivol:passes", r.passes},
-            {"renderTimeSeconds", float(r.seconds)}};
+            {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
+}
+
+// The film of a partial image, checked against the scene it is to continue.
+StoredFilm load_resumed_film(const std::string& path, const Scene& scene, int spp) {
+    if (!fs::is_regular_file(path)) throw InputError(path, "", "the image to resume does not exist");
+    StoredFilm stored{Film(0, 0), {}};
+    try {
+        stored = read_film_state(path);
+    } catch (const std::exception& e) {
+        throw InputError(path, "", std::string(e.what()) + " (only OUT.partial.exr files of pivol can be resumed)");
+    }
+    const auto hash = stored.metadata.find("pivol:sceneHash");
+    const std::string stored_hash = hash == stored.metadata.end() ? "" : std::get<std::string>(hash->second);
+    if (stored_hash != scene.content_hash)
+        throw InputError(path, "pivol:sceneHash",
+                         "was rendered from a different scene, overrides or seed (hash " + stored_hash + ", now " +
+                             scene.content_hash + ")");
+    if (stored.film.width() != scene.film.width || stored.film.height() != scene.film.height)
+        throw InputError(path, "", "its resolution differs from the scene's");
+    if (stored.film.max_taken() > uint32_t(spp))
+        throw InputError(path, "samplesPerPixel",
+                         "already holds up to " + std::to_string(stored.film.max_taken()) +
+                             " samples per pixel, more than the " + std::to_string(spp) + " requested");
+    return stored;
+}
+
+double stored_seconds(const ImageMetadata& metadata) {
+    const auto t = metadata.find("renderTimeSeconds");
+    return t == metadata.end() ? 0.0 : std::get<float>(t->second);
 }
 
 int render(const RenderCommandOptions& o) {
@@ -143,12 +178,18 @@ int render(const RenderCommandOptions& o) {
     integrator->prepare(scene, accel, log);
 
     Film film(scene.film.width, scene.film.height);
+    double earlier_seconds = 0.0;
     const Camera camera(scene.camera, scene.film.width, scene.film.height);
     RenderOptions ro;
     std::vector<double> snapshots = o.snapshots;
     std::sort(snapshots.begin(), snapshots.end());
     ro.time_budget = o.time_budget > 0.0 ? o.time_budget : (snapshots.empty() ? 0.0 : snapshots.back());
     ro.spp = ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
+    if (!o.resume.empty()) {
+        StoredFilm stored = load_resumed_film(o.resume, scene, ro.spp);
+        film = std::move(stored.film);
+        earlier_seconds = stored_seconds(stored.metadata);
+    }
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
@@ -158,9 +199,8 @@ int render(const RenderCommandOptions& o) {
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
         while (next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]) {
-            const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
-            write_exr(snapshot_path(scene.film.output, snapshots[next_snapshot]), film.width(), film.height(),
-                      {{"", &mean}, {"variance.", &variance}}, make_metadata(scene, *integrator, r, r.spp));
+            write_film_exr(snapshot_path(scene.film.output, snapshots[next_snapshot]), film,
+                           make_metadata(scene, *integrator, r, r.spp, earlier_seconds), false);
             ++next_snapshot;
         }
     };
@@ -171,18 +211,18 @@ int render(const RenderCommandOptions& o) {
     if (result.interrupted) {
         // Keep what was rendered beside the requested output, which stays untouched.
         const std::string partial = partial_path(scene.film.output);
-        const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
-        ImageMetadata meta = make_metadata(scene, *integrator, result, result.spp);
+        ImageMetadata meta = make_metadata(scene, *integrator, result, result.spp, earlier_seconds);
         meta["pivol:partial"] = 1;
-        write_exr(partial, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}}, meta);
-        std::fprintf(stderr, "pivol: interrupted after %.2f s; the samples so far are in %s\n", result.seconds,
-                     partial.c_str());
+        write_film_exr(partial, film, meta, true);
+        std::fprintf(stderr,
+                     "pivol: interrupted after %.2f s; the samples so far are in %s (continue with the same "
+                     "command and --resume %s)\n",
+                     result.seconds, partial.c_str(), partial.c_str());
         return 130;
     }
-    const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
-    write_exr(scene.film.output, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}},
-              make_metadata(scene, *integrator, result, result.spp));
-    if (!scene.film.png.empty()) write_png(scene.film.png, film.width(), film.height(), mean, scene.film.exposure);
+    write_film_exr(scene.film.output, film, make_metadata(scene, *integrator, result, result.spp, earlier_seconds), false);
+    if (!scene.film.png.empty())
+        write_png(scene.film.png, film.width(), film.height(), film.mean_rgb(), scene.film.exposure);
     if (!o.quiet) print_statistics(log, result, film, result.spp);
     std::printf("wrote %s%s%s\n", scene.film.output.c_str(), scene.film.png.empty() ? "" : " and ", scene.film.png.c_str());
     return 0;

@@ -15,6 +15,7 @@ struct RenderCommandOptions {
     std::vector<double> snapshots;  // seconds
     long long seed = -1;
     std::vector<std::string> defines;
+    std::string resume;  // a partial image to continue
     bool quiet = false;
 };
 

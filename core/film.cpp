@@ -1,6 +1,9 @@
 // Film accumulation.
 #include "core/film.h"
 
+#include <algorithm>
+#include <cstdint>
+
 namespace pivol {
 
 Film::Film(int width, int height) : m_width(width), m_height(height), m_pixels(size_t(width) * height) {}
@@ -10,6 +13,19 @@ void Film::add_sample(int x, int y, const RGB& v) {
     p.sum += v;
     p.sum_sq += v * v;
     ++p.count;
+    ++p.taken;
+}
+
+uint32_t Film::min_taken() const {
+    uint32_t m = UINT32_MAX;
+    for (const Pixel& p : m_pixels) m = std::min(m, p.taken);
+    return m_pixels.empty() ? 0 : m;
+}
+
+uint32_t Film::max_taken() const {
+    uint32_t m = 0;
+    for (const Pixel& p : m_pixels) m = std::max(m, p.taken);
+    return m;
 }
 
 RGB Film::mean(int x, int y) const {
@@ -39,14 +55,5 @@ std::vector<float> Film::interleave(RGB (Film::*per_pixel)(int, int) const) cons
 
 std::vector<float> Film::mean_rgb() const { return interleave(&Film::mean); }
 std::vector<float> Film::variance_rgb() const { return interleave(&Film::variance_of_mean); }
-
-bool Film::operator==(const Film& o) const {
-    if (m_width != o.m_width || m_height != o.m_height) return false;
-    for (size_t i = 0; i < m_pixels.size(); ++i)
-        if (!(m_pixels[i].sum == o.m_pixels[i].sum) || !(m_pixels[i].sum_sq == o.m_pixels[i].sum_sq) ||
-            m_pixels[i].count != o.m_pixels[i].count)
-            return false;
-    return true;
-}
 
 }  // namespace pivol

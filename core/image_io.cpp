@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -60,23 +61,33 @@ void check_writable_output(const std::string& path) {
 }
 
 void write_exr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
-               const ImageMetadata& metadata) {
-    const int nch = int(layers.size()) * 3;
+               const ImageMetadata& metadata, const std::vector<RawChannel>& raw) {
+    const int nch = int(layers.size() * 3 + raw.size());
     ImageSpec spec(width, height, nch, TypeDesc::FLOAT);
     spec.channelnames.clear();
     for (const auto& layer : layers)
         for (const char* c : {"R", "G", "B"}) spec.channelnames.push_back(layer.prefix + c);
+    for (const RawChannel& r : raw) spec.channelnames.push_back(r.name);
+    if (!raw.empty()) {
+        spec.channelformats.assign(layers.size() * 3, TypeDesc::FLOAT);
+        spec.channelformats.resize(nch, TypeDesc::UINT32);
+    }
     spec.attribute("compression", "zip");
     for (const auto& [key, value] : metadata) {
         if (const auto* s = std::get_if<std::string>(&value)) spec.attribute(key, *s);
         else if (const auto* i = std::get_if<int>(&value)) spec.attribute(key, *i);
         else spec.attribute(key, std::get<float>(value));
     }
-    std::vector<float> pixels(size_t(width) * height * nch);
-    for (size_t px = 0; px < size_t(width) * height; ++px)
+    // Every channel is 4 bytes, so the native pixel data is an array of 32-bit words with the
+    // floats copied in bit for bit.
+    std::vector<uint32_t> words(size_t(width) * height * nch);
+    for (size_t px = 0; px < size_t(width) * height; ++px) {
+        uint32_t* out = &words[px * nch];
         for (size_t l = 0; l < layers.size(); ++l)
-            for (int c = 0; c < 3; ++c) pixels[px * nch + l * 3 + c] = (*layers[l].rgb)[px * 3 + c];
-    write_atomically(path, spec, pixels.data(), TypeDesc::FLOAT);
+            std::memcpy(out + l * 3, &(*layers[l].rgb)[px * 3], 3 * sizeof(float));
+        for (size_t r = 0; r < raw.size(); ++r) out[layers.size() * 3 + r] = raw[r].words[px];
+    }
+    write_atomically(path, spec, words.data(), raw.empty() ? TypeDesc::FLOAT : TypeDesc::UNKNOWN);
 }
 
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure) {
@@ -113,6 +124,24 @@ ImageRGB read_exr(const std::string& path) {
     }
     in->close();
     return img;
+}
+
+std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names) {
+    auto in = ImageInput::open(path);
+    if (!in) throw std::runtime_error("cannot read \"" + path + "\": " + OIIO::geterror());
+    const ImageSpec& spec = in->spec();
+    std::vector<RawChannel> out;
+    for (const std::string& name : names) {
+        // OpenEXR stores channels sorted by name, so each is looked up and read on its own.
+        const int c = spec.channelindex(name);
+        if (c < 0 || spec.channelformat(c) != TypeDesc::UINT32)
+            throw std::runtime_error("\"" + path + "\" has no uint channel " + name);
+        RawChannel r{name, std::vector<uint32_t>(size_t(spec.width) * spec.height)};
+        if (!in->read_image(0, 0, c, c + 1, TypeDesc::UINT32, r.words.data()))
+            throw std::runtime_error("cannot read \"" + path + "\": " + in->geterror());
+        out.push_back(std::move(r));
+    }
+    return out;
 }
 
 }  // namespace pivol

@@ -2,6 +2,7 @@
 // file beside the target and are renamed over it only when complete, so a failed or
 // interrupted write never clobbers an existing image.
 #pragma once
+#include <cstdint>
 #include <map>
 #include <string>
 #include <variant>
@@ -17,9 +18,17 @@ struct ImageLayer {
     const std::vector<float>* rgb;  // interleaved RGB, width*height*3
 };
 
-// Linear float EXR with the given layers and header attributes. Throws std::runtime_error.
+// A channel of exact 32-bit words (an EXR "uint" channel), one per pixel: state that must
+// survive a round trip bit for bit, such as a film's double sums.
+struct RawChannel {
+    std::string name;
+    std::vector<uint32_t> words;  // width*height
+};
+
+// Linear float EXR with the given layers, raw channels and header attributes. Throws
+// std::runtime_error.
 void write_exr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
-               const ImageMetadata& metadata);
+               const ImageMetadata& metadata, const std::vector<RawChannel>& raw = {});
 
 // 8-bit sRGB PNG preview of linear RGB, scaled by 2^exposure and clamped.
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure);
@@ -31,6 +40,8 @@ struct ImageRGB {
 };
 // Reads R,G,B (looked up by name) and the string/int/float header attributes.
 ImageRGB read_exr(const std::string& path);
+// Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
+std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 
 // Throws std::runtime_error unless `path` could be created: its folder exists and is
 // writable and `path` is not a folder.

@@ -20,21 +20,24 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
     result.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-    auto render_tile = [&](int tile, int first_sample, int samples) {
+    // Every pixel takes its samples in order up to `target`, from wherever it stands (a resumed
+    // film's pixels may stand at different sample indices).
+    auto render_tile = [&](int tile, uint32_t target) {
         const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
         RenderCounters& counters = thread_counters();
         for (int y = y0; y < std::min(y0 + ts, H); ++y)
             for (int x = x0; x < std::min(x0 + ts, W); ++x) {
                 const uint64_t pixel = uint64_t(y) * W + x;
-                for (int s = first_sample; s < first_sample + samples; ++s) {
+                for (uint32_t s = film.taken(x, y); s < target; ++s) {
                     if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
-                    SampleStream stream(opt.seed, pixel, uint64_t(s));
-                    const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, uint64_t(s));
+                    SampleStream stream(opt.seed, pixel, s);
+                    const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, s);
                     const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
                     const RGB L = radiance(ray, stream);
                     ++counters.camera_samples;
                     if (!L.is_finite() || L.min() < 0.0) {
                         ++counters.discarded_samples;
+                        film.discard_sample(x, y);
                         continue;
                     }
                     film.add_sample(x, y, L);
@@ -42,6 +45,7 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
             }
     };
     int pass_spp = opt.time_budget > 0.0 ? 1 : opt.spp;
+    result.spp = int(film.min_taken());
     while (result.spp < opt.spp) {
         const int n = std::min(pass_spp, opt.spp - result.spp);
         const double pass_start = elapsed();
@@ -49,7 +53,7 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
         // Tiles are enumerated by index (not blocked_range2d, whose grain is only an upper
         // bound) so each tile has a fixed identity. The caller limits threads (global_control).
         tbb::parallel_for(0, n_tiles, 1, [&](int tile) {
-            render_tile(tile, result.spp, n);
+            render_tile(tile, uint32_t(result.spp + n));
             progress.advance();
         }, tbb::simple_partitioner());
         progress.finish();

@@ -4,7 +4,9 @@
 // With a time budget it renders progressively, in passes of 1, 1, 2, 4, ... 64 samples per
 // pixel over the whole image, and stops after the pass during which the budget ran out;
 // samples are added in the same order as in one pass, so N samples rendered progressively
-// give the same image, bit for bit, as N samples rendered at once.
+// give the same image, bit for bit, as N samples rendered at once. A film that already holds
+// samples (a resumed render) continues each pixel from its own next sample index, so an
+// interrupted and resumed render equals an uninterrupted one bit for bit.
 #pragma once
 #include <atomic>
 #include <functional>
@@ -33,7 +35,7 @@ using PassCallback = std::function<void(const RenderResult&)>;
 struct RenderResult {
     double seconds = 0.0;
     double last_pass_seconds = 0.0;
-    int spp = 0;  // samples per pixel actually rendered
+    int spp = 0;  // samples every pixel holds (a resumed film's included)
     int passes = 0;
     int threads = 0;
     bool interrupted = false;  // stopped early: pixels may hold different sample counts

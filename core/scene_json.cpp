@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "core/content_hash.h"
 #include "core/grid_sources.h"
-#include "core/rng.h"
 #include "core/scene.h"
 
 namespace pivol {
@@ -28,6 +28,13 @@ public:
 
     Scene parse() {
         Scene s;
+        parse_into(s);
+        s.input_files = m_inputs;
+        return s;
+    }
+
+private:
+    void parse_into(Scene& s) {
         s.file = m_file;
         m_root.integer("version", 1, 1, 1);
         s.units = m_root.string("units", std::string("m"));
@@ -53,10 +60,8 @@ public:
         }
         m_root.finish();
         build_regions(s);
-        return s;
     }
 
-private:
     FilmSettings parse_film(JsonReader& r) {
         FilmSettings f;
         f.width = r.integer("width", {}, 1, k_max_dimension);
@@ -281,14 +286,17 @@ private:
         }
     }
 
-    std::string resolve(const std::string& path) const {
+    // Every external file the scene reads goes through here, so the content hash can cover it.
+    std::string resolve(const std::string& path) {
         const fs::path p(path);
-        return p.is_absolute() ? path : (m_dir / p).string();
+        m_inputs.push_back(p.is_absolute() ? path : (m_dir / p).string());
+        return m_inputs.back();
     }
 
     JsonReader m_root;
     std::string m_file;
     fs::path m_dir;
+    std::vector<std::string> m_inputs;
 };
 
 void apply_override(Json& root, const std::string& assignment, const std::string& file) {
@@ -314,6 +322,22 @@ void apply_override(Json& root, const std::string& assignment, const std::string
     }
 }
 
+// What the image depends on: the scene after overrides, less the film settings that only say
+// how many samples to take and where to write them, plus the bytes of every file it reads.
+std::string scene_content_hash(Json root, const std::vector<std::string>& input_files) {
+    if (root.contains("film") && root["film"].is_object())
+        for (const char* key : {"spp", "output", "png", "exposure"}) root["film"].erase(key);
+    uint64_t hash = fnv1a(root.dump());
+    for (const std::string& path : input_files) {
+        std::ifstream in(path, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        hash = fnv1a(bytes, hash);
+    }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)hash);
+    return buf;
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
@@ -326,11 +350,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
         root["integrator"] = Json{{"type", integrator}};
     for (const auto& o : overrides) apply_override(root, o, file);
     Scene s = SceneParser(root, file).parse();
-    s.content_hash = [&] {
-        char buf[17];
-        std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)mix64(std::hash<std::string>{}(root.dump())));
-        return std::string(buf);
-    }();
+    s.content_hash = scene_content_hash(root, s.input_files);
     return s;
 }
 

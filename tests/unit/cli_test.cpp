@@ -122,24 +122,45 @@ TEST(Cli, SnapshotsOfOneProgressiveRunAreMonotoneInSpp) {
     EXPECT_GT(previous, 1);
 }
 
-TEST(Cli, InterruptWritesAPartialImageAndKeepsTheOutput) {
+// Runs pivol and sends SIGINT after `seconds`; returns the exit code and the wall time.
+std::pair<int, double> run_pivol_interrupted(const std::string& args, int seconds) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string cmd = "timeout --preserve-status -s INT " + std::to_string(seconds) + " " +
+                            std::string(PIVOL_BINARY) + " " + args + " --quiet 2>&1";
+    const int status = std::system(cmd.c_str());
+    return {WEXITSTATUS(status), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+}
+
+TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     const std::string exr = test::temp_path("interrupted.exr"), scene = test::temp_path("interrupted.json");
     const std::string partial = test::temp_path("interrupted.partial.exr");
     test::write_text(exr, "precious");
     fs::remove(partial);
     test::write_text(scene, tiny_scene(exr, R"(,"integrator":{"type":"volpath"})"));
     // SIGINT after 3 s (well after start-up, even on a loaded machine) of a render that would
-    // take minutes; it must
-    // stop within a second.
-    const auto start = std::chrono::steady_clock::now();
-    const std::string cmd = "timeout --preserve-status -s INT 3 " + std::string(PIVOL_BINARY) + " render " + scene +
-                            " --spp 10000000 -D film/width=64 -D film/height=64 --quiet 2>&1";
-    const int status = std::system(cmd.c_str());
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    // take minutes; it must stop within a second.
+    const std::string render = "render " + scene + " --spp 10000000 -D film/width=64 -D film/height=64";
+    const auto [code, seconds] = run_pivol_interrupted(render, 3);
+    EXPECT_EQ(code, 130);
     EXPECT_LT(seconds, 3.0 + 1.0);
-    const ImageRGB img = read_exr(partial);
-    EXPECT_EQ(std::get<int>(img.metadata.at("pivol:partial")), 1);
+    const ImageRGB first = read_exr(partial);
+    EXPECT_EQ(std::get<int>(first.metadata.at("pivol:partial")), 1);
     std::ifstream in(exr);
     EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "precious");
+
+    // A different scene (here: another seed) is refused, naming the file and the field.
+    const RunResult other = run_pivol(render + " --seed 7 --resume " + partial + " --quiet");
+    EXPECT_EQ(other.exit_code, 2);
+    EXPECT_NE(other.output.find("pivol:sceneHash"), std::string::npos) << other.output;
+    // So is more samples than requested, and a file without render state.
+    EXPECT_EQ(run_pivol("render " + scene + " --spp 1 -D film/width=64 -D film/height=64 --resume " + partial).exit_code, 2);
+    EXPECT_EQ(run_pivol(render + " --resume " + scene).exit_code, 2);
+
+    // Resumed and interrupted again: it went on from where it stopped.
+    const auto [code2, seconds2] = run_pivol_interrupted(render + " --resume " + partial, 3);
+    EXPECT_EQ(code2, 130);
+    const ImageRGB second = read_exr(partial);
+    EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")), std::get<int>(first.metadata.at("samplesPerPixel")));
+    EXPECT_GT(std::get<float>(second.metadata.at("renderTimeSeconds")),
+              std::get<float>(first.metadata.at("renderTimeSeconds")) + 1.0f);
 }

@@ -1,8 +1,13 @@
 // Progressive rendering: a time budget stops within one pass of it, and N samples rendered in
-// passes give the same image, bit for bit, as N samples in one pass.
+// passes give the same image, bit for bit, as N samples in one pass; an interrupted render
+// saved to a partial EXR and resumed gives the same film as an uninterrupted one.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
+#include "core/film_state.h"
 #include "tests/unit/render_harness.h"
+#include "tests/unit/test_scenes.h"
 
 using namespace pivol;
 using namespace pivol::test;
@@ -47,5 +52,45 @@ TEST(RenderLoop, TimeBudgetStopsWithinOnePass) {
     EXPECT_GE(res.seconds, o.time_budget);
     EXPECT_LE(res.seconds - o.time_budget, res.last_pass_seconds + 0.05);
     EXPECT_GT(res.spp, 1);
-    EXPECT_EQ(film.count(0, 0), uint64_t(res.spp));  // background pixels: every sample counted
+    EXPECT_EQ(film.count(0, 0), uint32_t(res.spp));  // background pixels: every sample counted
+}
+
+TEST(RenderLoop, InterruptedAndResumedThroughAPartialExrEqualsUninterrupted) {
+    const PreparedScene r = prepare_scene(k_scene);
+    const Camera camera(r.scene.camera, 16, 12);
+    RenderOptions o;
+    o.progress = false;
+    o.spp = 7;
+    Film uninterrupted(16, 12);
+    render_with(r, o, uninterrupted);
+    for (const int stop_after : {1, 500, 1000}) {
+        // The stop is raised from inside the render, mid-tile, after `stop_after` samples.
+        std::atomic<bool> stop{false};
+        std::atomic<int> samples{0};
+        o.stop = &stop;
+        Film first(16, 12);
+        const RenderResult interrupted = render_image(camera, [&](const Ray& ray, SampleStream& s) {
+            if (++samples >= stop_after) stop = true;
+            return r.integrator->radiance(ray, s);
+        }, o, first);
+        ASSERT_TRUE(interrupted.interrupted);
+        EXPECT_LT(first.min_taken(), 7u);
+        const std::string partial = temp_path("resume_" + std::to_string(stop_after) + ".partial.exr");
+        write_film_exr(partial, first, {{"pivol:partial", 1}}, true);
+        StoredFilm stored = read_film_state(partial);
+        EXPECT_TRUE(stored.film == first);  // the double sums survive the EXR bit for bit
+        stop = false;
+        const RenderResult resumed = render_with(r, o, stored.film);
+        EXPECT_FALSE(resumed.interrupted);
+        EXPECT_EQ(resumed.spp, 7);
+        EXPECT_TRUE(stored.film == uninterrupted) << "stopped after " << stop_after;
+    }
+}
+
+TEST(RenderLoop, AnImageWithoutStateCannotBeResumed) {
+    Film film(4, 3);
+    film.add_sample(1, 1, RGB(0.25));
+    const std::string path = temp_path("no_state.exr");
+    write_film_exr(path, film, {}, false);
+    EXPECT_THROW(read_film_state(path), std::runtime_error);
 }
