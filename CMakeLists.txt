@@ -13,7 +13,10 @@ add_compile_options(-Wall -Wextra)
 # Sanitizer builds (make check-sanitize): address + undefined behaviour, or thread.
 set(PIVOL_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 if(PIVOL_SANITIZE)
-  add_compile_options(-fsanitize=${PIVOL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=${PIVOL_SANITIZE} -fno-omit-frame-pointer)
+  if(PIVOL_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
   add_link_options(-fsanitize=${PIVOL_SANITIZE})
 endif()
 
@@ -54,12 +57,17 @@ file(GLOB PIVOL_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(pivol ${PIVOL_APP_SOURCES})
 target_link_libraries(pivol PRIVATE pivol_integrators CLI11::CLI11)
 
+# Writes the grids of scenes/stress/grids/ (committed; rebuild them with
+# `cmake --build build --target make_stress_vdbs && build/bin/make_stress_vdbs scenes/stress/grids`).
+add_executable(make_stress_vdbs EXCLUDE_FROM_ALL tools/make_stress_vdbs.cpp)
+target_link_libraries(make_stress_vdbs PRIVATE OpenVDB::openvdb)
+
 # --- fuzz targets (make fuzz; clang only) ---------------------------------------------------
 option(PIVOL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(PIVOL_FUZZ)
   # Coverage instrumentation for the libraries too, or the fuzzer is blind to them.
   target_compile_options(pivol_core PRIVATE -fsanitize=fuzzer-no-link)
-  foreach(target fuzz_scene fuzz_ply)
+  foreach(target fuzz_scene fuzz_ply fuzz_obj)
     add_executable(${target} tests/fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

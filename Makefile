@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench check-sanitize fuzz clean
+.PHONY: all deps build demo test bench check-sanitize check-thread fuzz clean
 
 all: build
 
@@ -31,7 +31,16 @@ check-sanitize: deps
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer on the scene parser and the PLY reader (clang, ASan + UBSan), FUZZ_SECONDS each,
+# The test suite under ThreadSanitizer (build-tsan/, RelWithDebInfo). pivol's parallel loops
+# run on std::threads in this build so the sanitizer sees every hand-over (core/parallel.h);
+# tools/tsan.supp silences what happens inside Debian's uninstrumented Embree. Any report fails
+# the test that produced it.
+check-thread: deps
+	@cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_SANITIZE=thread > /dev/null
+	@cmake --build build-tsan -j $(JOBS)
+	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tools/tsan.supp halt_on_error=1" ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer on the scene parser and the PLY and OBJ readers (clang, ASan + UBSan), FUZZ_SECONDS each,
 # seeded from the shipped scenes and meshes. Crashers land in build-fuzz/crashes/; keep each as
 # a regression file in tests/fuzz/regressions/ (the test suite replays them).
 FUZZ_SECONDS ?= 120
@@ -39,13 +48,16 @@ fuzz:
 	@PIVOL_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" tools/install-deps.sh
 	@CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_FUZZ=ON \
 	  -DPIVOL_BUILD_TESTS=OFF -DPIVOL_SANITIZE=address,undefined > /dev/null
-	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply
-	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/crashes
+	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj
+	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/crashes
 	@cp scenes/*.json scenes/tests/*.json scenes/stress/*.json tests/fuzz/regressions/* build-fuzz/corpus_scene/ 2>/dev/null || true
 	@cp scenes/tests/*.ply build-fuzz/corpus_ply/
+	@cp scenes/tests/*.obj build-fuzz/corpus_obj/
 	@build-fuzz/bin/fuzz_scene build-fuzz/corpus_scene -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
 	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
 	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
+	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
+	@build-fuzz/bin/fuzz_obj build-fuzz/corpus_obj -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
 	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
 
 # Micro-benchmarks and the whole-render benchmark (writes BENCHMARKS.md); minutes, not CI.

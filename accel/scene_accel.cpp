@@ -29,8 +29,18 @@ void on_embree_error(void* user, RTCError, const char* str) {
 }
 
 struct SphereData {
-    Vec3 center;
+    Vec3 center;  // relative to the scene's offset, like everything Embree sees
     double radius;
+};
+
+// What a query passes to the sphere callback beside Embree's float ray: the ray in double
+// (relative to the scene's offset) and, back, the exact distance and normal of its hit, so
+// spheres lose no precision to float however far from the origin they are.
+struct QueryContext {
+    RTCIntersectContext embree;  // first, so Embree's context pointer is this struct's
+    Vec3 origin, dir;
+    double sphere_t = 0.0;
+    Vec3 sphere_normal{0.0};
 };
 
 // Exact ray-sphere intersection for Embree user geometry. The discriminant is formed from the
@@ -52,10 +62,10 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
 void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
     if (!args->valid[0]) return;
     const auto* s = static_cast<const SphereData*>(args->geometryUserPtr);
+    auto* query = reinterpret_cast<QueryContext*>(args->context);
     RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N == 1: we only call rtcIntersect1
     RTCRay& ray = rh->ray;
-    const Vec3 o(ray.org_x, ray.org_y, ray.org_z), d = glm::normalize(Vec3(ray.dir_x, ray.dir_y, ray.dir_z));
-    const double dir_len = glm::length(Vec3(ray.dir_x, ray.dir_y, ray.dir_z));
+    const Vec3 o = query->origin, d = query->dir;  // d is a unit vector
     const Vec3 oc = o - s->center;
     const double b = glm::dot(oc, d);
     const Vec3 f = oc - b * d;
@@ -65,10 +75,11 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
     const double q = -b - std::copysign(std::sqrt(disc), b);
     double t0 = q != 0.0 ? c / q : 0.0, t1 = q;
     if (t0 > t1) std::swap(t0, t1);
-    for (double t_unit : {t0, t1}) {
-        const double t = t_unit / dir_len;
+    for (double t : {t0, t1}) {
         if (t > ray.tnear && t < ray.tfar) {
-            const Vec3 n = (o + t_unit * d - s->center) / s->radius;
+            const Vec3 n = (o + t * d - s->center) / s->radius;
+            query->sphere_t = t;
+            query->sphere_normal = n;
             ray.tfar = float(t);
             rh->hit.Ng_x = float(n.x);
             rh->hit.Ng_y = float(n.y);
@@ -89,6 +100,9 @@ struct SceneAccel::EmbreeState {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     std::vector<SphereData> spheres;  // stable storage: Embree keeps pointers into it
+    // Embree works in float relative to the centre of the shapes' bounds: a scene far from the
+    // world origin keeps the precision it would have at the origin.
+    Vec3 offset{0.0};
     std::vector<int> shape_of_geometry;
 
     ~EmbreeState() {
@@ -119,11 +133,14 @@ SceneAccel::SceneAccel(const Scene& scene) : m_scene(scene), m_region_of_shape(s
     rtcSetSceneFlags(e.scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(e.scene, RTC_BUILD_QUALITY_HIGH);
     e.spheres.reserve(scene.shapes.size());
+    Bounds3 all;
+    for (const Shape& sh : scene.shapes) all.expand(sh.bounds);
+    e.offset = all.center();
     for (size_t i = 0; i < scene.shapes.size(); ++i) {
         const Shape& sh = scene.shapes[i];
         RTCGeometry geom;
         if (sh.type == ShapeType::sphere) {
-            e.spheres.push_back({sh.center, sh.radius});
+            e.spheres.push_back({sh.center - e.offset, sh.radius});
             geom = rtcNewGeometry(e.device, RTC_GEOMETRY_TYPE_USER);
             rtcSetGeometryUserPrimitiveCount(geom, 1);
             rtcSetGeometryUserData(geom, &e.spheres.back());
@@ -137,7 +154,7 @@ SceneAccel::SceneAccel(const Scene& scene) : m_scene(scene), m_region_of_shape(s
                                                                        3 * sizeof(unsigned), sh.mesh.triangles.size()));
             e.check("allocating mesh buffers");
             for (size_t k = 0; k < sh.mesh.positions.size(); ++k)
-                for (int a = 0; a < 3; ++a) v[3 * k + a] = float(sh.mesh.positions[k][a]);
+                for (int a = 0; a < 3; ++a) v[3 * k + a] = float(sh.mesh.positions[k][a] - e.offset[a]);
             for (size_t k = 0; k < sh.mesh.triangles.size(); ++k)
                 for (int a = 0; a < 3; ++a) idx[3 * k + a] = sh.mesh.triangles[k][a];
             m_triangles += sh.mesh.triangles.size();
@@ -166,15 +183,17 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
         out.push_back({t1, r, -1, false, Vec3(0.0)});
     }
     if (!m_embree) return;
-    const double scale = max_abs_component(ray.origin) + 1.0;
+    QueryContext query;
+    query.origin = ray.origin - m_embree->offset;
+    query.dir = ray.dir;
+    const double scale = max_abs_component(query.origin) + 1.0;
     double t_near = 0.0;
     for (int i = 0; i < k_max_crossings; ++i) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
+        rtcInitIntersectContext(&query.embree);
         RTCRayHit rh;
-        rh.ray.org_x = float(ray.origin.x);
-        rh.ray.org_y = float(ray.origin.y);
-        rh.ray.org_z = float(ray.origin.z);
+        rh.ray.org_x = float(query.origin.x);
+        rh.ray.org_y = float(query.origin.y);
+        rh.ray.org_z = float(query.origin.z);
         rh.ray.dir_x = float(ray.dir.x);
         rh.ray.dir_y = float(ray.dir.y);
         rh.ray.dir_z = float(ray.dir.z);
@@ -185,19 +204,20 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
         rh.ray.time = 0.0f;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(m_embree->scene, &context, &rh);
+        rtcIntersect1(m_embree->scene, &query.embree, &rh);
         ++thread_counters().rays;
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
         const int shape = m_embree->shape_of_geometry[rh.hit.geomID];
         const Shape& sh = m_scene.shapes[shape];
         Vec3 n;
+        double t = rh.ray.tfar;
         if (sh.type == ShapeType::sphere) {
-            n = Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+            n = query.sphere_normal;
+            t = query.sphere_t;
         } else {  // our own winding (outward after prepare_medium_boundary), not Embree's convention
             const glm::uvec3 tri = sh.mesh.triangles[rh.hit.primID];
             n = glm::cross(sh.mesh.positions[tri.y] - sh.mesh.positions[tri.x], sh.mesh.positions[tri.z] - sh.mesh.positions[tri.x]);
         }
-        const double t = rh.ray.tfar;
         const double len = glm::length(n);
         if (len > 0.0) {
             n /= len;

@@ -1,10 +1,9 @@
 // Light cache construction and lookup.
 #include "core/light_cache.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <chrono>
+
+#include "core/parallel.h"
 
 namespace pivol {
 
@@ -18,16 +17,15 @@ LightCache::LightCache(const Bounds3& bounds, int resolution, const OpticalDepth
     for (int a = 0; a < 3; ++a) m_res[a] = std::max(2, int(std::ceil(resolution * ext[a] / longest)));
     for (int a = 0; a < 3; ++a) m_inv_spacing[a] = (m_res[a] - 1) / ext[a];
     m_tau.resize(size_t(m_res.x) * m_res.y * m_res.z * 3);
-    tbb::parallel_for(tbb::blocked_range<int>(0, m_res.z), [&](const tbb::blocked_range<int>& r) {
-        for (int k = r.begin(); k < r.end(); ++k)
-            for (int j = 0; j < m_res.y; ++j)
-                for (int i = 0; i < m_res.x; ++i) {
-                    const Vec3 p = m_bounds.lo + Vec3(i, j, k) / m_inv_spacing;
-                    const RGB tau = tau_to_light(p);
-                    float* dst = &m_tau[((size_t(k) * m_res.y + j) * m_res.x + i) * 3];
-                    // Blocked nodes hold a large finite depth so that interpolation stays finite.
-                    for (int c = 0; c < 3; ++c) dst[c] = float(std::clamp(tau[c], -1e30, 1e30));
-                }
+    parallel_for_index(0, m_res.z, [&](int k) {
+        for (int j = 0; j < m_res.y; ++j)
+            for (int i = 0; i < m_res.x; ++i) {
+                const Vec3 p = m_bounds.lo + Vec3(i, j, k) / m_inv_spacing;
+                const RGB tau = tau_to_light(p);
+                float* dst = &m_tau[((size_t(k) * m_res.y + j) * m_res.x + i) * 3];
+                // Blocked nodes hold a large finite depth so that interpolation stays finite.
+                for (int c = 0; c < 3; ++c) dst[c] = float(std::clamp(tau[c], -1e30, 1e30));
+            }
     });
     m_build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -61,8 +61,13 @@ struct Bounds3 {
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
+    void expand(const Bounds3& b) {
+        lo = glm::min(lo, b.lo);
+        hi = glm::max(hi, b.hi);
+    }
     bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
     Vec3 extent() const { return hi - lo; }
+    Vec3 center() const { return 0.5 * (lo + hi); }
     // Slab test; returns false when the ray misses. t0/t1 may be negative (origin inside).
     bool intersect(const Vec3& origin, const Vec3& dir, double& t0, double& t1) const {
         t0 = -k_infinity;

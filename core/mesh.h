@@ -20,6 +20,7 @@ TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, c
 TriangleMesh load_ply(const std::string& path);  // throws std::runtime_error
 TriangleMesh read_ply(std::istream& in);         // the same from a stream
 TriangleMesh load_obj(const std::string& path);  // throws std::runtime_error
+TriangleMesh read_obj(std::istream& in);         // the same from a stream (materials ignored)
 
 // Throws std::runtime_error for a face index past the vertices or a non-finite position; the
 // readers call it, so every mesh they return is safe to index.

@@ -13,10 +13,19 @@
 namespace pivol {
 
 TriangleMesh load_obj(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open file");
+    return read_obj(in);
+}
+
+TriangleMesh read_obj(std::istream& in) {
+    std::stringstream text;
+    text << in.rdbuf();
     tinyobj::ObjReader reader;
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
-    if (!reader.ParseFromFile(path, config)) throw std::runtime_error(reader.Error().empty() ? "cannot parse OBJ" : reader.Error());
+    if (!reader.ParseFromString(text.str(), "", config))
+        throw std::runtime_error(reader.Error().empty() ? "cannot parse OBJ" : reader.Error());
     TriangleMesh mesh;
     const auto& v = reader.GetAttrib().vertices;
     for (size_t i = 0; i + 2 < v.size(); i += 3) mesh.positions.emplace_back(v[i], v[i + 1], v[i + 2]);

@@ -2,10 +2,10 @@
 #include "core/render_loop.h"
 
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <chrono>
 
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "core/stats.h"
 
@@ -52,10 +52,10 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
         Progress progress(n_tiles, opt.progress);
         // Tiles are enumerated by index (not blocked_range2d, whose grain is only an upper
         // bound) so each tile has a fixed identity. The caller limits threads (global_control).
-        tbb::parallel_for(0, n_tiles, 1, [&](int tile) {
+        parallel_for_index(0, n_tiles, [&](int tile) {
             render_tile(tile, uint32_t(result.spp + n));
             progress.advance();
-        }, tbb::simple_partitioner());
+        });
         progress.finish();
         if (opt.stop && opt.stop->load()) {
             result.interrupted = true;

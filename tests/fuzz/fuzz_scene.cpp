@@ -1,15 +1,10 @@
-// libFuzzer target: scene JSON text. Any input must parse or fail with InputError; anything
-// else (a crash, a hang, another exception, a sanitizer report) is a bug. Run by `make fuzz`.
+// libFuzzer target: scene JSON text (see untrusted_input.h for what must hold). Run by `make fuzz`.
 #include <cstddef>
 #include <cstdint>
-#include <string>
 
-#include "core/scene.h"
+#include "tests/fuzz/untrusted_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    try {
-        pivol::parse_scene(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
-    } catch (const pivol::InputError&) {
-    }
+    pivol::fuzz::process_untrusted(pivol::fuzz::InputKind::scene, std::string(reinterpret_cast<const char*>(data), size));
     return 0;
 }

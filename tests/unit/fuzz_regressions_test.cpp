@@ -6,8 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/mesh.h"
-#include "core/scene.h"
+#include "tests/fuzz/untrusted_input.h"
 
 using namespace pivol;
 namespace fs = std::filesystem;
@@ -18,21 +17,11 @@ TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
         std::ifstream in(e.path(), std::ios::binary);
         std::stringstream ss;
         ss << in.rdbuf();
-        if (e.path().extension() == ".ply") {
-            std::istringstream ply(ss.str());
-            try {  // the same steps as tests/fuzz/fuzz_ply.cpp
-                TriangleMesh mesh = read_ply(ply);
-                weld_vertices(mesh);
-                analyse_topology(mesh);
-            } catch (const std::runtime_error&) {
-            }
-        } else {
-            try {
-                parse_scene(ss.str(), e.path().string());
-            } catch (const InputError&) {
-            }
-        }
+        const std::string ext = e.path().extension().string();
+        fuzz::process_untrusted(ext == ".ply" ? fuzz::InputKind::ply : ext == ".obj" ? fuzz::InputKind::obj
+                                                                               : fuzz::InputKind::scene,
+                                ss.str());
         ++replayed;
     }
-    EXPECT_GE(replayed, 4);
+    EXPECT_GE(replayed, 6);
 }

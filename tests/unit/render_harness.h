@@ -14,8 +14,9 @@ struct PreparedScene {
     std::unique_ptr<Integrator> integrator;
 };
 
-inline PreparedScene prepare_scene(const std::string& json_text) {
-    PreparedScene r{parse_scene(json_text, "test.json"), nullptr, nullptr};
+// `file` anchors the scene's relative paths (meshes, grids).
+inline PreparedScene prepare_scene(const std::string& json_text, const std::string& file = "test.json") {
+    PreparedScene r{parse_scene(json_text, file), nullptr, nullptr};
     r.accel = std::make_unique<SceneAccel>(r.scene);
     r.integrator = create_integrator(r.scene.integrator, r.scene.file);
     BuildLog log;
