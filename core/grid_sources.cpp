@@ -4,7 +4,6 @@
 #include <openvdb/openvdb.h>
 
 #include <filesystem>
-#include <mutex>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -31,8 +30,8 @@ Mat4 vdb_index_to_world(const openvdb::math::Transform& xf) {
 std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, const std::string& grid_name,
                                                     const Mat4& world_from_grid, BadVoxelPolicy policy,
                                                     const std::string& scene_file, const std::string& pointer) {
-    static std::once_flag init;
-    std::call_once(init, [] { openvdb::initialize(); });
+    static const bool initialized = (openvdb::initialize(), true);  // once, thread-safe
+    (void)initialized;
     if (!std::filesystem::is_regular_file(path))
         throw InputError(scene_file, pointer, "VDB file \"" + path + "\" does not exist or is not a file");
     openvdb::GridBase::Ptr base;
