@@ -9,13 +9,11 @@
 #include <cstdio>
 #include <iostream>
 
-#include "accel/scene_accel.h"
+#include "apps/render_session.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
 #include "core/interrupt.h"
-#include "core/render_loop.h"
 #include "core/stats.h"
-#include "integrators/integrator.h"
 
 namespace pivol {
 
@@ -86,19 +84,6 @@ void print_statistics(const BuildLog& log, const RenderResult& result, const Fil
                      (unsigned long long)c.path_cap_hits);
 }
 
-void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
-    if (accel.has_bvh())
-        log.add("BVH", "Embree, " + std::to_string(scene.shapes.size()) + " shape(s), " +
-                           std::to_string(accel.triangle_count()) + " triangles",
-                accel.build_seconds(), accel.triangle_count() * 48);
-    for (const Medium& m : scene.media)
-        if (const GridMedium* g = m.grid()) {
-            const glm::ivec3 d = g->density->dims();
-            log.add("grid", g->source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
-                    g->load_seconds, g->density->memory_bytes());
-        }
-}
-
 // out/cloud.exr at 2 s -> out/cloud_2s.exr
 std::string snapshot_path(const std::string& output, double seconds) {
     const fs::path p(output);
@@ -158,8 +143,8 @@ double stored_seconds(const ImageMetadata& metadata) {
 }
 
 int render(const RenderCommandOptions& o) {
-    const Scene scene = load_scene(o.scene, collect_overrides(o), o.integrator);
-    std::unique_ptr<Integrator> integrator = create_integrator(scene.integrator, scene.file);
+    RenderSession session(o.scene, collect_overrides(o), o.integrator);
+    const Scene& scene = session.scene();
     for (const std::string& path : {scene.film.output, scene.film.png}) {
         if (path.empty()) continue;
         try {
@@ -171,15 +156,8 @@ int render(const RenderCommandOptions& o) {
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
 
-    reset_counters();
-    BuildLog log;
-    const SceneAccel accel(scene);
-    record_scene_parts(scene, accel, log);
-    integrator->prepare(scene, accel, log);
-
     Film film(scene.film.width, scene.film.height);
     double earlier_seconds = 0.0;
-    const Camera camera(scene.camera, scene.film.width, scene.film.height);
     RenderOptions ro;
     std::vector<double> snapshots = o.snapshots;
     std::sort(snapshots.begin(), snapshots.end());
@@ -190,6 +168,9 @@ int render(const RenderCommandOptions& o) {
         film = std::move(stored.film);
         earlier_seconds = stored_seconds(stored.metadata);
     }
+    reset_counters();
+    session.prepare();
+    const Integrator& integrator = session.integrator();
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
@@ -200,18 +181,16 @@ int render(const RenderCommandOptions& o) {
     auto write_snapshots = [&](const RenderResult& r) {
         while (next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]) {
             write_film_exr(snapshot_path(scene.film.output, snapshots[next_snapshot]), film,
-                           make_metadata(scene, *integrator, r, r.spp, earlier_seconds), false);
+                           make_metadata(scene, integrator, r, r.spp, earlier_seconds), false);
             ++next_snapshot;
         }
     };
-    const RenderResult result = render_image(
-        camera, [&](const Ray& ray, SampleStream& s) { return integrator->radiance(ray, s); }, ro, film,
-        snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
+    const RenderResult result = session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
     if (result.interrupted) {
         // Keep what was rendered beside the requested output, which stays untouched.
         const std::string partial = partial_path(scene.film.output);
-        ImageMetadata meta = make_metadata(scene, *integrator, result, result.spp, earlier_seconds);
+        ImageMetadata meta = make_metadata(scene, integrator, result, result.spp, earlier_seconds);
         meta["pivol:partial"] = 1;
         write_film_exr(partial, film, meta, true);
         std::fprintf(stderr,
@@ -220,10 +199,10 @@ int render(const RenderCommandOptions& o) {
                      result.seconds, partial.c_str(), partial.c_str());
         return 130;
     }
-    write_film_exr(scene.film.output, film, make_metadata(scene, *integrator, result, result.spp, earlier_seconds), false);
+    write_film_exr(scene.film.output, film, make_metadata(scene, integrator, result, result.spp, earlier_seconds), false);
     if (!scene.film.png.empty())
         write_png(scene.film.png, film.width(), film.height(), film.mean_rgb(), scene.film.exposure);
-    if (!o.quiet) print_statistics(log, result, film, result.spp);
+    if (!o.quiet) print_statistics(session.log(), result, film, result.spp);
     std::printf("wrote %s%s%s\n", scene.film.output.c_str(), scene.film.png.empty() ? "" : " and ", scene.film.png.c_str());
     return 0;
 }

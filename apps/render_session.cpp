@@ -1,0 +1,46 @@
+// Scene loading, preparation and rendering for the subcommands.
+#include "apps/render_session.h"
+
+#include <chrono>
+
+namespace pivol {
+
+namespace {
+
+void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    if (accel.has_bvh())
+        log.add("BVH", "Embree, " + std::to_string(scene.shapes.size()) + " shape(s), " +
+                           std::to_string(accel.triangle_count()) + " triangles",
+                accel.build_seconds(), accel.triangle_count() * 48);
+    for (const Medium& m : scene.media)
+        if (const GridMedium* g = m.grid()) {
+            const glm::ivec3 d = g->density->dims();
+            log.add("grid", g->source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
+                    g->load_seconds, g->density->memory_bytes());
+        }
+}
+
+}  // namespace
+
+RenderSession::RenderSession(const std::string& scene_path, const std::vector<std::string>& overrides,
+                             const std::string& integrator)
+    : m_scene(load_scene(scene_path, overrides, integrator)),
+      m_integrator(create_integrator(m_scene.integrator, m_scene.file)) {}
+
+RenderSession::~RenderSession() = default;
+
+void RenderSession::prepare() {
+    const auto start = std::chrono::steady_clock::now();
+    m_accel = std::make_unique<SceneAccel>(m_scene);
+    record_scene_parts(m_scene, *m_accel, m_log);
+    m_integrator->prepare(m_scene, *m_accel, m_log);
+    m_prepare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RenderResult RenderSession::render(const RenderOptions& options, Film& film, const PassCallback& after_pass) const {
+    const Camera camera(m_scene.camera, film.width(), film.height());
+    return render_image(camera, [&](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); },
+                        options, film, after_pass);
+}
+
+}  // namespace pivol

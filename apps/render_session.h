@@ -1,0 +1,39 @@
+// A scene loaded and made ready to render: the steps `pivol render` and `pivol compare` share.
+// Loading (which checks the scene) and preparing (BVH, grids' majorants, light caches,
+// integrator tables: the expensive part) are separate, so a command can check its outputs in
+// between and fail before any work.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/render_loop.h"
+#include "integrators/integrator.h"
+
+namespace pivol {
+
+class RenderSession {
+public:
+    // Throws InputError for a bad scene or integrator parameter.
+    RenderSession(const std::string& scene_path, const std::vector<std::string>& overrides,
+                  const std::string& integrator);
+    RenderSession(const RenderSession&) = delete;  // the accelerator refers to the scene
+    ~RenderSession();
+
+    void prepare();  // builds what the scene needs, recording each part in log()
+    RenderResult render(const RenderOptions& options, Film& film, const PassCallback& after_pass = {}) const;
+
+    const Scene& scene() const { return m_scene; }
+    const Integrator& integrator() const { return *m_integrator; }
+    const BuildLog& log() const { return m_log; }
+    double prepare_seconds() const { return m_prepare_seconds; }
+
+private:
+    Scene m_scene;
+    std::unique_ptr<Integrator> m_integrator;
+    std::unique_ptr<SceneAccel> m_accel;
+    BuildLog m_log;
+    double m_prepare_seconds = 0.0;
+};
+
+}  // namespace pivol
