@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "apps/compare_command.h"
 #include "apps/diff_command.h"
 #include "apps/render_command.h"
 
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     pivol::RenderCommandOptions render;
     pivol::add_render_command(app, render);
+    pivol::CompareCommandOptions compare;
+    pivol::add_compare_command(app, compare);
     pivol::DiffCommandOptions diff;
     pivol::add_diff_command(app, diff);
     try {
@@ -23,6 +26,7 @@ int main(int argc, char** argv) {
         return 2;  // bad arguments
     }
     if (app.got_subcommand("render")) return pivol::run_render_command(render);
+    if (app.got_subcommand("compare")) return pivol::run_compare_command(compare);
     if (app.got_subcommand("diff")) return pivol::run_diff_command(diff);
     return 2;
 }

@@ -90,15 +90,22 @@ void write_exr(const std::string& path, int width, int height, const std::vector
     write_atomically(path, spec, words.data(), raw.empty() ? TypeDesc::FLOAT : TypeDesc::UNKNOWN);
 }
 
-void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure) {
+std::vector<float> srgb_preview(const std::vector<float>& rgb, double exposure) {
     const float scale = float(std::exp2(exposure));
+    std::vector<float> out(rgb.size());
+    for (size_t i = 0; i < rgb.size(); ++i) out[i] = srgb_encode(rgb[i] * scale);
+    return out;
+}
+
+void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure) {
+    const std::vector<float> display = srgb_preview(rgb, exposure);
     std::vector<unsigned char> bytes(rgb.size());
-    for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(rgb[i] * scale));
+    for (size_t i = 0; i < rgb.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * display[i]);
     ImageSpec spec(width, height, 3, TypeDesc::UINT8);
     write_atomically(path, spec, bytes.data(), TypeDesc::UINT8);
 }
 
-ImageRGB read_exr(const std::string& path) {
+ImageRGB read_exr(const std::string& path, const std::string& layer) {
     auto in = ImageInput::open(path);
     if (!in) throw std::runtime_error("cannot read \"" + path + "\": " + OIIO::geterror());
     const ImageSpec& spec = in->spec();
@@ -111,8 +118,8 @@ ImageRGB read_exr(const std::string& path) {
     int ch[3];
     const char* names[3] = {"R", "G", "B"};
     for (int c = 0; c < 3; ++c) {
-        ch[c] = spec.channelindex(names[c]);
-        if (ch[c] < 0) throw std::runtime_error("\"" + path + "\" has no channel " + names[c]);
+        ch[c] = spec.channelindex(layer + names[c]);
+        if (ch[c] < 0) throw std::runtime_error("\"" + path + "\" has no channel " + layer + names[c]);
     }
     img.rgb.resize(size_t(spec.width) * spec.height * 3);
     for (size_t px = 0; px < size_t(spec.width) * spec.height; ++px)

@@ -1,6 +1,6 @@
-// Image files, through OpenImageIO (the only file that includes it). Writes go to a temporary
-// file beside the target and are renamed over it only when complete, so a failed or
-// interrupted write never clobbers an existing image.
+// Image files, through OpenImageIO (with comparison_strip.cpp, the only files that include
+// it). Writes go to a temporary file beside the target and are renamed over it only when
+// complete, so a failed or interrupted write never clobbers an existing image.
 #pragma once
 #include <cstdint>
 #include <map>
@@ -30,6 +30,9 @@ struct RawChannel {
 void write_exr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
                const ImageMetadata& metadata, const std::vector<RawChannel>& raw = {});
 
+// Display values in [0, 1]: linear RGB scaled by 2^exposure, clamped and sRGB-encoded.
+std::vector<float> srgb_preview(const std::vector<float>& rgb, double exposure);
+
 // 8-bit sRGB PNG preview of linear RGB, scaled by 2^exposure and clamped.
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure);
 
@@ -38,8 +41,9 @@ struct ImageRGB {
     std::vector<float> rgb;  // interleaved
     ImageMetadata metadata;
 };
-// Reads R,G,B (looked up by name) and the string/int/float header attributes.
-ImageRGB read_exr(const std::string& path);
+// Reads R,G,B (looked up by name, after the prefix `layer`, e.g. "variance.") and the
+// string/int/float header attributes.
+ImageRGB read_exr(const std::string& path, const std::string& layer = "");
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 

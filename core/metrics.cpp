@@ -27,4 +27,22 @@ ImageMetrics compare_images(const std::vector<float>& x, const std::vector<float
     return m;
 }
 
+ReferenceNoise reference_noise(const std::vector<float>& r, const std::vector<float>& variance, double epsilon) {
+    if (r.size() != variance.size() || r.empty()) throw std::invalid_argument("variance and image differ in size");
+    ReferenceNoise n;
+    for (size_t i = 0; i < r.size(); ++i) {
+        n.mse += variance[i];
+        n.rel_mse += variance[i] / ((r[i] + epsilon) * (r[i] + epsilon));
+    }
+    n.mse /= double(r.size());
+    n.rel_mse /= double(r.size());
+    return n;
+}
+
+RGB channel_means(const std::vector<float>& rgb) {
+    RGB sum(0.0);
+    for (size_t i = 0; i < rgb.size(); ++i) sum[int(i % 3)] += rgb[i];
+    return rgb.empty() ? sum : sum * (3.0 / double(rgb.size()));
+}
+
 }  // namespace pivol

@@ -20,4 +20,17 @@ struct ImageMetrics {
 ImageMetrics compare_images(const std::vector<float>& image, const std::vector<float>& reference,
                             double epsilon = 0.01);
 
+// The error a noisy reference adds to every comparison with it: E[(x - r)^2] = (x - E r)^2 +
+// Var r, so an image measured against the reference cannot score below the mean variance of
+// the reference's pixel means (per metric). `variance` is the variance of each pixel's mean,
+// as pivol writes it (variance.R/G/B).
+struct ReferenceNoise {
+    double mse = 0.0;
+    double rel_mse = 0.0;
+};
+ReferenceNoise reference_noise(const std::vector<float>& reference, const std::vector<float>& variance,
+                               double epsilon = 0.01);
+
+RGB channel_means(const std::vector<float>& rgb);
+
 }  // namespace pivol

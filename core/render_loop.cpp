@@ -3,7 +3,9 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/parallel.h"
 #include "core/progress.h"
@@ -69,6 +71,12 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
         if (after_pass) after_pass(result);
         if (opt.time_budget > 0.0 && elapsed() >= opt.time_budget) break;
         if (result.passes > 1) pass_spp = std::min(2 * pass_spp, 64);
+        // A pass ends where the budget would: no bigger than the time left, at the pace of the
+        // pass just finished (so a slow scene does not overshoot by a whole 64-spp pass).
+        if (opt.time_budget > 0.0) {
+            const double per_spp = result.last_pass_seconds / n, left = opt.time_budget - elapsed();
+            pass_spp = int(std::clamp(std::ceil(left / std::max(per_spp, 1e-12)), 1.0, double(pass_spp)));
+        }
     }
     result.seconds = elapsed();
     return result;

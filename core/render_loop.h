@@ -2,7 +2,8 @@
 // sample's random numbers derived from (seed, pixel, sample), so the image is bit-identical
 // whatever the thread count. NaN, infinite and negative samples are counted and dropped.
 // With a time budget it renders progressively, in passes of 1, 1, 2, 4, ... 64 samples per
-// pixel over the whole image, and stops after the pass during which the budget ran out;
+// pixel over the whole image (a pass never planned to outlast the time left, at the pace of
+// the previous one), and stops after the pass during which the budget ran out;
 // samples are added in the same order as in one pass, so N samples rendered progressively
 // give the same image, bit for bit, as N samples rendered at once. A film that already holds
 // samples (a resumed render) continues each pixel from its own next sample index, so an

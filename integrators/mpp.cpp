@@ -34,7 +34,7 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
     const double min_step = 1e-9 * params.max_step;
     for (; exit.steps < params.max_steps; ++exit.steps) {
         const double ell = sigma_s_max * depth;
-        const double d_depth = std::max(params.dl, 0.05 * ell) / std::max(sigma_s_max, 1e-300);
+        const double d_depth = std::max(params.dl, params.dl_growth * ell) / std::max(sigma_s_max, 1e-300);
         const double rho0 = region_density(scene, region, x);
         double ds = std::clamp(d_depth / std::max(rho0, 1e-12), min_step, params.max_step);
         // Midpoint (RK2): direction and density half a step ahead.

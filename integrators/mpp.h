@@ -37,7 +37,8 @@ struct MppExit {
 };
 
 struct MppMarchParams {
-    double dl = 0.1;         // step in scattering optical depth (grows as 5 % of l beyond)
+    double dl = 0.1;         // step in scattering optical depth ...
+    double dl_growth = 0.05;  // ... or this fraction of the depth l reached, if larger
     double max_step = 1.0;   // longest step, scene units
     int max_steps = 100000;
 };

@@ -10,13 +10,18 @@ namespace pivol {
 PiWkbIntegrator::PiWkbIntegrator(JsonReader& p)
     : m_direct(p, /*environment_single_scattering=*/false),
       m_nw(p.integer("n_w", 3, 1, 16)),
-      m_dl(p.number("dl", 0.1, 1e-4, 10.0)),
-      m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6)) {}
+      m_dl(p.number("dl", 0.1, 1e-5, 10.0)),
+      m_dl_growth(p.number("dl_growth", 0.05, 0.0, 1.0)),
+      m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6)),
+      m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("uniform")) == "action"),
+      m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0) {}
 
 std::string PiWkbIntegrator::parameter_summary() const {
     std::ostringstream os;
-    os << m_direct.parameter_summary() << " n_w=" << m_nw << " dl=" << m_dl << " l_cap=" << m_l_cap
-       << " phase_ms=exact angular=table path=A";
+    os << m_direct.parameter_summary() << " n_w=" << m_nw << " dl=" << m_dl << " dl_growth=" << m_dl_growth
+       << " l_cap=" << m_l_cap << " weights=" << (m_action_weights ? "action" : "uniform");
+    if (m_alpha > 0.0) os << " alpha=" << m_alpha;
+    os << " phase_ms=exact angular=table path=A";
     return os.str();
 }
 
@@ -44,6 +49,7 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
     for (const MediumRegion& r : scene.regions) {
         MppMarchParams mp;
         mp.dl = m_dl;
+        mp.dl_growth = m_dl_growth;
         mp.max_step = glm::length(r.bounds.extent()) / 64.0;
         if (const GridMedium* g = scene.media[r.medium].grid()) {
             const Mat4& m = g->density->index_to_world();
@@ -90,6 +96,18 @@ std::vector<double> PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ra
     return out;
 }
 
+// W_i = 1/n_w, or exp(-A_i) normalised (PHYSICS.md 1.7); the smallest action is subtracted
+// first, so the weights stay finite for any A.
+std::vector<double> PiWkbIntegrator::path_weights(const std::vector<double>& action) const {
+    std::vector<double> W(action.size(), 1.0 / double(action.size()));
+    if (!m_action_weights) return W;
+    const double a_min = *std::min_element(action.begin(), action.end());
+    double sum = 0.0;
+    for (size_t i = 0; i < W.size(); ++i) sum += W[i] = std::exp(-(action[i] - a_min));
+    for (double& w : W) w /= sum;
+    return W;
+}
+
 RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
     const MediumRegion& region = m_scene->regions[seg.region];
     const Medium& medium = m_scene->media[region.medium];
@@ -106,10 +124,16 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
         for (int c = 0; c < 3; ++c) w[c] = std::exp(-unit.sigma_a[c] * depth) * -std::expm1(-unit.sigma_s[c] * depth);
         return w;
     };
+    // The paper's path weight exp(-A), A = tau_a + alpha theta^2 / l_tot (PHYSICS.md 1.2, 1.9),
+    // with alpha = 1/(4(1-g)) unless given; channel means of the absorption.
+    const double alpha = m_alpha > 0.0 ? m_alpha : 0.25 / (1.0 - medium.phase().mean_cosine());
+    const double sigma_a_mean = (unit.sigma_a.r + unit.sigma_a.g + unit.sigma_a.b) / 3.0;
     // One bundle of n_w paths turning towards `to_light`; light < 0: straight paths for the sky.
     auto bundle = [&](int light, const Vec3& to_light, bool collect_sky) {
         const MppDirection dir(ray.dir, to_light);
         const std::vector<double> totals = path_depths(x_in, ray, seg.region, to_light, sigma_s_max);
+        std::vector<RGB> path_msc, path_env;
+        std::vector<double> action;
         for (double total : totals) {
             RGB L_path;
             const MppExit exit = march_mpp(*m_scene, *m_accel, seg.region, x_in, dir, total, sigma_s_max, march,
@@ -124,8 +148,15 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
                 L_path += unit.sigma_s * (s.density * s.ds) * a.irradiance * T * w * C;
                 return true;
             });
-            L_msc += L_path / double(totals.size());
-            if (collect_sky && exit.left_region) L_env += w_of(exit.depth) / double(totals.size());
+            path_msc.push_back(L_path);
+            path_env.push_back(collect_sky && exit.left_region ? w_of(exit.depth) : RGB(0.0));
+            const double theta = dir.angle();
+            action.push_back(sigma_a_mean * std::min(exit.depth, total) + alpha * theta * theta / (sigma_s_max * total));
+        }
+        const std::vector<double> W = path_weights(action);
+        for (size_t i = 0; i < W.size(); ++i) {
+            L_msc += W[i] * path_msc[i];
+            L_env += W[i] * path_env[i];
         }
     };
     const bool sky = m_scene->environment.has_value();

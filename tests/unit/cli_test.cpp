@@ -6,8 +6,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/image_io.h"
+#include "core/json_reader.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -163,4 +166,48 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")), std::get<int>(first.metadata.at("samplesPerPixel")));
     EXPECT_GT(std::get<float>(second.metadata.at("renderTimeSeconds")),
               std::get<float>(first.metadata.at("renderTimeSeconds")) + 1.0f);
+}
+
+// `pivol compare` end to end on a tiny scene: every file of the report exists, the CSV parses,
+// each row's numbers are those `pivol diff` gives for its image, and a rerun reuses the
+// cached reference.
+TEST(Cli, CompareWritesACompleteReportConsistentWithDiff) {
+    const std::string dir = test::temp_path("compare"), scene = test::temp_path("compare.json");
+    fs::remove_all(dir);
+    test::write_text(scene, tiny_scene(test::temp_path("unused.exr")));
+    const std::string cmd = "compare " + scene + " --integrators direct,volpath --budgets 0.05,0.1 " +
+                            "--reference-budget 0.3 --out " + dir + " -q";
+    const RunResult first = run_pivol(cmd);
+    ASSERT_EQ(first.exit_code, 0) << first.output;
+    for (const char* file : {"report.md", "results.csv", "results.json", "strip.png", "error_vs_time.png"})
+        EXPECT_TRUE(fs::is_regular_file(dir + "/" + file)) << file;
+    std::string reference;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().rfind("reference_", 0) == 0) reference = e.path().string();
+    ASSERT_FALSE(reference.empty());
+
+    std::ifstream csv(dir + "/results.csv");
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line.substr(0, 30), "integrator,budget_s,render_s,p");
+    int rows = 0;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        for (std::string field; std::getline(ss, field, ',');) f.push_back(field);
+        ASSERT_EQ(f.size(), 17u) << line;
+        const RunResult diff = run_pivol("diff " + dir + "/" + f[16] + " " + reference + " --json");
+        ASSERT_EQ(diff.exit_code, 0) << diff.output;
+        const Json j = Json::parse(diff.output);
+        EXPECT_NEAR(std::stod(f[8]), j["rel_mse"].get<double>(), 1e-5 * j["rel_mse"].get<double>() + 1e-12) << line;
+        EXPECT_NEAR(std::stod(f[6]), j["mse"].get<double>(), 1e-5 * j["mse"].get<double>() + 1e-15) << line;
+        EXPECT_NEAR(std::stod(f[10]), j["mean_bias"][0].get<double>(), 1e-6) << line;
+        EXPECT_GE(std::stod(f[2]), std::stod(f[1]));  // taken after its budget had passed
+        ++rows;
+    }
+    EXPECT_EQ(rows, 4);
+
+    const auto written = fs::last_write_time(reference);
+    ASSERT_EQ(run_pivol(cmd).exit_code, 0);
+    EXPECT_EQ(fs::last_write_time(reference), written);  // reused, not rendered again
 }

@@ -135,3 +135,90 @@ TEST(PiWkb, RotatingSceneLightAndCameraTogetherLeavesTheImage) {
         for (int x = 0; x < a.width(); ++x)
             for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.mean(x, y)[c], b.mean(x, y)[c], 1e-6 + 1e-4 * a.mean(x, y)[c]);
 }
+
+namespace {
+
+// A wide slab of depth D (z from -D to 0) and one camera ray straight down through its middle.
+Json slab_scene(double D, double sigma_a, double sigma_s, const Json& phase, const Json& lights, const Json& integrator) {
+    Json medium = {{"name", "m"}, {"type", "homogeneous"}, {"sigma_a", sigma_a}, {"sigma_s", sigma_s}};
+    medium.update(phase);
+    return {{"version", 1},
+            {"camera", {{"type", "orthographic"}, {"eye", {0, 0, 5}}, {"look_at", {0, 0, 0}}, {"view_height", 1}}},
+            {"film", {{"width", 1}, {"height", 1}, {"spp", 1}, {"output", "u.exr"}}},
+            {"media", {medium}},
+            {"shapes", {{{"type", "box"}, {"min", {-1e3, -1e3, -D}}, {"max", {1e3, 1e3, 0}}, {"interior", "m"}}}},
+            {"lights", lights},
+            {"integrator", integrator}};
+}
+
+RGB radiance_down(const Json& scene) {
+    const PreparedScene r = prepare_scene(scene.dump());
+    SampleStream stream(0, 0, 0);
+    return r.integrator->radiance(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)}, stream);
+}
+
+const Json k_iso = {{"phase", "isotropic"}};
+
+}  // namespace
+
+// PHYSICS.md 6.1, with a uniform sky: under forward-only transport the slab passes L0 e^{-aD}
+// exactly. pi-wkb's sky term (straight paths along d_v, exiting at the back face with
+// l_b = bD) is L0 e^{-aD}(1 - e^{-bD}); with the unscattered L0 e^{-cD} the sum is exact, for
+// any n_w (W_i = 1/n_w) and any phase function (P_MS is normalised).
+TEST(PiWkb, ForwardOnlySlabUnderASkyIsExactAndInvariantUnderNw) {
+    const double D = 1.5, a = 0.3, b = 1.7, L0 = 0.8;
+    for (const Json& phase : {k_iso, Json{{"phase", "henyey_greenstein"}, {"g", 0.999}}})
+        for (int n_w : {1, 3, 7}) {
+            const Json lights = {{{"type", "environment"}, {"radiance", L0}}};
+            const RGB L = radiance_down(slab_scene(D, a, b, phase, lights, {{"type", "pi-wkb"}, {"n_w", n_w}}));
+            EXPECT_NEAR(L.g, L0 * std::exp(-a * D), 1e-6 * L0) << phase.dump() << " n_w " << n_w;
+        }
+}
+
+// PHYSICS.md 6.1 with a delta light along the view: the quasi-MPPs are straight, so
+// L_msc = b E T_L w C integrated along the ray is, for an isotropic phase function
+// (C = 1/(4 pi)), E/(4 pi) e^{-cD} (e^{bD} - 1 - bD): orders >= 2 of the forward sum, the
+// same for every n_w.
+TEST(PiWkb, ForwardOnlySlabUnderTheSunMatchesTheClosedFormForEveryNw) {
+    const double D = 1.5, a = 0.3, b = 1.7, c = a + b, E = 2.0;
+    const double expected = E * k_inv_4pi * std::exp(-c * D) * (std::exp(b * D) - 1.0 - b * D);
+    const Json lights = {{{"type", "directional"}, {"to_light", {0, 0, -1}}, {"irradiance", E}}};
+    const RGB direct = radiance_down(slab_scene(D, a, b, k_iso, lights, {{"type", "direct"}}));
+    for (int n_w : {1, 3, 7}) {
+        const Json pi = {{"type", "pi-wkb"}, {"n_w", n_w}, {"dl", 1e-4}, {"dl_growth", 0.0}};
+        const RGB L_msc = radiance_down(slab_scene(D, a, b, k_iso, lights, pi)) - direct;
+        EXPECT_NEAR(L_msc.g, expected, 1e-6 * expected) << "n_w " << n_w;
+    }
+}
+
+// PHYSICS.md 6.2: light perpendicular to the view (a ball of radius 0.5 seen through its
+// centre, lit from the side); as g -> 1 nothing is scattered into the view, so L_msc -> 0
+// (this fails if the angle of C were measured to the path's tangent).
+TEST(PiWkb, PerpendicularLightGivesNoMultipleScatteringAsGTendsToOne) {
+    const Json lights = {{{"type", "directional"}, {"to_light", {1, 0, 0}}, {"irradiance", 1.0}}};
+    double previous = k_infinity, isotropic = 0.0;
+    for (double g : {0.0, 0.9, 0.99, 0.999}) {
+        const Json phase = {{"phase", "henyey_greenstein"}, {"g", g}};
+        auto ball = [&](const std::string& integrator) {
+            Json j = slab_scene(1.0, 0.05, 1.0, phase, lights, {{"type", integrator}});
+            j["shapes"][0] = {{"type", "sphere"}, {"center", {0, 0, -0.5}}, {"radius", 0.5}, {"interior", "m"}};
+            return radiance_down(j);
+        };
+        const double L_msc = (ball("pi-wkb") - ball("direct")).g;
+        EXPECT_GE(L_msc, 0.0);
+        EXPECT_LT(L_msc, previous) << g;
+        previous = L_msc;
+        if (g == 0.0) isotropic = L_msc;
+    }
+    EXPECT_GT(isotropic, 0.0);
+    EXPECT_LT(previous, 1e-2 * isotropic);
+}
+
+// exp(-action) weights: identical straight paths (light along the view) have equal actions
+// up to absorption, so the forward-only closed form holds with them too.
+TEST(PiWkb, ActionWeightsSumToOne) {
+    const double D = 1.5, a = 0.3, b = 1.7, L0 = 0.8;
+    const Json lights = {{{"type", "environment"}, {"radiance", L0}}};
+    const RGB L = radiance_down(slab_scene(D, a, b, k_iso, lights, {{"type", "pi-wkb"}, {"n_w", 5}, {"weights", "action"}}));
+    EXPECT_NEAR(L.g, L0 * std::exp(-a * D), 1e-6 * L0);
+}

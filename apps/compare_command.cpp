@@ -1,0 +1,253 @@
+// `pivol compare SCENE.json`: the reference (given, or rendered once with volpath and cached
+// by the scene's content hash), then each integrator rendered progressively for the largest
+// budget, its image measured and saved as each budget passes.
+#include "apps/compare_command.h"
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "apps/compare_report.h"
+#include "apps/render_session.h"
+#include "core/comparison_strip.h"
+#include "core/film_state.h"
+#include "core/image_io.h"
+
+namespace pivol {
+
+namespace fs = std::filesystem;
+
+void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
+    CLI::App* cmd = app.add_subcommand("compare", "Error against time of several integrators on one scene, as a report");
+    cmd->add_option("scene", o.scene, "Scene file (JSON)")->required();
+    cmd->add_option("--integrators", o.integrators, "Integrators to compare")->delimiter(',');
+    cmd->add_option("--reference", o.reference,
+                    "Reference EXR, or 'auto': render it with volpath (cached in the output folder by scene hash)");
+    cmd->add_option("--reference-budget", o.reference_budget,
+                    "Seconds for an 'auto' reference (default: 16 times the largest budget)")
+        ->check(CLI::Range(1e-3, 1e7));
+    cmd->add_option("--budgets", o.budgets, "Time budgets in seconds")->delimiter(',')->check(CLI::Range(1e-3, 1e7));
+    cmd->add_option("--out", o.out, "Output folder (default out/compare/<scene name>)");
+    cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 65536));
+    cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 65536));
+    cmd->add_option("-t,--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+    cmd->add_option("--epsilon", o.epsilon, "Epsilon of relMSE = mean (x-r)^2/(r+eps)^2")->check(CLI::PositiveNumber);
+    cmd->add_option("--exposure", o.exposure,
+                    "Exposure of the strip's previews in stops, or 'auto': the reference's 99th percentile at white");
+    cmd->add_option("-D,--define", o.defines, "Override any scene value: json/pointer=value");
+    cmd->add_flag("-q,--quiet", o.quiet, "No progress output");
+}
+
+namespace {
+
+constexpr int k_max_spp = 1 << 24;
+
+std::vector<std::string> overrides_of(const CompareCommandOptions& o) {
+    std::vector<std::string> ov;
+    if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
+    if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
+    ov.insert(ov.end(), o.defines.begin(), o.defines.end());
+    return ov;
+}
+
+std::string budget_name(double seconds) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%gs", seconds);
+    return buf;
+}
+
+// Stops that put the 99th percentile of the reference's values at white (0 for a black image).
+double auto_exposure(const std::vector<float>& rgb) {
+    std::vector<float> lit;
+    for (float v : rgb)
+        if (v > 0.0f) lit.push_back(v);
+    if (lit.empty()) return 0.0;
+    const size_t k = size_t(0.99 * double(lit.size() - 1));
+    std::nth_element(lit.begin(), lit.begin() + k, lit.end());
+    return -std::log2(double(lit[k]));
+}
+
+double parse_exposure(const std::string& option) {
+    if (option == "auto") return 0.0;
+    try {
+        return std::stod(option);
+    } catch (const std::exception&) {
+        throw InputError("--exposure", "", "expects a number of stops or 'auto', not \"" + option + "\"");
+    }
+}
+
+struct Reference {
+    ImageRGB image;
+    ReferenceInfo info;
+};
+
+// A volpath render for `budget` seconds, cached as reference_<hash>_<budget>.exr.
+Reference auto_reference(const CompareCommandOptions& o, const std::string& folder, double budget) {
+    RenderSession session(o.scene, overrides_of(o), "volpath");
+    const std::string name = "reference_" + session.scene().content_hash + "_" + budget_name(budget) + ".exr";
+    const std::string path = folder + "/" + name;
+    if (!fs::exists(path)) {
+        if (!o.quiet) std::fprintf(stderr, "compare: rendering the reference (volpath, %g s) ...\n", budget);
+        session.prepare();
+        Film film(session.scene().film.width, session.scene().film.height);
+        RenderOptions ro;
+        ro.spp = k_max_spp;
+        ro.time_budget = budget;
+        ro.seed = session.scene().seed + 1;  // independent of the compared volpath's samples
+        ro.progress = !o.quiet;
+        const RenderResult r = session.render(ro, film);
+        write_film_exr(path, film,
+                       {{"pivol:integrator", std::string("volpath")}, {"pivol:sceneHash", session.scene().content_hash},
+                        {"samplesPerPixel", r.spp}, {"renderTimeSeconds", float(r.seconds)}},
+                       false);
+    } else if (!o.quiet) {
+        std::fprintf(stderr, "compare: reusing the cached reference %s\n", path.c_str());
+    }
+    Reference ref{read_exr(path), {name, "", RGB(0.0), std::nullopt}};
+    char desc[160];
+    std::snprintf(desc, sizeof desc, "volpath, %d spp in %.0f s (seed + 1, so independent of the volpath compared)",
+                  std::get<int>(ref.image.metadata.at("samplesPerPixel")),
+                  std::get<float>(ref.image.metadata.at("renderTimeSeconds")));
+    ref.info.description = desc;
+    return ref;
+}
+
+Reference load_reference(const CompareCommandOptions& o, const std::string& folder) {
+    const double budget = o.reference_budget > 0.0 ? o.reference_budget : 16.0 * o.budgets.back();
+    Reference ref;
+    if (o.reference == "auto") {
+        ref = auto_reference(o, folder, budget);
+    } else {
+        if (!fs::is_regular_file(o.reference)) throw InputError(o.reference, "", "the reference image does not exist");
+        try {
+            ref.image = read_exr(o.reference);
+        } catch (const std::exception& e) {
+            throw InputError(o.reference, "", e.what());
+        }
+        ref.info = {o.reference, "given on the command line", RGB(0.0), std::nullopt};
+    }
+    ref.info.mean = channel_means(ref.image.rgb);
+    const std::string path = o.reference == "auto" ? folder + "/" + ref.info.path : o.reference;
+    try {
+        ref.info.noise = reference_noise(ref.image.rgb, read_exr(path, "variance.").rgb);
+    } catch (const std::exception&) {  // no variance channels: noise unknown
+    }
+    return ref;
+}
+
+// One integrator: a progressive render for the largest budget; at the end of the first pass
+// past each budget, the image is measured and written as <integrator>_<budget>.exr.
+std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, const std::string& name,
+                                              const std::string& folder, const Reference& ref,
+                                              std::vector<float>& final_image) {
+    RenderSession session(o.scene, overrides_of(o), name);
+    const Scene& scene = session.scene();
+    if (scene.film.width != ref.image.width || scene.film.height != ref.image.height)
+        throw InputError(o.reference, "", "the reference is " + std::to_string(ref.image.width) + "x" +
+                                              std::to_string(ref.image.height) + ", the scene renders " +
+                                              std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height));
+    if (!o.quiet) std::fprintf(stderr, "compare: %s ...\n", name.c_str());
+    session.prepare();
+    Film film(scene.film.width, scene.film.height);
+    RenderOptions ro;
+    ro.spp = k_max_spp;
+    ro.time_budget = o.budgets.back();
+    ro.seed = scene.seed;
+    ro.progress = false;
+    std::vector<ComparisonRow> rows;
+    size_t next = 0;
+    const RenderResult result = session.render(ro, film, [&](const RenderResult& r) {
+        for (; next < o.budgets.size() && r.seconds >= o.budgets[next]; ++next) {
+            const std::vector<float> mean = film.mean_rgb();
+            ComparisonRow row{name, o.budgets[next], r.seconds, session.prepare_seconds(), r.spp,
+                              compare_images(mean, ref.image.rgb, o.epsilon), RGB(0.0),
+                              name + "_" + budget_name(o.budgets[next]) + ".exr"};
+            for (int c = 0; c < 3; ++c)
+                row.relative_bias[c] = ref.info.mean[c] > 0.0 ? row.metrics.mean_bias[c] / ref.info.mean[c] : 0.0;
+            write_film_exr(folder + "/" + row.image, film,
+                           {{"pivol:integrator", name}, {"pivol:parameters", session.integrator().parameter_summary()},
+                            {"samplesPerPixel", r.spp}, {"renderTimeSeconds", float(r.seconds)}},
+                           false);
+            rows.push_back(row);
+        }
+    });
+    (void)result;
+    final_image = film.mean_rgb();
+    return rows;
+}
+
+int compare(const CompareCommandOptions& o) {
+    CompareCommandOptions opt = o;
+    std::sort(opt.budgets.begin(), opt.budgets.end());
+    if (opt.budgets.empty()) throw InputError(o.scene, "", "--budgets is empty");
+    const double fixed_exposure = parse_exposure(opt.exposure);
+    const std::string folder = opt.out.empty() ? "out/compare/" + fs::path(o.scene).stem().string() : opt.out;
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec || !fs::is_directory(folder))
+        throw InputError(folder, "", "cannot create the output folder: " + ec.message());
+    std::optional<tbb::global_control> limit;
+    if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
+    for (const std::string& name : opt.integrators) RenderSession check(o.scene, overrides_of(opt), name);
+
+    const Reference ref = load_reference(opt, folder);
+    Comparison c;
+    c.scene_file = o.scene;
+    c.scene_hash = RenderSession(o.scene, overrides_of(opt), "volpath").scene().content_hash;
+    c.machine = describe_machine();
+    c.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    c.width = ref.image.width;
+    c.height = ref.image.height;
+    c.epsilon = opt.epsilon;
+    c.reference = ref.info;
+    std::vector<std::vector<float>> finals(opt.integrators.size());
+    for (size_t i = 0; i < opt.integrators.size(); ++i) {
+        std::vector<ComparisonRow> rows = compare_integrator(opt, opt.integrators[i], folder, ref, finals[i]);
+        c.rows.insert(c.rows.end(), rows.begin(), rows.end());
+    }
+
+    std::vector<StripPanel> panels;
+    for (size_t i = 0; i < opt.integrators.size(); ++i)
+        panels.push_back({opt.integrators[i] + ", " + budget_name(opt.budgets.back()), &finals[i]});
+    StripSettings strip;
+    strip.exposure = opt.exposure == "auto" ? auto_exposure(ref.image.rgb) : fixed_exposure;
+    char stops[32];
+    std::snprintf(stops, sizeof stops, "%+.2f", strip.exposure);
+    strip.epsilon = opt.epsilon;
+    c.strip = "strip.png";
+    c.strip_description = "Top: the reference and each integrator after " + budget_name(opt.budgets.back()) +
+                          " (sRGB previews, exposure " + stops + " stops). Bottom: each one's relative error "
+                          "|x - r| / (r + epsilon), mean of R, G, B, in false colour from 0 (black) to 1 or more "
+                          "(pale yellow).";
+    write_comparison_strip(folder + "/" + c.strip, c.width, c.height, ref.image.rgb, panels, strip);
+    write_results_csv(folder + "/results.csv", c);
+    write_results_json(folder + "/results.json", c);
+    std::string plot_note;
+    const bool plotted = plot_error_vs_time(folder, c, plot_note);
+    if (!plotted) std::fprintf(stderr, "pivol: warning: no plot: %s\n", plot_note.c_str());
+    write_report_markdown(folder + "/report.md", c, plotted, plot_note);
+    std::printf("wrote %s/report.md (results.csv, results.json, %s%s)\n", folder.c_str(),
+                plotted ? "error_vs_time.png, " : "", c.strip.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int run_compare_command(const CompareCommandOptions& o) {
+    try {
+        return compare(o);
+    } catch (const InputError& e) {
+        std::cerr << "pivol: error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "pivol: compare failed: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace pivol

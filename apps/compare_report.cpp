@@ -1,0 +1,160 @@
+// Writing the comparison's files.
+#include "apps/compare_report.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "core/json_reader.h"
+
+namespace pivol {
+
+namespace {
+
+std::ofstream open_or_throw(const std::string& path) {
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error("cannot write \"" + path + "\"");
+    return out;
+}
+
+std::string format(const char* fmt, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, fmt, v);
+    return buf;
+}
+
+std::vector<std::string> integrators_in_order(const Comparison& c) {
+    std::vector<std::string> names;
+    for (const ComparisonRow& r : c.rows)
+        if (names.empty() || names.back() != r.integrator) names.push_back(r.integrator);
+    return names;
+}
+
+}  // namespace
+
+void write_results_csv(const std::string& path, const Comparison& c) {
+    std::ofstream out = open_or_throw(path);
+    out << "integrator,budget_s,render_s,prepare_s,total_s,spp,mse,rmse,rel_mse,mae,bias_r,bias_g,bias_b,"
+           "rel_bias_r,rel_bias_g,rel_bias_b,image\n";
+    char line[512];
+    for (const ComparisonRow& r : c.rows) {
+        const ImageMetrics& m = r.metrics;
+        std::snprintf(line, sizeof line, "%s,%g,%.4f,%.4f,%.4f,%d,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.5f,%.5f,%.5f,%s\n",
+                      r.integrator.c_str(), r.budget, r.render_seconds, r.prepare_seconds,
+                      r.render_seconds + r.prepare_seconds, r.spp, m.mse, m.rmse, m.rel_mse, m.mae, m.mean_bias.r,
+                      m.mean_bias.g, m.mean_bias.b, r.relative_bias.r, r.relative_bias.g, r.relative_bias.b,
+                      r.image.c_str());
+        out << line;
+    }
+}
+
+void write_results_json(const std::string& path, const Comparison& c) {
+    auto rgb = [](const RGB& v) { return Json::array({v.r, v.g, v.b}); };
+    Json j = {{"scene", c.scene_file}, {"scene_hash", c.scene_hash}, {"machine", c.machine},
+              {"threads", c.threads}, {"width", c.width}, {"height", c.height}, {"epsilon", c.epsilon}};
+    j["reference"] = {{"image", c.reference.path}, {"description", c.reference.description},
+                      {"mean", rgb(c.reference.mean)}};
+    if (c.reference.noise)
+        j["reference"]["noise"] = {{"mse", c.reference.noise->mse}, {"rel_mse", c.reference.noise->rel_mse}};
+    j["rows"] = Json::array();
+    for (const ComparisonRow& r : c.rows)
+        j["rows"].push_back({{"integrator", r.integrator}, {"budget_s", r.budget}, {"render_s", r.render_seconds},
+                             {"prepare_s", r.prepare_seconds}, {"spp", r.spp}, {"mse", r.metrics.mse},
+                             {"rmse", r.metrics.rmse}, {"rel_mse", r.metrics.rel_mse}, {"mae", r.metrics.mae},
+                             {"mean_bias", rgb(r.metrics.mean_bias)}, {"relative_bias", rgb(r.relative_bias)},
+                             {"image", r.image}});
+    j["strip"] = c.strip;
+    open_or_throw(path) << j.dump(2) << "\n";
+}
+
+bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::string& why) {
+    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+        why = "gnuplot is not installed (Debian package gnuplot-nox; `make deps` installs it)";
+        return false;
+    }
+    {
+        std::ofstream gp = open_or_throw(folder + "/error_vs_time.gp");
+        gp << "# Written by pivol compare; run `gnuplot error_vs_time.gp` here to redraw.\n"
+              "set terminal pngcairo size 960,600 font 'DejaVu Sans,11'\n"
+              "set output 'error_vs_time.png'\n"
+              "set datafile separator ','\n"
+              "set logscale xy\nset grid\nset key outside right\n"
+              "set xlabel 'time to image: preparation + rendering (s)'\n"
+              "set ylabel 'relative MSE against the reference (epsilon "
+           << c.epsilon << ")'\n"
+           << "set title 'error against time: " << c.scene_file << "' noenhanced\n";
+        gp << "plot ";
+        bool first = true;
+        for (const std::string& name : integrators_in_order(c)) {
+            gp << (first ? "" : ", \\\n     ") << "'results.csv' skip 1 using (strcol(1) eq '" << name
+               << "' ? $5 : 1/0):9 with linespoints lw 2 pt 7 title '" << name << "'";
+            first = false;
+        }
+        if (c.reference.noise && c.reference.noise->rel_mse > 0.0)
+            gp << ", \\\n     " << format("%.6e", c.reference.noise->rel_mse)
+               << " with lines dt 2 lc 'gray40' title 'noise of the reference'";
+        gp << "\n";
+    }
+    const std::string cmd = "cd '" + folder + "' && gnuplot error_vs_time.gp 2>gnuplot.log";
+    if (std::system(cmd.c_str()) != 0) {
+        why = "gnuplot failed; see " + folder + "/gnuplot.log";
+        return false;
+    }
+    return true;
+}
+
+std::string describe_machine() {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    std::string line, model = "unknown CPU";
+    while (std::getline(cpuinfo, line))
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    return model + " (" + std::to_string(std::thread::hardware_concurrency()) + " hardware threads)";
+}
+
+void write_report_markdown(const std::string& path, const Comparison& c, bool have_plot, const std::string& plot_note) {
+    std::ofstream md = open_or_throw(path);
+    md << "# Integrator comparison: `" << c.scene_file << "`\n\n"
+       << "- Scene hash `" << c.scene_hash << "`, " << c.width << "x" << c.height << " pixels\n"
+       << "- Machine: " << c.machine << "; " << c.threads << " render thread(s)\n"
+       << "- Reference: `" << c.reference.path << "`, " << c.reference.description << "\n";
+    if (c.reference.noise)
+        md << "- Noise of the reference itself: relative MSE " << format("%.3g", c.reference.noise->rel_mse)
+           << ", MSE " << format("%.3g", c.reference.noise->mse)
+           << " (the mean variance of its pixel means). No image can measure below this against it: a curve that "
+              "flattens there has met the reference's noise, not a bias.\n";
+    else
+        md << "- The reference has no variance channels, so its own noise is unknown.\n";
+    md << "\n## Error against time\n\n";
+    if (have_plot)
+        md << "![relative MSE against time, log-log](error_vs_time.png)\n\n"
+              "Lower is better and further left is faster. An unbiased integrator's line falls with slope -1 "
+              "(error proportional to 1/time) until it meets the reference's noise; a biased one levels off at its "
+              "bias, however long it runs. Where two lines cross, the one below is the better choice for that "
+              "time.\n\n";
+    else
+        md << "No plot: " << plot_note << ".\n\n";
+    md << "## Results\n\n"
+          "Relative bias is the mean of (image - reference) over the mean of the reference, per channel: "
+          "systematic darkening shows as a negative number.\n\n"
+          "| integrator | budget (s) | time (s) | spp | RMSE | relative MSE | relative bias R, G, B | image |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const ComparisonRow& r : c.rows)
+        md << "| " << r.integrator << " | " << format("%g", r.budget) << " | "
+           << format("%.2f", r.render_seconds + r.prepare_seconds) << " | " << r.spp << " | "
+           << format("%.3g", r.metrics.rmse) << " | " << format("%.3g", r.metrics.rel_mse) << " | "
+           << format("%+.1f %%", 100 * r.relative_bias.r) << ", " << format("%+.1f %%", 100 * r.relative_bias.g)
+           << ", " << format("%+.1f %%", 100 * r.relative_bias.b) << " | `" << r.image << "` |\n";
+    md << "\nTime is preparation (BVH, light caches, tables) plus rendering until the image was taken; renders "
+          "are progressive, so one run per integrator gives every budget.\n\n"
+          "## Images at equal time\n\n"
+       << c.strip_description << "\n\n![images and relative-error maps](" << c.strip << ")\n\n"
+       << "Every number here is in `results.csv` and `results.json`; `pivol diff IMAGE REFERENCE` recomputes "
+          "any row.\n";
+}
+
+}  // namespace pivol
