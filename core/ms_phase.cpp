@@ -1,8 +1,12 @@
 // Multiply-scattered phase function (paper eq. 12 and the exact Poisson-HG mixture).
 #include "core/ms_phase.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "core/parallel.h"
+#include "core/sampling.h"
 
 namespace pivol {
 
@@ -96,19 +100,95 @@ double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double e
     return sum;
 }
 
-MsAngularTable::MsAngularTable(const PhaseFunction& single) {
+double MultipleScatteringPhase::mean_cosine(double ell) const {
+    if (m_isotropic) return 0.0;
+    if (m_mode == MsPhaseMode::exact && !m_gaussian) return ms_mean_cosine_exact(m_g, ell);
+    // 2 pi int P_MS cos sin dtheta on theta = pi x^3, as the normalisation is computed.
+    const int n = 4000;
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+        const double x = (j + 0.5) / n;
+        const double theta = k_pi * x * x * x, dtheta = 3.0 * k_pi * x * x / n;
+        sum += eval_stretched(theta, ell) * std::cos(theta) * std::sin(theta) * dtheta;
+    }
+    return std::clamp(2.0 * k_pi * sum, -0.999999, 0.999999);
+}
+
+std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) const {
+    if (m_isotropic || (m_mode == MsPhaseMode::exact && !m_gaussian && ell * (1.0 - m_g) > 40.0))
+        return [](double) { return k_inv_4pi; };
+    if (m_mode == MsPhaseMode::paper || m_gaussian) {
+        const double inv_k = 1.0 / std::sqrt(expected_events_given_one(ell)), inv_norm = 1.0 / normalisation(ell);
+        return [this, inv_k, inv_norm](double c) {
+            return single_at_angle(std::acos(std::clamp(c, -1.0, 1.0)) * inv_k) * inv_norm;
+        };
+    }
+    struct Term {
+        double weight, g;
+    };
+    std::vector<Term> terms;
+    double isotropic = 0.0;
+    const double log_ell = std::log(std::max(ell, 1e-300)), norm = log1mexp(std::max(ell, 1e-300));
+    const int n_lo = std::max(1, int(ell - 8.0 * std::sqrt(ell))), n_hi = int(ell + 8.0 * std::sqrt(ell)) + 10;
+    for (int n = n_lo; n <= n_hi; ++n) {
+        const double w = std::exp(n * log_ell - ell - std::lgamma(n + 1.0) - norm), g_n = std::pow(m_g, n);
+        if (w < 1e-12) continue;
+        if (std::abs(g_n) < 1e-7) isotropic += w;
+        else terms.push_back({w, g_n});
+    }
+    return [terms, isotropic](double c) {
+        double sum = isotropic * k_inv_4pi;
+        for (const Term& t : terms) sum += t.weight * hg_value(t.g, c);
+        return sum;
+    };
+}
+
+double ms_convolution_by_directions(const std::function<double(double)>& p_ms, double ms_mean_cosine,
+                                    const PhaseFunction& single, double cos_gamma, int n) {
+    const Vec3 a(0.0, 0.0, 1.0);
+    const double sin_gamma = std::sqrt(std::max(0.0, 1.0 - cos_gamma * cos_gamma));
+    const Vec3 b(sin_gamma, 0.0, cos_gamma);
+    const HenyeyGreensteinPhase around_a{ms_mean_cosine};
+    const HenyeyGreensteinPhase around_b{single.mean_cosine()};
+    // The three techniques' densities at d, each with n directions (balance heuristic).
+    auto mis_density = [&](const Vec3& d) {
+        return n * (around_b.eval(b, d) + around_a.eval(a, d) + k_inv_4pi);
+    };
+    auto integrand = [&](const Vec3& d) { return p_ms(glm::dot(d, a)) * single.eval(b, d); };
+    // Stratified deterministic points (i + 1/2)/n on [0,1)^2, along a rank-1 lattice
+    // (Fibonacci: the second coordinate steps by the golden ratio).
+    constexpr double golden = 0.6180339887498949;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const Vec2 u((i + 0.5) / n, std::fmod((i + 0.5) * golden, 1.0));
+        for (const Vec3& d : {around_b.sample(b, u).dir, around_a.sample(a, u).dir, sample_uniform_sphere(u)})
+            sum += integrand(d) / mis_density(d);
+    }
+    return sum;
+}
+
+MsAngularTable::MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mode, MsAngularMode angular) {
     if (std::holds_alternative<IsotropicPhase>(single.kind())) return;
     const auto* hg = std::get_if<HenyeyGreensteinPhase>(&single.kind());
     if (!hg) throw std::invalid_argument("the zonal convolution table supports isotropic and Henyey-Greenstein phase functions");
     m_g = hg->g;
+    const bool closed_form = phase_mode == MsPhaseMode::exact && angular == MsAngularMode::table;
+    const MultipleScatteringPhase ms(single, phase_mode);
+    const int n = angular == MsAngularMode::table ? 512 : 96;
     m_values.resize(size_t(k_gamma_entries) * k_ell_entries);
-    for (int j = 0; j < k_ell_entries; ++j) {
+    parallel_for_index(0, k_ell_entries, [&](int j) {
         const double ell = std::exp(k_table_log_min + (k_table_log_max - k_table_log_min) * j / (k_ell_entries - 1));
+        const bool diffused = ell * (1.0 - m_g) > 40.0;  // eval() answers 1/(4 pi) there
+        const std::function<double(double)> p_ms = closed_form || diffused ? nullptr : ms.at_depth(ell);
+        const double mean_cosine = closed_form || diffused ? 0.0 : ms.mean_cosine(ell);
         for (int i = 0; i < k_gamma_entries; ++i) {
-            const double x = double(i) / (k_gamma_entries - 1), gamma = k_pi * x * x;
-            m_values[size_t(j) * k_gamma_entries + i] = poisson_hg_mixture(m_g, 1, std::cos(gamma), ell);
+            const double x = double(i) / (k_gamma_entries - 1), cos_gamma = std::cos(k_pi * x * x);
+            m_values[size_t(j) * k_gamma_entries + i] =
+                float(diffused      ? k_inv_4pi
+                      : closed_form ? poisson_hg_mixture(m_g, 1, cos_gamma, ell)
+                                    : ms_convolution_by_directions(p_ms, mean_cosine, single, cos_gamma, n));
         }
-    }
+    });
 }
 
 double MsAngularTable::eval(double cos_gamma, double ell) const {

@@ -9,6 +9,7 @@
 // so both modes evaluate it that way; for the isotropic one P_MS = 1/(4 pi).
 // theta is the total deflection between the two propagation directions, in [0, pi].
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "core/phase.h"
@@ -27,28 +28,19 @@ double ms_mean_cosine_exact(double g, double ell);
 // sum_{n>=1} Pois(n | n>=1; l) HG(cos theta; g^(n + extra_orders)).
 double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell);
 
-// The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of PHYSICS.md
-// 1.7 (cos gamma = w_L . d_v), for the exact mixture: closed form sum Pois(n|n>=1) HG(g^(n+1)),
-// tabulated on gamma = pi x^2 (dense where the lobe is narrow) and log l in [1e-4, 1e4]
-// (bilinear). Isotropic: 1/(4 pi). Throws std::invalid_argument for other phase functions.
-class MsAngularTable {
-public:
-    explicit MsAngularTable(const PhaseFunction& single);
-    double eval(double cos_gamma, double ell) const;
-
-private:
-    static constexpr int k_gamma_entries = 257, k_ell_entries = 161;
-    static constexpr double k_table_log_min = -9.210340371976184, k_table_log_max = 9.210340371976184;
-    double m_g = 0.0;
-    std::vector<float> m_values;
-};
-
 class MultipleScatteringPhase {
 public:
     MultipleScatteringPhase(const PhaseFunction& single, MsPhaseMode mode);
     // P_MS at total deflection cos(theta) after scattering optical depth l (normalised).
     double eval(double cos_theta, double ell) const;
     MsPhaseMode mode() const { return m_mode; }
+    // Mean cosine of P_MS(.; l): closed form for the exact mixture, numeric for eq. 12.
+    double mean_cosine(double ell) const;
+    // P_MS(cos theta; l) at one fixed l, with what depends only on l (the normalisation, the
+    // Poisson weights, trimmed below 1e-12 and lumped into the isotropic term once g^n < 1e-7)
+    // computed once: for evaluating many directions at the same depth.
+    std::function<double(double)> at_depth(double ell) const;
+    const PhaseFunction& single() const { return m_single; }
 
 private:
     double eval_stretched(double theta, double ell) const;  // eq. 12 with the tabulated N
@@ -60,6 +52,40 @@ private:
     double m_g = 0.0;
     bool m_isotropic = false, m_gaussian = false;
     std::vector<double> m_log_norm;  // log N(l) on a uniform grid in log l
+};
+
+// How C(cos gamma; l) is obtained (pi-wkb's `angular` parameter):
+//  - table: the closed form sum Pois(n|n>=1) HG(g^(n+1)) for the exact mixture; for eq. 12 a
+//    dense numeric zonal convolution (the direction quadrature below, 512 per technique);
+//  - sampled: the paper's "fixed number of directions ... more densely close to the viewing and
+//    lighting directions" (Sec. 5.1): 96 per technique. C depends only on (cos gamma, l), so it
+//    is evaluated once per node of the same table rather than again at every path step.
+enum class MsAngularMode { table, sampled };
+
+// C(cos gamma; l) = int P_MS(d . a; l) P(d . b) dd with a . b = cos gamma, by a deterministic
+// direction set: n directions distributed like P around b, n like an HG lobe with P_MS's mean
+// cosine around a, and n on a Fibonacci sphere, combined with the balance heuristic (MIS), so
+// that narrow lobes at either end are resolved and the result is noise-free.
+// `p_ms` is P_MS at the depth in question (MultipleScatteringPhase::at_depth), `ms_mean_cosine`
+// its mean cosine.
+double ms_convolution_by_directions(const std::function<double(double)>& p_ms, double ms_mean_cosine,
+                                    const PhaseFunction& single, double cos_gamma, int n);
+
+// The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of PHYSICS.md
+// 1.7 (cos gamma = w_L . d_v), tabulated on gamma = pi x^2 (dense where the lobe is narrow) and
+// log l in [1e-4, 1e4] (bilinear), filled as `angular` says. Isotropic: 1/(4 pi). Throws
+// std::invalid_argument for the Gaussian phase function.
+class MsAngularTable {
+public:
+    MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mode = MsPhaseMode::exact,
+                   MsAngularMode angular = MsAngularMode::table);
+    double eval(double cos_gamma, double ell) const;
+
+private:
+    static constexpr int k_gamma_entries = 257, k_ell_entries = 161;
+    static constexpr double k_table_log_min = -9.210340371976184, k_table_log_max = 9.210340371976184;
+    double m_g = 0.0;
+    std::vector<float> m_values;
 };
 
 }  // namespace pivol

@@ -14,14 +14,19 @@ PiWkbIntegrator::PiWkbIntegrator(JsonReader& p)
       m_dl_growth(p.number("dl_growth", 0.05, 0.0, 1.0)),
       m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6)),
       m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("uniform")) == "action"),
-      m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0) {}
+      m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0),
+      m_phase_mode(p.choice("phase_ms", {"exact", "paper"}, std::string("exact")) == "paper" ? MsPhaseMode::paper
+                                                                                           : MsPhaseMode::exact),
+      m_angular(p.choice("angular", {"table", "sampled"}, std::string("table")) == "sampled" ? MsAngularMode::sampled
+                                                                                           : MsAngularMode::table) {}
 
 std::string PiWkbIntegrator::parameter_summary() const {
     std::ostringstream os;
     os << m_direct.parameter_summary() << " n_w=" << m_nw << " dl=" << m_dl << " dl_growth=" << m_dl_growth
        << " l_cap=" << m_l_cap << " weights=" << (m_action_weights ? "action" : "uniform");
     if (m_alpha > 0.0) os << " alpha=" << m_alpha;
-    os << " phase_ms=exact angular=table path=A";
+    os << " phase_ms=" << (m_phase_mode == MsPhaseMode::paper ? "paper" : "exact")
+       << " angular=" << (m_angular == MsAngularMode::sampled ? "sampled" : "table") << " path=A";
     return os.str();
 }
 
@@ -38,7 +43,7 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
             continue;
         }
         try {
-            m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase()));
+            m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
             bytes += 257 * 161 * sizeof(float);
         } catch (const std::invalid_argument&) {
             throw InputError(scene.file, "/media/" + std::to_string(i) + "/phase",
@@ -58,7 +63,10 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
         m_march.push_back(mp);
     }
     if (!m_tables.empty())
-        log.add("MS tables", "zonal convolution C(cos, l), " + std::to_string(m_tables.size()) + " medium(s)",
+        log.add("MS tables",
+                std::string("zonal convolution C(cos, l), ") +
+                    (m_phase_mode == MsPhaseMode::exact && m_angular == MsAngularMode::table ? "closed form" : "directions") +
+                    ", " + std::to_string(m_tables.size()) + " medium(s)",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
 

@@ -9,15 +9,14 @@
 //                (6 axes, 8 diagonals, d_v and w_L: quantiles from min to max), averaged with
 //                W_i = 1/n_w (or normalised exp(-A_i)); along each, ds b(x) E T_L(x) w C(w_L . d_v; l) with
 //                w = exp(-tau_a)(1 - e^{-l}) (never exp(+l)) and C the zonal convolution of
-//                the exact Poisson-HG mixture with the phase function (ms_phase.h);
+//                P_MS (exact Poisson-HG mixture, or eq. 12) with the phase function (ms_phase.h);
 //   L_env (eqs. 20-21, PHYSICS.md 1.8): uniform sky entering where each path of the first
 //                light's bundle (straight paths along d_v if there is no delta light) leaves
 //                the medium, weighted by w_b.
 // Deterministic per camera ray: spp only antialiases (and averages the direct part's
 // samples). Chromatic media with sigma = sigma0 * density build each path once and carry
 // l and tau per channel. Biased by construction (an approximation); measured against volpath
-// in the README. Not yet: the literal eq. 12 ("paper") angular mode, the sampled-direction
-// angular integral, reading B, Gaussian phase functions.
+// in the README. Not yet: reading B, Gaussian phase functions.
 //
 // | parameter | type   | default | meaning                                              |
 // |-----------|--------|---------|------------------------------------------------------|
@@ -27,6 +26,8 @@
 // | l_cap     | number | 1e4     | largest total scattering depth of a path              |
 // | weights   | string | uniform | W_i: "uniform" (1/n_w) or "action" (exp(-A_i), summed to 1) |
 // | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha theta^2/l_tot |
+// | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  |
+// | angular   | string | table   | C: "table" (closed form / dense quadrature) or "sampled" (the paper's direction set) |
 // | and every parameter of `direct` except env_samples                                  |
 #pragma once
 #include <vector>
@@ -56,6 +57,8 @@ private:
     double m_dl, m_dl_growth, m_l_cap;
     bool m_action_weights;
     double m_alpha;  // 0: 1/(4(1-g)) of the medium
+    MsPhaseMode m_phase_mode;
+    MsAngularMode m_angular;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
     std::vector<std::unique_ptr<MsAngularTable>> m_tables;  // per medium; null if it does not scatter

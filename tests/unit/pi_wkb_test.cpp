@@ -119,6 +119,36 @@ TEST(PiWkb, AngularTableMatchesClosedForm) {
     EXPECT_DOUBLE_EQ(MsAngularTable(PhaseFunction(IsotropicPhase{})).eval(0.3, 5.0), k_inv_4pi);
 }
 
+// The paper's direction set (angular = sampled) and the closed form agree for the exact
+// mixture; for eq. 12 the sampled set agrees with the dense numeric convolution. Compared
+// where C matters: relative to C's value at the same l in the forward direction.
+TEST(PiWkb, SampledDirectionsAgreeWithTheTable) {
+    for (const double g : {0.5, 0.95})
+        for (const MsPhaseMode mode : {MsPhaseMode::exact, MsPhaseMode::paper}) {
+            const PhaseFunction hg(HenyeyGreensteinPhase{g});
+            const MsAngularTable table(hg, mode, MsAngularMode::table), sampled(hg, mode, MsAngularMode::sampled);
+            for (double ell : {1e-3, 0.3, 2.0, 20.0, 300.0}) {
+                const double scale = table.eval(1.0, ell);
+                for (double c : {-0.9, 0.0, 0.5, 0.9, 0.99, 1.0})
+                    EXPECT_NEAR(sampled.eval(c, ell), table.eval(c, ell), 0.03 * scale)
+                        << "g " << g << (mode == MsPhaseMode::paper ? " paper" : " exact") << " l " << ell << " cos " << c;
+            }
+        }
+}
+
+// The numeric convolution of the exact mixture reproduces its closed form (the quadrature
+// itself is right, so the paper mode's table can be trusted).
+TEST(PiWkb, NumericConvolutionMatchesTheClosedForm) {
+    const MultipleScatteringPhase ms(PhaseFunction(HenyeyGreensteinPhase{0.85}), MsPhaseMode::exact);
+    for (double ell : {1e-3, 0.3, 2.0, 20.0})
+        for (double c : {-0.5, 0.5, 0.95, 1.0}) {
+            const double exact = poisson_hg_mixture(0.85, 1, c, ell);
+            EXPECT_NEAR(ms_convolution_by_directions(ms.at_depth(ell), ms.mean_cosine(ell), ms.single(), c, 1024), exact,
+                        0.01 * poisson_hg_mixture(0.85, 1, 1.0, ell))
+                << ell << " " << c;
+        }
+}
+
 TEST(PiWkb, RotatingSceneLightAndCameraTogetherLeavesTheImage) {
     const Json base = pi_scene(0.95, 3.0, 1.0);
     const Mat4 rot = glm::rotate(Mat4(1.0), 0.7, glm::normalize(Vec3(0.3, -1.0, 0.4)));
