@@ -16,6 +16,38 @@ bool clip_to_grid(const GridMedium& g, const Ray& ray, double& t0, double& t1, V
     t1 = std::min(t1, b1);
     return t0 < t1;
 }
+
+// The density integral along o + t d (index space) over [t0, t1], exactly: trilinear
+// interpolation is a cubic in t inside each cell, so Simpson's rule on every piece between two
+// cell faces (found by a 3-D DDA) is exact. Exact also means monotone in t1, as an optical depth
+// must be (a fixed-step rule is not: its error changes with the step).
+double integrate_density(const DensityGrid& grid, const Vec3& o, const Vec3& d, double t0, double t1) {
+    double t_next[3], t_step[3];
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) {
+            t_next[a] = t_step[a] = k_infinity;
+            continue;
+        }
+        const double x = o[a] + t0 * d[a];
+        const double face = d[a] > 0.0 ? std::floor(x) + 1.0 : std::ceil(x) - 1.0;
+        t_next[a] = (face - o[a]) / d[a];
+        t_step[a] = 1.0 / std::abs(d[a]);
+    }
+    double sum = 0.0, ta = t0, fa = grid.lookup_index(o + t0 * d);
+    const glm::ivec3 dims = grid.dims();
+    for (int pieces = 0; ta < t1 && pieces <= 3 * (dims.x + dims.y + dims.z) + 3; ++pieces) {
+        const int a = t_next[0] < t_next[1] ? (t_next[0] < t_next[2] ? 0 : 2) : (t_next[1] < t_next[2] ? 1 : 2);
+        const double tb = std::min(t_next[a], t1);
+        if (tb > ta) {
+            const double fb = grid.lookup_index(o + tb * d);
+            sum += (tb - ta) / 6.0 * (fa + 4.0 * grid.lookup_index(o + (0.5 * (ta + tb)) * d) + fb);
+            fa = fb;
+            ta = tb;
+        }
+        if (tb == t_next[a]) t_next[a] += t_step[a];
+    }
+    return sum;
+}
 }  // namespace
 
 RGB optical_depth(const Medium& medium, const Ray& ray, double t0, double t1) {
@@ -24,17 +56,7 @@ RGB optical_depth(const Medium& medium, const Ray& ray, double t0, double t1) {
     const GridMedium& g = *medium.grid();
     Vec3 o, d;
     if (!clip_to_grid(g, ray, t0, t1, o, d)) return RGB(0.0);
-    const double half_voxel_t = 0.5 / std::max(max_abs_component(d), 1e-300);
-    const int steps = std::max(1, int(std::min(1e7, std::ceil((t1 - t0) / half_voxel_t))));
-    const double h = (t1 - t0) / steps;
-    // Composite Simpson: ends weighted 1, midpoints 4, interior ends 2.
-    double sum = g.density->lookup_index(o + t0 * d) + g.density->lookup_index(o + t1 * d);
-    for (int i = 0; i < steps; ++i) {
-        const double ta = t0 + i * h;
-        sum += 4.0 * g.density->lookup_index(o + (ta + 0.5 * h) * d);
-        if (i > 0) sum += 2.0 * g.density->lookup_index(o + ta * d);
-    }
-    const double density_integral = std::max(0.0, sum * h / 6.0);
+    const double density_integral = std::max(0.0, integrate_density(*g.density, o, d, t0, t1));
     return g.sigma_per_density.sigma_t() * density_integral;
 }
 

@@ -10,8 +10,8 @@ namespace pivol {
 enum class TransmittanceMethod { quadrature, ratio_tracking };
 
 // Optical depth tau = integral of sigma_t over [t0, t1] of the ray. Exact for homogeneous
-// media; for grids composite Simpson with steps of at most half a voxel (the trilinear
-// density is a cubic along a line inside each cell, so the error is small and smooth).
+// media and, to rounding, for grids: Simpson's rule between consecutive cell faces integrates
+// the trilinear density (a cubic along a line inside each cell) exactly.
 RGB optical_depth(const Medium& medium, const Ray& ray, double t0, double t1);
 
 // Unbiased estimate of exp(-tau) by ratio tracking; exact for homogeneous media.
