@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "apps/compare_report.h"
+#include "apps/command_errors.h"
 #include "apps/render_session.h"
 #include "core/comparison_strip.h"
 #include "core/film_state.h"
@@ -239,15 +240,7 @@ int compare(const CompareCommandOptions& o) {
 }  // namespace
 
 int run_compare_command(const CompareCommandOptions& o) {
-    try {
-        return compare(o);
-    } catch (const InputError& e) {
-        std::cerr << "pivol: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "pivol: compare failed: " << e.what() << "\n";
-        return 1;
-    }
+    return run_reporting_errors("compare", [&] { return compare(o); });
 }
 
 }  // namespace pivol

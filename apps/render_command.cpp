@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "apps/command_errors.h"
 #include "apps/render_session.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
@@ -210,15 +211,7 @@ int render(const RenderCommandOptions& o) {
 }  // namespace
 
 int run_render_command(const RenderCommandOptions& o) {
-    try {
-        return render(o);
-    } catch (const InputError& e) {
-        std::cerr << "pivol: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "pivol: render failed: " << e.what() << "\n";
-        return 1;
-    }
+    return run_reporting_errors("render", [&] { return render(o); });
 }
 
 }  // namespace pivol
