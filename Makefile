@@ -65,6 +65,7 @@ bench: build
 	@$(BUILD_DIR)/bin/pivol_bench
 	@tools/bench_render.py
 	@tools/bench_volpath.py
+	@tools/bench_pi_wkb.py
 
 clean:
 	rm -rf $(BUILD_DIR) out
