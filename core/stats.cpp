@@ -8,20 +8,30 @@
 namespace pivol {
 
 namespace {
-std::mutex g_mutex;
-std::vector<RenderCounters*> g_live;
-RenderCounters g_retired;
+// Never destroyed: worker threads (oneTBB's, OpenVDB's) may exit after main() has returned and
+// static destructors have run, and their counters still unregister here (found by ASan).
+struct Registry {
+    std::mutex mutex;
+    std::vector<RenderCounters*> live;
+    RenderCounters retired;
+};
+Registry& registry() {
+    static Registry* r = new Registry;
+    return *r;
+}
 
 struct Registration {
     RenderCounters counters;
     Registration() {
-        std::lock_guard lock(g_mutex);
-        g_live.push_back(&counters);
+        Registry& r = registry();
+        std::lock_guard lock(r.mutex);
+        r.live.push_back(&counters);
     }
     ~Registration() {
-        std::lock_guard lock(g_mutex);
-        g_retired += counters;
-        g_live.erase(std::remove(g_live.begin(), g_live.end(), &counters), g_live.end());
+        Registry& r = registry();
+        std::lock_guard lock(r.mutex);
+        r.retired += counters;
+        r.live.erase(std::remove(r.live.begin(), r.live.end(), &counters), r.live.end());
     }
 };
 }  // namespace
@@ -32,16 +42,18 @@ RenderCounters& thread_counters() {
 }
 
 RenderCounters total_counters() {
-    std::lock_guard lock(g_mutex);
-    RenderCounters sum = g_retired;
-    for (const RenderCounters* c : g_live) sum += *c;
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    RenderCounters sum = r.retired;
+    for (const RenderCounters* c : r.live) sum += *c;
     return sum;
 }
 
 void reset_counters() {
-    std::lock_guard lock(g_mutex);
-    g_retired = {};
-    for (RenderCounters* c : g_live) *c = {};
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    r.retired = {};
+    for (RenderCounters* c : r.live) *c = {};
 }
 
 }  // namespace pivol
