@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""pi-wkb accuracy and speed against volpath (issue 4): for milk_sphere and cloud_vdb, runs
+"""pi-wkb accuracy and speed against volpath (issue 4): for cloud_vdb, cloud_sky and milk_sphere, runs
 `pivol compare` (volpath reference of --reference-budget seconds, cached by scene hash; every
 integrator at 1..32 s), then renders pi-wkb at the paper's 9 spp in each phase_ms mode and
 measures it against the same reference. Appends both tables to BENCHMARKS.md.
@@ -16,7 +16,7 @@ import subprocess
 import time
 
 PIVOL = "build/bin/pivol"
-SCENES = ["cloud_vdb", "milk_sphere"]
+SCENES = ["cloud_vdb", "cloud_sky", "milk_sphere"]
 
 
 def diff(image, reference):

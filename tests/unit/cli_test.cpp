@@ -210,4 +210,10 @@ TEST(Cli, CompareWritesACompleteReportConsistentWithDiff) {
     const auto written = fs::last_write_time(reference);
     ASSERT_EQ(run_pivol(cmd).exit_code, 0);
     EXPECT_EQ(fs::last_write_time(reference), written);  // reused, not rendered again
+
+    // Bad input: an unknown integrator, a missing reference.
+    const RunResult unknown = run_pivol("compare " + scene + " --integrators direct,nope --out " + dir);
+    EXPECT_EQ(unknown.exit_code, 2);
+    EXPECT_NE(unknown.output.find("unknown integrator \"nope\""), std::string::npos) << unknown.output;
+    EXPECT_EQ(run_pivol("compare " + scene + " --reference " + dir + "/missing.exr --out " + dir).exit_code, 2);
 }
