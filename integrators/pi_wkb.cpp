@@ -13,7 +13,7 @@ PiWkbIntegrator::PiWkbIntegrator(JsonReader& p)
       m_dl(p.number("dl", 0.1, 1e-5, 10.0)),
       m_dl_growth(p.number("dl_growth", 0.05, 0.0, 1.0)),
       m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6)),
-      m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("uniform")) == "action"),
+      m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("action")) == "action"),
       m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0),
       m_phase_mode(p.choice("phase_ms", {"exact", "paper"}, std::string("exact")) == "paper" ? MsPhaseMode::paper
                                                                                            : MsPhaseMode::exact),

@@ -24,7 +24,7 @@
 // | dl        | number | 0.1     | MPP step in scattering optical depth ...              |
 // | dl_growth | number | 0.05    | ... or this fraction of the depth l reached, if larger |
 // | l_cap     | number | 1e4     | largest total scattering depth of a path              |
-// | weights   | string | uniform | W_i: "uniform" (1/n_w) or "action" (exp(-A_i), summed to 1) |
+// | weights   | string | action  | W_i: "action" (exp(-A_i), summed to 1; measured best) or "uniform" (1/n_w) |
 // | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha theta^2/l_tot |
 // | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  |
 // | angular   | string | table   | C: "table" (closed form / dense quadrature) or "sampled" (the paper's direction set) |

@@ -48,10 +48,10 @@ def main():
              f"Command: `tools/bench_pi_wkb.py --reference-budget {args.reference_budget:g}`: `pivol compare "
              f"scenes/<scene>.json --reference-budget {args.reference_budget:g}` (512x384, 2 threads, budgets 1..32 s; "
              "full reports in out/compare/<scene>/report.md), then `pivol render ... --integrator pi-wkb --spp 9 "
-             "-D integrator/phase_ms=<mode>` measured with `pivol diff` against the same reference. Relative bias = "
+             "-D integrator/phase_ms=<mode> -D integrator/weights=<weights>` measured with `pivol diff` against the same reference. Relative bias = "
              "mean(image - reference) / mean(reference), per channel. 'volpath at equal error' is the time volpath's "
              "progressive run needs to reach pi-wkb's 9-spp relative MSE (and RMSE), interpolated log-log.", "",
-             "| scene | phase_ms | time (s) | relative bias R, G, B | RMSE | relMSE | volpath at equal relMSE / RMSE (s) | reference noise (relMSE) |",
+             "| scene | phase_ms, weights | time (s) | relative bias R, G, B | RMSE | relMSE | volpath at equal relMSE / RMSE (s) | reference noise (relMSE) |",
              "|---|---|---|---|---|---|---|---|"]
     for scene in SCENES:
         folder = f"out/compare/{scene}"
@@ -62,17 +62,18 @@ def main():
         info = json.load(open(f"{folder}/results.json"))
         mean = info["reference"]["mean"]
         noise = info["reference"].get("noise", {}).get("rel_mse", float("nan"))
-        for mode in ["exact", "paper"]:
-            image = f"{folder}/pi-wkb_9spp_{mode}.exr"
+        for mode, weights in [("exact", "action"), ("paper", "action"), ("exact", "uniform")]:
+            image = f"{folder}/pi-wkb_9spp_{mode}_{weights}.exr"
             start = time.monotonic()
             subprocess.run([PIVOL, "render", f"scenes/{scene}.json", "--integrator", "pi-wkb", "--spp", "9",
-                            "-D", f"integrator/phase_ms={mode}", "-o", image, "-D", 'film/png=""', "-q"], check=True)
+                            "-D", f"integrator/phase_ms={mode}", "-D", f"integrator/weights={weights}", "-o", image,
+                            "-D", 'film/png=""', "-q"], check=True)
             seconds = time.monotonic() - start
             m = diff(image, reference)
             bias = ", ".join(f"{100 * b / r:+.1f} %" for b, r in zip(m["mean_bias"], mean))
             t_rel = volpath_time_at(rows, "rel_mse", m["rel_mse"])
             t_rmse = volpath_time_at(rows, "rmse", m["rmse"])
-            lines.append(f"| `{scene}` | {mode} | {seconds:.1f} | {bias} | {m['rmse']:.4g} | {m['rel_mse']:.3g} | "
+            lines.append(f"| `{scene}` | {mode}, {weights} | {seconds:.1f} | {bias} | {m['rmse']:.4g} | {m['rel_mse']:.3g} | "
                          f"{t_rel:.3g} / {t_rmse:.3g} | {noise:.3g} |")
     with open(args.out, "a") as f:
         f.write("\n".join(lines) + "\n")
