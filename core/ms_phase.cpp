@@ -15,6 +15,13 @@ constexpr double k_log_ell_min = -6.0 * 2.302585092994046;  // l = 1e-6
 constexpr double k_log_ell_max = 6.0 * 2.302585092994046;   // l = 1e6
 constexpr int k_norm_entries = 481;                          // 40 per decade
 
+// log(n!) through lgamma_r: std::lgamma writes the global signgam, a data race when tables are
+// built in parallel (found by ThreadSanitizer).
+double log_factorial(int n) {
+    int sign = 0;
+    return lgamma_r(n + 1.0, &sign);
+}
+
 double hg_value(double g, double cos_theta) {
     const double one_minus_g = 1.0 - g;
     const double denom = one_minus_g * one_minus_g + 2.0 * g * (1.0 - cos_theta);
@@ -96,7 +103,7 @@ double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double e
     const int n_lo = std::max(1, int(ell - spread)), n_hi = int(ell + spread) + 10;
     double sum = 0.0, g_n = std::pow(g, n_lo + extra_orders);
     for (int n = n_lo; n <= n_hi; ++n, g_n *= g)
-        sum += std::exp(n * log_ell - ell - std::lgamma(n + 1.0) - norm) * hg_value(g_n, cos_theta);
+        sum += std::exp(n * log_ell - ell - log_factorial(n) - norm) * hg_value(g_n, cos_theta);
     return sum;
 }
 
@@ -131,7 +138,7 @@ std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) cons
     const double log_ell = std::log(std::max(ell, 1e-300)), norm = log1mexp(std::max(ell, 1e-300));
     const int n_lo = std::max(1, int(ell - 8.0 * std::sqrt(ell))), n_hi = int(ell + 8.0 * std::sqrt(ell)) + 10;
     for (int n = n_lo; n <= n_hi; ++n) {
-        const double w = std::exp(n * log_ell - ell - std::lgamma(n + 1.0) - norm), g_n = std::pow(m_g, n);
+        const double w = std::exp(n * log_ell - ell - log_factorial(n) - norm), g_n = std::pow(m_g, n);
         if (w < 1e-12) continue;
         if (std::abs(g_n) < 1e-7) isotropic += w;
         else terms.push_back({w, g_n});
