@@ -22,6 +22,19 @@ double log_factorial(int n) {
     return lgamma_r(n + 1.0, &sign);
 }
 
+// 2 pi int_0^pi f(theta) sin(theta) dtheta by the midpoint rule in x on theta = pi x^3, dense
+// near the forward peak (whose width is about (1-g) k for the stretched lobe).
+template <typename F>
+double zonal_integral(const F& f, int n) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+        const double x = (j + 0.5) / n;
+        const double theta = k_pi * x * x * x, dtheta = 3.0 * k_pi * x * x / n;
+        sum += f(theta) * std::sin(theta) * dtheta;
+    }
+    return 2.0 * k_pi * sum;
+}
+
 double hg_value(double g, double cos_theta) {
     const double one_minus_g = 1.0 - g;
     const double denom = one_minus_g * one_minus_g + 2.0 * g * (1.0 - cos_theta);
@@ -53,16 +66,8 @@ MultipleScatteringPhase::MultipleScatteringPhase(const PhaseFunction& single, Ms
     for (int i = 0; i < k_norm_entries; ++i) {
         const double ell = std::exp(k_log_ell_min + (k_log_ell_max - k_log_ell_min) * i / (k_norm_entries - 1));
         const double k = std::sqrt(expected_events_given_one(ell));
-        // N(l) = 2 pi int_0^pi P(theta/k) sin(theta) dtheta, on theta = pi x^3 (dense near the
-        // forward peak, whose width is about (1-g) k), midpoint rule in x.
-        const int n = 20000;
-        double sum = 0.0;
-        for (int j = 0; j < n; ++j) {
-            const double x = (j + 0.5) / n;
-            const double theta = k_pi * x * x * x, dtheta = 3.0 * k_pi * x * x / n;
-            sum += single_at_angle(theta / k) * std::sin(theta) * dtheta;
-        }
-        m_log_norm[i] = std::log(2.0 * k_pi * sum);
+        // N(l) = 2 pi int_0^pi P(theta/k) sin(theta) dtheta.
+        m_log_norm[i] = std::log(zonal_integral([&](double theta) { return single_at_angle(theta / k); }, 20000));
     }
 }
 
@@ -110,15 +115,8 @@ double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double e
 double MultipleScatteringPhase::mean_cosine(double ell) const {
     if (m_isotropic) return 0.0;
     if (m_mode == MsPhaseMode::exact && !m_gaussian) return ms_mean_cosine_exact(m_g, ell);
-    // 2 pi int P_MS cos sin dtheta on theta = pi x^3, as the normalisation is computed.
-    const int n = 4000;
-    double sum = 0.0;
-    for (int j = 0; j < n; ++j) {
-        const double x = (j + 0.5) / n;
-        const double theta = k_pi * x * x * x, dtheta = 3.0 * k_pi * x * x / n;
-        sum += eval_stretched(theta, ell) * std::cos(theta) * std::sin(theta) * dtheta;
-    }
-    return std::clamp(2.0 * k_pi * sum, -0.999999, 0.999999);
+    const double mean = zonal_integral([&](double theta) { return eval_stretched(theta, ell) * std::cos(theta); }, 4000);
+    return std::clamp(mean, -0.999999, 0.999999);
 }
 
 std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) const {

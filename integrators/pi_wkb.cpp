@@ -140,8 +140,12 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     auto bundle = [&](int light, const Vec3& to_light, bool collect_sky) {
         const MppDirection dir(ray.dir, to_light);
         const std::vector<double> totals = path_depths(x_in, ray, seg.region, to_light, sigma_s_max);
-        std::vector<RGB> path_msc, path_env;
-        std::vector<double> action;
+        // Per thread and reused: this runs for every camera ray that meets a medium.
+        thread_local std::vector<RGB> path_msc, path_env;
+        thread_local std::vector<double> action;
+        path_msc.clear();
+        path_env.clear();
+        action.clear();
         for (double total : totals) {
             RGB L_path;
             const MppExit exit = march_mpp(*m_scene, *m_accel, seg.region, x_in, dir, total, sigma_s_max, march,
