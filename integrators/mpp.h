@@ -24,6 +24,7 @@ private:
 };
 
 struct MppStep {
+    Vec3 start, end;  // the step is the straight segment between these
     Vec3 x;           // midpoint of the step
     double ds;        // step length
     double density;   // density (1 for homogeneous media) at x
@@ -31,8 +32,10 @@ struct MppStep {
 };
 
 struct MppExit {
-    double depth = 0.0;     // density optical depth where the path left the region
+    Vec3 x{0.0};            // where the march ended
+    double depth = 0.0;     // density optical depth reached there
     bool left_region = false;
+    bool reached_total = false;  // only with MppMarchParams::stop_at_total
     int steps = 0;
 };
 
@@ -41,11 +44,22 @@ struct MppMarchParams {
     double dl_growth = 0.05;  // ... or this fraction of the depth l reached, if larger
     double max_step = 1.0;   // longest step, scene units
     int max_steps = 100000;
+    // End the march exactly at depth_total (reading B builds each sample as the end of its own
+    // path) instead of continuing straight along the light direction (reading A).
+    bool stop_at_total = false;
 };
 
 // Marches a quasi-MPP of total density depth `depth_total` through `region` from x_in, calling
 // visit(step) for each step; `sigma_s_max` (per unit density) turns dl into density depth.
-// The path ends where it leaves the region, or after max_steps, or when visit returns false.
+// The path ends where it leaves the region, or after max_steps, or when visit returns false,
+// or (stop_at_total) at depth_total.
+// `direction(x, t)` is the tangent at x after the fraction t = l / l_tot of the turn; a point
+// light's direction changes along the path, so the end direction is the one seen from x.
+using MppDirectionField = std::function<Vec3(const Vec3& x, double t)>;
+MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
+                  const MppDirectionField& direction, double depth_total, double sigma_s_max,
+                  const MppMarchParams& params, const std::function<bool(const MppStep&)>& visit);
+// The same with one end direction for the whole path.
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
                   double depth_total, double sigma_s_max, const MppMarchParams& params,
                   const std::function<bool(const MppStep&)>& visit);

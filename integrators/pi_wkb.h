@@ -13,17 +13,25 @@
 //   L_env (eqs. 20-21, PHYSICS.md 1.8): uniform sky entering where each path of the first
 //                light's bundle (straight paths along d_v if there is no delta light) leaves
 //                the medium, weighted by w_b.
+//   path = B (PHYSICS.md 1.4, for experiments): the k-th sample is the end point of its own
+//                quasi-MPP of total depth l_k (rebuilt from the entry: O(N^2) steps), up to
+//                where that end point leaves the medium; there is one such curve per light,
+//                so n_w and the probes do not apply.
 // Deterministic per camera ray: spp only antialiases (and averages the direct part's
 // samples). Chromatic media with sigma = sigma0 * density build each path once and carry
-// l and tau per channel. Biased by construction (an approximation); measured against volpath
-// in the README. Not yet: reading B, Gaussian phase functions.
+// l and tau per channel. A point light's direction is taken from each step's position, both
+// as the end direction of the path's turn and in C. Biased by construction (an
+// approximation); measured against volpath in the README.
 //
 // | parameter | type   | default | meaning                                              |
 // |-----------|--------|---------|------------------------------------------------------|
 // | n_w       | int    | 3       | quasi-MPPs per light (quantiles of the probe depths)  |
+// | probes    | string | axes,diagonals,view,light | straight probes for l_tot (comma-separated subset) |
+// | path      | string | A       | "A": fixed l_tot per path (PHYSICS.md 1.4); "B": every sample is the end of its own path |
 // | dl        | number | 0.1     | MPP step in scattering optical depth ...              |
 // | dl_growth | number | 0.05    | ... or this fraction of the depth l reached, if larger |
 // | l_cap     | number | 1e4     | largest total scattering depth of a path              |
+// | epsilon   | number | 1e-12   | a path ends once its weight w is below this (and l > 1) |
 // | weights   | string | action  | W_i: "action" (exp(-A_i), summed to 1; measured best) or "uniform" (1/n_w) |
 // | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha theta^2/l_tot |
 // | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  |
@@ -47,14 +55,28 @@ public:
     std::string parameter_summary() const override;
 
 private:
+    struct SegmentContext;
+    struct PathResult {
+        RGB msc;      // sum over the path of b E T_L w C ds
+        MppExit exit;
+        double action = 0.0;
+    };
     RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
+                    RGB& L_env) const;
+    PathResult path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir, double total) const;
+    PathResult path_b(const SegmentContext& ctx, int light, const MppDirectionField& dir) const;
+    RGB source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth, const RGB& T) const;
+    RGB light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const;
     std::vector<double> path_weights(const std::vector<double>& action) const;
     std::vector<double> path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
                                     double sigma_s_max) const;
 
     SingleScatterIntegrator m_direct;
     int m_nw;
-    double m_dl, m_dl_growth, m_l_cap;
+    bool m_probe_axes = false, m_probe_diagonals = false, m_probe_view = false, m_probe_light = false;
+    bool m_reading_b;
+    double m_dl, m_dl_growth, m_l_cap, m_epsilon;
     bool m_action_weights;
     double m_alpha;  // 0: 1/(4(1-g)) of the medium
     MsPhaseMode m_phase_mode;

@@ -252,3 +252,133 @@ TEST(PiWkb, ActionWeightsSumToOne) {
     const RGB L = radiance_down(slab_scene(D, a, b, k_iso, lights, {{"type", "pi-wkb"}, {"n_w", 5}, {"weights", "action"}}));
     EXPECT_NEAR(L.g, L0 * std::exp(-a * D), 1e-6 * L0);
 }
+
+// Reading B (PHYSICS.md 1.4): the end point of a quasi-MPP of total scattering depth l in a
+// homogeneous medium lies on the bisector of d_v and w_L, at 2 S sin(theta/2) / theta from
+// the start (S = l / b): each sample of reading B is such an end point.
+TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
+    Scene s;
+    s.media.push_back(homogeneous_medium("m", RGB(0.0), RGB(2.0)));
+    add_bounded_shape(s, sphere_shape(Vec3(0), 100.0), 0);
+    const SceneAccel accel(s);
+    const Vec3 from(0, 0, -1), to = glm::normalize(Vec3(1, 0.3, 0.2));
+    const MppDirection dir(from, to);
+    const Vec3 bisector = glm::normalize(from + to);
+    MppMarchParams params;
+    params.dl = 0.005;
+    params.max_step = 0.5;
+    params.stop_at_total = true;
+    for (double total_depth : {0.3, 1.0, 4.0}) {
+        const MppExit end = march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, [](const MppStep&) { return true; });
+        ASSERT_TRUE(end.reached_total);
+        EXPECT_NEAR(end.depth, total_depth, 1e-6 * total_depth);
+        const double theta = dir.angle(), chord = 2.0 * total_depth * std::sin(theta / 2.0) / theta;
+        EXPECT_NEAR(glm::length(end.x - chord * bisector), 0.0, 1e-3 * chord) << total_depth;
+    }
+}
+
+// With a point light the end direction is the one seen from each step: once the turn is
+// complete the path runs straight at the light.
+TEST(Mpp, PathsTurnTowardsAPointLightSeenFromWhereTheyAre) {
+    Scene s;
+    s.media.push_back(homogeneous_medium("m", RGB(0.0), RGB(1.0)));
+    add_bounded_shape(s, sphere_shape(Vec3(0), 100.0), 0);
+    const SceneAccel accel(s);
+    const Light lamp{PointLight{Vec3(3, 4, 0), RGB(1.0)}};
+    const Vec3 d_v(0, 0, -1);
+    const MppDirectionField towards_lamp = [&](const Vec3& x, double t) {
+        return MppDirection(d_v, lamp.arrival(x).to_light).at(t);
+    };
+    MppMarchParams params;
+    params.dl = 0.01;
+    params.max_step = 0.05;
+    std::vector<Vec3> after_turn;
+    march_mpp(s, accel, 0, Vec3(0), towards_lamp, 0.5, 1.0, params, [&](const MppStep& st) {
+        if (st.depth > 0.6) after_turn.push_back(st.x);
+        return glm::length(st.x - Vec3(3, 4, 0)) > 0.5;
+    });
+    ASSERT_GT(after_turn.size(), 20u);
+    const Vec3 start = after_turn.front(), aim = glm::normalize(Vec3(3, 4, 0) - start);
+    for (const Vec3& p : after_turn) EXPECT_NEAR(glm::length(glm::cross(p - start, aim)), 0.0, 1e-6);
+}
+
+// Reading B under forward-only transport: every path is straight along d_v, so the end points
+// are the points of the view ray and the closed forms of PHYSICS.md 6.1 hold again.
+TEST(PiWkb, ReadingBIsExactInTheForwardOnlySlab) {
+    const double D = 1.5, a = 0.3, b = 1.7, c = a + b, E = 2.0, L0 = 0.8;
+    const Json sun = {{{"type", "directional"}, {"to_light", {0, 0, -1}}, {"irradiance", E}}};
+    const Json pi_b = {{"type", "pi-wkb"}, {"path", "B"}, {"dl", 2e-3}, {"dl_growth", 0.0}};
+    const RGB direct = radiance_down(slab_scene(D, a, b, k_iso, sun, {{"type", "direct"}}));
+    const double expected = E * k_inv_4pi * std::exp(-c * D) * (std::exp(b * D) - 1.0 - b * D);
+    EXPECT_NEAR((radiance_down(slab_scene(D, a, b, k_iso, sun, pi_b)) - direct).g, expected, 1e-5 * expected);
+    const Json sky = {{{"type", "environment"}, {"radiance", L0}}};
+    EXPECT_NEAR(radiance_down(slab_scene(D, a, b, k_iso, sky, pi_b)).g, L0 * std::exp(-a * D), 1e-6 * L0);
+}
+
+// Reading B is a different approximation, not a broken one: in a lit ball it gives finite,
+// positive multiple scattering of the same order as reading A.
+TEST(PiWkb, ReadingBIsFiniteAndOfTheOrderOfReadingA) {
+    Json j = pi_scene(0.95, 3.0, 1.0);
+    j["film"]["width"] = j["film"]["height"] = 3;
+    j["lights"].erase(1);
+    const Film a = render_film(prepare_scene(j.dump()));
+    j["integrator"]["path"] = "B";
+    const Film b = render_film(prepare_scene(j.dump()));
+    for (float v : b.mean_rgb()) ASSERT_TRUE(std::isfinite(v));
+    const double ratio = image_mean(b, 1).mean / image_mean(a, 1).mean;
+    EXPECT_GT(ratio, 0.3);
+    EXPECT_LT(ratio, 3.0);
+}
+
+// The probe rule: with only the light direction probed, the n_w paths share one l_tot, so
+// with uniform weights n_w = 3 gives n_w = 1's image; a misspelt family is an error naming the field.
+TEST(PiWkb, ProbeFamiliesChooseTheTotalDepths) {
+    Json j = pi_scene(0.95, 3.0, 1.0);
+    j["film"]["width"] = j["film"]["height"] = 4;
+    j["integrator"] = {{"type", "pi-wkb"}, {"probes", "light"}, {"weights", "uniform"}, {"n_w", 3}};
+    const Film three = render_film(prepare_scene(j.dump()));
+    j["integrator"]["n_w"] = 1;
+    const Film one = render_film(prepare_scene(j.dump()));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(image_mean(three, c).mean, image_mean(one, c).mean, 1e-12);
+    j["integrator"]["probes"] = "axes,diagnals";
+    try {
+        prepare_scene(j.dump());
+        FAIL() << "accepted a misspelt probe family";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/integrator/probes"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("diagnals"), std::string::npos) << e.what();
+    }
+}
+
+// epsilon ends a path once w has fallen below it: never brighter, and 0 keeps every step.
+TEST(PiWkb, EarlyTerminationOnlyDropsLight) {
+    Json j = pi_scene(0.3, 20.0, 1.0);  // strongly absorbing: w dies out along long paths
+    j["film"]["width"] = j["film"]["height"] = 4;
+    j["integrator"]["epsilon"] = 0.0;
+    const double all = image_mean(render_film(prepare_scene(j.dump())), 1).mean;
+    j["integrator"]["epsilon"] = 1e-2;
+    const double cut = image_mean(render_film(prepare_scene(j.dump())), 1).mean;
+    EXPECT_LT(cut, all);
+    EXPECT_GT(cut, 0.0);
+    j["integrator"].erase("epsilon");  // the default, 1e-12, cuts nothing visible
+    EXPECT_NEAR(image_mean(render_film(prepare_scene(j.dump())), 1).mean, all, 1e-9 * all);
+}
+
+// A dense ball lit from the camera's side: the light reaches only a skin one mean free path
+// (0.02) deep, thinner than the longest step (0.054). Integrating T_L over each step as an
+// exponential makes reading A's answer independent of the step size; sampling T_L at the
+// step's midpoint alone aliased the skin (a speckled image, 30-50 % too dark on milk).
+TEST(PiWkb, ThinLitSkinIsIntegratedIndependentlyOfTheStepSize) {
+    const Json lights = {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 1.0}}};
+    const Json phase = {{"phase", "henyey_greenstein"}, {"g", 0.9}};
+    auto ball = [&](const Json& integrator) {
+        Json j = slab_scene(1.0, 0.01, 50.0, phase, lights, integrator);
+        j["shapes"][0] = {{"type", "sphere"}, {"center", {0.3, 0, -1}}, {"radius", 1}, {"interior", "m"}};
+        return radiance_down(j);
+    };
+    const RGB direct = ball({{"type", "direct"}});
+    const double fine = (ball({{"type", "pi-wkb"}, {"dl", 0.02}, {"dl_growth", 0.0}}) - direct).g;
+    const double coarse = (ball({{"type", "pi-wkb"}, {"dl", 0.5}, {"dl_growth", 0.2}}) - direct).g;
+    ASSERT_GT(fine, 0.0);
+    EXPECT_NEAR(coarse, fine, 0.03 * fine);
+}
