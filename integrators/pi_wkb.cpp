@@ -220,22 +220,27 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, i
 
 // Reading B: the sample at depth l_k is the end of a quasi-MPP of total depth l_k, built anew
 // from the entry point; the depths grow as reading A's steps do, until an end point lies
-// outside the medium (that path's exit is the sky's entry) or the weight w has died out.
+// outside the medium (that path's exit is the sky's entry) or the weight w has died out. T_L
+// is averaged between consecutive end points as over reading A's steps.
 PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, int light,
                                                     const MppDirectionField& dir) const {
     MppMarchParams to_the_end = ctx.march;
     to_the_end.stop_at_total = true;
     PathResult r;
     const double cap = m_l_cap / ctx.sigma_s_max;
+    RGB T_last = light >= 0 ? light_transmittance(ctx, light, ctx.x_in) : RGB(0.0);
     for (double depth = 0.0; depth < cap;) {
         const double next = std::min(cap, depth + std::max(m_dl, m_dl_growth * ctx.sigma_s_max * depth) / ctx.sigma_s_max);
-        const double mid = 0.5 * (depth + next);  // midpoint rule in l
-        const MppExit end = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, mid, ctx.sigma_s_max, to_the_end,
-                                      [](const MppStep&) { return true; });
-        r.exit = end;
-        if (!end.reached_total) break;  // left the medium (or ran out of steps) on the way
+        r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, next, ctx.sigma_s_max, to_the_end,
+                           [](const MppStep&) { return true; });
+        const double reached = std::min(r.exit.depth, next), mid = 0.5 * (depth + reached);
         if (ctx.w(mid).max() < m_epsilon && mid * ctx.sigma_s_max > 1.0) break;
-        if (light >= 0) r.msc += source(ctx, light, end.x, mid, next - depth, light_transmittance(ctx, light, end.x));
+        if (light >= 0 && reached > depth) {
+            const RGB T = light_transmittance(ctx, light, r.exit.x);
+            r.msc += source(ctx, light, r.exit.x, mid, reached - depth, exponential_mean(T_last, T));
+            T_last = T;
+        }
+        if (!r.exit.reached_total) break;  // this end point left the medium (or ran out of steps)
         depth = next;
     }
     return r;
