@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "core/parallel.h"
 #include "core/sampling.h"
@@ -148,17 +147,34 @@ std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) cons
     };
 }
 
+namespace {
+// A lobe with a closed-form inverse cdf that distributes quadrature directions like a phase
+// function of mean cosine g: HG for HG (exact for P itself), von Mises-Fisher for the
+// Gaussian, whose core HG of the same mean cosine would make far too narrow.
+struct QuadratureLobe {
+    bool von_mises_fisher;
+    double g, kappa;
+    QuadratureLobe(const PhaseFunction& like, double mean_cosine)
+        : von_mises_fisher(std::holds_alternative<GaussianPhase>(like.kind())),
+          g(mean_cosine),
+          kappa(von_mises_fisher ? von_mises_fisher_kappa(std::max(mean_cosine, 0.0)) : 0.0) {}
+    double pdf(const Vec3& axis, const Vec3& d) const {
+        return von_mises_fisher ? von_mises_fisher_pdf(glm::dot(axis, d), kappa) : HenyeyGreensteinPhase{g}.eval(axis, d);
+    }
+    Vec3 sample(const Vec3& axis, const Vec2& u) const {
+        return von_mises_fisher ? sample_von_mises_fisher(axis, kappa, u) : HenyeyGreensteinPhase{g}.sample(axis, u).dir;
+    }
+};
+}  // namespace
+
 double ms_convolution_by_directions(const std::function<double(double)>& p_ms, double ms_mean_cosine,
                                     const PhaseFunction& single, double cos_gamma, int n) {
     const Vec3 a(0.0, 0.0, 1.0);
     const double sin_gamma = std::sqrt(std::max(0.0, 1.0 - cos_gamma * cos_gamma));
     const Vec3 b(sin_gamma, 0.0, cos_gamma);
-    const HenyeyGreensteinPhase around_a{ms_mean_cosine};
-    const HenyeyGreensteinPhase around_b{single.mean_cosine()};
+    const QuadratureLobe around_a(single, ms_mean_cosine), around_b(single, single.mean_cosine());
     // The three techniques' densities at d, each with n directions (balance heuristic).
-    auto mis_density = [&](const Vec3& d) {
-        return n * (around_b.eval(b, d) + around_a.eval(a, d) + k_inv_4pi);
-    };
+    auto mis_density = [&](const Vec3& d) { return n * (around_b.pdf(b, d) + around_a.pdf(a, d) + k_inv_4pi); };
     auto integrand = [&](const Vec3& d) { return p_ms(glm::dot(d, a)) * single.eval(b, d); };
     // Stratified deterministic points (i + 1/2)/n on [0,1)^2, along a rank-1 lattice
     // (Fibonacci: the second coordinate steps by the golden ratio).
@@ -166,7 +182,7 @@ double ms_convolution_by_directions(const std::function<double(double)>& p_ms, d
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
         const Vec2 u((i + 0.5) / n, std::fmod((i + 0.5) * golden, 1.0));
-        for (const Vec3& d : {around_b.sample(b, u).dir, around_a.sample(a, u).dir, sample_uniform_sphere(u)})
+        for (const Vec3& d : {around_b.sample(b, u), around_a.sample(a, u), sample_uniform_sphere(u)})
             sum += integrand(d) / mis_density(d);
     }
     return sum;
@@ -175,30 +191,30 @@ double ms_convolution_by_directions(const std::function<double(double)>& p_ms, d
 MsAngularTable::MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mode, MsAngularMode angular) {
     if (std::holds_alternative<IsotropicPhase>(single.kind())) return;
     const auto* hg = std::get_if<HenyeyGreensteinPhase>(&single.kind());
-    if (!hg) throw std::invalid_argument("the zonal convolution table supports isotropic and Henyey-Greenstein phase functions");
-    m_g = hg->g;
-    const bool closed_form = phase_mode == MsPhaseMode::exact && angular == MsAngularMode::table;
+    const bool closed_form = hg && phase_mode == MsPhaseMode::exact && angular == MsAngularMode::table;
+    // The exact HG mixture is isotropic to e^-40 once l (1 - g) > 40 (poisson_hg_mixture);
+    // eq. 12's stretched lobe and the Gaussian are tabulated to the end of the l range.
+    if (hg && phase_mode == MsPhaseMode::exact) m_diffused_beyond = 40.0 / (1.0 - hg->g);
     const MultipleScatteringPhase ms(single, phase_mode);
     const int n = angular == MsAngularMode::table ? 512 : 96;
     m_values.resize(size_t(k_gamma_entries) * k_ell_entries);
     parallel_for_index(0, k_ell_entries, [&](int j) {
         const double ell = std::exp(k_table_log_min + (k_table_log_max - k_table_log_min) * j / (k_ell_entries - 1));
-        const bool diffused = ell * (1.0 - m_g) > 40.0;  // eval() answers 1/(4 pi) there
+        const bool diffused = ell > m_diffused_beyond;  // eval() answers 1/(4 pi) there
         const std::function<double(double)> p_ms = closed_form || diffused ? nullptr : ms.at_depth(ell);
         const double mean_cosine = closed_form || diffused ? 0.0 : ms.mean_cosine(ell);
         for (int i = 0; i < k_gamma_entries; ++i) {
             const double x = double(i) / (k_gamma_entries - 1), cos_gamma = std::cos(k_pi * x * x);
             m_values[size_t(j) * k_gamma_entries + i] =
                 float(diffused      ? k_inv_4pi
-                      : closed_form ? poisson_hg_mixture(m_g, 1, cos_gamma, ell)
+                      : closed_form ? poisson_hg_mixture(hg->g, 1, cos_gamma, ell)
                                     : ms_convolution_by_directions(p_ms, mean_cosine, single, cos_gamma, n));
         }
     });
 }
 
 double MsAngularTable::eval(double cos_gamma, double ell) const {
-    if (m_values.empty()) return k_inv_4pi;
-    if (ell * (1.0 - m_g) > 40.0) return k_inv_4pi;
+    if (m_values.empty() || ell > m_diffused_beyond) return k_inv_4pi;
     const double gamma = std::acos(std::clamp(cos_gamma, -1.0, 1.0));
     const double u = std::sqrt(gamma / k_pi) * (k_gamma_entries - 1);
     const double v = std::clamp((std::log(std::max(ell, 1e-300)) - k_table_log_min) / (k_table_log_max - k_table_log_min), 0.0, 1.0) *

@@ -73,8 +73,8 @@ double ms_convolution_by_directions(const std::function<double(double)>& p_ms, d
 
 // The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of PHYSICS.md
 // 1.7 (cos gamma = w_L . d_v), tabulated on gamma = pi x^2 (dense where the lobe is narrow) and
-// log l in [1e-4, 1e4] (bilinear), filled as `angular` says. Isotropic: 1/(4 pi). Throws
-// std::invalid_argument for the Gaussian phase function.
+// log l in [1e-4, 1e4] (bilinear), filled as `angular` says. Isotropic: 1/(4 pi). The Gaussian
+// phase function is convolved numerically in both modes (its P_MS is eq. 12's, see above).
 class MsAngularTable {
 public:
     MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mode = MsPhaseMode::exact,
@@ -84,7 +84,7 @@ public:
 private:
     static constexpr int k_gamma_entries = 257, k_ell_entries = 161;
     static constexpr double k_table_log_min = -9.210340371976184, k_table_log_max = 9.210340371976184;
-    double m_g = 0.0;
+    double m_diffused_beyond = k_infinity;  // l beyond which C = 1/(4 pi) to e^-40
     std::vector<float> m_values;
 };
 

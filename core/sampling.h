@@ -32,6 +32,31 @@ inline Vec3 direction_around(const Vec3& axis, double one_minus_cos, double u_ph
     return frame.to_world({sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta});
 }
 
+// von Mises-Fisher lobe exp(kappa cos(theta)) around `axis`, normalised on the sphere:
+// pdf = kappa e^{kappa (cos - 1)} / (2 pi (1 - e^{-2 kappa})), written so that neither a large
+// kappa (overflow of e^kappa) nor a small one (cancellation in 1 - e^{-2 kappa}) hurts. Close
+// to a Gaussian in theta of variance 1/kappa, so it distributes quadrature directions like the
+// paper's Gaussian phase function.
+inline double von_mises_fisher_pdf(double cos_theta, double kappa) {
+    if (kappa < 1e-8) return k_inv_4pi;
+    return kappa * std::exp(kappa * (cos_theta - 1.0)) / (2.0 * k_pi * -std::expm1(-2.0 * kappa));
+}
+// Inverse cdf: 1 - cos(theta) = -log(1 - u (1 - e^{-2 kappa})) / kappa.
+inline Vec3 sample_von_mises_fisher(const Vec3& axis, double kappa, const Vec2& u) {
+    const double one_minus_cos = kappa < 1e-8 ? 2.0 * u.x : -std::log1p(u.x * std::expm1(-2.0 * kappa)) / kappa;
+    return direction_around(axis, one_minus_cos, u.y);
+}
+// kappa whose lobe has mean cosine m = coth(kappa) - 1/kappa, by bisection in log kappa.
+inline double von_mises_fisher_kappa(double mean_cosine) {
+    double lo = std::log(1e-8), hi = std::log(1e9);
+    for (int i = 0; i < 100; ++i) {
+        const double mid = 0.5 * (lo + hi), k = std::exp(mid);
+        const double m = k < 1e-3 ? k / 3.0 : 1.0 / std::tanh(k) - 1.0 / k;
+        (m < mean_cosine ? lo : hi) = mid;
+    }
+    return std::exp(0.5 * (lo + hi));
+}
+
 // Exponential distance with rate sigma truncated to [0, length]:
 // pdf(t) = sigma e^{-sigma t} / (1 - e^{-sigma length}); sigma -> 0 becomes uniform.
 // Written with expm1/log1p so that sigma*length from 1e-12 to 1e6 stays exact.

@@ -65,13 +65,8 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
             m_tables.push_back(nullptr);
             continue;
         }
-        try {
-            m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
-            bytes += 257 * 161 * sizeof(float);
-        } catch (const std::invalid_argument&) {
-            throw InputError(scene.file, "/media/" + std::to_string(i) + "/phase",
-                             "pi-wkb supports isotropic and henyey_greenstein phase functions so far");
-        }
+        m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
+        bytes += 257 * 161 * sizeof(float);
     }
     m_march.clear();
     for (const MediumRegion& r : scene.regions) {

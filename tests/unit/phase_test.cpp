@@ -127,6 +127,21 @@ TEST(Sampling, UniformSphereChiSquare) {
     EXPECT_GT(r.p_value, 1e-3) << r.table;
 }
 
+TEST(Sampling, VonMisesFisherChiSquareAndMeanCosine) {
+    SampleStream s(10);
+    for (double kappa : {1e-9, 0.5, 82.6, 1e4}) {
+        const Vec3 axis = glm::normalize(Vec3(0.3, -0.2, 1.0));
+        const auto r = test::chi2_direction_test([&](int) { return sample_von_mises_fisher(axis, kappa, s.next2()); },
+                                                 [&](const Vec3& d) { return von_mises_fisher_pdf(glm::dot(d, axis), kappa); },
+                                                 axis, 200000);
+        EXPECT_GT(r.p_value, 1e-3) << "kappa " << kappa << "\n" << r.table;
+    }
+    for (double m : {1e-4, 0.3, 0.988, 0.9999}) {
+        const double k = von_mises_fisher_kappa(m);
+        EXPECT_NEAR(k < 1e-3 ? k / 3.0 : 1.0 / std::tanh(k) - 1.0 / k, m, 1e-9) << m;
+    }
+}
+
 TEST(Sampling, TruncatedExponentialMatchesItsCdf) {
     // Binned chi-square in t against the closed-form cdf F(t) = (1-e^{-sigma t})/(1-e^{-sigma L}),
     // for optical depths from the thin to the stiff extreme.

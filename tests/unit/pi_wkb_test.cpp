@@ -197,7 +197,7 @@ const Json k_iso = {{"phase", "isotropic"}};
 // any n_w (W_i = 1/n_w) and any phase function (P_MS is normalised).
 TEST(PiWkb, ForwardOnlySlabUnderASkyIsExactAndInvariantUnderNw) {
     const double D = 1.5, a = 0.3, b = 1.7, L0 = 0.8;
-    for (const Json& phase : {k_iso, Json{{"phase", "henyey_greenstein"}, {"g", 0.999}}})
+    for (const Json& phase : {k_iso, Json{{"phase", "henyey_greenstein"}, {"g", 0.999}}, Json{{"phase", "gaussian"}, {"mu", 0.11}}})
         for (int n_w : {1, 3, 7}) {
             const Json lights = {{{"type", "environment"}, {"radiance", L0}}};
             const RGB L = radiance_down(slab_scene(D, a, b, phase, lights, {{"type", "pi-wkb"}, {"n_w", n_w}}));
@@ -381,4 +381,28 @@ TEST(PiWkb, ThinLitSkinIsIntegratedIndependentlyOfTheStepSize) {
     const double coarse = (ball({{"type", "pi-wkb"}, {"dl", 0.5}, {"dl_growth", 0.2}}) - direct).g;
     ASSERT_GT(fine, 0.0);
     EXPECT_NEAR(coarse, fine, 0.03 * fine);
+}
+
+// C is the convolution of two normalised lobes, so it integrates to 1 over the sphere at
+// every depth: for HG (both P_MS modes, including eq. 12's lobe beyond the exact mixture's
+// isotropic limit) and for the paper's Gaussian (mu = 0.11, g = 0.988); and the paper's
+// direction set agrees with the dense quadrature for the Gaussian too.
+TEST(PiWkb, AngularTableIntegratesToOneForEveryPhaseFunctionAndMode) {
+    const PhaseFunction gaussian(GaussianPhase(0.11)), hg(HenyeyGreensteinPhase{0.9});
+    const MsAngularTable tables[] = {{hg, MsPhaseMode::exact}, {hg, MsPhaseMode::paper}, {gaussian, MsPhaseMode::exact}};
+    for (const MsAngularTable& table : tables)
+        for (double ell : {1e-3, 0.5, 5.0, 60.0, 1000.0}) {
+            // 2 pi int C d(cos gamma), midpoint rule on gamma = pi x^2 (the table's own spacing).
+            double integral = 0.0;
+            const int n = 20000;
+            for (int i = 0; i < n; ++i) {
+                const double x = (i + 0.5) / n, gamma = k_pi * x * x;
+                integral += 2.0 * k_pi * table.eval(std::cos(gamma), ell) * std::sin(gamma) * 2.0 * k_pi * x / n;
+            }
+            EXPECT_NEAR(integral, 1.0, 0.01) << "l " << ell << " table " << (&table - tables);
+        }
+    const MsAngularTable sampled(gaussian, MsPhaseMode::exact, MsAngularMode::sampled);
+    for (double ell : {1e-3, 2.0, 300.0})
+        for (double c : {-0.5, 0.9, 0.99, 1.0})
+            EXPECT_NEAR(sampled.eval(c, ell), tables[2].eval(c, ell), 0.03 * tables[2].eval(1.0, ell)) << ell << " " << c;
 }

@@ -59,10 +59,6 @@ TEST_P(StressScene, EveryIntegratorStaysFiniteNonNegativeAndWithinPhysicalBounds
     for (const char* integrator : {"direct", "pi-wkb", "volpath", "mc-raymarch"}) {
         Json j = read_scene_json(GetParam());
         j["integrator"] = {{"type", integrator}};
-        if (std::string(integrator) == "pi-wkb" && j["media"][0].value("phase", "") == "gaussian") {
-            EXPECT_THROW(prepare_scene(j.dump(), GetParam()), InputError);  // documented: not supported yet
-            continue;
-        }
         reset_counters();
         const Film f = render_film(prepare_scene(j.dump(), GetParam()));
         EXPECT_EQ(total_counters().discarded_samples, 0u) << integrator;
