@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/parallel.h"
 #include "core/sampling.h"
@@ -147,44 +148,49 @@ std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) cons
     };
 }
 
-namespace {
-// A lobe with a closed-form inverse cdf that distributes quadrature directions like a phase
-// function of mean cosine g: HG for HG (exact for P itself), von Mises-Fisher for the
-// Gaussian, whose core HG of the same mean cosine would make far too narrow.
-struct QuadratureLobe {
-    bool von_mises_fisher;
-    double g, kappa;
-    QuadratureLobe(const PhaseFunction& like, double mean_cosine)
-        : von_mises_fisher(std::holds_alternative<GaussianPhase>(like.kind())),
-          g(mean_cosine),
-          kappa(von_mises_fisher ? von_mises_fisher_kappa(std::max(mean_cosine, 0.0)) : 0.0) {}
-    double pdf(const Vec3& axis, const Vec3& d) const {
-        return von_mises_fisher ? von_mises_fisher_pdf(glm::dot(axis, d), kappa) : HenyeyGreensteinPhase{g}.eval(axis, d);
-    }
-    Vec3 sample(const Vec3& axis, const Vec2& u) const {
-        return von_mises_fisher ? sample_von_mises_fisher(axis, kappa, u) : HenyeyGreensteinPhase{g}.sample(axis, u).dir;
-    }
-};
-}  // namespace
 
-double ms_convolution_by_directions(const std::function<double(double)>& p_ms, double ms_mean_cosine,
-                                    const PhaseFunction& single, double cos_gamma, int n) {
-    const Vec3 a(0.0, 0.0, 1.0);
-    const double sin_gamma = std::sqrt(std::max(0.0, 1.0 - cos_gamma * cos_gamma));
-    const Vec3 b(sin_gamma, 0.0, cos_gamma);
-    const QuadratureLobe around_a(single, ms_mean_cosine), around_b(single, single.mean_cosine());
-    // The three techniques' densities at d, each with n directions (balance heuristic).
-    auto mis_density = [&](const Vec3& d) { return n * (around_b.pdf(b, d) + around_a.pdf(a, d) + k_inv_4pi); };
-    auto integrand = [&](const Vec3& d) { return p_ms(glm::dot(d, a)) * single.eval(b, d); };
+QuadratureLobe::QuadratureLobe(const PhaseFunction& like, double mean_cosine)
+    : m_von_mises_fisher(std::holds_alternative<GaussianPhase>(like.kind())),
+      m_g(mean_cosine),
+      m_kappa(m_von_mises_fisher ? von_mises_fisher_kappa(std::max(mean_cosine, 0.0)) : 0.0) {}
+
+double QuadratureLobe::pdf(const Vec3& axis, const Vec3& d) const {
+    return m_von_mises_fisher ? von_mises_fisher_pdf(glm::dot(axis, d), m_kappa) : HenyeyGreensteinPhase{m_g}.eval(axis, d);
+}
+
+Vec3 QuadratureLobe::sample(const Vec3& axis, const Vec2& u) const {
+    return m_von_mises_fisher ? sample_von_mises_fisher(axis, m_kappa, u) : HenyeyGreensteinPhase{m_g}.sample(axis, u).dir;
+}
+
+MsConvolutionByDirections::MsConvolutionByDirections(const std::function<double(double)>& p_ms, double ms_mean_cosine,
+                                                     const PhaseFunction& single, int n)
+    : m_p_ms(p_ms), m_single(single), m_around_a(single, ms_mean_cosine), m_around_b(single, single.mean_cosine()), m_n(n) {
+    const Vec3 z(0.0, 0.0, 1.0);
     // Stratified deterministic points (i + 1/2)/n on [0,1)^2, along a rank-1 lattice
     // (Fibonacci: the second coordinate steps by the golden ratio).
     constexpr double golden = 0.6180339887498949;
-    double sum = 0.0;
     for (int i = 0; i < n; ++i) {
         const Vec2 u((i + 0.5) / n, std::fmod((i + 0.5) * golden, 1.0));
-        for (const Vec3& d : {around_b.sample(b, u), around_a.sample(a, u), sample_uniform_sphere(u)})
-            sum += integrand(d) / mis_density(d);
+        const Vec3 d_b = m_around_b.sample(z, u), d_a = m_around_a.sample(z, u), d_u = sample_uniform_sphere(u);
+        m_around_b_directions.push_back({d_b, single.eval(z, d_b), m_around_b.pdf(z, d_b)});
+        for (const Vec3& d : {d_a, d_u}) m_fixed_directions.push_back({d, p_ms(d.z), m_around_a.pdf(z, d)});
     }
+}
+
+double MsConvolutionByDirections::operator()(double cos_gamma) const {
+    const double sin_gamma = std::sqrt(std::max(0.0, 1.0 - cos_gamma * cos_gamma));
+    const Vec3 a(0.0, 0.0, 1.0), b(sin_gamma, 0.0, cos_gamma);
+    // The lobe around b is the one around a turned by gamma about y: the phase function and
+    // the lobe's own pdf at its directions do not change with gamma.
+    auto turned = [&](const Vec3& d) { return Vec3(d.x * cos_gamma + d.z * sin_gamma, d.y, d.z * cos_gamma - d.x * sin_gamma); };
+    // The balance heuristic over the three techniques, n directions each.
+    double sum = 0.0;
+    for (const Direction& s : m_around_b_directions) {
+        const Vec3 d = turned(s.dir);
+        sum += m_p_ms(d.z) * s.value / (m_n * (s.own_pdf + m_around_a.pdf(a, d) + k_inv_4pi));
+    }
+    for (const Direction& s : m_fixed_directions)
+        sum += s.value * m_single.eval(b, s.dir) / (m_n * (m_around_b.pdf(b, s.dir) + s.own_pdf + k_inv_4pi));
     return sum;
 }
 
@@ -201,25 +207,35 @@ MsAngularTable::MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mo
     parallel_for_index(0, k_ell_entries, [&](int j) {
         const double ell = std::exp(k_table_log_min + (k_table_log_max - k_table_log_min) * j / (k_ell_entries - 1));
         const bool diffused = ell > m_diffused_beyond;  // eval() answers 1/(4 pi) there
-        const std::function<double(double)> p_ms = closed_form || diffused ? nullptr : ms.at_depth(ell);
-        const double mean_cosine = closed_form || diffused ? 0.0 : ms.mean_cosine(ell);
+        std::optional<MsConvolutionByDirections> convolution;
+        if (!closed_form && !diffused) convolution.emplace(ms.at_depth(ell), ms.mean_cosine(ell), single, n);
         for (int i = 0; i < k_gamma_entries; ++i) {
             const double x = double(i) / (k_gamma_entries - 1), cos_gamma = std::cos(k_pi * x * x);
             m_values[size_t(j) * k_gamma_entries + i] =
                 float(diffused      ? k_inv_4pi
                       : closed_form ? poisson_hg_mixture(hg->g, 1, cos_gamma, ell)
-                                    : ms_convolution_by_directions(p_ms, mean_cosine, single, cos_gamma, n));
+                                    : (*convolution)(cos_gamma));
         }
     });
 }
 
 double MsAngularTable::eval(double cos_gamma, double ell) const {
-    if (m_values.empty() || ell > m_diffused_beyond) return k_inv_4pi;
+    return eval(cos_gamma, RGB(ell)).r;
+}
+
+RGB MsAngularTable::eval(double cos_gamma, const RGB& ell) const {
+    if (m_values.empty()) return RGB(k_inv_4pi);
     const double gamma = std::acos(std::clamp(cos_gamma, -1.0, 1.0));
     const double u = std::sqrt(gamma / k_pi) * (k_gamma_entries - 1);
+    const int i = std::min(int(u), k_gamma_entries - 2);
+    return {eval_at(u, i, ell.r), eval_at(u, i, ell.g), eval_at(u, i, ell.b)};
+}
+
+double MsAngularTable::eval_at(double u, int i, double ell) const {
+    if (ell > m_diffused_beyond) return k_inv_4pi;
     const double v = std::clamp((std::log(std::max(ell, 1e-300)) - k_table_log_min) / (k_table_log_max - k_table_log_min), 0.0, 1.0) *
                      (k_ell_entries - 1);
-    const int i = std::min(int(u), k_gamma_entries - 2), j = std::min(int(v), k_ell_entries - 2);
+    const int j = std::min(int(v), k_ell_entries - 2);
     const double fu = u - i, fv = v - j;
     auto at = [&](int a, int b) { return m_values[size_t(b) * k_gamma_entries + a]; };
     return (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i + 1, j)) + fv * ((1 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));

@@ -12,6 +12,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/color.h"
 #include "core/phase.h"
 
 namespace pivol {
@@ -62,14 +63,45 @@ private:
 //    is evaluated once per node of the same table rather than again at every path step.
 enum class MsAngularMode { table, sampled };
 
+// A lobe with a closed-form inverse cdf that distributes quadrature directions like a phase
+// function of mean cosine g: HG for HG (exact for P itself), von Mises-Fisher for the
+// Gaussian, whose core an HG of the same mean cosine would make far too narrow.
+class QuadratureLobe {
+public:
+    QuadratureLobe(const PhaseFunction& like, double mean_cosine);
+    double pdf(const Vec3& axis, const Vec3& d) const;
+    Vec3 sample(const Vec3& axis, const Vec2& u) const;
+
+private:
+    bool m_von_mises_fisher;
+    double m_g, m_kappa;
+};
+
 // C(cos gamma; l) = int P_MS(d . a; l) P(d . b) dd with a . b = cos gamma, by a deterministic
-// direction set: n directions distributed like P around b, n like an HG lobe with P_MS's mean
+// direction set: n directions distributed like P around b, n like a lobe with P_MS's mean
 // cosine around a, and n on a Fibonacci sphere, combined with the balance heuristic (MIS), so
-// that narrow lobes at either end are resolved and the result is noise-free.
-// `p_ms` is P_MS at the depth in question (MultipleScatteringPhase::at_depth), `ms_mean_cosine`
-// its mean cosine.
-double ms_convolution_by_directions(const std::function<double(double)>& p_ms, double ms_mean_cosine,
-                                    const PhaseFunction& single, double cos_gamma, int n);
+// that narrow lobes at either end are resolved and the result is noise-free. Built once per
+// depth l (`p_ms` is P_MS there, MultipleScatteringPhase::at_depth, `ms_mean_cosine` its mean
+// cosine), evaluated for any gamma: what does not depend on gamma is computed once.
+class MsConvolutionByDirections {
+public:
+    MsConvolutionByDirections(const std::function<double(double)>& p_ms, double ms_mean_cosine,
+                              const PhaseFunction& single, int n);
+    double operator()(double cos_gamma) const;
+
+private:
+    struct Direction {
+        Vec3 dir;        // around the z axis (a), before any turn
+        double value;    // the gamma-independent factor of the integrand there
+        double own_pdf;  // the pdf of the lobe whose axis the direction keeps
+    };
+    std::function<double(double)> m_p_ms;
+    PhaseFunction m_single;
+    QuadratureLobe m_around_a, m_around_b;
+    int m_n;
+    std::vector<Direction> m_around_b_directions;  // turned with b: value P, own_pdf that lobe's
+    std::vector<Direction> m_fixed_directions;     // around a and uniform: value P_MS, own_pdf a's lobe
+};
 
 // The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of PHYSICS.md
 // 1.7 (cos gamma = w_L . d_v), tabulated on gamma = pi x^2 (dense where the lobe is narrow) and
@@ -80,8 +112,11 @@ public:
     MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mode = MsPhaseMode::exact,
                    MsAngularMode angular = MsAngularMode::table);
     double eval(double cos_gamma, double ell) const;
+    // Per channel at one angle: the angle's interpolation weights are found once.
+    RGB eval(double cos_gamma, const RGB& ell) const;
 
 private:
+    double eval_at(double u, int i, double ell) const;  // at table coordinate u = sqrt(gamma/pi) (n-1), i = floor(u)
     static constexpr int k_gamma_entries = 257, k_ell_entries = 161;
     static constexpr double k_table_log_min = -9.210340371976184, k_table_log_max = 9.210340371976184;
     double m_diffused_beyond = k_infinity;  // l beyond which C = 1/(4 pi) to e^-40

@@ -37,13 +37,15 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
     MppExit exit;
     exit.x = x_in;
     Vec3 x = x_in;
-    double depth = 0.0;
+    double depth = 0.0, rho_last = 0.0;
     const double inv_total = depth_total > 0.0 ? 1.0 / depth_total : 0.0;
     const double min_step = 1e-9 * params.max_step;
     for (; exit.steps < params.max_steps; ++exit.steps) {
         const double ell = sigma_s_max * depth;
         const double d_depth = std::max(params.dl, params.dl_growth * ell) / std::max(sigma_s_max, 1e-300);
-        const double rho0 = region_density(scene, region, x);
+        // Sized by the density where the last step's midpoint was (the density at x only
+        // sizes the step; one lookup fewer per step).
+        const double rho0 = exit.steps == 0 ? region_density(scene, region, x) : rho_last;
         double ds = std::clamp(d_depth / std::max(rho0, 1e-12), min_step, params.max_step);
         if (params.stop_at_total) ds = std::min(ds, std::max(depth_total - depth, 0.0) / std::max(rho0, 1e-12));
         // Midpoint (RK2): direction and density half a step ahead.
@@ -61,6 +63,7 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
         if (ds > 0.0) {
             const Vec3 xm = x + 0.5 * ds * beta, end = x + ds * beta;
             const double rho = region_density(scene, region, xm);
+            rho_last = rho;
             if (!visit({x, end, xm, ds, rho, depth + 0.5 * rho * ds})) return exit;
             x = end;
             depth += rho * ds;

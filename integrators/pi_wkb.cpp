@@ -76,7 +76,9 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
         mp.max_step = glm::length(r.bounds.extent()) / 64.0;
         if (const GridMedium* g = scene.media[r.medium].grid()) {
             const Mat4& m = g->density->index_to_world();
-            mp.max_step = std::min({glm::length(Vec3(m[0])), glm::length(Vec3(m[1])), glm::length(Vec3(m[2]))});
+            // Two voxels: the trilinear density is smooth at that scale (one voxel took
+            // as long on cloud_vdb, 1.4 times, for a relative MSE change of 2e-5).
+            mp.max_step = 2.0 * std::min({glm::length(Vec3(m[0])), glm::length(Vec3(m[1])), glm::length(Vec3(m[2]))});
         }
         m_march.push_back(mp);
     }
@@ -112,8 +114,7 @@ std::vector<double> PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ra
         double depth = 0.0;
         for (const MediumSegment& s : probe.segments) {
             if (s.region != region || s.t0 > 1e-12) continue;
-            if (medium.is_homogeneous()) depth = s.t1;
-            else depth = optical_depth(medium, Ray{x_in, d}, 0.0, s.t1).max() / medium.grid()->sigma_per_density.sigma_t().max();
+            depth = medium.is_homogeneous() ? s.t1 : probe_density_depth(region, x_in, d, s.t1);
         }
         depths.push_back(std::clamp(depth * sigma_s_max, 0.5, m_l_cap) / sigma_s_max);
     }
@@ -124,6 +125,17 @@ std::vector<double> PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ra
         out.push_back(depths[size_t(std::lround(q * (depths.size() - 1)))]);
     }
     return out;
+}
+
+// Density depth along a probe, by the midpoint rule with at most k_probe_samples points: l_tot
+// is a heuristic (the paper: "naive approach worked well"), and the exact cell-by-cell depth
+// of the 15 probes had cost a fifth of the render.
+double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const {
+    constexpr int k_probe_samples = 16;
+    const int n = std::clamp(int(std::ceil(length / m_march[region].max_step)), 1, k_probe_samples);
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += region_density(*m_scene, region, x + (length * (i + 0.5) / n) * d);
+    return sum * length / n;
 }
 
 // W_i = 1/n_w, or exp(-A_i) normalised (PHYSICS.md 1.7); the smallest action is subtracted
@@ -163,12 +175,11 @@ struct PiWkbIntegrator::SegmentContext {
 // `depth` (eq. 18, PHYSICS.md 1.7), with T_L the transmittance to the light over the piece;
 // E and C take the light direction seen from x.
 RGB PiWkbIntegrator::source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth,
-                            const RGB& T) const {
+                            const RGB& w, const RGB& T) const {
     if (T.max() <= 0.0) return RGB(0.0);
     const LightArrival a = m_scene->lights[light].arrival(x);
-    RGB C;
-    for (int c = 0; c < 3; ++c) C[c] = ctx.table.eval(glm::dot(a.to_light, ctx.ray.dir), ctx.unit.sigma_s[c] * depth);
-    return ctx.unit.sigma_s * d_depth * a.irradiance * T * ctx.w(depth) * C;
+    const RGB C = ctx.table.eval(glm::dot(a.to_light, ctx.ray.dir), ctx.unit.sigma_s * depth);
+    return ctx.unit.sigma_s * d_depth * a.irradiance * T * w * C;
 }
 
 RGB PiWkbIntegrator::light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const {
@@ -201,11 +212,12 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, i
     r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, total, ctx.sigma_s_max, ctx.march,
                        [&](const MppStep& s) {
         if (light < 0 || s.density <= 0.0) return true;
-        if (ctx.w(s.depth).max() < m_epsilon && s.depth * ctx.sigma_s_max > 1.0) return false;  // absorbed
+        const RGB w = ctx.w(s.depth);
+        if (w.max() < m_epsilon && s.depth * ctx.sigma_s_max > 1.0) return false;  // absorbed
         const RGB T0 = s.start == last_end ? T_last : light_transmittance(ctx, light, s.start);
         T_last = light_transmittance(ctx, light, s.end);
         last_end = s.end;
-        r.msc += source(ctx, light, s.x, s.depth, s.density * s.ds, exponential_mean(T0, T_last));
+        r.msc += source(ctx, light, s.x, s.depth, s.density * s.ds, w, exponential_mean(T0, T_last));
         return true;
     });
     const double theta = angle_between(ctx.ray.dir, dir(ctx.x_in, 1.0));
@@ -229,10 +241,11 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, i
         r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, next, ctx.sigma_s_max, to_the_end,
                            [](const MppStep&) { return true; });
         const double reached = std::min(r.exit.depth, next), mid = 0.5 * (depth + reached);
-        if (ctx.w(mid).max() < m_epsilon && mid * ctx.sigma_s_max > 1.0) break;
+        const RGB w = ctx.w(mid);
+        if (w.max() < m_epsilon && mid * ctx.sigma_s_max > 1.0) break;
         if (light >= 0 && reached > depth) {
             const RGB T = light_transmittance(ctx, light, r.exit.x);
-            r.msc += source(ctx, light, r.exit.x, mid, reached - depth, exponential_mean(T_last, T));
+            r.msc += source(ctx, light, r.exit.x, mid, reached - depth, w, exponential_mean(T_last, T));
             T_last = T;
         }
         if (!r.exit.reached_total) break;  // this end point left the medium (or ran out of steps)

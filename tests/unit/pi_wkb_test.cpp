@@ -143,7 +143,7 @@ TEST(PiWkb, NumericConvolutionMatchesTheClosedForm) {
     for (double ell : {1e-3, 0.3, 2.0, 20.0})
         for (double c : {-0.5, 0.5, 0.95, 1.0}) {
             const double exact = poisson_hg_mixture(0.85, 1, c, ell);
-            EXPECT_NEAR(ms_convolution_by_directions(ms.at_depth(ell), ms.mean_cosine(ell), ms.single(), c, 1024), exact,
+            EXPECT_NEAR(MsConvolutionByDirections(ms.at_depth(ell), ms.mean_cosine(ell), ms.single(), 1024)(c), exact,
                         0.01 * poisson_hg_mixture(0.85, 1, 1.0, ell))
                 << ell << " " << c;
         }
