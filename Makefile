@@ -66,6 +66,7 @@ bench: build
 	@tools/bench_render.py
 	@tools/bench_volpath.py
 	@tools/bench_pi_wkb.py
+	@tools/pi_wkb_regimes.py
 
 clean:
 	rm -rf $(BUILD_DIR) out
