@@ -33,10 +33,18 @@ TEST(Mpp, DirectionTurnsUniformlyFromViewToLight) {
     EXPECT_EQ(MppDirection(from, from).at(0.5), from);
 }
 
-TEST(Mpp, HomogeneousPathIsAnArcOfRadiusSOverTheta) {
+namespace {
+// A non-absorbing homogeneous ball of radius 100 around the origin: room for MPPs to turn.
+Scene wide_medium(double sigma_s) {
     Scene s;
-    s.media.push_back(homogeneous_medium("m", RGB(0.0), RGB(2.0)));
+    s.media.push_back(homogeneous_medium("m", RGB(0.0), RGB(sigma_s)));
     add_bounded_shape(s, sphere_shape(Vec3(0), 100.0), 0);
+    return s;
+}
+}  // namespace
+
+TEST(Mpp, HomogeneousPathIsAnArcOfRadiusSOverTheta) {
+    const Scene s = wide_medium(2.0);
     const SceneAccel accel(s);
     const Vec3 from(0, 0, -1), to = glm::normalize(Vec3(1, 0, 0.2));
     const MppDirection dir(from, to);
@@ -257,9 +265,7 @@ TEST(PiWkb, ActionWeightsSumToOne) {
 // homogeneous medium lies on the bisector of d_v and w_L, at 2 S sin(theta/2) / theta from
 // the start (S = l / b): each sample of reading B is such an end point.
 TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
-    Scene s;
-    s.media.push_back(homogeneous_medium("m", RGB(0.0), RGB(2.0)));
-    add_bounded_shape(s, sphere_shape(Vec3(0), 100.0), 0);
+    const Scene s = wide_medium(2.0);
     const SceneAccel accel(s);
     const Vec3 from(0, 0, -1), to = glm::normalize(Vec3(1, 0.3, 0.2));
     const MppDirection dir(from, to);
@@ -280,9 +286,7 @@ TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
 // With a point light the end direction is the one seen from each step: once the turn is
 // complete the path runs straight at the light.
 TEST(Mpp, PathsTurnTowardsAPointLightSeenFromWhereTheyAre) {
-    Scene s;
-    s.media.push_back(homogeneous_medium("m", RGB(0.0), RGB(1.0)));
-    add_bounded_shape(s, sphere_shape(Vec3(0), 100.0), 0);
+    const Scene s = wide_medium(1.0);
     const SceneAccel accel(s);
     const Light lamp{PointLight{Vec3(3, 4, 0), RGB(1.0)}};
     const Vec3 d_v(0, 0, -1);
