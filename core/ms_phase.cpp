@@ -100,15 +100,22 @@ double MultipleScatteringPhase::eval(double cos_theta, double ell) const {
     return poisson_hg_mixture(m_g, 0, cos_theta, ell);
 }
 
-double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell) {
-    if (ell * (1.0 - g) > 40.0) return k_inv_4pi;  // fully diffused: error ~ e^-40
-    // Weights Pois(n | n >= 1; l) in log space, summed over the Poisson bulk only.
+namespace {
+// Calls f(n, Pois(n | n >= 1; l)) for n over the Poisson bulk, l +- 8 sqrt(l) (+ 10), in
+// ascending n; the weights are formed in log space, so they stay finite for any l.
+template <typename F>
+void for_each_poisson_order(double ell, const F& f) {
     const double log_ell = std::log(std::max(ell, 1e-300)), norm = log1mexp(std::max(ell, 1e-300));
     const double spread = 8.0 * std::sqrt(ell);
     const int n_lo = std::max(1, int(ell - spread)), n_hi = int(ell + spread) + 10;
-    double sum = 0.0, g_n = std::pow(g, n_lo + extra_orders);
-    for (int n = n_lo; n <= n_hi; ++n, g_n *= g)
-        sum += std::exp(n * log_ell - ell - log_factorial(n) - norm) * hg_value(g_n, cos_theta);
+    for (int n = n_lo; n <= n_hi; ++n) f(n, std::exp(n * log_ell - ell - log_factorial(n) - norm));
+}
+}  // namespace
+
+double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell) {
+    if (ell * (1.0 - g) > 40.0) return k_inv_4pi;  // fully diffused: error ~ e^-40
+    double sum = 0.0;
+    for_each_poisson_order(ell, [&](int n, double w) { sum += w * hg_value(std::pow(g, n + extra_orders), cos_theta); });
     return sum;
 }
 
@@ -133,14 +140,12 @@ std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) cons
     };
     std::vector<Term> terms;
     double isotropic = 0.0;
-    const double log_ell = std::log(std::max(ell, 1e-300)), norm = log1mexp(std::max(ell, 1e-300));
-    const int n_lo = std::max(1, int(ell - 8.0 * std::sqrt(ell))), n_hi = int(ell + 8.0 * std::sqrt(ell)) + 10;
-    for (int n = n_lo; n <= n_hi; ++n) {
-        const double w = std::exp(n * log_ell - ell - log_factorial(n) - norm), g_n = std::pow(m_g, n);
-        if (w < 1e-12) continue;
+    for_each_poisson_order(ell, [&](int n, double w) {
+        const double g_n = std::pow(m_g, n);
+        if (w < 1e-12) return;
         if (std::abs(g_n) < 1e-7) isotropic += w;
         else terms.push_back({w, g_n});
-    }
+    });
     return [terms, isotropic](double c) {
         double sum = isotropic * k_inv_4pi;
         for (const Term& t : terms) sum += t.weight * hg_value(t.g, c);
