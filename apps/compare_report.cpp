@@ -3,21 +3,18 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "core/json_reader.h"
 
 namespace pivol {
 
 namespace {
-
-std::ofstream open_or_throw(const std::string& path) {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error("cannot write \"" + path + "\"");
-    return out;
-}
 
 std::string format(const char* fmt, double v) {
     char buf[64];
@@ -35,7 +32,7 @@ std::vector<std::string> integrators_in_order(const Comparison& c) {
 }  // namespace
 
 void write_results_csv(const std::string& path, const Comparison& c) {
-    std::ofstream out = open_or_throw(path);
+    std::ostringstream out;
     out << "integrator,budget_s,render_s,prepare_s,total_s,spp,mse,rmse,rel_mse,mae,bias_r,bias_g,bias_b,"
            "rel_bias_r,rel_bias_g,rel_bias_b,image\n";
     char line[512];
@@ -48,6 +45,7 @@ void write_results_csv(const std::string& path, const Comparison& c) {
                       r.image.c_str());
         out << line;
     }
+    write_text_atomically(path, out.str());
 }
 
 void write_results_json(const std::string& path, const Comparison& c) {
@@ -66,7 +64,7 @@ void write_results_json(const std::string& path, const Comparison& c) {
                              {"mean_bias", rgb(r.metrics.mean_bias)}, {"relative_bias", rgb(r.relative_bias)},
                              {"image", r.image}});
     j["strip"] = c.strip;
-    open_or_throw(path) << j.dump(2) << "\n";
+    write_text_atomically(path, j.dump(2) + "\n");
 }
 
 bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::string& why) {
@@ -74,34 +72,39 @@ bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::str
         why = "gnuplot is not installed (Debian package gnuplot-nox; `make deps` installs it)";
         return false;
     }
-    {
-        std::ofstream gp = open_or_throw(folder + "/error_vs_time.gp");
-        gp << "# Written by pivol compare; run `gnuplot error_vs_time.gp` here to redraw.\n"
-              "set terminal pngcairo size 960,600 font 'DejaVu Sans,11'\n"
-              "set output 'error_vs_time.png'\n"
-              "set datafile separator ','\n"
-              "set logscale xy\nset grid\nset key outside right\n"
-              "set xlabel 'time to image: preparation + rendering (s)'\n"
-              "set ylabel 'relative MSE against the reference (epsilon "
-           << c.epsilon << ")'\n"
-           << "set title 'error against time: " << c.scene_file << "' noenhanced\n";
-        gp << "plot ";
-        bool first = true;
-        for (const std::string& name : integrators_in_order(c)) {
-            gp << (first ? "" : ", \\\n     ") << "'results.csv' skip 1 using (strcol(1) eq '" << name
-               << "' ? $5 : 1/0):9 with linespoints lw 2 pt 7 title '" << name << "'";
-            first = false;
-        }
-        if (c.reference.noise && c.reference.noise->rel_mse > 0.0)
-            gp << ", \\\n     " << format("%.6e", c.reference.noise->rel_mse)
-               << " with lines dt 2 lc 'gray40' title 'noise of the reference'";
-        gp << "\n";
+    std::ostringstream gp;
+    // `out` is the plot's file: error_vs_time.png when a user redraws, a temporary here.
+    gp << "# Written by pivol compare; run `gnuplot error_vs_time.gp` here to redraw.\n"
+          "set terminal pngcairo size 960,600 font 'DejaVu Sans,11'\n"
+          "if (!exists('out')) out = 'error_vs_time.png'\n"
+          "set output out\n"
+          "set datafile separator ','\n"
+          "set logscale xy\nset grid\nset key outside right\n"
+          "set xlabel 'time to image: preparation + rendering (s)'\n"
+          "set ylabel 'relative MSE against the reference (epsilon "
+       << c.epsilon << ")'\n"
+       << "set title 'error against time: " << c.scene_file << "' noenhanced\n";
+    gp << "plot ";
+    bool first = true;
+    for (const std::string& name : integrators_in_order(c)) {
+        gp << (first ? "" : ", \\\n     ") << "'results.csv' skip 1 using (strcol(1) eq '" << name
+           << "' ? $5 : 1/0):9 with linespoints lw 2 pt 7 title '" << name << "'";
+        first = false;
     }
-    const std::string cmd = "cd '" + folder + "' && gnuplot error_vs_time.gp 2>gnuplot.log";
+    if (c.reference.noise && c.reference.noise->rel_mse > 0.0)
+        gp << ", \\\n     " << format("%.6e", c.reference.noise->rel_mse)
+           << " with lines dt 2 lc 'gray40' title 'noise of the reference'";
+    gp << "\n";
+    write_text_atomically(folder + "/error_vs_time.gp", gp.str());
+    const std::string plot = folder + "/error_vs_time.png", tmp = temporary_path_beside(plot);
+    const std::string cmd = "cd '" + folder + "' && gnuplot -e \"out='" + std::filesystem::path(tmp).filename().string() +
+                            "'\" error_vs_time.gp 2>gnuplot.log";
     if (std::system(cmd.c_str()) != 0) {
+        std::remove(tmp.c_str());
         why = "gnuplot failed; see " + folder + "/gnuplot.log";
         return false;
     }
+    replace_with_temporary(tmp, plot);
     return true;
 }
 
@@ -117,7 +120,7 @@ std::string describe_machine() {
 }
 
 void write_report_markdown(const std::string& path, const Comparison& c, bool have_plot, const std::string& plot_note) {
-    std::ofstream md = open_or_throw(path);
+    std::ostringstream md;
     md << "# Integrator comparison: `" << c.scene_file << "`\n\n"
        << "- Scene hash `" << c.scene_hash << "`, " << c.width << "x" << c.height << " pixels\n"
        << "- Machine: " << c.machine << "; " << c.threads << " render thread(s)\n"
@@ -155,6 +158,7 @@ void write_report_markdown(const std::string& path, const Comparison& c, bool ha
        << c.strip_description << "\n\n![images and relative-error maps](" << c.strip << ")\n\n"
        << "Every number here is in `results.csv` and `results.json`; `pivol diff IMAGE REFERENCE` recomputes "
           "any row.\n";
+    write_text_atomically(path, md.str());
 }
 
 }  // namespace pivol

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/atomic_file.h"
 #include "core/image_io.h"
 
 namespace pivol {
@@ -89,8 +90,12 @@ void write_comparison_strip(const std::string& path, int width, int height, cons
     label(canvas, k_margin, row_h + k_label_height - 6, "relative error ->");
 
     ImageBuf bytes;
-    if (!ImageBufAlgo::copy(bytes, canvas, TypeDesc::UINT8) || !bytes.write(path))
+    const std::string tmp = temporary_path_beside(path);
+    if (!ImageBufAlgo::copy(bytes, canvas, TypeDesc::UINT8) || !bytes.write(tmp)) {
+        std::remove(tmp.c_str());
         throw std::runtime_error("cannot write \"" + path + "\": " + bytes.geterror());
+    }
+    replace_with_temporary(tmp, path);
 }
 
 }  // namespace pivol

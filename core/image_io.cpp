@@ -9,26 +9,16 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/atomic_file.h"
+
 namespace pivol {
 
 namespace fs = std::filesystem;
 using namespace OIIO;
 
 namespace {
-std::string temporary_path(const std::string& path) {
-    // A hidden name beside the target (same file system, so rename is atomic), keeping the
-    // extension that tells OpenImageIO the format.
-    const fs::path p(path);
-    std::string name = ".";
-    name += p.filename().string();
-    name += ".tmp";
-    name += std::to_string(getpid());
-    name += p.extension().string();
-    return (p.parent_path() / name).string();
-}
-
 void write_atomically(const std::string& path, const ImageSpec& spec, const void* data, TypeDesc type) {
-    const std::string tmp = temporary_path(path);
+    const std::string tmp = temporary_path_beside(path);
     auto out = ImageOutput::create(path);
     if (!out) throw std::runtime_error("cannot write \"" + path + "\": " + OIIO::geterror());
     if (!out->open(tmp, spec) || !out->write_image(type, data)) {
@@ -38,12 +28,7 @@ void write_atomically(const std::string& path, const ImageSpec& spec, const void
         throw std::runtime_error("cannot write \"" + path + "\": " + err);
     }
     out->close();
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp);
-        throw std::runtime_error("cannot move the finished image to \"" + path + "\": " + ec.message());
-    }
+    replace_with_temporary(tmp, path);
 }
 
 float srgb_encode(float v) {

@@ -182,8 +182,10 @@ TEST(Cli, CompareWritesACompleteReportConsistentWithDiff) {
     for (const char* file : {"report.md", "results.csv", "results.json", "strip.png", "error_vs_time.png"})
         EXPECT_TRUE(fs::is_regular_file(dir + "/" + file)) << file;
     std::string reference;
-    for (const auto& e : fs::directory_iterator(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
         if (e.path().filename().string().rfind("reference_", 0) == 0) reference = e.path().string();
+        EXPECT_NE(e.path().filename().string()[0], '.') << "a temporary was left: " << e.path();
+    }
     ASSERT_FALSE(reference.empty());
 
     std::ifstream csv(dir + "/results.csv");

@@ -2,6 +2,8 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -65,10 +67,21 @@ inline TriangleMesh icosphere(int levels) {
     return m;
 }
 
+// A file in this test process's own scratch folder, removed when the process ends. One folder
+// per process, because test runs of other build trees (the sanitizer builds) and other tests of
+// a parallel ctest run at the same time: a shared folder let one run's files appear in another's.
 inline std::string temp_path(const std::string& name) {
-    const auto dir = std::filesystem::temp_directory_path() / "pivol_tests";
-    std::filesystem::create_directories(dir);
-    return (dir / name).string();
+    struct Scratch {
+        std::filesystem::path dir =
+            std::filesystem::temp_directory_path() / ("pivol_tests_" + std::to_string(getpid()));
+        Scratch() { std::filesystem::create_directories(dir); }
+        ~Scratch() {
+            std::error_code ec;
+            std::filesystem::remove_all(dir, ec);
+        }
+    };
+    static const Scratch scratch;
+    return (scratch.dir / name).string();
 }
 
 inline void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
