@@ -140,8 +140,9 @@ double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec
 
 // W_i = 1/n_w, or exp(-A_i) normalised (PHYSICS.md 1.7); the smallest action is subtracted
 // first, so the weights stay finite for any A.
-std::vector<double> PiWkbIntegrator::path_weights(const std::vector<double>& action) const {
-    std::vector<double> W(action.size(), 1.0 / double(action.size()));
+const std::vector<double>& PiWkbIntegrator::path_weights(const std::vector<double>& action) const {
+    thread_local std::vector<double> W;  // per camera ray: reused, not allocated
+    W.assign(action.size(), 1.0 / double(action.size()));
     if (!m_action_weights) return W;
     const double a_min = *std::min_element(action.begin(), action.end());
     double sum = 0.0;
@@ -279,7 +280,7 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
         paths.push_back(path_a(ctx, light, dir, total));
         action.push_back(paths.back().action);
     }
-    const std::vector<double> W = path_weights(action);
+    const std::vector<double>& W = path_weights(action);
     for (size_t i = 0; i < W.size(); ++i) {
         L_msc += W[i] * paths[i].msc;
         if (collect_sky && paths[i].exit.left_region) L_env += W[i] * ctx.w(paths[i].exit.depth);
