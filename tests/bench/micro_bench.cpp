@@ -1,11 +1,14 @@
 // Google Benchmark micro-benchmarks of the hot loops: density lookup, phase sampling,
-// transmittance estimators through the reference cloud, boundary queries.
+// transmittance estimators through the reference cloud, boundary queries, and pi-wkb's per-step
+// pieces (a quasi-MPP through the cloud, the angular table) and its table build.
 // Run: build/bin/pivol_bench (make bench); not part of the test suite.
 #include <benchmark/benchmark.h>
 
 #include "accel/scene_transmittance.h"
 #include "core/grid_sources.h"
+#include "core/ms_phase.h"
 #include "core/phase.h"
+#include "integrators/mpp.h"
 
 using namespace pivol;
 
@@ -71,5 +74,40 @@ static void BM_SphereBoundaryTrace(benchmark::State& state) {
     benchmark::DoNotOptimize(segments);
 }
 BENCHMARK(BM_SphereBoundaryTrace);
+
+// One quasi-MPP of l_tot = 20 from the cloud's centre, turning by 90 degrees; items = steps.
+static void BM_MppMarchThroughCloud(benchmark::State& state) {
+    const Scene scene = load_scene(PIVOL_SOURCE_DIR "/scenes/cloud_vdb.json");
+    const SceneAccel accel(scene);
+    MppMarchParams params;
+    const Mat4& m = scene.media[0].grid()->density->index_to_world();
+    params.max_step = 2.0 * glm::length(Vec3(m[0]));
+    const MppDirection dir(Vec3(0, 0, -1), Vec3(1, 0, 0));
+    int64_t steps = 0;
+    for (auto _ : state)
+        steps += march_mpp(scene, accel, 0, Vec3(0.01, 0.02, 0.03), dir, 20.0 / 19.8, 19.8, params,
+                           [](const MppStep&) { return true; }).steps;
+    state.SetItemsProcessed(steps);
+}
+BENCHMARK(BM_MppMarchThroughCloud);
+
+// C(cos gamma; l) per channel at one angle, as each pi-wkb step asks for it.
+static void BM_MsAngularTableEval(benchmark::State& state) {
+    const MsAngularTable table(PhaseFunction(HenyeyGreensteinPhase{0.85}));
+    SampleStream s(5);
+    RGB sum;
+    for (auto _ : state) sum += table.eval(2.0 * s.next() - 1.0, RGB(7.0, 12.2, 19.0) * (50.0 * s.next()));
+    benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_MsAngularTableEval);
+
+// Building the numeric table (eq. 12, or the Gaussian): part of pi-wkb's preparation.
+static void BM_MsAngularTableBuild(benchmark::State& state) {
+    const bool gaussian = state.range(0) == 1;
+    const PhaseFunction phase = gaussian ? PhaseFunction(GaussianPhase(0.11)) : PhaseFunction(HenyeyGreensteinPhase{0.85});
+    for (auto _ : state) benchmark::DoNotOptimize(MsAngularTable(phase, MsPhaseMode::paper, MsAngularMode::table));
+    state.SetLabel(gaussian ? "Gaussian mu 0.11" : "HG 0.85, eq. 12");
+}
+BENCHMARK(BM_MsAngularTableBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 BENCHMARK_MAIN();
