@@ -16,6 +16,7 @@
 #include "apps/command_errors.h"
 #include "apps/render_session.h"
 #include "core/comparison_strip.h"
+#include "core/interrupt.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
 
@@ -87,6 +88,10 @@ struct Reference {
     ReferenceInfo info;
 };
 
+// Ctrl-C or SIGTERM during one of compare's renders: it stops there and writes nothing more
+// (no reference is cached, no report replaces an earlier one).
+struct CompareInterrupted {};
+
 // A volpath render for `budget` seconds, cached as reference_<hash>_<budget>.exr.
 Reference auto_reference(const CompareCommandOptions& o, const std::string& folder, double budget) {
     RenderSession session(o.scene, overrides_of(o), "volpath");
@@ -101,7 +106,9 @@ Reference auto_reference(const CompareCommandOptions& o, const std::string& fold
         ro.time_budget = budget;
         ro.seed = session.scene().seed + 1;  // independent of the compared volpath's samples
         ro.progress = !o.quiet;
+        ro.stop = &interrupt_flag();
         const RenderResult r = session.render(ro, film);
+        if (r.interrupted) throw CompareInterrupted{};
         write_film_exr(path, film,
                        {{"pivol:integrator", std::string("volpath")}, {"pivol:sceneHash", session.scene().content_hash},
                         {"samplesPerPixel", r.spp}, {"renderTimeSeconds", float(r.seconds)}},
@@ -160,6 +167,7 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     ro.time_budget = o.budgets.back();
     ro.seed = scene.seed;
     ro.progress = false;
+    ro.stop = &interrupt_flag();
     std::vector<ComparisonRow> rows;
     size_t next = 0;
     const RenderResult result = session.render(ro, film, [&](const RenderResult& r) {
@@ -177,10 +185,12 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
             rows.push_back(row);
         }
     });
-    (void)result;
+    if (result.interrupted) throw CompareInterrupted{};
     final_image = film.mean_rgb();
     return rows;
 }
+
+void write_comparison(const CompareCommandOptions& opt, const std::string& folder, double fixed_exposure);
 
 int compare(const CompareCommandOptions& o) {
     CompareCommandOptions opt = o;
@@ -196,10 +206,24 @@ int compare(const CompareCommandOptions& o) {
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
     for (const std::string& name : opt.integrators) RenderSession check(o.scene, overrides_of(opt), name);
 
+    install_interrupt_handlers();
+    try {
+        write_comparison(opt, folder, fixed_exposure);
+    } catch (const CompareInterrupted&) {
+        std::fprintf(stderr, "compare: interrupted; the images finished so far are in %s, no report was written\n",
+                     folder.c_str());
+        return 130;
+    }
+    return 0;
+}
+
+// Renders the reference and every integrator, then writes the strip, the tables, the plot
+// and the report.
+void write_comparison(const CompareCommandOptions& opt, const std::string& folder, double fixed_exposure) {
     const Reference ref = load_reference(opt, folder);
     Comparison c;
-    c.scene_file = o.scene;
-    c.scene_hash = RenderSession(o.scene, overrides_of(opt), "volpath").scene().content_hash;
+    c.scene_file = opt.scene;
+    c.scene_hash = RenderSession(opt.scene, overrides_of(opt), "volpath").scene().content_hash;
     c.machine = describe_machine();
     c.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     c.width = ref.image.width;
@@ -234,7 +258,6 @@ int compare(const CompareCommandOptions& o) {
     write_report_markdown(folder + "/report.md", c, plotted, plot_note);
     std::printf("wrote %s/report.md (results.csv, results.json, %s%s)\n", folder.c_str(),
                 plotted ? "error_vs_time.png, " : "", c.strip.c_str());
-    return 0;
 }
 
 }  // namespace

@@ -125,13 +125,23 @@ TEST(Cli, SnapshotsOfOneProgressiveRunAreMonotoneInSpp) {
     EXPECT_GT(previous, 1);
 }
 
-// Runs pivol and sends SIGINT after `seconds`; returns the exit code and the wall time.
-std::pair<int, double> run_pivol_interrupted(const std::string& args, int seconds) {
+struct InterruptedRun {
+    int code;
+    double seconds;
+    std::string output;  // stdout and stderr: a process that handled the signal says so there
+};
+
+// Runs pivol and sends SIGINT after `seconds`.
+InterruptedRun run_pivol_interrupted(const std::string& args, int seconds) {
     const auto start = std::chrono::steady_clock::now();
     const std::string cmd = "timeout --preserve-status -s INT " + std::to_string(seconds) + " " +
                             std::string(PIVOL_BINARY) + " " + args + " --quiet 2>&1";
-    const int status = std::system(cmd.c_str());
-    return {WEXITSTATUS(status), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string output;
+    char buf[4096];
+    for (size_t n; pipe && (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+    const int status = pipe ? pclose(pipe) : -1;
+    return {WEXITSTATUS(status), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), output};
 }
 
 TEST(Cli, InterruptWritesAPartialImageThatResumes) {
@@ -143,9 +153,10 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     // SIGINT after 3 s (well after start-up, even on a loaded machine) of a render that would
     // take minutes; it must stop within a second.
     const std::string render = "render " + scene + " --spp 10000000 -D film/width=64 -D film/height=64";
-    const auto [code, seconds] = run_pivol_interrupted(render, 3);
-    EXPECT_EQ(code, 130);
-    EXPECT_LT(seconds, 3.0 + 1.0);
+    const InterruptedRun first_run = run_pivol_interrupted(render, 3);
+    EXPECT_EQ(first_run.code, 130);
+    EXPECT_LT(first_run.seconds, 3.0 + 1.0);
+    EXPECT_NE(first_run.output.find("interrupted after"), std::string::npos) << first_run.output;
     const ImageRGB first = read_exr(partial);
     EXPECT_EQ(std::get<int>(first.metadata.at("pivol:partial")), 1);
     std::ifstream in(exr);
@@ -160,12 +171,33 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     EXPECT_EQ(run_pivol(render + " --resume " + scene).exit_code, 2);
 
     // Resumed and interrupted again: it went on from where it stopped.
-    const auto [code2, seconds2] = run_pivol_interrupted(render + " --resume " + partial, 3);
-    EXPECT_EQ(code2, 130);
+    EXPECT_EQ(run_pivol_interrupted(render + " --resume " + partial, 3).code, 130);
     const ImageRGB second = read_exr(partial);
     EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")), std::get<int>(first.metadata.at("samplesPerPixel")));
     EXPECT_GT(std::get<float>(second.metadata.at("renderTimeSeconds")),
               std::get<float>(first.metadata.at("renderTimeSeconds")) + 1.0f);
+}
+
+// Ctrl-C during compare: it stops within a second with 130, caches no partial reference, leaves
+// no temporary and does not replace an earlier report.
+TEST(Cli, InterruptedCompareWritesNothingMore) {
+    const std::string dir = test::temp_path("compare_interrupted"), scene = test::temp_path("compare_interrupted.json");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    test::write_text(dir + "/report.md", "precious");
+    test::write_text(scene, tiny_scene(test::temp_path("unused.exr")));
+    const InterruptedRun run = run_pivol_interrupted(
+        "compare " + scene + " --integrators direct --budgets 0.1 --reference-budget 600 --out " + dir, 3);
+    EXPECT_EQ(run.code, 130);
+    EXPECT_LT(run.seconds, 3.0 + 1.0);
+    EXPECT_NE(run.output.find("compare: interrupted"), std::string::npos) << run.output;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_NE(name.rfind("reference_", 0), 0u) << "a partial reference was cached: " << name;
+        EXPECT_NE(name[0], '.') << "a temporary was left: " << name;
+    }
+    std::ifstream in(dir + "/report.md");
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "precious");
 }
 
 // `pivol compare` end to end on a tiny scene: every file of the report exists, the CSV parses,
