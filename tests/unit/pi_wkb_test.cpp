@@ -410,3 +410,19 @@ TEST(PiWkb, AngularTableIntegratesToOneForEveryPhaseFunctionAndMode) {
         for (double c : {-0.5, 0.9, 0.99, 1.0})
             EXPECT_NEAR(sampled.eval(c, ell), tables[2].eval(c, ell), 0.03 * tables[2].eval(1.0, ell)) << ell << " " << c;
 }
+
+// A point light far away is a directional light: the paths that turn towards it as seen from
+// each step, and C and E taken from each step, give the directional image to the light's
+// variation across the ball (1e-4).
+TEST(PiWkb, AFarPointLightRendersAsTheDirectionalLight) {
+    Json j = pi_scene(0.95, 3.0, 1.0);
+    j["film"]["width"] = j["film"]["height"] = 4;
+    j["lights"].erase(1);
+    const Film directional = render_film(prepare_scene(j.dump()));
+    const double D = 1e4;
+    const Vec3 at = D * glm::normalize(Vec3(-1, 1, 1));
+    j["lights"][0] = {{"type", "point"}, {"position", {at.x, at.y, at.z}}, {"intensity", 3.14 * D * D}};
+    const Film point = render_film(prepare_scene(j.dump()));
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(image_mean(point, c).mean, image_mean(directional, c).mean, 1e-3 * image_mean(directional, c).mean);
+}
