@@ -113,7 +113,7 @@ void for_each_poisson_order(double ell, const F& f) {
 }  // namespace
 
 double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell) {
-    if (ell * (1.0 - g) > 40.0) return k_inv_4pi;  // fully diffused: error ~ e^-40
+    if (ell > exact_mixture_isotropic_beyond(g)) return k_inv_4pi;
     double sum = 0.0;
     for_each_poisson_order(ell, [&](int n, double w) { sum += w * hg_value(std::pow(g, n + extra_orders), cos_theta); });
     return sum;
@@ -127,7 +127,7 @@ double MultipleScatteringPhase::mean_cosine(double ell) const {
 }
 
 std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) const {
-    if (m_isotropic || (m_mode == MsPhaseMode::exact && !m_gaussian && ell * (1.0 - m_g) > 40.0))
+    if (m_isotropic || (m_mode == MsPhaseMode::exact && !m_gaussian && ell > exact_mixture_isotropic_beyond(m_g)))
         return [](double) { return k_inv_4pi; };
     if (m_mode == MsPhaseMode::paper || m_gaussian) {
         const double inv_k = 1.0 / std::sqrt(expected_events_given_one(ell)), inv_norm = 1.0 / normalisation(ell);
@@ -152,7 +152,6 @@ std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) cons
         return sum;
     };
 }
-
 
 QuadratureLobe::QuadratureLobe(const PhaseFunction& like, double mean_cosine)
     : m_von_mises_fisher(std::holds_alternative<GaussianPhase>(like.kind())),
@@ -203,9 +202,9 @@ MsAngularTable::MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mo
     if (std::holds_alternative<IsotropicPhase>(single.kind())) return;
     const auto* hg = std::get_if<HenyeyGreensteinPhase>(&single.kind());
     const bool closed_form = hg && phase_mode == MsPhaseMode::exact && angular == MsAngularMode::table;
-    // The exact HG mixture is isotropic to e^-40 once l (1 - g) > 40 (poisson_hg_mixture);
-    // eq. 12's stretched lobe and the Gaussian are tabulated to the end of the l range.
-    if (hg && phase_mode == MsPhaseMode::exact) m_diffused_beyond = 40.0 / (1.0 - hg->g);
+    // The exact HG mixture turns isotropic (poisson_hg_mixture); eq. 12's stretched lobe and
+    // the Gaussian are tabulated to the end of the l range.
+    if (hg && phase_mode == MsPhaseMode::exact) m_diffused_beyond = exact_mixture_isotropic_beyond(hg->g);
     const MultipleScatteringPhase ms(single, phase_mode);
     const int n = angular == MsAngularMode::table ? 512 : 96;
     m_values.resize(size_t(k_gamma_entries) * k_ell_entries);
@@ -224,25 +223,28 @@ MsAngularTable::MsAngularTable(const PhaseFunction& single, MsPhaseMode phase_mo
     });
 }
 
+MsAngularTable::AngleNode MsAngularTable::angle_node(double cos_gamma) {
+    const double u = std::sqrt(std::acos(std::clamp(cos_gamma, -1.0, 1.0)) / k_pi) * (k_gamma_entries - 1);
+    return {u, std::min(int(u), k_gamma_entries - 2)};
+}
+
 double MsAngularTable::eval(double cos_gamma, double ell) const {
-    return eval(cos_gamma, RGB(ell)).r;
+    return m_values.empty() ? k_inv_4pi : eval_at(angle_node(cos_gamma), ell);
 }
 
 RGB MsAngularTable::eval(double cos_gamma, const RGB& ell) const {
     if (m_values.empty()) return RGB(k_inv_4pi);
-    const double gamma = std::acos(std::clamp(cos_gamma, -1.0, 1.0));
-    const double u = std::sqrt(gamma / k_pi) * (k_gamma_entries - 1);
-    const int i = std::min(int(u), k_gamma_entries - 2);
-    return {eval_at(u, i, ell.r), eval_at(u, i, ell.g), eval_at(u, i, ell.b)};
+    const AngleNode a = angle_node(cos_gamma);
+    return {eval_at(a, ell.r), eval_at(a, ell.g), eval_at(a, ell.b)};
 }
 
-double MsAngularTable::eval_at(double u, int i, double ell) const {
+double MsAngularTable::eval_at(const AngleNode& a, double ell) const {
     if (ell > m_diffused_beyond) return k_inv_4pi;
     const double v = std::clamp((std::log(std::max(ell, 1e-300)) - k_table_log_min) / (k_table_log_max - k_table_log_min), 0.0, 1.0) *
                      (k_ell_entries - 1);
-    const int j = std::min(int(v), k_ell_entries - 2);
-    const double fu = u - i, fv = v - j;
-    auto at = [&](int a, int b) { return m_values[size_t(b) * k_gamma_entries + a]; };
+    const int i = a.i, j = std::min(int(v), k_ell_entries - 2);
+    const double fu = a.u - i, fv = v - j;
+    auto at = [&](int x, int y) { return m_values[size_t(y) * k_gamma_entries + x]; };
     return (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i + 1, j)) + fv * ((1 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
 }
 

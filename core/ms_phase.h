@@ -28,6 +28,8 @@ double ms_mean_cosine_exact(double g, double ell);
 
 // sum_{n>=1} Pois(n | n>=1; l) HG(cos theta; g^(n + extra_orders)).
 double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell);
+// Depth beyond which that mixture is isotropic to e^-40: l (1 - g) > 40.
+inline double exact_mixture_isotropic_beyond(double g) { return 40.0 / (1.0 - g); }
 
 class MultipleScatteringPhase {
 public:
@@ -114,9 +116,15 @@ public:
     double eval(double cos_gamma, double ell) const;
     // Per channel at one angle: the angle's interpolation weights are found once.
     RGB eval(double cos_gamma, const RGB& ell) const;
+    size_t memory_bytes() const { return m_values.size() * sizeof(float); }
 
 private:
-    double eval_at(double u, int i, double ell) const;  // at table coordinate u = sqrt(gamma/pi) (n-1), i = floor(u)
+    struct AngleNode {
+        double u;  // table coordinate sqrt(gamma / pi) (n - 1)
+        int i;     // floor(u), at most n - 2
+    };
+    static AngleNode angle_node(double cos_gamma);
+    double eval_at(const AngleNode& a, double ell) const;
     static constexpr int k_gamma_entries = 257, k_ell_entries = 161;
     static constexpr double k_table_log_min = -9.210340371976184, k_table_log_max = 9.210340371976184;
     double m_diffused_beyond = k_infinity;  // l beyond which C = 1/(4 pi) to e^-40

@@ -66,7 +66,7 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
             continue;
         }
         m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
-        bytes += 257 * 161 * sizeof(float);
+        bytes += m_tables.back()->memory_bytes();
     }
     m_march.clear();
     for (const MediumRegion& r : scene.regions) {
@@ -76,8 +76,8 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
         mp.max_step = glm::length(r.bounds.extent()) / 64.0;
         if (const GridMedium* g = scene.media[r.medium].grid()) {
             const Mat4& m = g->density->index_to_world();
-            // Two voxels: the trilinear density is smooth at that scale (one voxel took
-            // as long on cloud_vdb, 1.4 times, for a relative MSE change of 2e-5).
+            // Two voxels: the trilinear density is smooth at that scale (one-voxel steps took
+            // 1.4 times as long on cloud_vdb for a relative MSE change of 2e-5).
             mp.max_step = 2.0 * std::min({glm::length(Vec3(m[0])), glm::length(Vec3(m[1])), glm::length(Vec3(m[2]))});
         }
         m_march.push_back(mp);
@@ -94,32 +94,32 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
 // depths to the region's boundary along the probes (PHYSICS.md 1.9): the axes and body
 // diagonals of the frame of d_v and w_L (not the world's, so that rotating the whole scene
 // rotates the probes with it and the image does not change), d_v itself and w_L.
-std::vector<double> PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
-                                                 double sigma_s_max) const {
+const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region,
+                                                        const Vec3& to_light, double sigma_s_max) const {
+    // Per thread and reused: this runs for every camera ray and light.
     thread_local RayPath probe;
+    thread_local std::vector<Vec3> dirs;
+    thread_local std::vector<double> depths, out;
+    dirs.clear();
+    depths.clear();
+    out.clear();
     const Vec3 e1 = ray.dir;
     const Vec3 across = to_light - glm::dot(to_light, e1) * e1;
     const Vec3 e2 = glm::length(across) > 1e-6 ? glm::normalize(across) : Frame::from_normal(e1).s;
     const Vec3 e3 = glm::cross(e1, e2);
-    std::vector<Vec3> dirs;
     if (m_probe_axes) dirs.insert(dirs.end(), {e1, -e1, e2, -e2, e3, -e3});
     if (m_probe_view && !m_probe_axes) dirs.push_back(e1);  // d_v is the first axis
     if (m_probe_light) dirs.push_back(to_light);
     if (m_probe_diagonals)
         for (int c = 0; c < 8; ++c) dirs.push_back(glm::normalize((c & 1 ? e1 : -e1) + (c & 2 ? e2 : -e2) + (c & 4 ? e3 : -e3)));
-    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
-    std::vector<double> depths;
     for (const Vec3& d : dirs) {
         m_accel->trace(Ray{x_in, d}, k_infinity, probe);
         double depth = 0.0;
-        for (const MediumSegment& s : probe.segments) {
-            if (s.region != region || s.t0 > 1e-12) continue;
-            depth = medium.is_homogeneous() ? s.t1 : probe_density_depth(region, x_in, d, s.t1);
-        }
+        for (const MediumSegment& s : probe.segments)
+            if (s.region == region && s.t0 <= 1e-12) depth = probe_density_depth(region, x_in, d, s.t1);
         depths.push_back(std::clamp(depth * sigma_s_max, 0.5, m_l_cap) / sigma_s_max);
     }
     std::sort(depths.begin(), depths.end());
-    std::vector<double> out;
     for (int i = 0; i < m_nw; ++i) {
         const double q = m_nw == 1 ? 0.5 : double(i) / (m_nw - 1);
         out.push_back(depths[size_t(std::lround(q * (depths.size() - 1)))]);
@@ -131,6 +131,7 @@ std::vector<double> PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ra
 // is a heuristic (the paper: "naive approach worked well"), and the exact cell-by-cell depth
 // of the 15 probes had cost a fifth of the render.
 double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const {
+    if (m_scene->media[m_scene->regions[region].medium].is_homogeneous()) return length;
     constexpr int k_probe_samples = 16;
     const int n = std::clamp(int(std::ceil(length / m_march[region].max_step)), 1, k_probe_samples);
     double sum = 0.0;

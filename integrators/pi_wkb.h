@@ -71,8 +71,8 @@ private:
     RGB light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const;
     double probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const;
     const std::vector<double>& path_weights(const std::vector<double>& action) const;
-    std::vector<double> path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
-                                    double sigma_s_max) const;
+    const std::vector<double>& path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
+                                           double sigma_s_max) const;
 
     SingleScatterIntegrator m_direct;
     int m_nw;
