@@ -31,7 +31,8 @@ struct NoiseParams {
 
 // Smooth value-noise fBm (octaves halving in amplitude, doubling in frequency) shaped by a
 // spherical falloff so the cloud is compact, clamped to [0, 1] and zero near the box faces,
-// in the manner of the paper's Fig. 5 and of ../shared/scenes/make_cloud.py.
+// in the manner of the paper's Fig. 5 (docs/reference-scenes.md describes the recipe of
+// scenes/cloud.vdb).
 std::shared_ptr<const DensityGrid> bake_noise_density(const NoiseParams& params);
 
 }  // namespace pivol

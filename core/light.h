@@ -1,4 +1,4 @@
-// Lights. Directional: irradiance E measured perpendicular to `to_light` (scenes/SPEC.md);
+// Lights. Directional: irradiance E measured perpendicular to `to_light` (docs/reference-scenes.md);
 // point: radiant intensity I, irradiance I/r^2; environment: uniform radiance, seen by every
 // ray that leaves the scene.
 #pragma once

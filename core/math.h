@@ -25,7 +25,7 @@ struct Ray {
 };
 
 // Angle between unit vectors, accurate near 0 and pi where acos(dot) loses sqrt(eps)
-// (PHYSICS.md section 2).
+// (docs/physics.md section 2).
 inline double angle_between(const Vec3& u, const Vec3& v) {
     return 2.0 * std::atan2(glm::length(u - v), glm::length(u + v));
 }

@@ -1,6 +1,6 @@
 // The multiply-scattered phase function P_MS(theta; l) of Premoze, Ashikhmin & Shirley 2003,
 // eq. 12, for a path of scattering optical depth l (the paper's "spatial variability"),
-// conditioned on at least one scattering event (PHYSICS.md 1.5):
+// conditioned on at least one scattering event (docs/physics.md 1.5):
 //  - `paper`: eq. 12 literally, P_MS = P(theta / k(l)) / N(l), k = sqrt(l / (1 - e^-l)),
 //    N tabulated over log l so that P_MS integrates to 1 over the sphere;
 //  - `exact`: the Poisson mixture sum_{n>=1} Pois(n | n>=1; l) HG(g^n), exact for HG because
@@ -19,7 +19,7 @@ namespace pivol {
 
 enum class MsPhaseMode { paper, exact };
 
-// log(1 - e^-x) for x > 0, by Maechler's rule (PHYSICS.md section 2).
+// log(1 - e^-x) for x > 0, by Maechler's rule (docs/physics.md section 2).
 double log1mexp(double x);
 // E[n | n >= 1] = l / (1 - e^-l) for Poisson(l), stable from l = 0 to l = 1e6.
 double expected_events_given_one(double ell);
@@ -105,7 +105,7 @@ private:
     std::vector<Direction> m_fixed_directions;     // around a and uniform: value P_MS, own_pdf a's lobe
 };
 
-// The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of PHYSICS.md
+// The zonal convolution C(cos gamma; l) = int P_MS(d . (-d_v); l) P((-w_L) . d) dd of docs/physics.md
 // 1.7 (cos gamma = w_L . d_v), tabulated on gamma = pi x^2 (dense where the lobe is narrow) and
 // log l in [1e-4, 1e4] (bilinear), filled as `angular` says. Isotropic: 1/(4 pi). The Gaussian
 // phase function is convolved numerically in both modes (its P_MS is eq. 12's, see above).

@@ -1,4 +1,4 @@
-// Phase function evaluation and sampling (formulas: PHYSICS.md section 2).
+// Phase function evaluation and sampling (formulas: docs/physics.md section 2).
 #include "core/phase.h"
 
 #include "core/rng.h"
@@ -18,7 +18,7 @@ double HenyeyGreensteinPhase::eval(const Vec3& w_in, const Vec3& w_out) const {
 }
 
 // Inversion of the HG cdf, rewritten as 1 - cos(theta) = (1-g)(1-u)(s+1-g)/(1-g+2gu) with
-// s = (1-g^2)/(1-g+2gu): no cancellation as g -> 1 (PHYSICS.md section 2).
+// s = (1-g^2)/(1-g+2gu): no cancellation as g -> 1 (docs/physics.md section 2).
 PhaseSample HenyeyGreensteinPhase::sample(const Vec3& w_in, const Vec2& u) const {
     double one_minus_cos;
     if (std::abs(g) < 1e-3) {

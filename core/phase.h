@@ -3,7 +3,7 @@
 // Direction convention: every direction is a *propagation* direction of light. The phase
 // function's argument is cos(theta_s) = dot(w_in, w_out), where w_in is the direction light
 // travelled before the scattering and w_out after it; cos = 1 is forward scattering
-// (PHYSICS.md section 0). All three are symmetric in (w_in, w_out), so sampling w_out around
+// (docs/physics.md section 0). All three are symmetric in (w_in, w_out), so sampling w_out around
 // w_in and sampling an incident direction around -w_out (the adjoint, used from the camera)
 // use the same routine.
 #pragma once
@@ -24,7 +24,7 @@ struct IsotropicPhase {
     double mean_cosine() const { return 0.0; }
 };
 
-// Henyey-Greenstein with |g| < 1, evaluated in the cancellation-free form of PHYSICS.md
+// Henyey-Greenstein with |g| < 1, evaluated in the cancellation-free form of docs/physics.md
 // section 2: denominator (1-g)^2 + g |u-v|^2 instead of 1 + g^2 - 2 g cos(theta).
 struct HenyeyGreensteinPhase {
     double g;
@@ -34,7 +34,7 @@ struct HenyeyGreensteinPhase {
 };
 
 // The paper's Section 6 Gaussian phase function, read as P(theta) = exp(-theta^2/(2 mu^2))/N(mu)
-// with theta in radians and N making it integrate to 1 over the sphere (PHYSICS.md 1.5).
+// with theta in radians and N making it integrate to 1 over the sphere (docs/physics.md 1.5).
 // Sampled exactly by rejection (see phase.cpp).
 class GaussianPhase {
 public:

@@ -9,7 +9,7 @@
 namespace pivol {
 
 // splitmix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer of full avalanche.
-// PHYSICS.md section 2 notes that a badly seeded generator biases slab results at 1e-4.
+// docs/physics.md section 2 notes that a badly seeded generator biases slab results at 1e-4.
 constexpr uint64_t mix64(uint64_t z) {
     z += 0x9e3779b97f4a7c15ull;
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;

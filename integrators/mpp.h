@@ -1,4 +1,4 @@
-// Quasi most probable paths (Premoze et al. 2003, Sec. 4.2-4.3; PHYSICS.md 1.3-1.4).
+// Quasi most probable paths (Premoze et al. 2003, Sec. 4.2-4.3; docs/physics.md 1.3-1.4).
 // The direction turns uniformly on the great circle from the view direction d_v to the light
 // direction w_L as the path's scattering optical depth grows (the frame-free slerp; the
 // paper's eqs. 9/11 rotate the wrong way), and the step length follows the local scattering

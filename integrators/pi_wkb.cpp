@@ -91,7 +91,7 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
 }
 
 // Total density depths of the n_w paths: quantiles, from min to max, of the straight-line
-// depths to the region's boundary along the probes (PHYSICS.md 1.9): the axes and body
+// depths to the region's boundary along the probes (docs/physics.md 1.9): the axes and body
 // diagonals of the frame of d_v and w_L (not the world's, so that rotating the whole scene
 // rotates the probes with it and the image does not change), d_v itself and w_L.
 const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region,
@@ -139,7 +139,7 @@ double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec
     return sum * length / n;
 }
 
-// W_i = 1/n_w, or exp(-A_i) normalised (PHYSICS.md 1.7); the smallest action is subtracted
+// W_i = 1/n_w, or exp(-A_i) normalised (docs/physics.md 1.7); the smallest action is subtracted
 // first, so the weights stay finite for any A.
 const std::vector<double>& PiWkbIntegrator::path_weights(const std::vector<double>& action) const {
     thread_local std::vector<double> W;  // per camera ray: reused, not allocated
@@ -165,7 +165,7 @@ struct PiWkbIntegrator::SegmentContext {
     double sigma_a_mean;
     SampleStream& stream;
 
-    // w = exp(-tau_a) (1 - e^{-l}) per channel (eq. 19 in the stable form of PHYSICS.md 2).
+    // w = exp(-tau_a) (1 - e^{-l}) per channel (eq. 19 in the stable form of docs/physics.md 2).
     RGB w(double depth) const {
         RGB v;
         for (int c = 0; c < 3; ++c) v[c] = std::exp(-unit.sigma_a[c] * depth) * -std::expm1(-unit.sigma_s[c] * depth);
@@ -174,7 +174,7 @@ struct PiWkbIntegrator::SegmentContext {
 };
 
 // b E T_L w C over a piece of path of density depth d_depth at x, reached at density depth
-// `depth` (eq. 18, PHYSICS.md 1.7), with T_L the transmittance to the light over the piece;
+// `depth` (eq. 18, docs/physics.md 1.7), with T_L the transmittance to the light over the piece;
 // E and C take the light direction seen from x.
 RGB PiWkbIntegrator::source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth,
                             const RGB& w, const RGB& T) const {
@@ -205,7 +205,7 @@ RGB exponential_mean(const RGB& T0, const RGB& T1) {
 }  // namespace
 
 // Reading A: one path of total density depth `total`, then straight along w_L; its action
-// A = tau_a + alpha theta^2 / l_tot (PHYSICS.md 1.2, 1.9; channel mean of the absorption).
+// A = tau_a + alpha theta^2 / l_tot (docs/physics.md 1.2, 1.9; channel mean of the absorption).
 PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir,
                                                     double total) const {
     PathResult r;

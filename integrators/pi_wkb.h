@@ -1,19 +1,19 @@
 // `pi-wkb`: the path-integral approximation of Premoze, Ashikhmin & Shirley 2003 (Sec. 4-5,
-// Algorithm 1), as made exact in PHYSICS.md section 1:
+// Algorithm 1), as made exact in docs/physics.md section 1:
 //
 //   L = L_un + L_ssc + L_msc + L_env
 //   L_un, L_ssc: exactly the `direct` integrator (eqs. 15-17), without its environment single
 //                scattering, which L_env carries;
-//   L_msc (eqs. 18-19, PHYSICS.md 1.7): for each delta light, n_w quasi-MPPs from the medium
+//   L_msc (eqs. 18-19, docs/physics.md 1.7): for each delta light, n_w quasi-MPPs from the medium
 //                entry (mpp.h), each with its own total depth l_tot from straight probes
 //                (6 axes, 8 diagonals, d_v and w_L: quantiles from min to max), averaged with
 //                W_i = 1/n_w (or normalised exp(-A_i)); along each, ds b(x) E T_L(x) w C(w_L . d_v; l) with
 //                w = exp(-tau_a)(1 - e^{-l}) (never exp(+l)) and C the zonal convolution of
 //                P_MS (exact Poisson-HG mixture, or eq. 12) with the phase function (ms_phase.h);
-//   L_env (eqs. 20-21, PHYSICS.md 1.8): uniform sky entering where each path of the first
+//   L_env (eqs. 20-21, docs/physics.md 1.8): uniform sky entering where each path of the first
 //                light's bundle (straight paths along d_v if there is no delta light) leaves
 //                the medium, weighted by w_b.
-//   path = B (PHYSICS.md 1.4, for experiments): the k-th sample is the end point of its own
+//   path = B (docs/physics.md 1.4, for experiments): the k-th sample is the end point of its own
 //                quasi-MPP of total depth l_k (rebuilt from the entry: O(N^2) steps), up to
 //                where that end point leaves the medium; there is one such curve per light,
 //                so n_w and the probes do not apply.
@@ -27,7 +27,7 @@
 // |-----------|--------|---------|------------------------------------------------------|
 // | n_w       | int    | 3       | quasi-MPPs per light (quantiles of the probe depths)  |
 // | probes    | string | axes,diagonals,view,light | straight probes for l_tot (comma-separated subset) |
-// | path      | string | A       | "A": fixed l_tot per path (PHYSICS.md 1.4); "B": every sample is the end of its own path |
+// | path      | string | A       | "A": fixed l_tot per path (docs/physics.md 1.4); "B": every sample is the end of its own path |
 // | dl        | number | 0.1     | MPP step in scattering optical depth ...              |
 // | dl_growth | number | 0.05    | ... or this fraction of the depth l reached, if larger |
 // | l_cap     | number | 1e4     | largest total scattering depth of a path              |

@@ -1,4 +1,4 @@
-// The direct (single-scattering) integrator against closed forms for a slab (PHYSICS.md 4.5),
+// The direct (single-scattering) integrator against closed forms for a slab (docs/physics.md 4.5),
 // the light cache against brute-force transmittance, and bit-identical images at 1 and 2 threads.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

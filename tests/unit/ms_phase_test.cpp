@@ -1,4 +1,4 @@
-// The multiply-scattered phase function against PHYSICS.md 1.5: normalisation for l from 1e-6
+// The multiply-scattered phase function against docs/physics.md 1.5: normalisation for l from 1e-6
 // to 1e5 in both modes, and the tabulated mean cosines of eq. 12 and of the exact mixture.
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ double sphere_integral(const std::function<double(double)>& f) {
 
 TEST(MsPhase, StableHelpers) {
     EXPECT_DOUBLE_EQ(expected_events_given_one(0.0), 1.0);
-    EXPECT_NEAR(std::sqrt(expected_events_given_one(1e-3)), 1.00025, 1e-5);  // PHYSICS.md section 2
+    EXPECT_NEAR(std::sqrt(expected_events_given_one(1e-3)), 1.00025, 1e-5);  // docs/physics.md section 2
     EXPECT_NEAR(std::sqrt(expected_events_given_one(1.0)), 1.25777, 1e-5);
     EXPECT_NEAR(std::sqrt(expected_events_given_one(10.0)), 3.16235, 1e-5);
     EXPECT_NEAR(expected_events_given_one(1e6), 1e6, 1e-6);
@@ -47,7 +47,7 @@ TEST(MsPhase, NormalisedInBothModes) {
 }
 
 TEST(MsPhase, MeanCosinesMatchTheTable) {
-    // PHYSICS.md 1.5: mean cosine of eq. 12 and of the exact mixture, HG g = 0.9 and 0.85.
+    // docs/physics.md 1.5: mean cosine of eq. 12 and of the exact mixture, HG g = 0.9 and 0.85.
     const struct { double ell, paper_09, exact_09, paper_085, exact_085; } rows[] = {
         {0.001, 0.89999, 0.89995, 0.84998, 0.84994}, {0.1, 0.89882, 0.89544, 0.84831, 0.84355},
         {1, 0.88587, 0.84946, 0.82977, 0.77964},     {2, 0.86926, 0.79036, 0.80619, 0.70025},

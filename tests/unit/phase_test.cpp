@@ -50,7 +50,7 @@ TEST(Phase, MeanCosineEqualsG) {
         const double mean = sphere_integral([&](const Vec3& d) { return p.eval(w_in, d) * d.z; });
         EXPECT_NEAR(mean, p.mean_cosine(), 1e-4);
     }
-    // The paper's Gaussian with mu = 0.11 read as exp(-theta^2/(2 mu^2)): g = 0.98800 (PHYSICS.md 1.5).
+    // The paper's Gaussian with mu = 0.11 read as exp(-theta^2/(2 mu^2)): g = 0.98800 (docs/physics.md 1.5).
     EXPECT_NEAR(GaussianPhase(0.11).mean_cosine(), 0.98800, 5e-5);
 }
 

@@ -1,4 +1,4 @@
-// pi-wkb pieces against PHYSICS.md section 6: MPP geometry (slerp end points, arc of radius
+// pi-wkb pieces against docs/physics.md section 6: MPP geometry (slerp end points, arc of radius
 // S/theta in a homogeneous medium, straight through empty space, theta = pi finite and
 // deterministic), albedo 0 gives no multiple scattering, stiff optical depth stays finite,
 // and the angular table agrees with its closed form.
@@ -199,7 +199,7 @@ const Json k_iso = {{"phase", "isotropic"}};
 
 }  // namespace
 
-// PHYSICS.md 6.1, with a uniform sky: under forward-only transport the slab passes L0 e^{-aD}
+// docs/physics.md 6.1, with a uniform sky: under forward-only transport the slab passes L0 e^{-aD}
 // exactly. pi-wkb's sky term (straight paths along d_v, exiting at the back face with
 // l_b = bD) is L0 e^{-aD}(1 - e^{-bD}); with the unscattered L0 e^{-cD} the sum is exact, for
 // any n_w (W_i = 1/n_w) and any phase function (P_MS is normalised).
@@ -213,7 +213,7 @@ TEST(PiWkb, ForwardOnlySlabUnderASkyIsExactAndInvariantUnderNw) {
         }
 }
 
-// PHYSICS.md 6.1 with a delta light along the view: the quasi-MPPs are straight, so
+// docs/physics.md 6.1 with a delta light along the view: the quasi-MPPs are straight, so
 // L_msc = b E T_L w C integrated along the ray is, for an isotropic phase function
 // (C = 1/(4 pi)), E/(4 pi) e^{-cD} (e^{bD} - 1 - bD): orders >= 2 of the forward sum, the
 // same for every n_w.
@@ -229,7 +229,7 @@ TEST(PiWkb, ForwardOnlySlabUnderTheSunMatchesTheClosedFormForEveryNw) {
     }
 }
 
-// PHYSICS.md 6.2: light perpendicular to the view (a ball of radius 0.5 seen through its
+// docs/physics.md 6.2: light perpendicular to the view (a ball of radius 0.5 seen through its
 // centre, lit from the side); as g -> 1 nothing is scattered into the view, so L_msc -> 0
 // (this fails if the angle of C were measured to the path's tangent).
 TEST(PiWkb, PerpendicularLightGivesNoMultipleScatteringAsGTendsToOne) {
@@ -261,7 +261,7 @@ TEST(PiWkb, ActionWeightsSumToOne) {
     EXPECT_NEAR(L.g, L0 * std::exp(-a * D), 1e-6 * L0);
 }
 
-// Reading B (PHYSICS.md 1.4): the end point of a quasi-MPP of total scattering depth l in a
+// Reading B (docs/physics.md 1.4): the end point of a quasi-MPP of total scattering depth l in a
 // homogeneous medium lies on the bisector of d_v and w_L, at 2 S sin(theta/2) / theta from
 // the start (S = l / b): each sample of reading B is such an end point.
 TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
@@ -307,7 +307,7 @@ TEST(Mpp, PathsTurnTowardsAPointLightSeenFromWhereTheyAre) {
 }
 
 // Reading B under forward-only transport: every path is straight along d_v, so the end points
-// are the points of the view ray and the closed forms of PHYSICS.md 6.1 hold again.
+// are the points of the view ray and the closed forms of docs/physics.md 6.1 hold again.
 TEST(PiWkb, ReadingBIsExactInTheForwardOnlySlab) {
     const double D = 1.5, a = 0.3, b = 1.7, c = a + b, E = 2.0, L0 = 0.8;
     const Json sun = {{{"type", "directional"}, {"to_light", {0, 0, -1}}, {"irradiance", E}}};

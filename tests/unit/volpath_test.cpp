@@ -1,6 +1,6 @@
 // volpath is unbiased, not just plausible: white furnace, agreement with `direct` at depth 1,
 // and the exact radiance of a semi-infinite isotropic medium (Chandrasekhar H-function,
-// PHYSICS.md 4.4).
+// docs/physics.md 4.4).
 #include <gtest/gtest.h>
 
 #include <openvdb/openvdb.h>
@@ -82,7 +82,7 @@ TEST(VolPath, DepthOneAgreesWithDirect) {
 }
 
 TEST(VolPath, SemiInfiniteIsotropicMatchesHFunction) {
-    // L/E for albedo 0.9, light and view cosines (mu0, mu), PHYSICS.md 4.4 (all orders).
+    // L/E for albedo 0.9, light and view cosines (mu0, mu), docs/physics.md 4.4 (all orders).
     const struct { double mu0, mu, expected; } cases[] = {{1.0, 1.0, 0.122572}, {0.5, 1.0, 0.068727}};
     for (const auto& c : cases) {
         const double s0 = std::sqrt(1.0 - c.mu0 * c.mu0);
@@ -134,7 +134,7 @@ Estimate slab_hemispherical(double albedo, double g, double tau, bool above) {
 
 TEST(VolPath, SlabMatchesVanDeHulst) {
     // a = 0.9, g = 0.75, tau = 2: R = 0.09739, T = 0.66096 including the unscattered e^{-2}
-    // (van de Hulst 1980 via MCML; PHYSICS.md 4.3).
+    // (van de Hulst 1980 via MCML; docs/physics.md 4.3).
     const Estimate r = slab_hemispherical(0.9, 0.75, 2.0, true);
     EXPECT_NEAR(r.mean, 0.09739, 3 * r.standard_error + 2e-4) << "se " << r.standard_error;
     const Estimate t = slab_hemispherical(0.9, 0.75, 2.0, false);
