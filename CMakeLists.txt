@@ -19,6 +19,12 @@ if(PIVOL_SANITIZE)
   endif()
   add_link_options(-fsanitize=${PIVOL_SANITIZE})
 endif()
+option(PIVOL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(PIVOL_FUZZ AND PIVOL_SANITIZE MATCHES "undefined")
+  # oneTBB's concurrent_hash_map, inlined into pivol through OpenVDB, casts sentinel pointers
+  # (clang's alignment check flags them): recoverable, so tools/ubsan.supp can silence them.
+  add_compile_options(-fsanitize-recover=alignment)
+endif()
 
 # --- dependencies (Debian 12 packages; the Makefile installs them) -------------------------
 find_package(TBB CONFIG REQUIRED)              # before OpenVDB: its folder ships a FindTBB
@@ -61,13 +67,15 @@ target_link_libraries(pivol PRIVATE pivol_integrators CLI11::CLI11)
 # `cmake --build build --target make_stress_vdbs && build/bin/make_stress_vdbs scenes/stress/grids`).
 add_executable(make_stress_vdbs EXCLUDE_FROM_ALL tools/make_stress_vdbs.cpp)
 target_link_libraries(make_stress_vdbs PRIVATE OpenVDB::openvdb)
+# Writes the VDB fuzzer's seed corpus (make fuzz builds and runs it).
+add_executable(make_vdb_seeds EXCLUDE_FROM_ALL tools/make_vdb_seeds.cpp)
+target_link_libraries(make_vdb_seeds PRIVATE OpenVDB::openvdb)
 
 # --- fuzz targets (make fuzz; clang only) ---------------------------------------------------
-option(PIVOL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(PIVOL_FUZZ)
   # Coverage instrumentation for the libraries too, or the fuzzer is blind to them.
   target_compile_options(pivol_core PRIVATE -fsanitize=fuzzer-no-link)
-  foreach(target fuzz_scene fuzz_ply fuzz_obj)
+  foreach(target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb)
     add_executable(${target} tests/fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -40,25 +40,32 @@ check-thread: deps
 	@cmake --build build-tsan -j $(JOBS)
 	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tools/tsan.supp halt_on_error=1" ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer on the scene parser and the PLY and OBJ readers (clang, ASan + UBSan), FUZZ_SECONDS each,
-# seeded from the shipped scenes and meshes. Crashers land in build-fuzz/crashes/; keep each as
-# a regression file in tests/fuzz/regressions/ (the test suite replays them).
+# libFuzzer on the scene parser, the PLY and OBJ readers and the VDB loader (clang, ASan + UBSan),
+# FUZZ_SECONDS each, seeded from the shipped scenes, meshes and grids and from VDB files of every
+# variant (tools/make_vdb_seeds.cpp). An input that runs past FUZZ_TIMEOUT seconds is a finding
+# like a crash. Findings land in build-fuzz/crashes/; keep each as a regression file in
+# tests/fuzz/regressions/ (the test suite replays them).
 FUZZ_SECONDS ?= 120
-fuzz:
+FUZZ_TIMEOUT ?= 10
+export UBSAN_OPTIONS = suppressions=$(CURDIR)/tools/ubsan.supp:halt_on_error=1:print_stacktrace=1
+FUZZ_FLAGS = -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) -rss_limit_mb=4096 \
+  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
+fuzz: build
 	@PIVOL_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" tools/install-deps.sh
 	@CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_FUZZ=ON \
 	  -DPIVOL_BUILD_TESTS=OFF -DPIVOL_SANITIZE=address,undefined > /dev/null
-	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj
-	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/crashes
-	@cp scenes/*.json scenes/tests/*.json scenes/stress/*.json tests/fuzz/regressions/* build-fuzz/corpus_scene/ 2>/dev/null || true
-	@cp scenes/tests/*.ply build-fuzz/corpus_ply/
-	@cp scenes/tests/*.obj build-fuzz/corpus_obj/
-	@build-fuzz/bin/fuzz_scene build-fuzz/corpus_scene -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
-	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
-	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
-	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
-	@build-fuzz/bin/fuzz_obj build-fuzz/corpus_obj -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 \
-	  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
+	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target make_vdb_seeds
+	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/corpus_vdb build-fuzz/crashes
+	@cp scenes/*.json scenes/tests/*.json scenes/stress/*.json tests/fuzz/regressions/*.json build-fuzz/corpus_scene/
+	@cp scenes/tests/*.ply tests/fuzz/regressions/*.ply build-fuzz/corpus_ply/
+	@cp scenes/tests/*.obj tests/fuzz/regressions/*.obj build-fuzz/corpus_obj/
+	@$(BUILD_DIR)/bin/make_vdb_seeds build-fuzz/corpus_vdb > /dev/null
+	@cp scenes/cloud.vdb scenes/stress/grids/*.vdb build-fuzz/corpus_vdb/
+	@build-fuzz/bin/fuzz_scene build-fuzz/corpus_scene $(FUZZ_FLAGS)
+	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply $(FUZZ_FLAGS)
+	@build-fuzz/bin/fuzz_obj build-fuzz/corpus_obj $(FUZZ_FLAGS)
+	@build-fuzz/bin/fuzz_vdb build-fuzz/corpus_vdb $(FUZZ_FLAGS)
 
 # Micro-benchmarks and the whole-render benchmark (writes BENCHMARKS.md); minutes, not CI.
 bench: build

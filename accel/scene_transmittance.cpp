@@ -1,6 +1,8 @@
 // Whole-scene transmittance and light cache construction.
 #include "accel/scene_transmittance.h"
 
+#include "core/memory_budget.h"
+
 namespace pivol {
 
 RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max) {
@@ -73,15 +75,28 @@ int automatic_cache_resolution(const Scene& scene, int region) {
 
 LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolution, const std::vector<bool>& wanted)
     : m_regions(scene.regions.size()), m_caches(scene.lights.size() * scene.regions.size()) {
+    struct Planned {
+        size_t light, region;
+        int resolution;
+    };
+    std::vector<Planned> plan;
+    uint64_t bytes = 0;
     for (size_t l = 0; l < scene.lights.size(); ++l)
         for (size_t r = 0; r < m_regions; ++r) {
             if (!wanted[r] || !scene.media[scene.regions[r].medium].scatters()) continue;
-            const Light& light = scene.lights[l];
-            const int res = resolution > 0 ? resolution : automatic_cache_resolution(scene, int(r));
-            const double reach = 6.0 * max_component(scene.regions[r].bounds.extent()) / std::max(res - 1, 1);
-            auto tau = [&](const Vec3& p) { return signed_optical_depth(scene, accel, light, int(r), p, reach); };
-            m_caches[l * m_regions + r] = std::make_unique<LightCache>(scene.regions[r].bounds, res, tau);
+            plan.push_back({l, r, resolution > 0 ? resolution : automatic_cache_resolution(scene, int(r))});
+            bytes += LightCache::estimate_bytes(scene.regions[r].bounds, plan.back().resolution);
         }
+    check_memory(scene.file + ": /integrator/light_cache_resolution: " + std::to_string(plan.size()) +
+                     " light cache(s) (one per light and scattering region)",
+                 bytes);
+    for (const Planned& p : plan) {
+        const Light& light = scene.lights[p.light];
+        const double reach = 6.0 * max_component(scene.regions[p.region].bounds.extent()) / std::max(p.resolution - 1, 1);
+        auto tau = [&](const Vec3& x) { return signed_optical_depth(scene, accel, light, int(p.region), x, reach); };
+        m_caches[p.light * m_regions + p.region] =
+            std::make_unique<LightCache>(scene.regions[p.region].bounds, p.resolution, tau);
+    }
 }
 
 size_t LightCaches::memory_bytes() const {

@@ -14,6 +14,7 @@
 
 #include "apps/compare_report.h"
 #include "apps/command_errors.h"
+#include "apps/max_memory_option.h"
 #include "apps/render_session.h"
 #include "core/comparison_strip.h"
 #include "core/interrupt.h"
@@ -42,6 +43,7 @@ void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
     cmd->add_option("--exposure", o.exposure,
                     "Exposure of the strip's previews in stops, or 'auto': the reference's 99th percentile at white");
     cmd->add_option("-D,--define", o.defines, "Override any scene value: json/pointer=value");
+    add_max_memory_option(*cmd);
     cmd->add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 

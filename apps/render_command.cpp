@@ -10,10 +10,12 @@
 #include <iostream>
 
 #include "apps/command_errors.h"
+#include "apps/max_memory_option.h"
 #include "apps/render_session.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
 #include "core/interrupt.h"
+#include "core/memory_budget.h"
 #include "core/stats.h"
 
 namespace pivol {
@@ -45,6 +47,7 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
                     "Continue the interrupted render saved in this OUT.partial.exr (same scene, options and seed) "
                     "to the requested spp; the result equals an uninterrupted render bit for bit");
     cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or statistics");
+    add_max_memory_option(*cmd);
 }
 
 namespace {
@@ -59,13 +62,6 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
     ov.insert(ov.end(), o.defines.begin(), o.defines.end());
     return ov;
-}
-
-std::string human_bytes(size_t b) {
-    char buf[32];
-    if (b >= (1u << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", b / 1048576.0);
-    else std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
-    return buf;
 }
 
 void print_statistics(const BuildLog& log, const RenderResult& result, const Film& film, int spp) {

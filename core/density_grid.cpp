@@ -14,7 +14,7 @@ DensityGrid::DensityGrid(glm::ivec3 dims, std::vector<float> values, const Mat4&
         m_max_value = std::max(m_max_value, double(v));
         m_nonzero += v != 0.0f;
     }
-    build_majorant(16);
+    build_majorant();
 }
 
 double DensityGrid::lookup_index(const Vec3& idx) const {
@@ -48,12 +48,19 @@ Bounds3 DensityGrid::world_aabb() const {
 
 size_t DensityGrid::memory_bytes() const { return (m_values.size() + m_majorant.size()) * sizeof(float); }
 
-void DensityGrid::build_majorant(int resolution) {
+glm::ivec3 DensityGrid::majorant_dims_for(glm::ivec3 dims) {
+    return glm::max(glm::ivec3(1), glm::min(glm::ivec3(k_majorant_resolution), dims - 1));
+}
+
+uint64_t DensityGrid::estimate_bytes(glm::ivec3 dims) {
+    const glm::ivec3 m = majorant_dims_for(dims);
+    return (uint64_t(dims.x) * dims.y * dims.z + uint64_t(m.x) * m.y * m.z) * sizeof(float);
+}
+
+void DensityGrid::build_majorant() {
     const Vec3 extent = index_bounds().extent();
-    for (int a = 0; a < 3; ++a) {
-        m_maj_dims[a] = std::max(1, std::min(resolution, m_dims[a] - 1));
-        m_maj_cell[a] = std::max(extent[a], 1.0) / m_maj_dims[a];
-    }
+    m_maj_dims = majorant_dims_for(m_dims);
+    for (int a = 0; a < 3; ++a) m_maj_cell[a] = std::max(extent[a], 1.0) / m_maj_dims[a];
     m_majorant.assign(size_t(m_maj_dims.x) * m_maj_dims.y * m_maj_dims.z, 0.0f);
     for (int k = 0; k < m_dims.z; ++k)
         for (int j = 0; j < m_dims.y; ++j)

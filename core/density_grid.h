@@ -16,6 +16,10 @@ public:
     // `values` has nx*ny*nz entries, x fastest; index_to_world maps index space to world space.
     DensityGrid(glm::ivec3 dims, std::vector<float> values, const Mat4& index_to_world);
 
+    // What a grid of `dims` holds (voxels and majorant), for checking before the voxels are
+    // allocated; equals memory_bytes() once built.
+    static uint64_t estimate_bytes(glm::ivec3 dims);
+
     double lookup_index(const Vec3& idx) const;  // trilinear; zero outside
     double lookup_world(const Vec3& p) const { return lookup_index(transform_point(m_world_to_index, p)); }
 
@@ -37,7 +41,9 @@ public:
     float majorant(int i, int j, int k) const { return m_majorant[(size_t(k) * m_maj_dims.y + j) * m_maj_dims.x + i]; }
 
 private:
-    void build_majorant(int resolution);
+    static constexpr int k_majorant_resolution = 16;  // cells along each axis, at most
+    static glm::ivec3 majorant_dims_for(glm::ivec3 dims);
+    void build_majorant();
 
     glm::ivec3 m_dims;
     std::vector<float> m_values;

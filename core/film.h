@@ -20,6 +20,13 @@ public:
     };
 
     Film(int width, int height);
+    // The most a width x height film needs at once, for checking before it is allocated: its
+    // pixels, plus the buffers of the largest image written from it: a partial EXR, whose
+    // writer holds per pixel the mean and variance (6 floats), 14 words of state
+    // (film_state.cpp) and all 20 channels interleaved (image_io.cpp).
+    static uint64_t estimate_peak_bytes(int width, int height) {
+        return uint64_t(width) * height * (sizeof(Pixel) + (6 + 14 + 20) * sizeof(uint32_t));
+    }
     void add_sample(int x, int y, const RGB& value);
     void discard_sample(int x, int y) { ++m_pixels[index(x, y)].taken; }
     int width() const { return m_width; }

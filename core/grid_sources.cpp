@@ -3,19 +3,28 @@
 
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 
+#include "core/deadline.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "core/rng.h"
+#include "core/vdb_file_check.h"
 
 namespace pivol {
 
 namespace {
-Mat4 vdb_index_to_world(const openvdb::math::Transform& xf) {
-    // The map is affine for the grids we accept: read it off the images of the unit vectors.
-    if (!xf.isLinear()) throw std::runtime_error("non-linear VDB transforms are not supported");
+// Reading a grid runs at hundreds of MB/s; these bounds are far beyond any healthy read.
+constexpr double k_vdb_read_seconds = 60.0, k_vdb_read_bytes_per_second = 10e6;
+
+// The map is affine for the grids we accept: read it off the images of the unit vectors.
+// Returns false for a transform that is not linear, not finite or singular.
+bool vdb_index_to_world(const openvdb::math::Transform& xf, Mat4& m) {
+    if (!xf.isLinear()) return false;
     const auto o = xf.indexToWorld(openvdb::Vec3d(0, 0, 0));
-    Mat4 m(1.0);
+    m = Mat4(1.0);
     for (int a = 0; a < 3; ++a) {
         openvdb::Vec3d e(0, 0, 0);
         e[a] = 1;
@@ -23,7 +32,43 @@ Mat4 vdb_index_to_world(const openvdb::math::Transform& xf) {
         m[a] = glm::dvec4(w.x(), w.y(), w.z(), 0.0);
     }
     m[3] = glm::dvec4(o.x(), o.y(), o.z(), 1.0);
-    return m;
+    // The determinant does not see the translation, which is checked on its own.
+    const double det = glm::determinant(glm::dmat3(m));
+    return std::isfinite(det) && det != 0.0 && is_finite(Vec3(m[3]));
+}
+
+// The float grid `grid_name` of a file whose framing check_vdb_file_structure accepted.
+openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::string& grid_name,
+                                        const std::string& scene_file, const std::string& pointer) {
+    openvdb::GridBase::Ptr base;
+    std::string names;
+    {
+        // OpenVDB trusts the data inside a grid, which pivol does not check: bound the read.
+        const double seconds = k_vdb_read_seconds + double(std::filesystem::file_size(path)) / k_vdb_read_bytes_per_second;
+        const Deadline deadline(seconds, scene_file + ": " + pointer + ": reading VDB file \"" + path +
+                                             "\" did not finish in " + std::to_string(int(seconds)) + " s; the file is damaged");
+        try {
+            openvdb::io::File file(path);
+            // No delayed loading: a memory-mapped file that changes or shrinks while it is read
+            // kills the process (SIGBUS), and every grid is read whole at once anyway.
+            file.open(/*delayLoad=*/false);
+            for (auto it = file.beginName(); it != file.endName(); ++it)
+                names += (names.empty() ? "" : ", ") + it.gridName();
+            if (file.hasGrid(grid_name)) base = file.readGrid(grid_name);
+            file.close();
+        } catch (const std::bad_alloc&) {  // a buffer size read from damaged data
+            throw InputError(scene_file, pointer, "cannot read VDB file \"" + path +
+                                                      "\": it asks for more memory than there is (a damaged buffer size)");
+        } catch (const std::exception& e) {  // openvdb::Exception
+            throw InputError(scene_file, pointer, "cannot read VDB file \"" + path + "\": " + e.what());
+        }
+    }
+    if (!base)
+        throw InputError(scene_file, pointer, "VDB file \"" + path + "\" has no grid named \"" + grid_name +
+                                                  "\"; grids present: " + (names.empty() ? "none" : names));
+    auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+    if (!grid) throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" is not a float grid");
+    return grid;
 }
 }  // namespace
 
@@ -34,33 +79,34 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
     (void)initialized;
     if (!std::filesystem::is_regular_file(path))
         throw InputError(scene_file, pointer, "VDB file \"" + path + "\" does not exist or is not a file");
-    openvdb::GridBase::Ptr base;
-    std::string names;
     try {
-        openvdb::io::File file(path);
-        file.open();
-        for (auto it = file.beginName(); it != file.endName(); ++it) names += (names.empty() ? "" : ", ") + it.gridName();
-        if (file.hasGrid(grid_name)) base = file.readGrid(grid_name);
-        file.close();
-    } catch (const openvdb::Exception& e) {
-        throw InputError(scene_file, pointer, "cannot read VDB file \"" + path + "\": " + e.what());
+        check_vdb_file_structure(path);
+    } catch (const std::exception& e) {
+        throw InputError(scene_file, pointer, "VDB file \"" + path + "\" is damaged or unsupported: " + e.what());
     }
-    if (!base)
-        throw InputError(scene_file, pointer, "VDB file \"" + path + "\" has no grid named \"" + grid_name +
-                                                  "\"; grids present: " + (names.empty() ? "none" : names));
-    auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
-    if (!grid) throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" is not a float grid");
+    const openvdb::FloatGrid::Ptr grid = read_float_grid(path, grid_name, scene_file, pointer);
+    Mat4 index_to_world;
+    if (!vdb_index_to_world(grid->transform(), index_to_world))
+        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path +
+                                                  "\" has a transform that is not linear, not finite or singular");
+    index_to_world = world_from_grid * index_to_world;
 
     const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
     if (bbox.empty()) {
         // An empty grid is a valid (invisible) medium: one zero voxel.
-        return std::make_shared<DensityGrid>(glm::ivec3(2), std::vector<float>(8, 0.0f),
-                                             world_from_grid * vdb_index_to_world(grid->transform()));
+        return std::make_shared<DensityGrid>(glm::ivec3(2), std::vector<float>(8, 0.0f), index_to_world);
     }
     const openvdb::Coord lo = bbox.min() - openvdb::Coord(1), hi = bbox.max() + openvdb::Coord(1);
-    const glm::ivec3 dims(hi.x() - lo.x() + 1, hi.y() - lo.y() + 1, hi.z() - lo.z() + 1);
-    if (double(dims.x) * dims.y * dims.z > 2.0e9)
-        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" is too large to hold densely");
+    // In 64 bits: a damaged grid's bounds may span all of int32.
+    const int64_t extent[3] = {int64_t(hi.x()) - lo.x() + 1, int64_t(hi.y()) - lo.y() + 1, int64_t(hi.z()) - lo.z() + 1};
+    if (*std::max_element(extent, extent + 3) > std::numeric_limits<int32_t>::max() / 2)
+        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" has active voxels " +
+                                                  "spanning more than 2^30 voxels along an axis");
+    const glm::ivec3 dims(extent[0], extent[1], extent[2]);
+    check_memory(scene_file + ": " + pointer + ": the dense copy of grid \"" + grid_name + "\" in \"" + path + "\" (" +
+                     std::to_string(dims.x) + " x " + std::to_string(dims.y) + " x " + std::to_string(dims.z) +
+                     " voxels over its active bounding box)",
+                 DensityGrid::estimate_bytes(dims));
     std::vector<float> values(size_t(dims.x) * dims.y * dims.z, 0.0f);
     size_t bad = 0;
     openvdb::Coord first_bad;
@@ -85,8 +131,7 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
                                                   ", " + std::to_string(first_bad.z()) +
                                                   "); set \"bad_voxels\": \"clamp\" to treat them as zero");
     const Mat4 shift = glm::translate(Mat4(1.0), Vec3(lo.x(), lo.y(), lo.z()));
-    return std::make_shared<DensityGrid>(dims, std::move(values),
-                                         world_from_grid * vdb_index_to_world(grid->transform()) * shift);
+    return std::make_shared<DensityGrid>(dims, std::move(values), index_to_world * shift);
 }
 
 namespace {
@@ -114,6 +159,8 @@ double value_noise(const Vec3& p, uint64_t seed) {
 std::shared_ptr<const DensityGrid> bake_noise_density(const NoiseParams& p) {
     const int n = p.resolution;
     const int padded = n + 2;
+    check_memory("the baked noise grid (" + std::to_string(padded) + "^3 voxels)",
+                 DensityGrid::estimate_bytes(glm::ivec3(padded)));
     std::vector<float> values(size_t(padded) * padded * padded, 0.0f);
     for (int k = 0; k < n; ++k)
         for (int j = 0; j < n; ++j)

@@ -17,17 +17,20 @@ namespace fs = std::filesystem;
 using namespace OIIO;
 
 namespace {
+// A full disk may show only when the file is closed (OpenEXR writes its last chunks then), so
+// close() is checked too; on any failure the temporary goes and the target stays as it was.
 void write_atomically(const std::string& path, const ImageSpec& spec, const void* data, TypeDesc type) {
     const std::string tmp = temporary_path_beside(path);
     auto out = ImageOutput::create(path);
     if (!out) throw std::runtime_error("cannot write \"" + path + "\": " + OIIO::geterror());
-    if (!out->open(tmp, spec) || !out->write_image(type, data)) {
+    const bool written = out->open(tmp, spec) && out->write_image(type, data);
+    const bool closed = out->close();
+    if (!written || !closed) {
         const std::string err = out->geterror();
-        out->close();
-        fs::remove(tmp);
-        throw std::runtime_error("cannot write \"" + path + "\": " + err);
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw std::runtime_error("cannot write \"" + path + "\": " + (err.empty() ? "the write failed" : err));
     }
-    out->close();
     replace_with_temporary(tmp, path);
 }
 
@@ -40,6 +43,9 @@ float srgb_encode(float v) {
 void check_writable_output(const std::string& path) {
     const fs::path p = fs::absolute(path);
     if (fs::is_directory(p)) throw std::runtime_error("output \"" + path + "\" is a folder");
+    // Renaming over a device or a FIFO would replace it (as root, /dev/full itself).
+    if (fs::exists(p) && !fs::is_regular_file(p))
+        throw std::runtime_error("output \"" + path + "\" is not a regular file (a device, FIFO or socket)");
     const fs::path dir = p.parent_path();
     if (!fs::is_directory(dir)) throw std::runtime_error("output folder \"" + dir.string() + "\" does not exist");
     if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error("output folder \"" + dir.string() + "\" is not writable");

@@ -7,14 +7,32 @@
 
 namespace pivol {
 
-LightCache::LightCache(const Bounds3& bounds, int resolution, const OpticalDepthFn& tau_to_light) {
-    const auto start = std::chrono::steady_clock::now();
-    // Pad by half a percent so points on the boundary are strictly inside the node grid.
+namespace {
+// Padded by half a percent so that points on the boundary are strictly inside the node grid.
+Bounds3 padded(const Bounds3& bounds) {
     const Vec3 pad = bounds.extent() * 0.005 + Vec3(1e-9 * (max_abs_component(bounds.lo) + max_abs_component(bounds.hi)) + 1e-300);
-    m_bounds = {bounds.lo - pad, bounds.hi + pad};
-    const Vec3 ext = m_bounds.extent();
+    return {bounds.lo - pad, bounds.hi + pad};
+}
+
+// Nodes per axis: `resolution` along the longest axis, in proportion along the others.
+glm::ivec3 node_counts(const Bounds3& padded_bounds, int resolution) {
+    const Vec3 ext = padded_bounds.extent();
     const double longest = max_component(ext);
-    for (int a = 0; a < 3; ++a) m_res[a] = std::max(2, int(std::ceil(resolution * ext[a] / longest)));
+    glm::ivec3 res;
+    for (int a = 0; a < 3; ++a) res[a] = std::max(2, int(std::ceil(resolution * ext[a] / longest)));
+    return res;
+}
+}  // namespace
+
+uint64_t LightCache::estimate_bytes(const Bounds3& bounds, int resolution) {
+    const glm::ivec3 n = node_counts(padded(bounds), resolution);
+    return uint64_t(n.x) * n.y * n.z * 3 * sizeof(float);
+}
+
+LightCache::LightCache(const Bounds3& bounds, int resolution, const OpticalDepthFn& tau_to_light)
+    : m_bounds(padded(bounds)), m_res(node_counts(m_bounds, resolution)) {
+    const auto start = std::chrono::steady_clock::now();
+    const Vec3 ext = m_bounds.extent();
     for (int a = 0; a < 3; ++a) m_inv_spacing[a] = (m_res[a] - 1) / ext[a];
     m_tau.resize(size_t(m_res.x) * m_res.y * m_res.z * 3);
     parallel_for_index(0, m_res.z, [&](int k) {

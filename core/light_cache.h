@@ -7,6 +7,7 @@
 // keeps interpolation exact across a lit surface); lookups clamp at zero.
 // Biased by the resolution; integrators can switch it off to measure that bias.
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -20,6 +21,8 @@ public:
     using OpticalDepthFn = std::function<RGB(const Vec3& p)>;
     // Evaluates `tau_to_light` at every node, in parallel (TBB).
     LightCache(const Bounds3& bounds, int resolution_longest_axis, const OpticalDepthFn& tau_to_light);
+    // What such a cache holds, for checking before it is built; equals memory_bytes() then.
+    static uint64_t estimate_bytes(const Bounds3& bounds, int resolution_longest_axis);
 
     RGB optical_depth(const Vec3& p) const;
     RGB transmittance(const Vec3& p) const { return exp_neg(optical_depth(p)); }

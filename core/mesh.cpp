@@ -30,8 +30,8 @@ void validate_mesh(const TriangleMesh& mesh) {
     for (const auto& t : mesh.triangles)
         for (int k = 0; k < 3; ++k)
             if (t[k] >= mesh.positions.size()) throw std::runtime_error("a face refers to a vertex that does not exist");
-    for (const auto& p : mesh.positions)
-        if (!is_finite(p)) throw std::runtime_error("a vertex position is not finite");
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!is_finite(mesh.positions[i])) throw std::runtime_error("vertex " + std::to_string(i) + " is not finite");
 }
 
 void weld_vertices(TriangleMesh& mesh) {
@@ -93,20 +93,21 @@ std::string list_edges(const TriangleMesh& mesh, const std::vector<std::pair<uns
 }
 }  // namespace
 
-void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer) {
+void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer,
+                             const std::string& mesh_name) {
     weld_vertices(mesh);
     const MeshTopology topo = analyse_topology(mesh);
     if (!topo.open_edges.empty())
-        throw InputError(scene_file, pointer, "the mesh bounds a medium but is not closed: " +
+        throw InputError(scene_file, pointer, mesh_name + " bounds a medium but is not closed: " +
                                                   std::to_string(topo.open_edges.size()) + " open edges, e.g. " +
                                                   list_edges(mesh, topo.open_edges));
     if (!topo.non_manifold_edges.empty())
-        throw InputError(scene_file, pointer, "the mesh bounds a medium but is not manifold: " +
+        throw InputError(scene_file, pointer, mesh_name + " bounds a medium but is not manifold: " +
                                                   std::to_string(topo.non_manifold_edges.size()) +
                                                   " edges shared by more than two triangles, e.g. " +
                                                   list_edges(mesh, topo.non_manifold_edges));
     if (!topo.misoriented_edges.empty())
-        throw InputError(scene_file, pointer, "the mesh's triangles are not consistently oriented: " +
+        throw InputError(scene_file, pointer, mesh_name + ": its triangles are not consistently oriented: " +
                                                   std::to_string(topo.misoriented_edges.size()) + " edges, e.g. " +
                                                   list_edges(mesh, topo.misoriented_edges));
     if (signed_volume(mesh) < 0.0)  // inverted normals: turn every triangle

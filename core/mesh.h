@@ -41,8 +41,9 @@ double signed_volume(const TriangleMesh& mesh);
 
 // Welds, checks closedness (InputError listing the offending edges) and turns the triangles
 // so their normals face outwards. Degenerate (zero-area) triangles stay in the topology but
-// can never be hit.
-void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer);
+// can never be hit. `mesh_name` ("mesh \"torus.obj\"") starts the messages.
+void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer,
+                             const std::string& mesh_name);
 
 TriangleMesh make_box_mesh(const Vec3& lo, const Vec3& hi);
 

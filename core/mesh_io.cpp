@@ -3,6 +3,8 @@
 #include <tiny_obj_loader.h>
 
 #include <bit>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -18,9 +20,41 @@ TriangleMesh load_obj(const std::string& path) {
     return read_obj(in);
 }
 
+namespace {
+// tinyobjloader reads a coordinate it cannot parse ("nan", "inf", "1e999", "x") as 0, which
+// would silently move the vertex: every `v` line is checked here first, each coordinate (x, y,
+// z, an optional w or r, g, b) a complete, finite number.
+void check_obj_vertex_lines(const std::string& text) {
+    std::istringstream lines(text);
+    std::string line;
+    size_t line_number = 0, vertex = 0;
+    while (std::getline(lines, line)) {
+        ++line_number;
+        std::istringstream tokens(line);
+        std::string keyword, token;
+        if (!(tokens >> keyword) || keyword != "v") continue;
+        int coordinate = 0;
+        while (tokens >> token && token[0] != '#') {
+            char* end = nullptr;
+            const double value = std::strtod(token.c_str(), &end);
+            if (*end != '\0' || !std::isfinite(value))
+                throw std::runtime_error("line " + std::to_string(line_number) + ": vertex " + std::to_string(vertex) +
+                                         ", coordinate " + std::to_string(coordinate) + " is \"" + token +
+                                         "\", not a finite number");
+            ++coordinate;
+        }
+        if (coordinate < 3)
+            throw std::runtime_error("line " + std::to_string(line_number) + ": vertex " + std::to_string(vertex) +
+                                     " has " + std::to_string(coordinate) + " coordinates, not 3");
+        ++vertex;
+    }
+}
+}  // namespace
+
 TriangleMesh read_obj(std::istream& in) {
     std::stringstream text;
     text << in.rdbuf();
+    check_obj_vertex_lines(text.str());
     tinyobj::ObjReader reader;
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
@@ -197,6 +231,9 @@ TriangleMesh read_ply(std::istream& in) {
                     continue;
                 }
                 const double v = reader.read(prop.type);
+                if (!std::isfinite(v))
+                    throw std::runtime_error("element \"" + e.name + "\" " + std::to_string(i) + ", property \"" +
+                                             prop.name + "\" is " + std::to_string(v) + ", not a finite number");
                 if (e.name == "vertex") {
                     if (prop.name == "x") p.x = v;
                     else if (prop.name == "y") p.y = v;

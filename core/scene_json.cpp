@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "core/content_hash.h"
+#include "core/film.h"
 #include "core/grid_sources.h"
+#include "core/memory_budget.h"
 #include "core/scene.h"
 
 namespace pivol {
@@ -17,7 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr long k_max_dimension = 65536;
-constexpr double k_max_pixels = double(1 << 27);  // the film holds 56 bytes per pixel: 7.5 GB
 constexpr long k_max_spp = 1 << 24;
 
 class SceneParser {
@@ -66,9 +67,8 @@ private:
         FilmSettings f;
         f.width = r.integer("width", {}, 1, k_max_dimension);
         f.height = r.integer("height", {}, 1, k_max_dimension);
-        if (double(f.width) * f.height > k_max_pixels)
-            r.fail("width", "the image has " + std::to_string(double(f.width) * f.height) +
-                                " pixels; at most " + std::to_string(long(k_max_pixels)) + " are allowed");
+        if (const auto why = memory_shortfall(Film::estimate_peak_bytes(f.width, f.height)))
+            r.fail("width", "the film of " + std::to_string(f.width) + " x " + std::to_string(f.height) + " pixels " + *why);
         f.spp = r.integer("spp", 16, 1, k_max_spp);
         f.output = r.string("output", std::string("out/image.exr"));
         if (f.output.empty()) r.fail("output", "the output path is empty");
@@ -242,7 +242,10 @@ private:
                 t.finish();
                 for (Vec3& p : s.mesh.positions) p = transform_point(xf, p);
             }
-            if (s.interior_medium >= 0) prepare_medium_boundary(s.mesh, m_file, r.pointer("file"));
+            if (s.interior_medium >= 0)
+                prepare_medium_boundary(s.mesh, m_file, r.pointer("file"), s.type == ShapeType::mesh
+                                                                               ? "mesh \"" + r.string("file") + "\""
+                                                                               : "the box");
         }
         if (s.type != ShapeType::sphere) {
             for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);

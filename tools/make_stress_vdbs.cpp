@@ -1,7 +1,8 @@
 // Writes the VDB grids of scenes/stress/grids/ (run once; the files are committed):
 //   make_stress_vdbs scenes/stress/grids
 // Each is a hard case for the grid loader and the integrators: no active voxel, one active
-// voxel, densities up to 1e4, and NaN/Inf/negative voxels (which pivol rejects, or clamps).
+// voxel, densities up to 1e4, NaN/Inf/negative voxels (which pivol rejects, or clamps), and two
+// voxels 2,000 apart, whose dense copy would take 32 GB (refused before it is allocated).
 #include <openvdb/openvdb.h>
 
 #include <cmath>
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
         a.setValue(openvdb::Coord(1, 2, 3), std::numeric_limits<float>::quiet_NaN());
         a.setValue(openvdb::Coord(-2, 0, 1), std::numeric_limits<float>::infinity());
         a.setValue(openvdb::Coord(0, -3, 0), -0.5f);
+    });
+    write_grid(dir + "/far_apart.vdb", 0.01, [](openvdb::FloatGrid::Accessor& a) {
+        a.setValue(openvdb::Coord(0), 1.0f);
+        a.setValue(openvdb::Coord(1999), 1.0f);
     });
     return 0;
 }

@@ -1,23 +1,44 @@
 // What pivol does with one untrusted input, shared by the fuzz targets and the replay of kept
 // regressions (tests/unit/fuzz_regressions_test.cpp): a scene must parse or fail with
-// InputError; a mesh must load, weld and be analysed, or fail with std::runtime_error.
+// InputError; a mesh must load, weld and be analysed, or fail with std::runtime_error; a VDB
+// file's grid "density" must load or fail with InputError.
 // Anything else (a crash, a hang, another exception, a sanitizer report) is a bug.
 #pragma once
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "core/grid_sources.h"
+#include "core/memory_budget.h"
 #include "core/mesh.h"
 #include "core/scene.h"
 
 namespace pivol::fuzz {
 
-enum class InputKind { scene, ply, obj };
+enum class InputKind { scene, ply, obj, vdb };
+
+// OpenVDB reads files only, so the bytes go to a file of this process's own first. Dense copies
+// beyond 1 GiB (a damaged bounding box) are refused as a user's --max-memory would refuse them.
+inline void load_untrusted_vdb(const std::string& bytes) {
+    set_memory_limit(1ull << 30);
+    static const std::string path =
+        (std::filesystem::temp_directory_path() / ("pivol_fuzz_" + std::to_string(getpid()) + ".vdb")).string();
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    load_vdb_density(path, "density", Mat4(1.0), BadVoxelPolicy::reject, "fuzz.json", "/media/0/file");
+}
 
 inline void process_untrusted(InputKind kind, const std::string& bytes) {
     try {
         if (kind == InputKind::scene) {
             parse_scene(bytes, "fuzz.json");
+            return;
+        }
+        if (kind == InputKind::vdb) {
+            load_untrusted_vdb(bytes);
             return;
         }
         std::istringstream in(bytes);

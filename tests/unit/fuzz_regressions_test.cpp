@@ -18,9 +18,11 @@ TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
         std::stringstream ss;
         ss << in.rdbuf();
         const std::string ext = e.path().extension().string();
-        fuzz::process_untrusted(ext == ".ply" ? fuzz::InputKind::ply : ext == ".obj" ? fuzz::InputKind::obj
-                                                                               : fuzz::InputKind::scene,
-                                ss.str());
+        const fuzz::InputKind kind = ext == ".ply"   ? fuzz::InputKind::ply
+                                     : ext == ".obj" ? fuzz::InputKind::obj
+                                     : ext == ".vdb" ? fuzz::InputKind::vdb
+                                                     : fuzz::InputKind::scene;
+        fuzz::process_untrusted(kind, ss.str());
         ++replayed;
     }
     EXPECT_GE(replayed, 6);

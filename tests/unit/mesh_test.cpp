@@ -31,10 +31,10 @@ TEST(Mesh, OpenNonManifoldAndMisorientedAreReported) {
     EXPECT_EQ(analyse_topology(flipped).misoriented_edges.size(), 3u);
 
     try {
-        prepare_medium_boundary(open, "s.json", "/shapes/0/file");
+        prepare_medium_boundary(open, "s.json", "/shapes/0/file", "mesh \"open.obj\"");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("s.json: /shapes/0/file: the mesh bounds a medium but is not closed: 3 open edges, e.g. ("),
+        EXPECT_NE(std::string(e.what()).find("s.json: /shapes/0/file: mesh \"open.obj\" bounds a medium but is not closed: 3 open edges, e.g. ("),
                   std::string::npos)
             << e.what();
     }
@@ -43,7 +43,7 @@ TEST(Mesh, OpenNonManifoldAndMisorientedAreReported) {
 TEST(Mesh, InvertedNormalsAreTurnedOutward) {
     TriangleMesh inside_out = make_box_mesh(Vec3(0), Vec3(1));
     for (auto& t : inside_out.triangles) std::swap(t.y, t.z);
-    prepare_medium_boundary(inside_out, "s.json", "/shapes/0");
+    prepare_medium_boundary(inside_out, "s.json", "/shapes/0", "mesh \"inside_out.obj\"");
     EXPECT_GT(signed_volume(inside_out), 0.0);
 }
 

@@ -78,7 +78,7 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         {"wrong type", {"/film/width=\"wide\""}, "/film/width: expected an integer"},
         {"zero resolution", {"/film/width=0"}, "/film/width: value 0 is out of range"},
         {"negative spp", {"/film/spp=-4"}, "/film/spp: value -4 is out of range"},
-        {"absurd size", {"/film/width=60000", "/film/height=60000"}, "/film/width: the image has"},
+        {"absurd size", {"/film/width=60000", "/film/height=60000"}, "/film/width: the film of 60000 x 60000 pixels needs 724.2 GiB, but only"},
         {"negative coefficient", {"/media/0/sigma_a/1=-0.5"}, "/media/0/sigma_a/1: value -0.500000 is below the minimum"},
         {"rgb of wrong length", {"/media/0/sigma_a=[1,2]"}, "/media/0/sigma_a: expected 3 numbers"},
         {"g out of range", {"/media/0/g=1.0"}, "/media/0/g: value 1 is out of range"},
@@ -111,7 +111,7 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         {"override without =", {"film/spp"}, "is not of the form path=value"},
         {"bad version", {"/version=2"}, "/version: value 2 is out of range [1, 1]"},
         {"open mesh", {"/shapes/0={\"type\":\"mesh\",\"file\":\"" PIVOL_SOURCE_DIR "/scenes/tests/open_box.obj\",\"interior\":\"m\"}"},
-         "/shapes/0/file: the mesh bounds a medium but is not closed: 4 open edges, e.g. ("},
+         "/scenes/tests/open_box.obj\" bounds a medium but is not closed: 4 open edges, e.g. ("},
     };
     for (const ErrorCase& c : cases) {
         const std::string msg = error_of(k_base, c.overrides);

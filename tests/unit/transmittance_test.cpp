@@ -157,7 +157,7 @@ TEST(Vdb, MissingGridListsTheGridsPresent) {
     const std::string path = write_vdb("one.vdb", {{openvdb::Coord(0), 1.0f}});
     EXPECT_NE(load_error(path, "smoke").find("has no grid named \"smoke\"; grids present: density"), std::string::npos);
     test::write_text(test::temp_path("corrupt.vdb"), "not a vdb at all");
-    EXPECT_NE(load_error(test::temp_path("corrupt.vdb")).find("cannot read VDB file"), std::string::npos);
+    EXPECT_NE(load_error(test::temp_path("corrupt.vdb")).find("is damaged or unsupported: not a VDB file (wrong magic number)"), std::string::npos);
 }
 
 TEST(Vdb, EmptyGridIsAnEmptyMedium) {
