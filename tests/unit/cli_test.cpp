@@ -2,46 +2,18 @@
 // messages, and that no output is written or overwritten when a render fails.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/image_io.h"
 #include "core/json_reader.h"
+#include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
+using namespace pivol::test;
 namespace fs = std::filesystem;
-
-namespace {
-
-struct RunResult {
-    int exit_code;
-    std::string output;  // stdout and stderr
-};
-
-RunResult run_pivol(const std::string& args) {
-    const std::string cmd = std::string(PIVOL_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    return {WEXITSTATUS(status), out};
-}
-
-std::string tiny_scene(const std::string& output, const std::string& extra = "") {
-    return R"({"version":1, "camera":{"eye":[0,0,40],"look_at":[0,0,0],"fov_y":35},
-      "film":{"width":12,"height":8,"spp":2,"output":")" + output + R"("},
-      "media":[{"name":"m","type":"homogeneous","sigma_a":0.01,"sigma_s":1,"phase":"henyey_greenstein","g":0.9}],
-      "shapes":[{"type":"sphere","radius":10,"interior":"m"}],
-      "lights":[{"type":"directional","to_light":[-1,1,1],"irradiance":3.14}])" + extra + "}";
-}
-
-}  // namespace
 
 TEST(Cli, VersionAndHelp) {
     const RunResult v = run_pivol("--version");
@@ -102,9 +74,7 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
         EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
         EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
     }
-    std::ifstream in(exr);
-    std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_EQ(content, "precious");
+    EXPECT_EQ(read_text(exr), "precious");
 }
 
 TEST(Cli, SnapshotsOfOneProgressiveRunAreMonotoneInSpp) {
@@ -125,25 +95,6 @@ TEST(Cli, SnapshotsOfOneProgressiveRunAreMonotoneInSpp) {
     EXPECT_GT(previous, 1);
 }
 
-struct InterruptedRun {
-    int code;
-    double seconds;
-    std::string output;  // stdout and stderr: a process that handled the signal says so there
-};
-
-// Runs pivol and sends SIGINT after `seconds`.
-InterruptedRun run_pivol_interrupted(const std::string& args, int seconds) {
-    const auto start = std::chrono::steady_clock::now();
-    const std::string cmd = "timeout --preserve-status -s INT " + std::to_string(seconds) + " " +
-                            std::string(PIVOL_BINARY) + " " + args + " --quiet 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string output;
-    char buf[4096];
-    for (size_t n; pipe && (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
-    const int status = pipe ? pclose(pipe) : -1;
-    return {WEXITSTATUS(status), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), output};
-}
-
 TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     const std::string exr = test::temp_path("interrupted.exr"), scene = test::temp_path("interrupted.json");
     const std::string partial = test::temp_path("interrupted.partial.exr");
@@ -153,14 +104,13 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     // SIGINT after 3 s (well after start-up, even on a loaded machine) of a render that would
     // take minutes; it must stop within a second.
     const std::string render = "render " + scene + " --spp 10000000 -D film/width=64 -D film/height=64";
-    const InterruptedRun first_run = run_pivol_interrupted(render, 3);
-    EXPECT_EQ(first_run.code, 130);
+    const RunResult first_run = run_pivol_interrupted(render, 3);
+    EXPECT_EQ(first_run.exit_code, 130);
     EXPECT_LT(first_run.seconds, 3.0 + 1.0);
     EXPECT_NE(first_run.output.find("interrupted after"), std::string::npos) << first_run.output;
     const ImageRGB first = read_exr(partial);
     EXPECT_EQ(std::get<int>(first.metadata.at("pivol:partial")), 1);
-    std::ifstream in(exr);
-    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "precious");
+    EXPECT_EQ(read_text(exr), "precious");
 
     // A different scene (here: another seed) is refused, naming the file and the field.
     const RunResult other = run_pivol(render + " --seed 7 --resume " + partial + " --quiet");
@@ -171,7 +121,7 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     EXPECT_EQ(run_pivol(render + " --resume " + scene).exit_code, 2);
 
     // Resumed and interrupted again: it went on from where it stopped.
-    EXPECT_EQ(run_pivol_interrupted(render + " --resume " + partial, 3).code, 130);
+    EXPECT_EQ(run_pivol_interrupted(render + " --resume " + partial, 3).exit_code, 130);
     const ImageRGB second = read_exr(partial);
     EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")), std::get<int>(first.metadata.at("samplesPerPixel")));
     EXPECT_GT(std::get<float>(second.metadata.at("renderTimeSeconds")),
@@ -186,9 +136,9 @@ TEST(Cli, InterruptedCompareWritesNothingMore) {
     fs::create_directories(dir);
     test::write_text(dir + "/report.md", "precious");
     test::write_text(scene, tiny_scene(test::temp_path("unused.exr")));
-    const InterruptedRun run = run_pivol_interrupted(
+    const RunResult run = run_pivol_interrupted(
         "compare " + scene + " --integrators direct --budgets 0.1 --reference-budget 600 --out " + dir, 3);
-    EXPECT_EQ(run.code, 130);
+    EXPECT_EQ(run.exit_code, 130);
     EXPECT_LT(run.seconds, 3.0 + 1.0);
     EXPECT_NE(run.output.find("compare: interrupted"), std::string::npos) << run.output;
     for (const auto& e : fs::directory_iterator(dir)) {
@@ -196,8 +146,7 @@ TEST(Cli, InterruptedCompareWritesNothingMore) {
         EXPECT_NE(name.rfind("reference_", 0), 0u) << "a partial reference was cached: " << name;
         EXPECT_NE(name[0], '.') << "a temporary was left: " << name;
     }
-    std::ifstream in(dir + "/report.md");
-    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "precious");
+    EXPECT_EQ(read_text(dir + "/report.md"), "precious");
 }
 
 // `pivol compare` end to end on a tiny scene: every file of the report exists, the CSV parses,
