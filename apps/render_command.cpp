@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "apps/command_errors.h"
+#include "apps/render_outputs.h"
 #include "apps/render_session.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
@@ -23,8 +24,11 @@ namespace fs = std::filesystem;
 void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to a linear EXR (and optional PNG preview)");
     cmd->add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
-    cmd->add_option("-o,--output", o.output, "Output EXR (overrides film.output)");
-    cmd->add_option("--png", o.png, "Also write an sRGB PNG preview here (overrides film.png)");
+    cmd->add_option("-o,--output", o.output,
+                    "Output EXR (overrides film.output; the scene's PNG preview moves beside it), or a .png: that "
+                    "preview, with the EXR beside it");
+    CLI::Option* png = cmd->add_option("--png", o.png, "Also write an sRGB PNG preview here (overrides film.png)");
+    cmd->add_flag("--no-png", o.no_png, "Write no PNG preview")->excludes(png);
     cmd->add_option("--integrator", o.integrator, "Integrator name (overrides integrator.type)");
     cmd->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
     cmd->add_option("--time-budget", o.time_budget,
@@ -54,8 +58,6 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.spp > 0) ov.push_back("/film/spp=" + std::to_string(o.spp));
     if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
     if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
-    if (!o.output.empty()) ov.push_back("/film/output=" + Json(o.output).dump());
-    if (!o.png.empty()) ov.push_back("/film/png=" + Json(o.png).dump());
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
     ov.insert(ov.end(), o.defines.begin(), o.defines.end());
     return ov;
@@ -146,14 +148,8 @@ double stored_seconds(const ImageMetadata& metadata) {
 int render(const RenderCommandOptions& o) {
     RenderSession session(o.scene, collect_overrides(o), o.integrator);
     const Scene& scene = session.scene();
-    for (const std::string& path : {scene.film.output, scene.film.png}) {
-        if (path.empty()) continue;
-        try {
-            check_writable_output(path);
-        } catch (const std::exception& e) {
-            throw InputError(scene.file, "/film", e.what());
-        }
-    }
+    const RenderOutputs out = resolve_render_outputs(scene, {o.output, o.png, o.no_png});
+    prepare_render_outputs(scene, out);
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
 
@@ -181,7 +177,7 @@ int render(const RenderCommandOptions& o) {
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
         while (next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]) {
-            write_film_exr(snapshot_path(scene.film.output, snapshots[next_snapshot]), film,
+            write_film_exr(snapshot_path(out.exr, snapshots[next_snapshot]), film,
                            make_metadata(scene, integrator, r, r.spp, earlier_seconds), false);
             ++next_snapshot;
         }
@@ -190,7 +186,7 @@ int render(const RenderCommandOptions& o) {
 
     if (result.interrupted) {
         // Keep what was rendered beside the requested output, which stays untouched.
-        const std::string partial = partial_path(scene.film.output);
+        const std::string partial = partial_path(out.exr);
         ImageMetadata meta = make_metadata(scene, integrator, result, result.spp, earlier_seconds);
         meta["pivol:partial"] = 1;
         write_film_exr(partial, film, meta, true);
@@ -200,11 +196,10 @@ int render(const RenderCommandOptions& o) {
                      result.seconds, partial.c_str(), partial.c_str());
         return 130;
     }
-    write_film_exr(scene.film.output, film, make_metadata(scene, integrator, result, result.spp, earlier_seconds), false);
-    if (!scene.film.png.empty())
-        write_png(scene.film.png, film.width(), film.height(), film.mean_rgb(), scene.film.exposure);
+    write_film_exr(out.exr, film, make_metadata(scene, integrator, result, result.spp, earlier_seconds), false);
+    if (!out.png.empty()) write_png(out.png, film.width(), film.height(), film.mean_rgb(), scene.film.exposure);
     if (!o.quiet) print_statistics(session.log(), result, film, result.spp);
-    std::printf("wrote %s%s%s\n", scene.film.output.c_str(), scene.film.png.empty() ? "" : " and ", scene.film.png.c_str());
+    std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());
     return 0;
 }
 

@@ -37,11 +37,14 @@ float srgb_encode(float v) {
 }
 }  // namespace
 
-void check_writable_output(const std::string& path) {
+void prepare_output_file(const std::string& path) {
     const fs::path p = fs::absolute(path);
     if (fs::is_directory(p)) throw std::runtime_error("output \"" + path + "\" is a folder");
     const fs::path dir = p.parent_path();
-    if (!fs::is_directory(dir)) throw std::runtime_error("output folder \"" + dir.string() + "\" does not exist");
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir))
+        throw std::runtime_error("cannot create the output folder \"" + dir.string() + "\": " + ec.message());
     if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error("output folder \"" + dir.string() + "\" is not writable");
 }
 

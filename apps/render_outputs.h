@@ -1,0 +1,31 @@
+// Where `pivol render` writes its EXR and PNG preview: from the scene's film.output and
+// film.png and the command line's -o, --png and --no-png. Resolved and prepared (folders
+// created) before anything is rendered, so a bad path fails at once, not after the render.
+#pragma once
+#include <string>
+
+#include "core/scene.h"
+
+namespace pivol {
+
+struct OutputRequest {
+    std::string output;  // -o: an .exr, or a .png with its EXR beside it; empty: film.output
+    std::string png;     // --png; empty: the preview -o or the scene implies
+    bool no_png = false;  // --no-png
+};
+
+struct RenderOutputs {
+    std::string exr;
+    std::string png;  // empty: no preview
+};
+
+// -o moves the scene's preview beside the EXR (same stem) unless --png names one; an output
+// ending in .png means that preview, with the EXR beside it. Throws InputError naming
+// /film/output for an extension other than .exr or .png.
+RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& request);
+
+// Creates the missing folders of both outputs; throws InputError naming /film/output or
+// /film/png where one cannot be created or written.
+void prepare_render_outputs(const Scene& scene, const RenderOutputs& outputs);
+
+}  // namespace pivol
