@@ -14,6 +14,7 @@
 
 #include "apps/compare_report.h"
 #include "apps/command_errors.h"
+#include "apps/command_line.h"
 #include "apps/render_session.h"
 #include "core/comparison_strip.h"
 #include "core/interrupt.h"
@@ -27,21 +28,42 @@ namespace fs = std::filesystem;
 void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("compare", "Error against time of several integrators on one scene, as a report");
     cmd->add_option("scene", o.scene, "Scene file (JSON)")->required();
-    cmd->add_option("--integrators", o.integrators, "Integrators to compare")->delimiter(',');
+    cmd->add_option("--integrators", o.integrators,
+                    with_default("Integrators to compare, of " + joined(integrator_names()), joined(o.integrators)))
+        ->delimiter(',');
     cmd->add_option("--reference", o.reference,
-                    "Reference EXR, or 'auto': render it with volpath (cached in the output folder by scene hash)");
+                    with_default("Reference EXR, or 'auto': render it with volpath (cached in the output folder by "
+                                 "scene hash)",
+                                 o.reference));
     cmd->add_option("--reference-budget", o.reference_budget,
-                    "Seconds for an 'auto' reference (default: 16 times the largest budget)")
+                    with_default("Seconds for an 'auto' reference", "16 times the largest budget"))
+        ->check(finite_number())
         ->check(CLI::Range(1e-3, 1e7));
-    cmd->add_option("--budgets", o.budgets, "Time budgets in seconds")->delimiter(',')->check(CLI::Range(1e-3, 1e7));
-    cmd->add_option("--out", o.out, "Output folder (default out/compare/<scene name>)");
-    cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 65536));
-    cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 65536));
-    cmd->add_option("-t,--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
-    cmd->add_option("--epsilon", o.epsilon, "Epsilon of relMSE = mean (x-r)^2/(r+eps)^2")->check(CLI::PositiveNumber);
+    std::vector<std::string> budgets;
+    for (double b : o.budgets) budgets.push_back(number_text(b));
+    cmd->add_option("--budgets", o.budgets, with_default("Time budgets in seconds", joined(budgets)))
+        ->delimiter(',')
+        ->check(finite_number())
+        ->check(CLI::Range(1e-3, 1e7));
+    cmd->add_option("--out", o.out, with_default("Output folder", "out/compare/<scene name>"));
+    cmd->add_option("--width", o.width, with_default("Image width in pixels", "the scene's film.width"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 65536));
+    cmd->add_option("--height", o.height, with_default("Image height in pixels", "the scene's film.height"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 65536));
+    cmd->add_option("-t,--threads", o.threads, with_default("Worker threads", "all cores"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 4096));
+    cmd->add_option("--epsilon", o.epsilon, with_default("Epsilon of relMSE = mean (x-r)^2/(r+eps)^2", o.epsilon))
+        ->check(finite_number())
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--exposure", o.exposure,
-                    "Exposure of the strip's previews in stops, or 'auto': the reference's 99th percentile at white");
-    cmd->add_option("-D,--define", o.defines, "Override any scene value: json/pointer=value");
+                    with_default("Exposure of the strip's previews in stops, or 'auto': the reference's 99th "
+                                 "percentile at white",
+                                 o.exposure))
+        ->check(finite_number("auto"));
+    cmd->add_option("-D,--define", o.defines, with_default("Override any scene value: json/pointer=value", "none"));
     cmd->add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 
@@ -61,26 +83,6 @@ std::string budget_name(double seconds) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%gs", seconds);
     return buf;
-}
-
-// Stops that put the 99th percentile of the reference's values at white (0 for a black image).
-double auto_exposure(const std::vector<float>& rgb) {
-    std::vector<float> lit;
-    for (float v : rgb)
-        if (v > 0.0f) lit.push_back(v);
-    if (lit.empty()) return 0.0;
-    const size_t k = size_t(0.99 * double(lit.size() - 1));
-    std::nth_element(lit.begin(), lit.begin() + k, lit.end());
-    return -std::log2(double(lit[k]));
-}
-
-double parse_exposure(const std::string& option) {
-    if (option == "auto") return 0.0;
-    try {
-        return std::stod(option);
-    } catch (const std::exception&) {
-        throw InputError("--exposure", "", "expects a number of stops or 'auto', not \"" + option + "\"");
-    }
 }
 
 struct Reference {
@@ -190,13 +192,12 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     return rows;
 }
 
-void write_comparison(const CompareCommandOptions& opt, const std::string& folder, double fixed_exposure);
+void write_comparison(const CompareCommandOptions& opt, const std::string& folder);
 
 int compare(const CompareCommandOptions& o) {
     CompareCommandOptions opt = o;
     std::sort(opt.budgets.begin(), opt.budgets.end());
     if (opt.budgets.empty()) throw InputError(o.scene, "", "--budgets is empty");
-    const double fixed_exposure = parse_exposure(opt.exposure);
     const std::string folder = opt.out.empty() ? "out/compare/" + fs::path(o.scene).stem().string() : opt.out;
     std::error_code ec;
     fs::create_directories(folder, ec);
@@ -208,7 +209,7 @@ int compare(const CompareCommandOptions& o) {
 
     install_interrupt_handlers();
     try {
-        write_comparison(opt, folder, fixed_exposure);
+        write_comparison(opt, folder);
     } catch (const CompareInterrupted&) {
         std::fprintf(stderr, "compare: interrupted; the images finished so far are in %s, no report was written\n",
                      folder.c_str());
@@ -219,7 +220,7 @@ int compare(const CompareCommandOptions& o) {
 
 // Renders the reference and every integrator, then writes the strip, the tables, the plot
 // and the report.
-void write_comparison(const CompareCommandOptions& opt, const std::string& folder, double fixed_exposure) {
+void write_comparison(const CompareCommandOptions& opt, const std::string& folder) {
     const Reference ref = load_reference(opt, folder);
     Comparison c;
     c.scene_file = opt.scene;
@@ -240,7 +241,7 @@ void write_comparison(const CompareCommandOptions& opt, const std::string& folde
     for (size_t i = 0; i < opt.integrators.size(); ++i)
         panels.push_back({opt.integrators[i] + ", " + budget_name(opt.budgets.back()), &finals[i]});
     StripSettings strip;
-    strip.exposure = opt.exposure == "auto" ? auto_exposure(ref.image.rgb) : fixed_exposure;
+    strip.exposure = opt.exposure == "auto" ? auto_exposure(ref.image.rgb) : std::stod(opt.exposure);
     char stops[32];
     std::snprintf(stops, sizeof stops, "%+.2f", strip.exposure);
     strip.epsilon = opt.epsilon;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "apps/command_line.h"
 #include "core/image_io.h"
 #include "core/metrics.h"
 
@@ -13,7 +14,9 @@ void add_diff_command(CLI::App& app, DiffCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("diff", "Error metrics of an EXR against a reference EXR");
     cmd->add_option("image", o.image, "Image to judge")->required();
     cmd->add_option("reference", o.reference, "Reference image")->required();
-    cmd->add_option("--epsilon", o.epsilon, "Epsilon of relMSE = mean (x-r)^2/(r+eps)^2")->check(CLI::PositiveNumber);
+    cmd->add_option("--epsilon", o.epsilon, with_default("Epsilon of relMSE = mean (x-r)^2/(r+eps)^2", o.epsilon))
+        ->check(finite_number())
+        ->check(CLI::PositiveNumber);
     cmd->add_flag("--json", o.json, "Print one JSON object instead of a table");
 }
 

@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "apps/command_line.h"
 #include "apps/compare_command.h"
 #include "apps/diff_command.h"
 #include "apps/render_command.h"
@@ -22,8 +23,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::Success& e) {
         return app.exit(e);  // --help, --version
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return 2;  // bad arguments
+        return pivol::report_parse_error(app, e);
     }
     if (app.got_subcommand("render")) return pivol::run_render_command(render);
     if (app.got_subcommand("compare")) return pivol::run_compare_command(compare);

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "apps/command_errors.h"
+#include "apps/command_line.h"
 #include "apps/render_outputs.h"
 #include "apps/render_session.h"
 #include "core/film_state.h"
@@ -25,30 +26,57 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to a linear EXR (and optional PNG preview)");
     cmd->add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
     cmd->add_option("-o,--output", o.output,
-                    "Output EXR (overrides film.output; the scene's PNG preview moves beside it), or a .png: that "
-                    "preview, with the EXR beside it");
-    CLI::Option* png = cmd->add_option("--png", o.png, "Also write an sRGB PNG preview here (overrides film.png)");
+                    with_default("Output EXR, or a .png: that preview with the EXR beside it; the scene's PNG "
+                                 "preview moves beside it",
+                                 "the scene's film.output"));
+    CLI::Option* png = cmd->add_option(
+        "--png", o.png, with_default("Also write an sRGB PNG preview here", "the scene's film.png, or beside -o"));
     cmd->add_flag("--no-png", o.no_png, "Write no PNG preview")->excludes(png);
-    cmd->add_option("--integrator", o.integrator, "Integrator name (overrides integrator.type)");
-    cmd->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--integrator", o.integrator,
+                    with_default("Integrator: " + joined(integrator_names()), "the scene's integrator.type"));
+    cmd->add_option("--spp", o.spp, with_default("Samples per pixel", "the scene's film.spp; 2^24 with a time budget"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 1 << 24));
     cmd->add_option("--time-budget", o.time_budget,
-                    "Render progressively until this many seconds have passed (the spp cap is then 2^24 unless --spp)")
+                    with_default("Render progressively until this many seconds have passed (the spp cap is then "
+                                 "2^24 unless --spp)",
+                                 "none: --spp in one pass"))
+        ->check(finite_number())
         ->check(CLI::Range(1e-3, 1e7));
     cmd->add_option("--snapshots", o.snapshots,
-                    "Write the image as OUT_<t>s.exr at each of these moments (seconds) of one progressive run; "
-                    "the time budget defaults to the last one")
+                    with_default("Write the image as OUT_<t>s.exr at each of these moments (seconds) of one "
+                                 "progressive run; the time budget defaults to the last one",
+                                 "none"))
         ->delimiter(',')
+        ->check(finite_number())
         ->check(CLI::Range(1e-3, 1e7));
-    cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 65536));
-    cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 65536));
-    cmd->add_option("-t,--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
-    cmd->add_option("--tile-size", o.tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096));
-    cmd->add_option("--seed", o.seed, "Random seed (overrides the scene's seed)")->check(CLI::Range(0ll, 2147483647ll));
-    cmd->add_option("-D,--define", o.defines, "Override any scene value: json/pointer=value, e.g. media/0/g=0.8");
+    cmd->add_option("--width", o.width, with_default("Image width in pixels", "the scene's film.width"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 65536));
+    cmd->add_option("--height", o.height, with_default("Image height in pixels", "the scene's film.height"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 65536));
+    cmd->add_option("--exposure", o.exposure,
+                    with_default("Exposure of the PNG preview in stops, or 'auto': the 99th percentile at white",
+                                 "the scene's film.exposure"))
+        ->check(finite_number("auto"));
+    cmd->add_option("-t,--threads", o.threads, with_default("Worker threads", "all cores"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 4096));
+    cmd->add_option("--tile-size", o.tile_size, with_default("Tile edge in pixels", o.tile_size))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 4096));
+    cmd->add_option("--seed", o.seed, with_default("Random seed", "the scene's seed"))
+        ->check(whole_number())
+        ->check(CLI::Range(0ll, 2147483647ll));
+    cmd->add_option("-D,--define", o.defines,
+                    with_default("Override any scene value: json/pointer=value, e.g. media/0/g=0.8", "none"));
     cmd->add_option("--resume", o.resume,
-                    "Continue the interrupted render saved in this OUT.partial.exr (same scene, options and seed) "
-                    "to the requested spp; the result equals an uninterrupted render bit for bit");
-    cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or statistics");
+                    with_default("Continue the interrupted render saved in this OUT.partial.exr (same scene, options "
+                                 "and seed) to the requested spp; the result equals an uninterrupted render bit for "
+                                 "bit",
+                                 "none"));
+    cmd->add_flag("-q,--quiet", o.quiet, "No progress or statistics");
 }
 
 namespace {
@@ -59,6 +87,7 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
     if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
+    if (!o.exposure.empty() && o.exposure != "auto") ov.push_back("/film/exposure=" + o.exposure);
     ov.insert(ov.end(), o.defines.begin(), o.defines.end());
     return ov;
 }
@@ -197,7 +226,10 @@ int render(const RenderCommandOptions& o) {
         return 130;
     }
     write_film_exr(out.exr, film, make_metadata(scene, integrator, result, result.spp, earlier_seconds), false);
-    if (!out.png.empty()) write_png(out.png, film.width(), film.height(), film.mean_rgb(), scene.film.exposure);
+    if (!out.png.empty()) {
+        const std::vector<float> mean = film.mean_rgb();
+        write_png(out.png, film.width(), film.height(), mean, o.exposure == "auto" ? auto_exposure(mean) : scene.film.exposure);
+    }
     if (!o.quiet) print_statistics(session.log(), result, film, result.spp);
     std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());
     return 0;

@@ -11,6 +11,7 @@ struct RenderCommandOptions {
     std::string scene;
     std::string output, png, integrator;
     bool no_png = false;
+    std::string exposure;  // of the preview: stops, "auto", or empty for the scene's
     int spp = 0, width = 0, height = 0, threads = 0, tile_size = 16;
     double time_budget = 0.0;
     std::vector<double> snapshots;  // seconds

@@ -4,6 +4,7 @@
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -83,6 +84,16 @@ std::vector<float> srgb_preview(const std::vector<float>& rgb, double exposure) 
     std::vector<float> out(rgb.size());
     for (size_t i = 0; i < rgb.size(); ++i) out[i] = srgb_encode(rgb[i] * scale);
     return out;
+}
+
+double auto_exposure(const std::vector<float>& rgb) {
+    std::vector<float> lit;
+    for (float v : rgb)
+        if (v > 0.0f) lit.push_back(v);
+    if (lit.empty()) return 0.0;
+    const size_t k = size_t(0.99 * double(lit.size() - 1));
+    std::nth_element(lit.begin(), lit.begin() + k, lit.end());
+    return -std::log2(double(lit[k]));
 }
 
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure) {

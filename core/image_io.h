@@ -33,6 +33,10 @@ void write_exr(const std::string& path, int width, int height, const std::vector
 // Display values in [0, 1]: linear RGB scaled by 2^exposure, clamped and sRGB-encoded.
 std::vector<float> srgb_preview(const std::vector<float>& rgb, double exposure);
 
+// Stops that put the 99th percentile of the lit (positive) values at white; 0 for a black
+// image.
+double auto_exposure(const std::vector<float>& rgb);
+
 // 8-bit sRGB PNG preview of linear RGB, scaled by 2^exposure and clamped.
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure);
 

@@ -1,0 +1,146 @@
+// Help texts, validators and the messages for mistyped arguments.
+#include "apps/command_line.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+namespace pivol {
+
+namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t diagonal = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+// The candidate a typo most likely meant: a few edits away, or one that the word begins
+// (--time for --time-budget); empty if none is close.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+    std::string best;
+    size_t best_distance = std::max<size_t>(1, word.size() / 3) + 1;
+    for (const std::string& c : candidates) {
+        const bool prefix = word.size() >= 4 && c.rfind(word, 0) == 0;
+        const size_t d = prefix ? 1 : edit_distance(word, c);
+        if (d < best_distance) best = c, best_distance = d;
+    }
+    return best;
+}
+
+// Every name of every option ("-o", "--output"), or one entry per option ("-o/--output").
+std::vector<std::string> option_names(const CLI::App& app, bool per_option) {
+    std::vector<std::string> names;
+    for (const CLI::Option* o : app.get_options()) {
+        std::vector<std::string> own;
+        for (const std::string& s : o->get_snames()) own.push_back("-" + s);
+        for (const std::string& l : o->get_lnames()) own.push_back("--" + l);
+        if (own.empty()) continue;  // a positional
+        if (!per_option) names.insert(names.end(), own.begin(), own.end());
+        else names.push_back(CLI::detail::join(own, "/"));
+    }
+    return names;
+}
+
+std::vector<std::string> command_names(const CLI::App& app) {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    return names;
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& known,
+                       const std::vector<std::string>& listed, const char* kind) {
+    const std::string near = nearest(word, known);
+    if (!near.empty()) return "; did you mean " + near + "?";
+    return std::string("; the ") + kind + " are " + joined(listed);
+}
+
+// Why the arguments CLI11 left over were not taken: the first unknown option, else the
+// first unknown command, else the first stray value.
+std::string unexpected_arguments(const CLI::App& app, const std::string& command, std::vector<std::string> extra) {
+    const auto is_option = [](const std::string& a) { return a.size() > 1 && a[0] == '-' && !std::isdigit(a[1]); };
+    const auto option = std::find_if(extra.begin(), extra.end(), is_option);
+    if (option != extra.end()) {
+        const std::string name = option->substr(0, option->find('='));
+        return "unknown option \"" + name + "\" of " + command +
+               suggestion(name, option_names(app, false), option_names(app, true), "options");
+    }
+    const std::vector<std::string> commands = command_names(app);
+    if (!commands.empty())
+        return "unknown command \"" + extra[0] + "\"" + suggestion(extra[0], commands, commands, "commands");
+    return "unexpected argument \"" + extra[0] + "\"";
+}
+
+}  // namespace
+
+std::string with_default(const std::string& description, const std::string& default_value) {
+    return description + " (default: " + default_value + ")";
+}
+
+std::string with_default(const std::string& description, double default_value) {
+    return with_default(description, number_text(default_value));
+}
+
+std::string number_text(double value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", value);
+    return buf;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+    std::string s;
+    for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
+    return s;
+}
+
+CLI::Validator whole_number() {
+    return CLI::Validator(
+        [](std::string& text) {
+            char* end = nullptr;
+            errno = 0;
+            std::strtoll(text.c_str(), &end, 10);
+            if (text.empty() || *end != '\0') return "\"" + text + "\" is not a whole number";
+            return errno == ERANGE ? "\"" + text + "\" is too large" : std::string();
+        },
+        "");
+}
+
+CLI::Validator finite_number(const std::string& alternative) {
+    return CLI::Validator(
+        [alternative](std::string& text) {
+            if (!alternative.empty() && text == alternative) return std::string();
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (!text.empty() && *end == '\0' && std::isfinite(v)) return std::string();
+            return "\"" + text + "\" is not a number" + (alternative.empty() ? "" : " or '" + alternative + "'");
+        },
+        "");
+}
+
+int report_parse_error(const CLI::App& app, const CLI::ParseError& error) {
+    const CLI::App* cmd = &app;
+    std::string command = "pivol";
+    while (!cmd->get_subcommands().empty()) {
+        cmd = cmd->get_subcommands().front();
+        command += " " + cmd->get_name();
+    }
+    const std::vector<std::string> extra = app.remaining(true);
+    std::cerr << "pivol: error: " << (extra.empty() ? error.what() : unexpected_arguments(*cmd, command, extra))
+              << "\nRun `" << command << " --help` for the options.\n";
+    return 2;
+}
+
+}  // namespace pivol

@@ -1,0 +1,29 @@
+// How pivol's command line explains itself: option descriptions that state their default,
+// validators that say what a value should have been ("--spp: \"four\" is not a whole
+// number"), and, for an argument no option takes, the nearest known name ("did you mean
+// --spp?") or the list of those that exist.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace pivol {
+
+// "description (default: value)": every option's help states its default.
+std::string with_default(const std::string& description, const std::string& default_value);
+std::string with_default(const std::string& description, double default_value);
+// "a, b, c", for defaults that are lists and for the choices of an option.
+std::string joined(const std::vector<std::string>& items);
+std::string number_text(double value);  // "%g"
+
+// Accept only a whole number (before CLI::Range, whose message would say "not in range").
+CLI::Validator whole_number();
+// Accept only a finite number, or the word `alternative` where one is given ("auto").
+CLI::Validator finite_number(const std::string& alternative = "");
+
+// Prints the error of a failed parse, with the nearest option or command for an unknown
+// one, and the help to run; returns the exit code for bad input (2).
+int report_parse_error(const CLI::App& app, const CLI::ParseError& error);
+
+}  // namespace pivol
