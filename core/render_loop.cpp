@@ -48,18 +48,19 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
     };
     int pass_spp = opt.time_budget > 0.0 ? 1 : opt.spp;
     result.spp = int(film.min_taken());
+    Progress progress({n_tiles, result.spp, opt.spp, opt.time_budget}, stderr_progress_style(opt.progress));
     while (result.spp < opt.spp) {
         const int n = std::min(pass_spp, opt.spp - result.spp);
         const double pass_start = elapsed();
-        Progress progress(n_tiles, opt.progress);
+        progress.begin_pass(result.spp, result.spp + n);
         // Tiles are enumerated by index (not blocked_range2d, whose grain is only an upper
         // bound) so each tile has a fixed identity. The caller limits threads (global_control).
         parallel_for_index(0, n_tiles, [&](int tile) {
             render_tile(tile, uint32_t(result.spp + n));
-            progress.advance();
+            progress.tile_done();
         });
-        progress.finish();
         if (opt.stop && opt.stop->load()) {
+            progress.finish(result.spp);
             result.interrupted = true;
             result.seconds = elapsed();
             return result;
@@ -78,6 +79,7 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
             pass_spp = int(std::clamp(std::ceil(left / std::max(per_spp, 1e-12)), 1.0, double(pass_spp)));
         }
     }
+    progress.finish(result.spp);
     result.seconds = elapsed();
     return result;
 }
