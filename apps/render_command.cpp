@@ -4,14 +4,13 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <cstdio>
-#include <iostream>
 
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
 #include "apps/render_outputs.h"
+#include "apps/render_resume.h"
 #include "apps/render_session.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
@@ -99,18 +98,22 @@ std::string human_bytes(size_t b) {
     return buf;
 }
 
-void print_statistics(const BuildLog& log, const RenderResult& result, const Film& film, int spp) {
+// `resumed_spp`: the samples per pixel the film held before this run; the counts and rates
+// are this run's alone.
+void print_statistics(const BuildLog& log, const RenderResult& result, int resumed_spp) {
     const RenderCounters c = total_counters();
     std::fprintf(stderr, "Built:\n");
     if (log.records.empty()) std::fprintf(stderr, "  nothing (no BVH, grid or light cache needed)\n");
     for (const BuildRecord& r : log.records)
         std::fprintf(stderr, "  %-12s %-44s %8.3f s  %s\n", r.part.c_str(), r.detail.c_str(), r.seconds, human_bytes(r.bytes).c_str());
-    const double samples = double(film.width()) * film.height() * spp;
-    std::fprintf(stderr, "Render: %.3f s wall, %d spp in %d pass(es), %d threads, %.3g samples/s, %llu rays, "
-                         "%llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
-                 result.seconds, spp, result.passes, result.threads, samples / std::max(result.seconds, 1e-9),
-                 (unsigned long long)c.rays,
-                 (unsigned long long)c.medium_lookups, (unsigned long long)c.discarded_samples);
+    char resumed[64] = "";
+    if (resumed_spp > 0) std::snprintf(resumed, sizeof resumed, " (%d of them resumed)", resumed_spp);
+    std::fprintf(stderr, "Render: %.3f s wall, %d spp%s in %d pass(es), %d threads, %llu samples taken, %.3g samples/s, "
+                         "%llu rays, %llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
+                 result.seconds, result.spp, resumed, result.passes, result.threads,
+                 (unsigned long long)c.camera_samples, double(c.camera_samples) / std::max(result.seconds, 1e-9),
+                 (unsigned long long)c.rays, (unsigned long long)c.medium_lookups,
+                 (unsigned long long)c.discarded_samples);
     if (c.path_cap_hits > 0)
         std::fprintf(stderr, "Warning: %llu paths reached the safety cap of 1e6 vertices and were cut short (biased)\n",
                      (unsigned long long)c.path_cap_hits);
@@ -124,14 +127,8 @@ std::string snapshot_path(const std::string& output, double seconds) {
     return (p.parent_path() / (p.stem().string() + t + p.extension().string())).string();
 }
 
-// out/cloud.exr -> out/cloud.partial.exr
-std::string partial_path(const std::string& output) {
-    const fs::path p(output);
-    return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
-}
-
 // `earlier_seconds`: the render time of the partial image this render resumed.
-ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r, int spp,
+ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r,
                             double earlier_seconds) {
     return {{"pivol:version", std::string(PIVOL_VERSION)},
             {"pivol:integrator", integ.name()},
@@ -140,38 +137,40 @@ ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const R
             {"pivol:sceneHash", scene.content_hash},
             {"pivol:seed", int(scene.seed)},
             {"pivol:threads", r.threads},
-            {"samplesPerPixel", spp},
+            {"samplesPerPixel", r.spp},
             {"pivol:passes", r.passes},
             {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
 }
 
-// The film of a partial image, checked against the scene it is to continue.
-StoredFilm load_resumed_film(const std::string& path, const Scene& scene, int spp) {
-    if (!fs::is_regular_file(path)) throw InputError(path, "", "the image to resume does not exist");
-    StoredFilm stored{Film(0, 0), {}};
-    try {
-        stored = read_film_state(path);
-    } catch (const std::exception& e) {
-        throw InputError(path, "", std::string(e.what()) + " (only OUT.partial.exr files of pivol can be resumed)");
-    }
-    const auto hash = stored.metadata.find("pivol:sceneHash");
-    const std::string stored_hash = hash == stored.metadata.end() ? "" : std::get<std::string>(hash->second);
-    if (stored_hash != scene.content_hash)
-        throw InputError(path, "pivol:sceneHash",
-                         "was rendered from a different scene, overrides or seed (hash " + stored_hash + ", now " +
-                             scene.content_hash + ")");
-    if (stored.film.width() != scene.film.width || stored.film.height() != scene.film.height)
-        throw InputError(path, "", "its resolution differs from the scene's");
-    if (stored.film.max_taken() > uint32_t(spp))
-        throw InputError(path, "samplesPerPixel",
-                         "already holds up to " + std::to_string(stored.film.max_taken()) +
-                             " samples per pixel, more than the " + std::to_string(spp) + " requested");
-    return stored;
+RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, const std::vector<double>& snapshots) {
+    RenderOptions ro;
+    ro.time_budget = o.time_budget > 0.0 ? o.time_budget : (snapshots.empty() ? 0.0 : snapshots.back());
+    ro.spp = ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
+    ro.tile_size = o.tile_size;
+    ro.seed = scene.seed;
+    ro.progress = !o.quiet;
+    ro.stop = &interrupt_flag();
+    return ro;
 }
 
-double stored_seconds(const ImageMetadata& metadata) {
-    const auto t = metadata.find("renderTimeSeconds");
-    return t == metadata.end() ? 0.0 : std::get<float>(t->second);
+// Keeps what was rendered beside the requested output, which stays untouched.
+int save_interrupted(const RenderOutputs& out, const Film& film, ImageMetadata meta, double seconds) {
+    const std::string partial = partial_path(out.exr);
+    meta["pivol:partial"] = 1;
+    write_film_exr(partial, film, meta, true);
+    std::fprintf(stderr,
+                 "pivol: interrupted after %.2f s; the samples so far are in %s (continue with the same "
+                 "command and --resume %s)\n",
+                 seconds, partial.c_str(), partial.c_str());
+    return 130;
+}
+
+void write_outputs(const RenderOutputs& out, const Film& film, const ImageMetadata& meta, const std::string& exposure,
+                   double scene_exposure) {
+    write_film_exr(out.exr, film, meta, false);
+    if (out.png.empty()) return;
+    const std::vector<float> mean = film.mean_rgb();
+    write_png(out.png, film.width(), film.height(), mean, exposure == "auto" ? auto_exposure(mean) : scene_exposure);
 }
 
 int render(const RenderCommandOptions& o) {
@@ -182,55 +181,30 @@ int render(const RenderCommandOptions& o) {
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
 
-    Film film(scene.film.width, scene.film.height);
-    double earlier_seconds = 0.0;
-    RenderOptions ro;
     std::vector<double> snapshots = o.snapshots;
     std::sort(snapshots.begin(), snapshots.end());
-    ro.time_budget = o.time_budget > 0.0 ? o.time_budget : (snapshots.empty() ? 0.0 : snapshots.back());
-    ro.spp = ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
-    if (!o.resume.empty()) {
-        StoredFilm stored = load_resumed_film(o.resume, scene, ro.spp);
-        film = std::move(stored.film);
-        earlier_seconds = stored_seconds(stored.metadata);
-    }
+    const RenderOptions ro = render_options(o, scene, snapshots);
+    ResumedFilm start = o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
+                                         : load_resumed_film(o.resume, scene, ro.spp);
+    Film& film = start.film;
     reset_counters();
     session.prepare();
     const Integrator& integrator = session.integrator();
-    ro.tile_size = o.tile_size;
-    ro.seed = scene.seed;
-    ro.progress = !o.quiet;
     install_interrupt_handlers();
-    ro.stop = &interrupt_flag();
     // Snapshots: the film as it stands after the first pass that ends past each moment.
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
-        while (next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]) {
+        for (; next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]; ++next_snapshot)
             write_film_exr(snapshot_path(out.exr, snapshots[next_snapshot]), film,
-                           make_metadata(scene, integrator, r, r.spp, earlier_seconds), false);
-            ++next_snapshot;
-        }
+                           make_metadata(scene, integrator, r, start.earlier_seconds), false);
     };
     const RenderResult result = session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
-    if (result.interrupted) {
-        // Keep what was rendered beside the requested output, which stays untouched.
-        const std::string partial = partial_path(out.exr);
-        ImageMetadata meta = make_metadata(scene, integrator, result, result.spp, earlier_seconds);
-        meta["pivol:partial"] = 1;
-        write_film_exr(partial, film, meta, true);
-        std::fprintf(stderr,
-                     "pivol: interrupted after %.2f s; the samples so far are in %s (continue with the same "
-                     "command and --resume %s)\n",
-                     result.seconds, partial.c_str(), partial.c_str());
-        return 130;
-    }
-    write_film_exr(out.exr, film, make_metadata(scene, integrator, result, result.spp, earlier_seconds), false);
-    if (!out.png.empty()) {
-        const std::vector<float> mean = film.mean_rgb();
-        write_png(out.png, film.width(), film.height(), mean, o.exposure == "auto" ? auto_exposure(mean) : scene.film.exposure);
-    }
-    if (!o.quiet) print_statistics(session.log(), result, film, result.spp);
+    const ImageMetadata meta = make_metadata(scene, integrator, result, start.earlier_seconds);
+    if (result.interrupted) return save_interrupted(out, film, meta, result.seconds);
+    write_outputs(out, film, meta, o.exposure, scene.film.exposure);
+    if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);
+    if (!o.quiet) print_statistics(session.log(), result, start.spp);
     std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());
     return 0;
 }

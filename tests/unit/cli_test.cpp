@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
+#include "core/film_state.h"
 #include "core/image_io.h"
 #include "core/json_reader.h"
 #include "tests/unit/cli_harness.h"
@@ -127,6 +129,36 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")), std::get<int>(first.metadata.at("samplesPerPixel")));
     EXPECT_GT(std::get<float>(second.metadata.at("renderTimeSeconds")),
               std::get<float>(first.metadata.at("renderTimeSeconds")) + 1.0f);
+}
+
+// A resumed run's statistics count its own samples, not the partial file's, and the partial
+// file is removed once the render it held is complete.
+TEST(Cli, ResumeCountsItsOwnSamplesAndRemovesThePartial) {
+    const std::string exr = test::temp_path("resumed.exr"), scene = test::temp_path("resumed.json");
+    const std::string partial = test::temp_path("resumed.partial.exr");
+    fs::remove(partial);
+    test::write_text(scene, tiny_scene(exr, R"(,"integrator":{"type":"volpath"})"));
+    // Progressive passes keep every pixel within one pass (at most 64 spp) of the others, so
+    // the partial can be completed to a little more than its fullest pixel in a moment.
+    const std::string size = " -D film/width=32 -D film/height=32";
+    ASSERT_EQ(run_pivol_interrupted("render " + scene + size + " --time-budget 1000", 2).exit_code, 130);
+    const StoredFilm stored = read_film_state(partial);
+    const int target = int(stored.film.max_taken()) + 8;
+    uint64_t taken_before = 0;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) taken_before += stored.film.taken(x, y);
+
+    const RunResult r = run_pivol("render " + scene + size + " --spp " + std::to_string(target) + " --resume " + partial);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const uint64_t this_run = uint64_t(target) * 32 * 32 - taken_before;
+    std::smatch taken;
+    ASSERT_TRUE(std::regex_search(r.output, taken, std::regex("([0-9]+) samples taken"))) << r.output;
+    EXPECT_EQ(std::stoull(taken[1]), this_run) << r.output;
+    std::smatch resumed;
+    ASSERT_TRUE(std::regex_search(r.output, resumed, std::regex("\\(([0-9]+) of them resumed\\)"))) << r.output;
+    EXPECT_EQ(std::stoul(resumed[1]), stored.film.min_taken()) << r.output;
+    EXPECT_EQ(std::get<int>(read_exr(exr).metadata.at("samplesPerPixel")), target);
+    EXPECT_FALSE(fs::exists(partial)) << "the partial image was left behind";
 }
 
 // Ctrl-C during compare: it stops within a second with 130, caches no partial reference, leaves
