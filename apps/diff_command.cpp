@@ -1,48 +1,126 @@
-// `pivol diff IMAGE.exr REFERENCE.exr`: prints MSE, RMSE, relMSE, MAE and per-channel bias.
+// `pivol diff IMAGE REFERENCE`: prints MSE, RMSE, relMSE, MAE and per-channel bias; with
+// --tolerance, exits 1 when the RMSE exceeds it; with --out, writes image - reference.
 #include "apps/diff_command.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
-#include <iostream>
+#include <filesystem>
 
+#include "apps/command_errors.h"
 #include "apps/command_line.h"
+#include "core/error.h"
 #include "core/image_io.h"
 #include "core/metrics.h"
 
 namespace pivol {
 
 void add_diff_command(CLI::App& app, DiffCommandOptions& o) {
-    CLI::App* cmd = app.add_subcommand("diff", "Error metrics of an EXR against a reference EXR");
+    CLI::App* cmd = app.add_subcommand("diff", "Error metrics of an image against a reference EXR");
     cmd->add_option("image", o.image, "Image to judge")->required();
     cmd->add_option("reference", o.reference, "Reference image")->required();
     cmd->add_option("--epsilon", o.epsilon, with_default("Epsilon of relMSE = mean (x-r)^2/(r+eps)^2", o.epsilon))
         ->check(finite_number())
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--tolerance", o.tolerance,
+                    with_default("Largest RMSE accepted: above it pivol diff exits with 1", "none"))
+        ->check(finite_number())
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--out", o.out, with_default("Write the per-pixel difference image - reference here (EXR)", "none"));
     cmd->add_flag("--json", o.json, "Print one JSON object instead of a table");
 }
 
-int run_diff_command(const DiffCommandOptions& o) {
+namespace {
+
+ImageRGB read_input(const std::string& path) {
+    if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such image");
     try {
-        const ImageRGB a = read_exr(o.image), b = read_exr(o.reference);
-        if (a.width != b.width || a.height != b.height) {
-            std::cerr << "pivol: error: " << o.image << " is " << a.width << "x" << a.height << " but " << o.reference
-                      << " is " << b.width << "x" << b.height << "\n";
-            return 2;
-        }
-        const ImageMetrics m = compare_images(a.rgb, b.rgb, o.epsilon);
-        if (o.json) {
-            std::printf("{\"mse\": %.9g, \"rmse\": %.9g, \"rel_mse\": %.9g, \"mae\": %.9g, \"epsilon\": %g, "
-                        "\"mean_bias\": [%.9g, %.9g, %.9g]}\n",
-                        m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
-        } else {
-            std::printf("MSE      %.6g\nRMSE     %.6g\nrelMSE   %.6g  (epsilon %g)\nMAE      %.6g\n"
-                        "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n",
-                        m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
-        }
-        return 0;
+        return read_exr(path);
     } catch (const std::exception& e) {
-        std::cerr << "pivol: error: " << e.what() << "\n";
-        return 2;
+        throw InputError("", "", e.what());
     }
+}
+
+void check_difference_path(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext != ".exr") throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
+    try {
+        prepare_output_file(path);
+    } catch (const std::exception& e) {
+        throw InputError("--out", "", e.what());
+    }
+}
+
+std::string scene_hash(const ImageRGB& image) {
+    const auto it = image.metadata.find("pivol:sceneHash");
+    const std::string* hash = it == image.metadata.end() ? nullptr : std::get_if<std::string>(&it->second);
+    return hash ? *hash : "";
+}
+
+// What makes the numbers mean less than they seem; printed on stderr, so --json stays parseable.
+void warn_about_inputs(const DiffCommandOptions& o, const ImageRGB& a, const ImageRGB& b) {
+    const std::string ha = scene_hash(a), hb = scene_hash(b);
+    if (!ha.empty() && !hb.empty() && ha != hb)
+        std::fprintf(stderr,
+                     "pivol: warning: the images were rendered from different scenes, overrides or seeds "
+                     "(pivol:sceneHash %s and %s): the difference is not only error\n",
+                     ha.c_str(), hb.c_str());
+    for (const auto& [path, image] : {std::pair{&o.image, &a}, std::pair{&o.reference, &b}})
+        if (!image->stored_as_float)
+            std::fprintf(stderr,
+                         "pivol: warning: %s stores %s integers, not floats: a display image (clamped, likely "
+                         "sRGB-encoded), so these are not errors in radiance\n",
+                         path->c_str(), image->stored_type.c_str());
+}
+
+std::vector<float> difference(const std::vector<float>& image, const std::vector<float>& reference) {
+    std::vector<float> d(image.size());
+    for (size_t i = 0; i < d.size(); ++i) d[i] = image[i] - reference[i];
+    return d;
+}
+
+void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m) {
+    if (o.json) {
+        std::printf("{\"mse\": %.9g, \"rmse\": %.9g, \"rel_mse\": %.9g, \"mae\": %.9g, \"epsilon\": %g, "
+                    "\"mean_bias\": [%.9g, %.9g, %.9g]",
+                    m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
+        if (o.tolerance)
+            std::printf(", \"tolerance\": %.9g, \"within_tolerance\": %s", *o.tolerance,
+                        m.rmse <= *o.tolerance ? "true" : "false");
+        std::printf("}\n");
+    } else {
+        std::printf("MSE      %.6g\nRMSE     %.6g\nrelMSE   %.6g  (epsilon %g)\nMAE      %.6g\n"
+                    "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n",
+                    m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
+    }
+}
+
+int diff(const DiffCommandOptions& o) {
+    if (!o.out.empty()) check_difference_path(o.out);
+    const ImageRGB a = read_input(o.image), b = read_input(o.reference);
+    if (a.width != b.width || a.height != b.height)
+        throw InputError("", "", o.image + " is " + std::to_string(a.width) + "x" + std::to_string(a.height) + " but " +
+                                     o.reference + " is " + std::to_string(b.width) + "x" + std::to_string(b.height));
+    warn_about_inputs(o, a, b);
+    const ImageMetrics m = compare_images(a.rgb, b.rgb, o.epsilon);
+    if (!o.out.empty()) {
+        const std::vector<float> d = difference(a.rgb, b.rgb);
+        write_exr(o.out, a.width, a.height, {{"", &d}},
+                  {{"pivol:difference", o.image + " - " + o.reference}, {"pivol:rmse", float(m.rmse)}});
+    }
+    print_metrics(o, m);
+    if (o.tolerance && m.rmse > *o.tolerance) {
+        std::fprintf(stderr, "pivol: RMSE %.6g exceeds the tolerance %.6g\n", m.rmse, *o.tolerance);
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace
+
+int run_diff_command(const DiffCommandOptions& o) {
+    return run_reporting_errors("diff", [&] { return diff(o); });
 }
 
 }  // namespace pivol

@@ -120,6 +120,8 @@ ImageRGB read_exr(const std::string& path, const std::string& layer) {
         ch[c] = spec.channelindex(layer + names[c]);
         if (ch[c] < 0) throw std::runtime_error("\"" + path + "\" has no channel " + layer + names[c]);
     }
+    img.stored_type = spec.channelformat(ch[0]).c_str();
+    img.stored_as_float = spec.channelformat(ch[0]).is_floating_point();
     img.rgb.resize(size_t(spec.width) * spec.height * 3);
     for (size_t px = 0; px < size_t(spec.width) * spec.height; ++px)
         for (int c = 0; c < 3; ++c) img.rgb[px * 3 + c] = all[px * spec.nchannels + ch[c]];

@@ -44,6 +44,8 @@ struct ImageRGB {
     int width = 0, height = 0;
     std::vector<float> rgb;  // interleaved
     ImageMetadata metadata;
+    std::string stored_type = "float";  // of the R channel in the file: "float", "half", "uint8", ...
+    bool stored_as_float = true;        // false for an 8- or 16-bit integer image such as a PNG
 };
 // Reads R,G,B (looked up by name, after the prefix `layer`, e.g. "variance.") and the
 // string/int/float header attributes.
