@@ -1,8 +1,13 @@
 // Writing the comparison's files.
 #include "apps/compare_report.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,12 +19,47 @@
 
 namespace pivol {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 std::string format(const char* fmt, double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, fmt, v);
     return buf;
+}
+
+// A gnuplot string literal: in single quotes nothing but the quote itself is special, and it
+// is written twice; a line break would end the command, so it becomes a space.
+std::string gnuplot_quoted(const std::string& text) {
+    std::string q = "'";
+    for (char ch : text) q += ch == '\'' ? std::string("''") : std::string(1, ch == '\n' || ch == '\r' ? ' ' : ch);
+    return q + "'";
+}
+
+constexpr int k_not_found = 127;  // the shell's code for a command that does not exist
+
+// Runs `argv` in `folder` with stderr to `log` there (stdout discarded) and waits: posix_spawn
+// with a change of directory instead of a shell, so no path is ever parsed by one (a folder
+// named with a quote, a space or a backslash needs no escaping). Returns the exit status,
+// k_not_found if the program cannot be started.
+int run_in_folder(const std::string& folder, const std::vector<std::string>& argv, const char* log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid = 0;
+    const int spawned = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) return k_not_found;
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return k_not_found;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 std::vector<std::string> integrators_in_order(const Comparison& c) {
@@ -68,10 +108,6 @@ void write_results_json(const std::string& path, const Comparison& c) {
 }
 
 bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::string& why) {
-    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-        why = "gnuplot is not installed (Debian package gnuplot-nox; `make deps` installs it)";
-        return false;
-    }
     std::ostringstream gp;
     // `out` is the plot's file: error_vs_time.png when a user redraws, a temporary here.
     gp << "# Written by pivol compare; run `gnuplot error_vs_time.gp` here to redraw.\n"
@@ -83,12 +119,12 @@ bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::str
           "set xlabel 'time to image: preparation + rendering (s)'\n"
           "set ylabel 'relative MSE against the reference (epsilon "
        << c.epsilon << ")'\n"
-       << "set title 'error against time: " << c.scene_file << "' noenhanced\n";
+       << "set title " << gnuplot_quoted("error against time: " + c.scene_file) << " noenhanced\n";
     gp << "plot ";
     bool first = true;
     for (const std::string& name : integrators_in_order(c)) {
-        gp << (first ? "" : ", \\\n     ") << "'results.csv' skip 1 using (strcol(1) eq '" << name
-           << "' ? $5 : 1/0):9 with linespoints lw 2 pt 7 title '" << name << "'";
+        gp << (first ? "" : ", \\\n     ") << "'results.csv' skip 1 using (strcol(1) eq " << gnuplot_quoted(name)
+           << " ? $5 : 1/0):9 with linespoints lw 2 pt 7 title " << gnuplot_quoted(name) << " noenhanced";
         first = false;
     }
     if (c.reference.noise && c.reference.noise->rel_mse > 0.0)
@@ -97,11 +133,13 @@ bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::str
     gp << "\n";
     write_text_atomically(folder + "/error_vs_time.gp", gp.str());
     const std::string plot = folder + "/error_vs_time.png", tmp = temporary_path_beside(plot);
-    const std::string cmd = "cd '" + folder + "' && gnuplot -e \"out='" + std::filesystem::path(tmp).filename().string() +
-                            "'\" error_vs_time.gp 2>gnuplot.log";
-    if (std::system(cmd.c_str()) != 0) {
+    const int status = run_in_folder(folder, {"gnuplot", "-e", "out=" + gnuplot_quoted(fs::path(tmp).filename().string()),
+                                              "error_vs_time.gp"},
+                                     "gnuplot.log");
+    if (status != 0) {
         std::remove(tmp.c_str());
-        why = "gnuplot failed; see " + folder + "/gnuplot.log";
+        why = status == k_not_found ? "gnuplot is not installed (Debian package gnuplot-nox; `make deps` installs it)"
+                                    : "gnuplot failed; see " + folder + "/gnuplot.log";
         return false;
     }
     replace_with_temporary(tmp, plot);

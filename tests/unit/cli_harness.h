@@ -29,6 +29,14 @@ inline RunResult run_shell(const std::string& command) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
 }
 
+// One shell word, whatever `text` holds: single quotes, with each quote closed, escaped and
+// reopened.
+inline std::string shell_quoted(const std::string& text) {
+    std::string q = "'";
+    for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
 // pivol with these arguments; stderr is a pipe, not a terminal.
 inline RunResult run_pivol(const std::string& args) { return run_shell(std::string(PIVOL_BINARY) + " " + args + " 2>&1"); }
 

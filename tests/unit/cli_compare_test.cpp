@@ -1,0 +1,28 @@
+// `pivol compare` with awkward paths and tiny images: an output folder and a scene whose names
+// hold a quote, a double quote, spaces and a backslash get their plot (gnuplot is run without a
+// shell, and the scene's name is quoted inside the gnuplot script), and a 4x3 image still gives
+// a complete report.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/unit/cli_harness.h"
+#include "tests/unit/test_scenes.h"
+
+using namespace pivol;
+using namespace pivol::test;
+namespace fs = std::filesystem;
+
+TEST(CliCompare, AwkwardPathsAndTinyImages) {
+    const std::string dir = temp_path("it's a \"report\" \\ here"), scene = temp_path("o'neil \\ scene.json");
+    fs::remove_all(dir);
+    write_text(scene, tiny_scene(temp_path("unused.exr")));
+    const RunResult r = run_pivol("compare " + shell_quoted(scene) + " --integrators direct,volpath --budgets 0.05 " +
+                                  "--reference-budget 0.2 --width 4 --height 3 -q --out " + shell_quoted(dir));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(r.output.find("no plot"), std::string::npos) << r.output;
+    for (const char* file : {"report.md", "results.csv", "strip.png", "error_vs_time.png", "error_vs_time.gp"})
+        EXPECT_TRUE(fs::is_regular_file(dir + "/" + file)) << file;
+    EXPECT_NE(read_text(dir + "/error_vs_time.gp").find("o''neil \\ scene.json"), std::string::npos);
+    EXPECT_EQ(read_text(dir + "/report.md").find("No plot"), std::string::npos);
+}
