@@ -36,7 +36,10 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
     for (const std::string& c : candidates) {
         const bool prefix = word.size() >= 4 && c.rfind(word, 0) == 0;
         const size_t d = prefix ? 1 : edit_distance(word, c);
-        if (d < best_distance) best = c, best_distance = d;
+        if (d < best_distance) {
+            best = c;
+            best_distance = d;
+        }
     }
     return best;
 }
@@ -70,8 +73,10 @@ std::string suggestion(const std::string& word, const std::vector<std::string>& 
 
 // Why the arguments CLI11 left over were not taken: the first unknown option, else the
 // first unknown command, else the first stray value.
-std::string unexpected_arguments(const CLI::App& app, const std::string& command, std::vector<std::string> extra) {
-    const auto is_option = [](const std::string& a) { return a.size() > 1 && a[0] == '-' && !std::isdigit(a[1]); };
+std::string unexpected_arguments(const CLI::App& app, const std::string& command, const std::vector<std::string>& extra) {
+    const auto is_option = [](const std::string& a) {
+        return a.size() > 1 && a[0] == '-' && !std::isdigit(static_cast<unsigned char>(a[1]));  // not -5
+    };
     const auto option = std::find_if(extra.begin(), extra.end(), is_option);
     if (option != extra.end()) {
         const std::string name = option->substr(0, option->find('='));
@@ -128,6 +133,21 @@ CLI::Validator finite_number(const std::string& alternative) {
             return "\"" + text + "\" is not a number" + (alternative.empty() ? "" : " or '" + alternative + "'");
         },
         "");
+}
+
+void add_film_size_options(CLI::App& command, int& width, int& height) {
+    command.add_option("--width", width, with_default("Image width in pixels", "the scene's film.width"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 65536));
+    command.add_option("--height", height, with_default("Image height in pixels", "the scene's film.height"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 65536));
+}
+
+void add_threads_option(CLI::App& command, int& threads) {
+    command.add_option("-t,--threads", threads, with_default("Worker threads", "all cores"))
+        ->check(whole_number())
+        ->check(CLI::Range(1, 4096));
 }
 
 int report_parse_error(const CLI::App& app, const CLI::ParseError& error) {

@@ -22,6 +22,11 @@ CLI::Validator whole_number();
 // Accept only a finite number, or the word `alternative` where one is given ("auto").
 CLI::Validator finite_number(const std::string& alternative = "");
 
+// The options render and compare share: --width and --height (overriding the scene's film),
+// and -t/--threads.
+void add_film_size_options(CLI::App& command, int& width, int& height);
+void add_threads_option(CLI::App& command, int& threads);
+
 // Prints the error of a failed parse, with the nearest option or command for an unknown
 // one, and the help to run; returns the exit code for bad input (2).
 int report_parse_error(const CLI::App& app, const CLI::ParseError& error);

@@ -46,15 +46,8 @@ void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
         ->check(finite_number())
         ->check(CLI::Range(1e-3, 1e7));
     cmd->add_option("--out", o.out, with_default("Output folder", "out/compare/<scene name>"));
-    cmd->add_option("--width", o.width, with_default("Image width in pixels", "the scene's film.width"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 65536));
-    cmd->add_option("--height", o.height, with_default("Image height in pixels", "the scene's film.height"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 65536));
-    cmd->add_option("-t,--threads", o.threads, with_default("Worker threads", "all cores"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 4096));
+    add_film_size_options(*cmd, o.width, o.height);
+    add_threads_option(*cmd, o.threads);
     cmd->add_option("--epsilon", o.epsilon, with_default("Epsilon of relMSE = mean (x-r)^2/(r+eps)^2", o.epsilon))
         ->check(finite_number())
         ->check(CLI::PositiveNumber);
@@ -79,11 +72,7 @@ std::vector<std::string> overrides_of(const CompareCommandOptions& o) {
     return ov;
 }
 
-std::string budget_name(double seconds) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%gs", seconds);
-    return buf;
-}
+std::string budget_name(double seconds) { return number_text(seconds) + "s"; }
 
 struct Reference {
     ImageRGB image;

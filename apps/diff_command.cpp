@@ -2,8 +2,6 @@
 // --tolerance, exits 1 when the RMSE exceeds it; with --out, writes image - reference.
 #include "apps/diff_command.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 
@@ -42,9 +40,7 @@ ImageRGB read_input(const std::string& path) {
 }
 
 void check_difference_path(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext != ".exr") throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
+    if (image_extension(path) != ".exr") throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {

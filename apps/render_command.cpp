@@ -49,19 +49,12 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
         ->delimiter(',')
         ->check(finite_number())
         ->check(CLI::Range(1e-3, 1e7));
-    cmd->add_option("--width", o.width, with_default("Image width in pixels", "the scene's film.width"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 65536));
-    cmd->add_option("--height", o.height, with_default("Image height in pixels", "the scene's film.height"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 65536));
+    add_film_size_options(*cmd, o.width, o.height);
     cmd->add_option("--exposure", o.exposure,
                     with_default("Exposure of the PNG preview in stops, or 'auto': the 99th percentile at white",
                                  "the scene's film.exposure"))
         ->check(finite_number("auto"));
-    cmd->add_option("-t,--threads", o.threads, with_default("Worker threads", "all cores"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 4096));
+    add_threads_option(*cmd, o.threads);
     cmd->add_option("--tile-size", o.tile_size, with_default("Tile edge in pixels", o.tile_size))
         ->check(whole_number())
         ->check(CLI::Range(1, 4096));
@@ -86,7 +79,7 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
     if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
-    if (!o.exposure.empty() && o.exposure != "auto") ov.push_back("/film/exposure=" + o.exposure);
+    if (!o.exposure.empty() && o.exposure != "auto") ov.push_back("/film/exposure=" + number_text(std::stod(o.exposure)));
     ov.insert(ov.end(), o.defines.begin(), o.defines.end());
     return ov;
 }
@@ -177,16 +170,15 @@ int render(const RenderCommandOptions& o) {
     RenderSession session(o.scene, collect_overrides(o), o.integrator);
     const Scene& scene = session.scene();
     const RenderOutputs out = resolve_render_outputs(scene, {o.output, o.png, o.no_png});
-    prepare_render_outputs(scene, out);
-    std::optional<tbb::global_control> limit;
-    if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
-
     std::vector<double> snapshots = o.snapshots;
     std::sort(snapshots.begin(), snapshots.end());
     const RenderOptions ro = render_options(o, scene, snapshots);
     ResumedFilm start = o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
                                          : load_resumed_film(o.resume, scene, ro.spp);
     Film& film = start.film;
+    prepare_render_outputs(scene, out);  // the last check, as it creates folders
+    std::optional<tbb::global_control> limit;
+    if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
     reset_counters();
     session.prepare();
     const Integrator& integrator = session.integrator();

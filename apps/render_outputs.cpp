@@ -1,8 +1,6 @@
 // Output paths of `pivol render`.
 #include "apps/render_outputs.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include "core/error.h"
@@ -13,12 +11,6 @@ namespace pivol {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lowercase_extension(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 std::string with_extension(const std::string& path, const char* extension) {
     return fs::path(path).replace_extension(extension).string();
@@ -37,7 +29,7 @@ void prepare(const Scene& scene, const std::string& path, const char* pointer) {
 RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& request) {
     const bool from_command_line = !request.output.empty();
     const std::string output = from_command_line ? request.output : scene.film.output;
-    const std::string extension = lowercase_extension(output);
+    const std::string extension = image_extension(output);
     RenderOutputs outputs;
     std::string implied_png;
     if (extension == ".exr") {

@@ -53,6 +53,9 @@ ImageRGB read_exr(const std::string& path, const std::string& layer = "");
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 
+// The extension of `path` in lower case (".exr"): what decides the format of an image file.
+std::string image_extension(const std::string& path);
+
 // Creates the folder of `path` if it is missing; throws std::runtime_error unless `path` can
 // then be written (its folder exists and is writable, and `path` is not a folder).
 void prepare_output_file(const std::string& path);
