@@ -141,7 +141,10 @@ TEST(Cli, ResumeCountsItsOwnSamplesAndRemovesThePartial) {
     // Progressive passes keep every pixel within one pass (at most 64 spp) of the others, so
     // the partial can be completed to a little more than its fullest pixel in a moment.
     const std::string size = " -D film/width=32 -D film/height=32";
-    ASSERT_EQ(run_pivol_interrupted("render " + scene + size + " --time-budget 1000", 2).exit_code, 130);
+    // SIGINT after 3 s: well after start-up (pivol's handler is installed), even on a loaded machine.
+    const RunResult interrupted = run_pivol_interrupted("render " + scene + size + " --time-budget 1000", 3);
+    ASSERT_EQ(interrupted.exit_code, 130);
+    ASSERT_NE(interrupted.output.find("interrupted after"), std::string::npos) << interrupted.output;
     const StoredFilm stored = read_film_state(partial);
     const int target = int(stored.film.max_taken()) + 8;
     uint64_t taken_before = 0;
