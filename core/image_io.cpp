@@ -4,6 +4,8 @@
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -40,14 +42,23 @@ float srgb_encode(float v) {
 }
 }  // namespace
 
-void check_writable_output(const std::string& path) {
+std::string image_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+void prepare_output_file(const std::string& path) {
     const fs::path p = fs::absolute(path);
     if (fs::is_directory(p)) throw std::runtime_error("output \"" + path + "\" is a folder");
     // Renaming over a device or a FIFO would replace it (as root, /dev/full itself).
     if (fs::exists(p) && !fs::is_regular_file(p))
         throw std::runtime_error("output \"" + path + "\" is not a regular file (a device, FIFO or socket)");
     const fs::path dir = p.parent_path();
-    if (!fs::is_directory(dir)) throw std::runtime_error("output folder \"" + dir.string() + "\" does not exist");
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir))
+        throw std::runtime_error("cannot create the output folder \"" + dir.string() + "\": " + ec.message());
     if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error("output folder \"" + dir.string() + "\" is not writable");
 }
 
@@ -88,6 +99,16 @@ std::vector<float> srgb_preview(const std::vector<float>& rgb, double exposure) 
     return out;
 }
 
+double auto_exposure(const std::vector<float>& rgb) {
+    std::vector<float> lit;
+    for (float v : rgb)
+        if (v > 0.0f) lit.push_back(v);
+    if (lit.empty()) return 0.0;
+    const size_t k = size_t(0.99 * double(lit.size() - 1));
+    std::nth_element(lit.begin(), lit.begin() + k, lit.end());
+    return -std::log2(double(lit[k]));
+}
+
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure) {
     const std::vector<float> display = srgb_preview(rgb, exposure);
     std::vector<unsigned char> bytes(rgb.size());
@@ -112,6 +133,8 @@ ImageRGB read_exr(const std::string& path, const std::string& layer) {
         ch[c] = spec.channelindex(layer + names[c]);
         if (ch[c] < 0) throw std::runtime_error("\"" + path + "\" has no channel " + layer + names[c]);
     }
+    img.stored_type = spec.channelformat(ch[0]).c_str();
+    img.stored_as_float = spec.channelformat(ch[0]).is_floating_point();
     img.rgb.resize(size_t(spec.width) * spec.height * 3);
     for (size_t px = 0; px < size_t(spec.width) * spec.height; ++px)
         for (int c = 0; c < 3; ++c) img.rgb[px * 3 + c] = all[px * spec.nchannels + ch[c]];

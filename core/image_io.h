@@ -33,6 +33,10 @@ void write_exr(const std::string& path, int width, int height, const std::vector
 // Display values in [0, 1]: linear RGB scaled by 2^exposure, clamped and sRGB-encoded.
 std::vector<float> srgb_preview(const std::vector<float>& rgb, double exposure);
 
+// Stops that put the 99th percentile of the lit (positive) values at white; 0 for a black
+// image.
+double auto_exposure(const std::vector<float>& rgb);
+
 // 8-bit sRGB PNG preview of linear RGB, scaled by 2^exposure and clamped.
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure);
 
@@ -40,6 +44,8 @@ struct ImageRGB {
     int width = 0, height = 0;
     std::vector<float> rgb;  // interleaved
     ImageMetadata metadata;
+    std::string stored_type = "float";  // of the R channel in the file: "float", "half", "uint8", ...
+    bool stored_as_float = true;        // false for an 8- or 16-bit integer image such as a PNG
 };
 // Reads R,G,B (looked up by name, after the prefix `layer`, e.g. "variance.") and the
 // string/int/float header attributes.
@@ -47,8 +53,11 @@ ImageRGB read_exr(const std::string& path, const std::string& layer = "");
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 
-// Throws std::runtime_error unless `path` could be created: its folder exists and is
-// writable and `path` is not a folder.
-void check_writable_output(const std::string& path);
+// The extension of `path` in lower case (".exr"): what decides the format of an image file.
+std::string image_extension(const std::string& path);
+
+// Creates the folder of `path` if it is missing; throws std::runtime_error unless `path` can
+// then be written (its folder exists and is writable, and `path` is not a folder).
+void prepare_output_file(const std::string& path);
 
 }  // namespace pivol

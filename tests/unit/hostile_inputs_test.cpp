@@ -6,10 +6,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "core/json_reader.h"
-#include "tests/unit/pivol_process.h"
+#include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -21,14 +20,7 @@ const std::string k_source = PIVOL_SOURCE_DIR;
 const std::string k_table_begin = "<!-- hostile-inputs: generated from tests/hostile/cases.json -->";
 const std::string k_table_end = "<!-- hostile-inputs: end -->";
 
-std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-Json load_cases() { return Json::parse(read_file(k_source + "/tests/hostile/cases.json"))["cases"]; }
+Json load_cases() { return Json::parse(test::read_text(k_source + "/tests/hostile/cases.json"))["cases"]; }
 
 std::string from_hex(const std::string& hex) {
     std::string bytes;
@@ -38,7 +30,7 @@ std::string from_hex(const std::string& hex) {
 
 // The damaged bytes: a shipped file cut short or patched, or text (plus binary data) given inline.
 std::string damaged_bytes(const Json& c) {
-    std::string bytes = c.contains("from") ? read_file(k_source + "/" + c["from"].get<std::string>())
+    std::string bytes = c.contains("from") ? test::read_text(k_source + "/" + c["from"].get<std::string>())
                                            : c.value("text", std::string()) + from_hex(c.value("hex", std::string()));
     if (c.contains("truncate")) bytes.resize(c["truncate"].get<size_t>());
     for (const Json& p : c.value("patch", Json::array())) {
@@ -81,18 +73,22 @@ Invocation prepare(const Json& c, const fs::path& dir) {
         return {scene + extra, mesh, exr};
     }
     if (kind == "scene") {
-        write("scene.json", c.value("tiny_scene", false) ? test::tiny_scene_json(exr, c.value("scene_extra", std::string()))
+        write("scene.json", c.value("tiny_scene", false) ? test::tiny_scene(exr, c.value("scene_extra", std::string()))
                                                          : damaged_bytes(c));
         return {scene + extra, "scene.json", exr};
     }
-    write("scene.json", test::tiny_scene_json(exr));
+    write("scene.json", test::tiny_scene(exr));
     if (kind == "resume") {
         const std::string partial = (dir / "damaged.partial.exr").string();
         if (c.value("exr_without_state", false)) EXPECT_EQ(test::run_pivol("render " + scene + " -q -o " + partial).exit_code, 0);
         else write("damaged.partial.exr", damaged_bytes(c));
         return {scene + " --resume " + partial + extra, "damaged.partial.exr", exr};
     }
-    const std::string output = c["output"];  // kind "output"
+    std::string output = c["output"];  // kind "output"
+    if (c.contains("link_to")) {
+        output = (dir / output).string();
+        fs::create_symlink(c["link_to"].get<std::string>(), output);
+    }
     return {scene + " -o " + output + extra, c.value("names", output), ""};
 }
 
@@ -135,7 +131,7 @@ std::string generated_table() {
 
 TEST(HostileInputs, ReadmeTableIsGeneratedFromTheTestedList) {
     const std::string readme_path = k_source + "/README.md";
-    std::string readme = read_file(readme_path);
+    std::string readme = test::read_text(readme_path);
     const size_t begin = readme.find(k_table_begin), end = readme.find(k_table_end);
     ASSERT_NE(begin, std::string::npos) << "README.md lacks the line " << k_table_begin;
     ASSERT_NE(end, std::string::npos) << "README.md lacks the line " << k_table_end;

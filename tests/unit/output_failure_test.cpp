@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/image_io.h"
-#include "tests/unit/pivol_process.h"
+#include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -49,11 +49,6 @@ private:
     bool m_mounted = false;
 };
 
-std::string file_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // The earlier image a failed render must leave as it was.
 void write_earlier_image(const std::string& path) {
     const std::vector<float> grey(4 * 4 * 3, 0.5f);
@@ -67,13 +62,13 @@ TEST(OutputFailure, FullDiskExitsOneKeepsTheEarlierImageAndLeavesNoTemporary) {
     if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
     const std::string exr = disk.path("image.exr"), scene = test::temp_path("full_disk.json");
     write_earlier_image(exr);
-    const std::string earlier = file_bytes(exr);
+    const std::string earlier = test::read_text(exr);
     // Noise compresses badly: 256 x 256 pixels of float mean and variance need far more than 64 KiB.
-    test::write_text(scene, test::tiny_scene_json(exr));
+    test::write_text(scene, test::tiny_scene(exr));
     const test::RunResult r = test::run_pivol("render " + scene + " --width 256 --height 256 --spp 1 -q");
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("cannot write \"" + exr + "\""), std::string::npos) << r.output;
-    EXPECT_EQ(file_bytes(exr), earlier);
+    EXPECT_EQ(test::read_text(exr), earlier);
     EXPECT_EQ(disk.entries(), std::vector<std::string>{"image.exr"});
 }
 
@@ -82,8 +77,8 @@ TEST(OutputFailure, FolderTurningReadOnlyMidRenderExitsOneAndKeepsTheEarlierImag
     if (!folder.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
     const std::string exr = folder.path("image.exr"), scene = test::temp_path("read_only_later.json");
     write_earlier_image(exr);
-    const std::string earlier = file_bytes(exr);
-    test::write_text(scene, test::tiny_scene_json(exr));
+    const std::string earlier = test::read_text(exr);
+    test::write_text(scene, test::tiny_scene(exr));
     // A progressive render of 8 s whose snapshot after 1 s shows that it has started; then the
     // folder becomes read-only, before the final image is written.
     test::RunResult r;
@@ -97,7 +92,7 @@ TEST(OutputFailure, FolderTurningReadOnlyMidRenderExitsOneAndKeepsTheEarlierImag
     render.join();
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("Read-only file system"), std::string::npos) << r.output;
-    EXPECT_EQ(file_bytes(exr), earlier);
+    EXPECT_EQ(test::read_text(exr), earlier);
     EXPECT_EQ(folder.entries(), (std::vector<std::string>{"image.exr", "image_1s.exr"}));
 }
 
@@ -108,7 +103,7 @@ TEST(OutputFailure, ConcurrentRendersToOneOutputLeaveExactlyOneCompleteImage) {
     std::vector<pid_t> children;
     for (int seed = 1; seed <= 4; ++seed) {
         const std::string scene = dir + "/scene" + std::to_string(seed) + ".json";
-        test::write_text(scene, test::tiny_scene_json(exr));
+        test::write_text(scene, test::tiny_scene(exr));
         const pid_t pid = fork();
         ASSERT_GE(pid, 0);
         if (pid == 0) {
