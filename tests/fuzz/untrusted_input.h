@@ -24,11 +24,18 @@ enum class InputKind { scene, ply, obj, vdb };
 // OpenVDB reads files only, so the bytes go to a file of this process's own first. Dense copies
 // beyond 1 GiB (a damaged bounding box) are refused as a user's --max-memory would refuse them.
 inline void load_untrusted_vdb(const std::string& bytes) {
-    set_memory_limit(1ull << 30);
-    static const std::string path =
-        (std::filesystem::temp_directory_path() / ("pivol_fuzz_" + std::to_string(getpid()) + ".vdb")).string();
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-    load_vdb_density(path, "density", Mat4(1.0), BadVoxelPolicy::reject, "fuzz.json", "/media/0/file");
+    struct CappedFile {  // the cap and the file last as long as the load, however it ends
+        std::string path =
+            (std::filesystem::temp_directory_path() / ("pivol_fuzz_" + std::to_string(getpid()) + ".vdb")).string();
+        CappedFile() { set_memory_limit(1ull << 30); }
+        ~CappedFile() {
+            set_memory_limit(0);
+            std::error_code ec;
+            std::filesystem::remove(path, ec);
+        }
+    } file;
+    std::ofstream(file.path, std::ios::binary | std::ios::trunc) << bytes;
+    load_vdb_density(file.path, "density", Mat4(1.0), BadVoxelPolicy::reject, "fuzz.json", "/media/0/file");
 }
 
 inline void process_untrusted(InputKind kind, const std::string& bytes) {

@@ -11,9 +11,24 @@
 using namespace pivol;
 namespace fs = std::filesystem;
 
+namespace {
+// Under AddressSanitizer, OpenVDB's request for a buffer of a garbage size aborts in ASan's
+// allocator instead of throwing std::bad_alloc (which pivol turns into exit 2), so the files
+// named for that case are replayed only in builds without it.
+bool aborts_under_address_sanitizer(const fs::path& file) {
+#if defined(__SANITIZE_ADDRESS__)
+    return file.filename().string().find("size_garbage") != std::string::npos;
+#else
+    (void)file;
+    return false;
+#endif
+}
+}  // namespace
+
 TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
     int replayed = 0;
     for (const auto& e : fs::directory_iterator(PIVOL_SOURCE_DIR "/tests/fuzz/regressions")) {
+        if (aborts_under_address_sanitizer(e.path())) continue;
         std::ifstream in(e.path(), std::ios::binary);
         std::stringstream ss;
         ss << in.rdbuf();
@@ -25,5 +40,5 @@ TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
         fuzz::process_untrusted(kind, ss.str());
         ++replayed;
     }
-    EXPECT_GE(replayed, 6);
+    EXPECT_GE(replayed, 13);
 }
