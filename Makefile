@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench check-sanitize check-thread fuzz clean
+.PHONY: all deps build demo test bench check-sanitize check-thread fuzz format check-format clean
 
 all: build
 
@@ -70,6 +70,14 @@ fuzz: build
 	@# a damaged topology throws: fork mode goes on past such findings, leaks are not reported.
 	@ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=0 build-fuzz/bin/fuzz_vdb build-fuzz/corpus_vdb \
 	  $(FUZZ_FLAGS) -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1
+
+# The C++ sources in .clang-format's style: `make format` rewrites them, `make check-format`
+# (run by CI) fails on any file that differs.
+FORMATTED = $(shell git ls-files '*.cpp' '*.h')
+format: deps
+	@clang-format -i $(FORMATTED)
+check-format: deps
+	@clang-format --dry-run -Werror $(FORMATTED) && echo "clang-format: $(words $(FORMATTED)) files clean"
 
 # Micro-benchmarks and the whole-render benchmark (writes BENCHMARKS.md); minutes, not CI.
 bench: build

@@ -117,8 +117,10 @@ struct SceneAccel::EmbreeState {
 
 SceneAccel::SceneAccel(const Scene& scene) : m_scene(scene), m_region_of_shape(scene.shapes.size(), -1) {
     for (size_t r = 0; r < scene.regions.size(); ++r) {
-        if (scene.regions[r].shape >= 0) m_region_of_shape[scene.regions[r].shape] = int(r);
-        else m_standalone_regions.push_back(int(r));
+        if (scene.regions[r].shape >= 0)
+            m_region_of_shape[scene.regions[r].shape] = int(r);
+        else
+            m_standalone_regions.push_back(int(r));
     }
     if (scene.shapes.empty()) return;  // a scene without shapes pays for no BVH
     const auto start = std::chrono::steady_clock::now();
@@ -177,7 +179,8 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
     for (int r : m_standalone_regions) {
         const DensityGrid& g = *m_scene.media[m_scene.regions[r].medium].grid()->density;
         double t0, t1;
-        const Vec3 o = transform_point(g.world_to_index(), ray.origin), d = transform_vector(g.world_to_index(), ray.dir);
+        const Vec3 o = transform_point(g.world_to_index(), ray.origin),
+                   d = transform_vector(g.world_to_index(), ray.dir);
         if (!g.index_bounds().intersect(o, d, t0, t1) || t1 <= 0.0) continue;
         if (t0 > 0.0) out.push_back({t0, r, -1, true, Vec3(0.0)});
         out.push_back({t1, r, -1, false, Vec3(0.0)});
@@ -216,7 +219,8 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
             t = query.sphere_t;
         } else {  // our own winding (outward after prepare_medium_boundary), not Embree's convention
             const glm::uvec3 tri = sh.mesh.triangles[rh.hit.primID];
-            n = glm::cross(sh.mesh.positions[tri.y] - sh.mesh.positions[tri.x], sh.mesh.positions[tri.z] - sh.mesh.positions[tri.x]);
+            n = glm::cross(sh.mesh.positions[tri.y] - sh.mesh.positions[tri.x],
+                           sh.mesh.positions[tri.z] - sh.mesh.positions[tri.x]);
         }
         const double len = glm::length(n);
         if (len > 0.0) {
@@ -281,8 +285,10 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
             out.surface_normal = glm::dot(c.normal, ray.dir) < 0.0 ? c.normal : -c.normal;
             return;
         }
-        if (c.entering) stack.push_back(c.region);
-        else stack.erase(std::remove(stack.begin(), stack.end(), c.region), stack.end());
+        if (c.entering)
+            stack.push_back(c.region);
+        else
+            stack.erase(std::remove(stack.begin(), stack.end(), c.region), stack.end());
     }
     if (std::isfinite(t_max)) emit(t_max);
 }

@@ -57,7 +57,9 @@ RGB signed_optical_depth(const Scene& scene, const SceneAccel& accel, const Ligh
     const MediumSegment* behind = first_segment_of(away, region);
     const double s_ahead = ahead ? ahead->t0 : k_infinity, s_behind = behind ? behind->t0 : k_infinity;
     const Medium& medium = scene.media[scene.regions[region].medium];
-    auto sigma_t_just_inside = [&](const Ray& ray, double t) { return medium.at(ray.at(t + 1e-9 * (1.0 + t))).sigma_t(); };
+    auto sigma_t_just_inside = [&](const Ray& ray, double t) {
+        return medium.at(ray.at(t + 1e-9 * (1.0 + t))).sigma_t();
+    };
     if (s_ahead <= s_behind && s_ahead <= reach) return tau + sigma_t_just_inside(to_light, s_ahead) * s_ahead;
     if (s_behind < s_ahead && s_behind <= reach) return tau - sigma_t_just_inside(from_light, s_behind) * s_behind;
     return tau;
@@ -92,7 +94,8 @@ LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolu
                  bytes);
     for (const Planned& p : plan) {
         const Light& light = scene.lights[p.light];
-        const double reach = 6.0 * max_component(scene.regions[p.region].bounds.extent()) / std::max(p.resolution - 1, 1);
+        const double reach =
+            6.0 * max_component(scene.regions[p.region].bounds.extent()) / std::max(p.resolution - 1, 1);
         auto tau = [&](const Vec3& x) { return signed_optical_depth(scene, accel, light, int(p.region), x, reach); };
         m_caches[p.light * m_regions + p.region] =
             std::make_unique<LightCache>(scene.regions[p.region].bounds, p.resolution, tau);

@@ -54,8 +54,10 @@ std::vector<std::string> option_names(const CLI::App& app, bool per_option) {
         for (const std::string& s : o->get_snames()) own.push_back("-" + s);
         for (const std::string& l : o->get_lnames()) own.push_back("--" + l);
         if (own.empty()) continue;  // a positional
-        if (!per_option) names.insert(names.end(), own.begin(), own.end());
-        else names.push_back(CLI::detail::join(own, "/"));
+        if (!per_option)
+            names.insert(names.end(), own.begin(), own.end());
+        else
+            names.push_back(CLI::detail::join(own, "/"));
     }
     return names;
 }
@@ -75,7 +77,8 @@ std::string suggestion(const std::string& word, const std::vector<std::string>& 
 
 // Why the arguments CLI11 left over were not taken: the first unknown option, else the
 // first unknown command, else the first stray value.
-std::string unexpected_arguments(const CLI::App& app, const std::string& command, const std::vector<std::string>& extra) {
+std::string unexpected_arguments(const CLI::App& app, const std::string& command,
+                                 const std::vector<std::string>& extra) {
     const auto is_option = [](const std::string& a) {
         return a.size() > 1 && a[0] == '-' && !std::isdigit(static_cast<unsigned char>(a[1]));  // not -5
     };

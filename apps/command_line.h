@@ -4,7 +4,6 @@
 // --spp?") or the list of those that exist.
 #pragma once
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

@@ -12,21 +12,22 @@
 #include <iostream>
 #include <optional>
 
-#include "apps/compare_report.h"
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
+#include "apps/compare_report.h"
 #include "apps/render_session.h"
 #include "core/comparison_strip.h"
-#include "core/interrupt.h"
 #include "core/film_state.h"
 #include "core/image_io.h"
+#include "core/interrupt.h"
 
 namespace pivol {
 
 namespace fs = std::filesystem;
 
 void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
-    CLI::App* cmd = app.add_subcommand("compare", "Error against time of several integrators on one scene, as a report");
+    CLI::App* cmd =
+        app.add_subcommand("compare", "Error against time of several integrators on one scene, as a report");
     cmd->add_option("scene", o.scene, "Scene file (JSON)")->required();
     cmd->add_option("--integrators", o.integrators,
                     with_default("Integrators to compare, of " + joined(integrator_names()), joined(o.integrators)))
@@ -102,8 +103,10 @@ Reference auto_reference(const CompareCommandOptions& o, const std::string& fold
         const RenderResult r = session.render(ro, film);
         if (r.interrupted) throw CompareInterrupted{};
         write_film_exr(path, film,
-                       {{"pivol:integrator", std::string("volpath")}, {"pivol:sceneHash", session.scene().content_hash},
-                        {"samplesPerPixel", r.spp}, {"renderTimeSeconds", float(r.seconds)}},
+                       {{"pivol:integrator", std::string("volpath")},
+                        {"pivol:sceneHash", session.scene().content_hash},
+                        {"samplesPerPixel", r.spp},
+                        {"renderTimeSeconds", float(r.seconds)}},
                        false);
     } else if (!o.quiet) {
         std::fprintf(stderr, "compare: reusing the cached reference %s\n", path.c_str());
@@ -148,9 +151,10 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     RenderSession session(o.scene, overrides_of(o), name);
     const Scene& scene = session.scene();
     if (scene.film.width != ref.image.width || scene.film.height != ref.image.height)
-        throw InputError(o.reference, "", "the reference is " + std::to_string(ref.image.width) + "x" +
-                                              std::to_string(ref.image.height) + ", the scene renders " +
-                                              std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height));
+        throw InputError(o.reference, "",
+                         "the reference is " + std::to_string(ref.image.width) + "x" +
+                             std::to_string(ref.image.height) + ", the scene renders " +
+                             std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height));
     if (!o.quiet) std::fprintf(stderr, "compare: %s ...\n", name.c_str());
     session.prepare();
     Film film(scene.film.width, scene.film.height);
@@ -165,14 +169,17 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     const RenderResult result = session.render(ro, film, [&](const RenderResult& r) {
         for (; next < o.budgets.size() && r.seconds >= o.budgets[next]; ++next) {
             const std::vector<float> mean = film.mean_rgb();
-            ComparisonRow row{name, o.budgets[next], r.seconds, session.prepare_seconds(), r.spp,
-                              compare_images(mean, ref.image.rgb, o.epsilon), RGB(0.0),
-                              name + "_" + budget_name(o.budgets[next]) + ".exr"};
+            ComparisonRow row{name,      o.budgets[next],
+                              r.seconds, session.prepare_seconds(),
+                              r.spp,     compare_images(mean, ref.image.rgb, o.epsilon),
+                              RGB(0.0),  name + "_" + budget_name(o.budgets[next]) + ".exr"};
             for (int c = 0; c < 3; ++c)
                 row.relative_bias[c] = ref.info.mean[c] > 0.0 ? row.metrics.mean_bias[c] / ref.info.mean[c] : 0.0;
             write_film_exr(folder + "/" + row.image, film,
-                           {{"pivol:integrator", name}, {"pivol:parameters", session.integrator().parameter_summary()},
-                            {"samplesPerPixel", r.spp}, {"renderTimeSeconds", float(r.seconds)}},
+                           {{"pivol:integrator", name},
+                            {"pivol:parameters", session.integrator().parameter_summary()},
+                            {"samplesPerPixel", r.spp},
+                            {"renderTimeSeconds", float(r.seconds)}},
                            false);
             rows.push_back(row);
         }
@@ -237,7 +244,8 @@ void write_comparison(const CompareCommandOptions& opt, const std::string& folde
     strip.epsilon = opt.epsilon;
     c.strip = "strip.png";
     c.strip_description = "Top: the reference and each integrator after " + budget_name(opt.budgets.back()) +
-                          " (sRGB previews, exposure " + stops + " stops). Bottom: each one's relative error "
+                          " (sRGB previews, exposure " + stops +
+                          " stops). Bottom: each one's relative error "
                           "|x - r| / (r + epsilon), mean of R, G, B, in false colour from 0 (black) to 1 or more "
                           "(pale yellow).";
     write_comparison_strip(folder + "/" + c.strip, c.width, c.height, ref.image.rgb, panels, strip);

@@ -2,7 +2,6 @@
 // reference, error measured at a list of time budgets; writes a report a person reads.
 #pragma once
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

@@ -78,11 +78,11 @@ void write_results_csv(const std::string& path, const Comparison& c) {
     char line[512];
     for (const ComparisonRow& r : c.rows) {
         const ImageMetrics& m = r.metrics;
-        std::snprintf(line, sizeof line, "%s,%g,%.4f,%.4f,%.4f,%d,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.5f,%.5f,%.5f,%s\n",
-                      r.integrator.c_str(), r.budget, r.render_seconds, r.prepare_seconds,
-                      r.render_seconds + r.prepare_seconds, r.spp, m.mse, m.rmse, m.rel_mse, m.mae, m.mean_bias.r,
-                      m.mean_bias.g, m.mean_bias.b, r.relative_bias.r, r.relative_bias.g, r.relative_bias.b,
-                      r.image.c_str());
+        std::snprintf(
+            line, sizeof line, "%s,%g,%.4f,%.4f,%.4f,%d,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.5f,%.5f,%.5f,%s\n",
+            r.integrator.c_str(), r.budget, r.render_seconds, r.prepare_seconds, r.render_seconds + r.prepare_seconds,
+            r.spp, m.mse, m.rmse, m.rel_mse, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b, r.relative_bias.r,
+            r.relative_bias.g, r.relative_bias.b, r.image.c_str());
         out << line;
     }
     write_text_atomically(path, out.str());
@@ -90,18 +90,25 @@ void write_results_csv(const std::string& path, const Comparison& c) {
 
 void write_results_json(const std::string& path, const Comparison& c) {
     auto rgb = [](const RGB& v) { return Json::array({v.r, v.g, v.b}); };
-    Json j = {{"scene", c.scene_file}, {"scene_hash", c.scene_hash}, {"machine", c.machine},
-              {"threads", c.threads}, {"width", c.width}, {"height", c.height}, {"epsilon", c.epsilon}};
-    j["reference"] = {{"image", c.reference.path}, {"description", c.reference.description},
-                      {"mean", rgb(c.reference.mean)}};
+    Json j = {{"scene", c.scene_file}, {"scene_hash", c.scene_hash}, {"machine", c.machine}, {"threads", c.threads},
+              {"width", c.width},      {"height", c.height},         {"epsilon", c.epsilon}};
+    j["reference"] = {
+        {"image", c.reference.path}, {"description", c.reference.description}, {"mean", rgb(c.reference.mean)}};
     if (c.reference.noise)
         j["reference"]["noise"] = {{"mse", c.reference.noise->mse}, {"rel_mse", c.reference.noise->rel_mse}};
     j["rows"] = Json::array();
     for (const ComparisonRow& r : c.rows)
-        j["rows"].push_back({{"integrator", r.integrator}, {"budget_s", r.budget}, {"render_s", r.render_seconds},
-                             {"prepare_s", r.prepare_seconds}, {"spp", r.spp}, {"mse", r.metrics.mse},
-                             {"rmse", r.metrics.rmse}, {"rel_mse", r.metrics.rel_mse}, {"mae", r.metrics.mae},
-                             {"mean_bias", rgb(r.metrics.mean_bias)}, {"relative_bias", rgb(r.relative_bias)},
+        j["rows"].push_back({{"integrator", r.integrator},
+                             {"budget_s", r.budget},
+                             {"render_s", r.render_seconds},
+                             {"prepare_s", r.prepare_seconds},
+                             {"spp", r.spp},
+                             {"mse", r.metrics.mse},
+                             {"rmse", r.metrics.rmse},
+                             {"rel_mse", r.metrics.rel_mse},
+                             {"mae", r.metrics.mae},
+                             {"mean_bias", rgb(r.metrics.mean_bias)},
+                             {"relative_bias", rgb(r.relative_bias)},
                              {"image", r.image}});
     j["strip"] = c.strip;
     write_text_atomically(path, j.dump(2) + "\n");
@@ -133,9 +140,9 @@ bool plot_error_vs_time(const std::string& folder, const Comparison& c, std::str
     gp << "\n";
     write_text_atomically(folder + "/error_vs_time.gp", gp.str());
     const std::string plot = folder + "/error_vs_time.png", tmp = temporary_path_beside(plot);
-    const int status = run_in_folder(folder, {"gnuplot", "-e", "out=" + gnuplot_quoted(fs::path(tmp).filename().string()),
-                                              "error_vs_time.gp"},
-                                     "gnuplot.log");
+    const int status = run_in_folder(
+        folder, {"gnuplot", "-e", "out=" + gnuplot_quoted(fs::path(tmp).filename().string()), "error_vs_time.gp"},
+        "gnuplot.log");
     if (status != 0) {
         std::remove(tmp.c_str());
         why = status == k_not_found ? "gnuplot is not installed (Debian package gnuplot-nox; `make deps` installs it)"
@@ -164,8 +171,8 @@ void write_report_markdown(const std::string& path, const Comparison& c, bool ha
        << "- Machine: " << c.machine << "; " << c.threads << " render thread(s)\n"
        << "- Reference: `" << c.reference.path << "`, " << c.reference.description << "\n";
     if (c.reference.noise)
-        md << "- Noise of the reference itself: relative MSE " << format("%.3g", c.reference.noise->rel_mse)
-           << ", MSE " << format("%.3g", c.reference.noise->mse)
+        md << "- Noise of the reference itself: relative MSE " << format("%.3g", c.reference.noise->rel_mse) << ", MSE "
+           << format("%.3g", c.reference.noise->mse)
            << " (the mean variance of its pixel means). No image can measure below this against it: a curve that "
               "flattens there has met the reference's noise, not a bias.\n";
     else
@@ -188,8 +195,8 @@ void write_report_markdown(const std::string& path, const Comparison& c, bool ha
         md << "| " << r.integrator << " | " << format("%g", r.budget) << " | "
            << format("%.2f", r.render_seconds + r.prepare_seconds) << " | " << r.spp << " | "
            << format("%.3g", r.metrics.rmse) << " | " << format("%.3g", r.metrics.rel_mse) << " | "
-           << format("%+.1f %%", 100 * r.relative_bias.r) << ", " << format("%+.1f %%", 100 * r.relative_bias.g)
-           << ", " << format("%+.1f %%", 100 * r.relative_bias.b) << " | `" << r.image << "` |\n";
+           << format("%+.1f %%", 100 * r.relative_bias.r) << ", " << format("%+.1f %%", 100 * r.relative_bias.g) << ", "
+           << format("%+.1f %%", 100 * r.relative_bias.b) << " | `" << r.image << "` |\n";
     md << "\nTime is preparation (BVH, light caches, tables) plus rendering until the image was taken; renders "
           "are progressive, so one run per integrator gives every budget.\n\n"
           "## Images at equal time\n\n"

@@ -34,7 +34,7 @@ struct Comparison {
     double epsilon = 0.01;
     ReferenceInfo reference;
     std::vector<ComparisonRow> rows;
-    std::string strip;             // file name of the image strip
+    std::string strip;  // file name of the image strip
     std::string strip_description;
 };
 

@@ -24,7 +24,8 @@ void add_diff_command(CLI::App& app, DiffCommandOptions& o) {
                     with_default("Largest RMSE accepted: above it pivol diff exits with 1", "none"))
         ->check(finite_number())
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--out", o.out, with_default("Write the per-pixel difference image - reference here (EXR)", "none"));
+    cmd->add_option("--out", o.out,
+                    with_default("Write the per-pixel difference image - reference here (EXR)", "none"));
     cmd->add_flag("--json", o.json, "Print one JSON object instead of a table");
 }
 
@@ -40,7 +41,8 @@ ImageRGB read_input(const std::string& path) {
 }
 
 void check_difference_path(const std::string& path) {
-    if (image_extension(path) != ".exr") throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
+    if (image_extension(path) != ".exr")
+        throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {
@@ -78,17 +80,19 @@ std::vector<float> difference(const std::vector<float>& image, const std::vector
 
 void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m) {
     if (o.json) {
-        std::printf("{\"mse\": %.9g, \"rmse\": %.9g, \"rel_mse\": %.9g, \"mae\": %.9g, \"epsilon\": %g, "
-                    "\"mean_bias\": [%.9g, %.9g, %.9g]",
-                    m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
+        std::printf(
+            "{\"mse\": %.9g, \"rmse\": %.9g, \"rel_mse\": %.9g, \"mae\": %.9g, \"epsilon\": %g, "
+            "\"mean_bias\": [%.9g, %.9g, %.9g]",
+            m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
         if (o.tolerance)
             std::printf(", \"tolerance\": %.9g, \"within_tolerance\": %s", *o.tolerance,
                         m.rmse <= *o.tolerance ? "true" : "false");
         std::printf("}\n");
     } else {
-        std::printf("MSE      %.6g\nRMSE     %.6g\nrelMSE   %.6g  (epsilon %g)\nMAE      %.6g\n"
-                    "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n",
-                    m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
+        std::printf(
+            "MSE      %.6g\nRMSE     %.6g\nrelMSE   %.6g  (epsilon %g)\nMAE      %.6g\n"
+            "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n",
+            m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
     }
 }
 
@@ -96,8 +100,9 @@ int diff(const DiffCommandOptions& o) {
     if (!o.out.empty()) check_difference_path(o.out);
     const ImageRGB a = read_input(o.image), b = read_input(o.reference);
     if (a.width != b.width || a.height != b.height)
-        throw InputError("", "", o.image + " is " + std::to_string(a.width) + "x" + std::to_string(a.height) + " but " +
-                                     o.reference + " is " + std::to_string(b.width) + "x" + std::to_string(b.height));
+        throw InputError("", "",
+                         o.image + " is " + std::to_string(a.width) + "x" + std::to_string(a.height) + " but " +
+                             o.reference + " is " + std::to_string(b.width) + "x" + std::to_string(b.height));
     warn_about_inputs(o, a, b);
     const ImageMetrics m = compare_images(a.rgb, b.rgb, o.epsilon);
     if (!o.out.empty()) {

@@ -3,7 +3,6 @@
 // two images cannot be compared as they stand (other scenes, 8-bit previews).
 #pragma once
 #include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 

@@ -1,6 +1,5 @@
 // pivol: the command-line entry point; one subcommand per file.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "apps/command_line.h"

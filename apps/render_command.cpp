@@ -4,8 +4,8 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
@@ -81,7 +81,8 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
     if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
-    if (!o.exposure.empty() && o.exposure != "auto") ov.push_back("/film/exposure=" + number_text(std::stod(o.exposure)));
+    if (!o.exposure.empty() && o.exposure != "auto")
+        ov.push_back("/film/exposure=" + number_text(std::stod(o.exposure)));
     ov.insert(ov.end(), o.defines.begin(), o.defines.end());
     return ov;
 }
@@ -93,11 +94,13 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
     std::fprintf(stderr, "Built:\n");
     if (log.records.empty()) std::fprintf(stderr, "  nothing (no BVH, grid or light cache needed)\n");
     for (const BuildRecord& r : log.records)
-        std::fprintf(stderr, "  %-12s %-44s %8.3f s  %s\n", r.part.c_str(), r.detail.c_str(), r.seconds, human_bytes(r.bytes).c_str());
+        std::fprintf(stderr, "  %-12s %-44s %8.3f s  %s\n", r.part.c_str(), r.detail.c_str(), r.seconds,
+                     human_bytes(r.bytes).c_str());
     char resumed[64] = "";
     if (resumed_spp > 0) std::snprintf(resumed, sizeof resumed, " (%d of them resumed)", resumed_spp);
-    std::fprintf(stderr, "Render: %.3f s wall, %d spp%s in %d pass(es), %d threads, %llu samples taken, %.3g samples/s, "
-                         "%llu rays, %llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
+    std::fprintf(stderr,
+                 "Render: %.3f s wall, %d spp%s in %d pass(es), %d threads, %llu samples taken, %.3g samples/s, "
+                 "%llu rays, %llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
                  result.seconds, result.spp, resumed, result.passes, result.threads,
                  (unsigned long long)c.camera_samples, double(c.camera_samples) / std::max(result.seconds, 1e-9),
                  (unsigned long long)c.rays, (unsigned long long)c.medium_lookups,
@@ -185,7 +188,8 @@ int render(const RenderCommandOptions& o) {
             write_film_exr(snapshot_path(out.exr, snapshots[next_snapshot]), film,
                            make_metadata(scene, integrator, r, start.earlier_seconds), false);
     };
-    const RenderResult result = session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
+    const RenderResult result =
+        session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
     const ImageMetadata meta = make_metadata(scene, integrator, result, start.earlier_seconds);
     if (result.interrupted) return save_interrupted(out, film, meta, result.seconds);

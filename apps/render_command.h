@@ -1,7 +1,6 @@
 // `pivol render`: one scene to one image.
 #pragma once
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

@@ -34,8 +34,10 @@ RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& re
     std::string implied_png;
     if (extension == ".exr") {
         outputs.exr = output;
-        if (!from_command_line) implied_png = scene.film.png;
-        else if (!scene.film.png.empty()) implied_png = with_extension(output, ".png");
+        if (!from_command_line)
+            implied_png = scene.film.png;
+        else if (!scene.film.png.empty())
+            implied_png = with_extension(output, ".png");
     } else if (extension == ".png") {
         outputs.exr = with_extension(output, ".exr");
         implied_png = output;
@@ -43,7 +45,8 @@ RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& re
         throw InputError(scene.file, "/film/output", "\"" + output + "\" is a folder; name the EXR to write in it");
     } else {
         throw InputError(scene.file, "/film/output",
-                         "\"" + output + "\" ends in " + (extension.empty() ? "no extension" : "\"" + extension + "\"") +
+                         "\"" + output + "\" ends in " +
+                             (extension.empty() ? "no extension" : "\"" + extension + "\"") +
                              "; pivol writes .exr (or .png: the PNG preview, with the EXR beside it)");
     }
     if (!request.no_png) outputs.png = request.png.empty() ? implied_png : request.png;

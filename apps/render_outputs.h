@@ -9,8 +9,8 @@
 namespace pivol {
 
 struct OutputRequest {
-    std::string output;  // -o: an .exr, or a .png with its EXR beside it; empty: film.output
-    std::string png;     // --png; empty: the preview -o or the scene implies
+    std::string output;   // -o: an .exr, or a .png with its EXR beside it; empty: film.output
+    std::string png;      // --png; empty: the preview -o or the scene implies
     bool no_png = false;  // --no-png
 };
 

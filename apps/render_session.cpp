@@ -9,13 +9,15 @@ namespace {
 
 void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
     if (accel.has_bvh())
-        log.add("BVH", "Embree, " + std::to_string(scene.shapes.size()) + " shape(s), " +
-                           std::to_string(accel.triangle_count()) + " triangles",
+        log.add("BVH",
+                "Embree, " + std::to_string(scene.shapes.size()) + " shape(s), " +
+                    std::to_string(accel.triangle_count()) + " triangles",
                 accel.build_seconds(), accel.triangle_count() * 48);
     for (const Medium& m : scene.media)
         if (const GridMedium* g = m.grid()) {
             const glm::ivec3 d = g->density->dims();
-            log.add("grid", g->source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
+            log.add("grid",
+                    g->source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
                     g->load_seconds, g->density->memory_bytes());
         }
 }
@@ -39,8 +41,9 @@ void RenderSession::prepare() {
 
 RenderResult RenderSession::render(const RenderOptions& options, Film& film, const PassCallback& after_pass) const {
     const Camera camera(m_scene.camera, film.width(), film.height());
-    return render_image(camera, [&](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); },
-                        options, film, after_pass);
+    return render_image(
+        camera, [&](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); }, options, film,
+        after_pass);
 }
 
 }  // namespace pivol

@@ -14,9 +14,24 @@ struct RGB {
     double& operator[](int i) { return i == 0 ? r : (i == 1 ? g : b); }
     double operator[](int i) const { return i == 0 ? r : (i == 1 ? g : b); }
 
-    RGB& operator+=(const RGB& o) { r += o.r; g += o.g; b += o.b; return *this; }
-    RGB& operator*=(const RGB& o) { r *= o.r; g *= o.g; b *= o.b; return *this; }
-    RGB& operator*=(double s) { r *= s; g *= s; b *= s; return *this; }
+    RGB& operator+=(const RGB& o) {
+        r += o.r;
+        g += o.g;
+        b += o.b;
+        return *this;
+    }
+    RGB& operator*=(const RGB& o) {
+        r *= o.r;
+        g *= o.g;
+        b *= o.b;
+        return *this;
+    }
+    RGB& operator*=(double s) {
+        r *= s;
+        g *= s;
+        b *= s;
+        return *this;
+    }
     friend RGB operator+(RGB a, const RGB& o) { return a += o; }
     friend RGB operator-(const RGB& a, const RGB& o) { return {a.r - o.r, a.g - o.g, a.b - o.b}; }
     friend RGB operator*(RGB a, const RGB& o) { return a *= o; }

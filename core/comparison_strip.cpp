@@ -124,7 +124,8 @@ void write_comparison_strip(const std::string& path, int width, int height, cons
         paste_or_throw(canvas, l.images[panels.size() + 1 + p], error_map(width, height, *panels[p].rgb, reference, s),
                        path);
     paste_or_throw(canvas, l.bar, colour_bar(l.bar.x1 - l.bar.x0), path);
-    for (const StripText& t : l.texts) ImageBufAlgo::render_text(canvas, t.x, t.y, t.text, k_font_size, k_font, k_white);
+    for (const StripText& t : l.texts)
+        ImageBufAlgo::render_text(canvas, t.x, t.y, t.text, k_font_size, k_font, k_white);
 
     ImageBuf bytes;
     const std::string tmp = temporary_path_beside(path);

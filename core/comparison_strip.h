@@ -16,8 +16,8 @@ struct StripPanel {
 };
 
 struct StripSettings {
-    double exposure = 0.0;  // of the previews, in stops
-    double epsilon = 0.01;  // of the relative error
+    double exposure = 0.0;   // of the previews, in stops
+    double epsilon = 0.01;   // of the relative error
     double max_error = 1.0;  // the top of the colour scale
 };
 

@@ -8,7 +8,9 @@
 namespace pivol {
 
 DensityGrid::DensityGrid(glm::ivec3 dims, std::vector<float> values, const Mat4& index_to_world)
-    : m_dims(dims), m_values(std::move(values)), m_index_to_world(index_to_world),
+    : m_dims(dims),
+      m_values(std::move(values)),
+      m_index_to_world(index_to_world),
       m_world_to_index(glm::inverse(index_to_world)) {
     for (float v : m_values) {
         m_max_value = std::max(m_max_value, double(v));

@@ -44,9 +44,11 @@ openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::stri
     std::string names;
     {
         // OpenVDB trusts the data inside a grid, which pivol does not check: bound the read.
-        const double seconds = k_vdb_read_seconds + double(std::filesystem::file_size(path)) / k_vdb_read_bytes_per_second;
+        const double seconds =
+            k_vdb_read_seconds + double(std::filesystem::file_size(path)) / k_vdb_read_bytes_per_second;
         const Deadline deadline(seconds, scene_file + ": " + pointer + ": reading VDB file \"" + path +
-                                             "\" did not finish in " + std::to_string(int(seconds)) + " s; the file is damaged");
+                                             "\" did not finish in " + std::to_string(int(seconds)) +
+                                             " s; the file is damaged");
         try {
             openvdb::io::File file(path);
             // No delayed loading: a memory-mapped file that changes or shrinks while it is read
@@ -57,17 +59,20 @@ openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::stri
             if (file.hasGrid(grid_name)) base = file.readGrid(grid_name);
             file.close();
         } catch (const std::bad_alloc&) {  // a buffer size read from damaged data
-            throw InputError(scene_file, pointer, "cannot read VDB file \"" + path +
-                                                      "\": it asks for more memory than there is (a damaged buffer size)");
+            throw InputError(
+                scene_file, pointer,
+                "cannot read VDB file \"" + path + "\": it asks for more memory than there is (a damaged buffer size)");
         } catch (const std::exception& e) {  // openvdb::Exception
             throw InputError(scene_file, pointer, "cannot read VDB file \"" + path + "\": " + e.what());
         }
     }
     if (!base)
-        throw InputError(scene_file, pointer, "VDB file \"" + path + "\" has no grid named \"" + grid_name +
-                                                  "\"; grids present: " + (names.empty() ? "none" : names));
+        throw InputError(scene_file, pointer,
+                         "VDB file \"" + path + "\" has no grid named \"" + grid_name +
+                             "\"; grids present: " + (names.empty() ? "none" : names));
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
-    if (!grid) throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" is not a float grid");
+    if (!grid)
+        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" is not a float grid");
     return grid;
 }
 }  // namespace
@@ -87,8 +92,9 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
     const openvdb::FloatGrid::Ptr grid = read_float_grid(path, grid_name, scene_file, pointer);
     Mat4 index_to_world;
     if (!vdb_index_to_world(grid->transform(), index_to_world))
-        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path +
-                                                  "\" has a transform that is not linear, not finite or singular");
+        throw InputError(scene_file, pointer,
+                         "grid \"" + grid_name + "\" in \"" + path +
+                             "\" has a transform that is not linear, not finite or singular");
     index_to_world = world_from_grid * index_to_world;
 
     const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
@@ -98,10 +104,12 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
     }
     const openvdb::Coord lo = bbox.min() - openvdb::Coord(1), hi = bbox.max() + openvdb::Coord(1);
     // In 64 bits: a damaged grid's bounds may span all of int32.
-    const int64_t extent[3] = {int64_t(hi.x()) - lo.x() + 1, int64_t(hi.y()) - lo.y() + 1, int64_t(hi.z()) - lo.z() + 1};
+    const int64_t extent[3] = {int64_t(hi.x()) - lo.x() + 1, int64_t(hi.y()) - lo.y() + 1,
+                               int64_t(hi.z()) - lo.z() + 1};
     if (*std::max_element(extent, extent + 3) > std::numeric_limits<int32_t>::max() / 2)
-        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" has active voxels " +
-                                                  "spanning more than 2^30 voxels along an axis");
+        throw InputError(scene_file, pointer,
+                         "grid \"" + grid_name + "\" in \"" + path + "\" has active voxels " +
+                             "spanning more than 2^30 voxels along an axis");
     const glm::ivec3 dims(extent[0], extent[1], extent[2]);
     check_memory(scene_file + ": " + pointer + ": the dense copy of grid \"" + grid_name + "\" in \"" + path + "\" (" +
                      std::to_string(dims.x) + " x " + std::to_string(dims.y) + " x " + std::to_string(dims.z) +
@@ -125,11 +133,11 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
         }
     }
     if (bad > 0 && policy == BadVoxelPolicy::reject)
-        throw InputError(scene_file, pointer, "grid \"" + grid_name + "\" in \"" + path + "\" has " + std::to_string(bad) +
-                                                  " NaN, infinite or negative voxels, the first at (" +
-                                                  std::to_string(first_bad.x()) + ", " + std::to_string(first_bad.y()) +
-                                                  ", " + std::to_string(first_bad.z()) +
-                                                  "); set \"bad_voxels\": \"clamp\" to treat them as zero");
+        throw InputError(scene_file, pointer,
+                         "grid \"" + grid_name + "\" in \"" + path + "\" has " + std::to_string(bad) +
+                             " NaN, infinite or negative voxels, the first at (" + std::to_string(first_bad.x()) +
+                             ", " + std::to_string(first_bad.y()) + ", " + std::to_string(first_bad.z()) +
+                             "); set \"bad_voxels\": \"clamp\" to treat them as zero");
     const Mat4 shift = glm::translate(Mat4(1.0), Vec3(lo.x(), lo.y(), lo.z()));
     return std::make_shared<DensityGrid>(dims, std::move(values), index_to_world * shift);
 }

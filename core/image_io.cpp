@@ -59,7 +59,8 @@ void prepare_output_file(const std::string& path) {
     fs::create_directories(dir, ec);
     if (!fs::is_directory(dir))
         throw std::runtime_error("cannot create the output folder \"" + dir.string() + "\": " + ec.message());
-    if (access(dir.c_str(), W_OK) != 0) throw std::runtime_error("output folder \"" + dir.string() + "\" is not writable");
+    if (access(dir.c_str(), W_OK) != 0)
+        throw std::runtime_error("output folder \"" + dir.string() + "\" is not writable");
 }
 
 void write_exr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
@@ -76,9 +77,12 @@ void write_exr(const std::string& path, int width, int height, const std::vector
     }
     spec.attribute("compression", "zip");
     for (const auto& [key, value] : metadata) {
-        if (const auto* s = std::get_if<std::string>(&value)) spec.attribute(key, *s);
-        else if (const auto* i = std::get_if<int>(&value)) spec.attribute(key, *i);
-        else spec.attribute(key, std::get<float>(value));
+        if (const auto* s = std::get_if<std::string>(&value))
+            spec.attribute(key, *s);
+        else if (const auto* i = std::get_if<int>(&value))
+            spec.attribute(key, *i);
+        else
+            spec.attribute(key, std::get<float>(value));
     }
     // Every channel is 4 bytes, so the native pixel data is an array of 32-bit words with the
     // floats copied in bit for bit.
@@ -139,9 +143,12 @@ ImageRGB read_exr(const std::string& path, const std::string& layer) {
     for (size_t px = 0; px < size_t(spec.width) * spec.height; ++px)
         for (int c = 0; c < 3; ++c) img.rgb[px * 3 + c] = all[px * spec.nchannels + ch[c]];
     for (const ParamValue& p : spec.extra_attribs) {
-        if (p.type() == TypeDesc::STRING) img.metadata[p.name().string()] = std::string(p.get_string());
-        else if (p.type() == TypeDesc::INT) img.metadata[p.name().string()] = p.get_int();
-        else if (p.type() == TypeDesc::FLOAT) img.metadata[p.name().string()] = p.get_float();
+        if (p.type() == TypeDesc::STRING)
+            img.metadata[p.name().string()] = std::string(p.get_string());
+        else if (p.type() == TypeDesc::INT)
+            img.metadata[p.name().string()] = p.get_int();
+        else if (p.type() == TypeDesc::FLOAT)
+            img.metadata[p.name().string()] = p.get_float();
     }
     in->close();
     return img;

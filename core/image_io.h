@@ -14,7 +14,7 @@ using ImageAttribute = std::variant<std::string, int, float>;
 using ImageMetadata = std::map<std::string, ImageAttribute>;
 
 struct ImageLayer {
-    std::string prefix;        // "" for the beauty R,G,B; "variance." gives variance.R/G/B
+    std::string prefix;             // "" for the beauty R,G,B; "variance." gives variance.R/G/B
     const std::vector<float>* rgb;  // interleaved RGB, width*height*3
 };
 

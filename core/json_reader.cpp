@@ -10,9 +10,12 @@ namespace {
 std::string escape_pointer_token(const std::string& key) {
     std::string out;
     for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
@@ -25,7 +28,8 @@ std::string describe(const Json& v) {
 
 JsonReader::JsonReader(const Json& object, std::string file, std::string pointer)
     : m_json(&object), m_file(std::move(file)), m_pointer(std::move(pointer)) {
-    if (!object.is_object()) throw InputError(m_file, m_pointer.empty() ? "/" : m_pointer, "expected an object, got " + describe(object));
+    if (!object.is_object())
+        throw InputError(m_file, m_pointer.empty() ? "/" : m_pointer, "expected an object, got " + describe(object));
 }
 
 std::string JsonReader::pointer(const std::string& key) const { return m_pointer + "/" + escape_pointer_token(key); }
@@ -101,7 +105,8 @@ int JsonReader::integer(const std::string& key, std::optional<int> fallback, lon
         fail(key, "expected an integer, got " + describe(v));
     const double d = v.get<double>();
     if (d < double(min) || d > double(max))
-        fail(key, "value " + describe(v) + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+        fail(key,
+             "value " + describe(v) + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     return int(d);
 }
 
@@ -192,13 +197,17 @@ Json parse_json_text(const std::string& text, const std::string& file) {
         // nlohmann reports a byte offset; people need a line and a column.
         size_t line = 1, col = 1;
         for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-            if (text[i] == '\n') { ++line; col = 1; }
-            else ++col;
+            if (text[i] == '\n') {
+                ++line;
+                col = 1;
+            } else
+                ++col;
         }
         std::string what = e.what();
         const auto pos = what.find("syntax error");
-        throw InputError(file, "", "line " + std::to_string(line) + ", column " + std::to_string(col) +
-                                       ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+        throw InputError(file, "",
+                         "line " + std::to_string(line) + ", column " + std::to_string(col) +
+                             ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
     } catch (const Json::exception& e) {  // e.g. a number too large for a double
         throw InputError(file, "", std::string("invalid JSON: ") + e.what());
     }

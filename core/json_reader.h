@@ -3,7 +3,6 @@
 // ignored setting (as pbrt's ReportUnused). All errors carry the file and the JSON pointer.
 #pragma once
 #include <nlohmann/json.hpp>
-
 #include <optional>
 #include <set>
 #include <string>
@@ -27,8 +26,8 @@ public:
     JsonReader object(const std::string& key);
     std::vector<JsonReader> array_of_objects(const std::string& key);
 
-    double number(const std::string& key, std::optional<double> fallback = {},
-                  double min = -k_infinity, double max = k_infinity);
+    double number(const std::string& key, std::optional<double> fallback = {}, double min = -k_infinity,
+                  double max = k_infinity);
     // Strictly positive number.
     double positive(const std::string& key, std::optional<double> fallback = {});
     int integer(const std::string& key, std::optional<int> fallback, long min, long max);

@@ -10,7 +10,8 @@ namespace pivol {
 namespace {
 // Padded by half a percent so that points on the boundary are strictly inside the node grid.
 Bounds3 padded(const Bounds3& bounds) {
-    const Vec3 pad = bounds.extent() * 0.005 + Vec3(1e-9 * (max_abs_component(bounds.lo) + max_abs_component(bounds.hi)) + 1e-300);
+    const Vec3 pad =
+        bounds.extent() * 0.005 + Vec3(1e-9 * (max_abs_component(bounds.lo) + max_abs_component(bounds.hi)) + 1e-300);
     return {bounds.lo - pad, bounds.hi + pad};
 }
 

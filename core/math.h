@@ -1,10 +1,9 @@
 // Vector math for pivol: GLM configured once, rays, bounds and orthonormal frames.
 #pragma once
-#include <glm/glm.hpp>
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <limits>
 
 namespace pivol {
@@ -31,12 +30,8 @@ inline double angle_between(const Vec3& u, const Vec3& v) {
 }
 
 inline double max_component(const Vec3& v) { return std::max({v.x, v.y, v.z}); }
-inline double max_abs_component(const Vec3& v) {
-    return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-}
-inline bool is_finite(const Vec3& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+inline double max_abs_component(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+inline bool is_finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Orthonormal frame around a unit normal: the branchless construction of Duff et al.,
 // "Building an Orthonormal Basis, Revisited" (JCGT 6(1), 2017). It never degenerates,

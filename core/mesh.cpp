@@ -15,9 +15,12 @@ TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, c
     const std::string ext = std::filesystem::path(path).extension().string();
     try {
         TriangleMesh mesh;
-        if (ext == ".obj" || ext == ".OBJ") mesh = load_obj(path);
-        else if (ext == ".ply" || ext == ".PLY") mesh = load_ply(path);
-        else throw std::runtime_error("unknown mesh format \"" + ext + "\"; expected .obj or .ply");
+        if (ext == ".obj" || ext == ".OBJ")
+            mesh = load_obj(path);
+        else if (ext == ".ply" || ext == ".PLY")
+            mesh = load_ply(path);
+        else
+            throw std::runtime_error("unknown mesh format \"" + ext + "\"; expected .obj or .ply");
         if (mesh.triangles.empty()) throw std::runtime_error("the mesh has no triangles");
         return mesh;
     } catch (const std::exception& e) {
@@ -29,7 +32,8 @@ TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, c
 void validate_mesh(const TriangleMesh& mesh) {
     for (const auto& t : mesh.triangles)
         for (int k = 0; k < 3; ++k)
-            if (t[k] >= mesh.positions.size()) throw std::runtime_error("a face refers to a vertex that does not exist");
+            if (t[k] >= mesh.positions.size())
+                throw std::runtime_error("a face refers to a vertex that does not exist");
     for (size_t i = 0; i < mesh.positions.size(); ++i)
         if (!is_finite(mesh.positions[i])) throw std::runtime_error("vertex " + std::to_string(i) + " is not finite");
 }
@@ -65,9 +69,12 @@ MeshTopology analyse_topology(const TriangleMesh& mesh) {
     MeshTopology topo;
     for (const auto& [edge, u] : uses) {
         const int total = u.first + u.second;
-        if (total == 1) topo.open_edges.push_back(edge);
-        else if (total > 2) topo.non_manifold_edges.push_back(edge);
-        else if (u.first != 1) topo.misoriented_edges.push_back(edge);
+        if (total == 1)
+            topo.open_edges.push_back(edge);
+        else if (total > 2)
+            topo.non_manifold_edges.push_back(edge);
+        else if (u.first != 1)
+            topo.misoriented_edges.push_back(edge);
     }
     return topo;
 }
@@ -98,18 +105,19 @@ void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, 
     weld_vertices(mesh);
     const MeshTopology topo = analyse_topology(mesh);
     if (!topo.open_edges.empty())
-        throw InputError(scene_file, pointer, mesh_name + " bounds a medium but is not closed: " +
-                                                  std::to_string(topo.open_edges.size()) + " open edges, e.g. " +
-                                                  list_edges(mesh, topo.open_edges));
+        throw InputError(scene_file, pointer,
+                         mesh_name + " bounds a medium but is not closed: " + std::to_string(topo.open_edges.size()) +
+                             " open edges, e.g. " + list_edges(mesh, topo.open_edges));
     if (!topo.non_manifold_edges.empty())
-        throw InputError(scene_file, pointer, mesh_name + " bounds a medium but is not manifold: " +
-                                                  std::to_string(topo.non_manifold_edges.size()) +
-                                                  " edges shared by more than two triangles, e.g. " +
-                                                  list_edges(mesh, topo.non_manifold_edges));
+        throw InputError(
+            scene_file, pointer,
+            mesh_name + " bounds a medium but is not manifold: " + std::to_string(topo.non_manifold_edges.size()) +
+                " edges shared by more than two triangles, e.g. " + list_edges(mesh, topo.non_manifold_edges));
     if (!topo.misoriented_edges.empty())
-        throw InputError(scene_file, pointer, mesh_name + ": its triangles are not consistently oriented: " +
-                                                  std::to_string(topo.misoriented_edges.size()) + " edges, e.g. " +
-                                                  list_edges(mesh, topo.misoriented_edges));
+        throw InputError(scene_file, pointer,
+                         mesh_name + ": its triangles are not consistently oriented: " +
+                             std::to_string(topo.misoriented_edges.size()) + " edges, e.g. " +
+                             list_edges(mesh, topo.misoriented_edges));
     if (signed_volume(mesh) < 0.0)  // inverted normals: turn every triangle
         for (auto& t : mesh.triangles) std::swap(t.y, t.z);
 }

@@ -30,7 +30,7 @@ void validate_mesh(const TriangleMesh& mesh);
 void weld_vertices(TriangleMesh& mesh);
 
 struct MeshTopology {
-    std::vector<std::pair<unsigned, unsigned>> open_edges;         // used by one triangle
+    std::vector<std::pair<unsigned, unsigned>> open_edges;          // used by one triangle
     std::vector<std::pair<unsigned, unsigned>> non_manifold_edges;  // by more than two
     std::vector<std::pair<unsigned, unsigned>> misoriented_edges;   // two triangles, same direction
     bool closed() const { return open_edges.empty() && non_manifold_edges.empty() && misoriented_edges.empty(); }

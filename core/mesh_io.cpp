@@ -110,10 +110,14 @@ public:
         }
         const size_t n = type_size(type);
         unsigned char b[8];
-        if (!m_in.read(reinterpret_cast<char*>(b), std::streamsize(n))) throw std::runtime_error("the PLY data ends early");
+        if (!m_in.read(reinterpret_cast<char*>(b), std::streamsize(n)))
+            throw std::runtime_error("the PLY data ends early");
         const bool swap = (m_format == PlyFormat::binary_be) == (std::endian::native == std::endian::little);
         if (swap) std::reverse(b, b + n);
-        auto as = [&](auto x) { std::memcpy(&x, b, sizeof x); return double(x); };
+        auto as = [&](auto x) {
+            std::memcpy(&x, b, sizeof x);
+            return double(x);
+        };
         if (type == "char" || type == "int8") return as(int8_t());
         if (type == "uchar" || type == "uint8") return as(uint8_t());
         if (type == "short" || type == "int16") return as(int16_t());
@@ -131,7 +135,8 @@ private:
 
 std::vector<PlyElement> read_ply_header(std::istream& in, PlyFormat& format) {
     std::string line;
-    if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw std::runtime_error("not a PLY file (no \"ply\" magic)");
+    if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
+        throw std::runtime_error("not a PLY file (no \"ply\" magic)");
     std::vector<PlyElement> elements;
     bool have_format = false;
     while (std::getline(in, line)) {
@@ -142,10 +147,14 @@ std::vector<PlyElement> read_ply_header(std::istream& in, PlyFormat& format) {
         if (word == "format") {
             std::string f;
             ls >> f;
-            if (f == "ascii") format = PlyFormat::ascii;
-            else if (f == "binary_little_endian") format = PlyFormat::binary_le;
-            else if (f == "binary_big_endian") format = PlyFormat::binary_be;
-            else throw std::runtime_error("unknown PLY format \"" + f + "\"");
+            if (f == "ascii")
+                format = PlyFormat::ascii;
+            else if (f == "binary_little_endian")
+                format = PlyFormat::binary_le;
+            else if (f == "binary_big_endian")
+                format = PlyFormat::binary_be;
+            else
+                throw std::runtime_error("unknown PLY format \"" + f + "\"");
             have_format = true;
         } else if (word == "element") {
             PlyElement e;
@@ -159,8 +168,12 @@ std::vector<PlyElement> read_ply_header(std::istream& in, PlyFormat& format) {
             PlyProperty p;
             std::string t;
             ls >> t;
-            if (t == "list") ls >> p.count_type >> p.type >> p.name;
-            else { p.type = t; ls >> p.name; }
+            if (t == "list")
+                ls >> p.count_type >> p.type >> p.name;
+            else {
+                p.type = t;
+                ls >> p.name;
+            }
             type_size(p.type);
             if (!p.count_type.empty()) type_size(p.count_type);
             elements.back().properties.push_back(p);
@@ -185,17 +198,20 @@ void check_element_counts(std::istream& in, const std::vector<PlyElement>& eleme
     for (const PlyElement& e : elements) {
         double per_element = 0.0;
         for (const PlyProperty& p : e.properties)
-            per_element += format == PlyFormat::ascii ? 2.0 : double(type_size(p.count_type.empty() ? p.type : p.count_type));
+            per_element +=
+                format == PlyFormat::ascii ? 2.0 : double(type_size(p.count_type.empty() ? p.type : p.count_type));
         needed += per_element * double(e.count);
         if (e.name == "vertex" && e.count > 0) {
             int xyz = 0;
-            for (const PlyProperty& p : e.properties) xyz += p.count_type.empty() && (p.name == "x" || p.name == "y" || p.name == "z");
+            for (const PlyProperty& p : e.properties)
+                xyz += p.count_type.empty() && (p.name == "x" || p.name == "y" || p.name == "z");
             if (xyz != 3) throw std::runtime_error("the PLY vertex element lacks x, y or z");
         }
     }
     if (needed > remaining + 1.0)
-        throw std::runtime_error("the PLY header announces more data than the file holds (" + std::to_string(long(needed)) +
-                                 " bytes at least, " + std::to_string(long(remaining)) + " present)");
+        throw std::runtime_error("the PLY header announces more data than the file holds (" +
+                                 std::to_string(long(needed)) + " bytes at least, " + std::to_string(long(remaining)) +
+                                 " present)");
 }
 
 }  // namespace
@@ -223,7 +239,8 @@ TriangleMesh read_ply(std::istream& in) {
                     std::vector<unsigned> idx;
                     for (int k = 0; k < int(n); ++k) {
                         const double v = reader.read(prop.type);
-                        if (v < 0 || v >= 4294967295.0) throw std::runtime_error("negative or huge vertex index in PLY face");
+                        if (v < 0 || v >= 4294967295.0)
+                            throw std::runtime_error("negative or huge vertex index in PLY face");
                         idx.push_back(unsigned(v));
                     }
                     if (e.name == "face" && (prop.name == "vertex_indices" || prop.name == "vertex_index"))
@@ -235,9 +252,12 @@ TriangleMesh read_ply(std::istream& in) {
                     throw std::runtime_error("element \"" + e.name + "\" " + std::to_string(i) + ", property \"" +
                                              prop.name + "\" is " + std::to_string(v) + ", not a finite number");
                 if (e.name == "vertex") {
-                    if (prop.name == "x") p.x = v;
-                    else if (prop.name == "y") p.y = v;
-                    else if (prop.name == "z") p.z = v;
+                    if (prop.name == "x")
+                        p.x = v;
+                    else if (prop.name == "y")
+                        p.y = v;
+                    else if (prop.name == "z")
+                        p.z = v;
                 }
             }
             if (e.name == "vertex") mesh.positions.push_back(p);

@@ -13,7 +13,7 @@ namespace pivol {
 namespace {
 constexpr double k_log_ell_min = -6.0 * 2.302585092994046;  // l = 1e-6
 constexpr double k_log_ell_max = 6.0 * 2.302585092994046;   // l = 1e6
-constexpr int k_norm_entries = 481;                          // 40 per decade
+constexpr int k_norm_entries = 481;                         // 40 per decade
 
 // log(n!) through lgamma_r: std::lgamma writes the global signgam, a data race when tables are
 // built in parallel (found by ThreadSanitizer).
@@ -77,14 +77,16 @@ double MultipleScatteringPhase::single_at_angle(double theta) const {
 }
 
 double MultipleScatteringPhase::normalisation(double ell) const {
-    const double u = (std::log(std::max(ell, 1e-6)) - k_log_ell_min) / (k_log_ell_max - k_log_ell_min) * (k_norm_entries - 1);
+    const double u =
+        (std::log(std::max(ell, 1e-6)) - k_log_ell_min) / (k_log_ell_max - k_log_ell_min) * (k_norm_entries - 1);
     const double c = std::clamp(u, 0.0, double(k_norm_entries - 1) - 1e-9);
     const int i = int(c);
     const double f = c - i;
     // Catmull-Rom in log l: log N is smooth, and linear interpolation left 3e-5 errors.
     const double p0 = m_log_norm[std::max(i - 1, 0)], p1 = m_log_norm[i], p2 = m_log_norm[i + 1],
                  p3 = m_log_norm[std::min(i + 2, k_norm_entries - 1)];
-    const double v = p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
+    const double v =
+        p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
     return std::exp(v);
 }
 
@@ -115,14 +117,16 @@ void for_each_poisson_order(double ell, const F& f) {
 double poisson_hg_mixture(double g, int extra_orders, double cos_theta, double ell) {
     if (ell > exact_mixture_isotropic_beyond(g)) return k_inv_4pi;
     double sum = 0.0;
-    for_each_poisson_order(ell, [&](int n, double w) { sum += w * hg_value(std::pow(g, n + extra_orders), cos_theta); });
+    for_each_poisson_order(ell,
+                           [&](int n, double w) { sum += w * hg_value(std::pow(g, n + extra_orders), cos_theta); });
     return sum;
 }
 
 double MultipleScatteringPhase::mean_cosine(double ell) const {
     if (m_isotropic) return 0.0;
     if (m_mode == MsPhaseMode::exact && !m_gaussian) return ms_mean_cosine_exact(m_g, ell);
-    const double mean = zonal_integral([&](double theta) { return eval_stretched(theta, ell) * std::cos(theta); }, 4000);
+    const double mean =
+        zonal_integral([&](double theta) { return eval_stretched(theta, ell) * std::cos(theta); }, 4000);
     return std::clamp(mean, -0.999999, 0.999999);
 }
 
@@ -143,8 +147,10 @@ std::function<double(double)> MultipleScatteringPhase::at_depth(double ell) cons
     for_each_poisson_order(ell, [&](int n, double w) {
         const double g_n = std::pow(m_g, n);
         if (w < 1e-12) return;
-        if (std::abs(g_n) < 1e-7) isotropic += w;
-        else terms.push_back({w, g_n});
+        if (std::abs(g_n) < 1e-7)
+            isotropic += w;
+        else
+            terms.push_back({w, g_n});
     });
     return [terms, isotropic](double c) {
         double sum = isotropic * k_inv_4pi;
@@ -159,16 +165,22 @@ QuadratureLobe::QuadratureLobe(const PhaseFunction& like, double mean_cosine)
       m_kappa(m_von_mises_fisher ? von_mises_fisher_kappa(std::max(mean_cosine, 0.0)) : 0.0) {}
 
 double QuadratureLobe::pdf(const Vec3& axis, const Vec3& d) const {
-    return m_von_mises_fisher ? von_mises_fisher_pdf(glm::dot(axis, d), m_kappa) : HenyeyGreensteinPhase{m_g}.eval(axis, d);
+    return m_von_mises_fisher ? von_mises_fisher_pdf(glm::dot(axis, d), m_kappa)
+                              : HenyeyGreensteinPhase{m_g}.eval(axis, d);
 }
 
 Vec3 QuadratureLobe::sample(const Vec3& axis, const Vec2& u) const {
-    return m_von_mises_fisher ? sample_von_mises_fisher(axis, m_kappa, u) : HenyeyGreensteinPhase{m_g}.sample(axis, u).dir;
+    return m_von_mises_fisher ? sample_von_mises_fisher(axis, m_kappa, u)
+                              : HenyeyGreensteinPhase{m_g}.sample(axis, u).dir;
 }
 
 MsConvolutionByDirections::MsConvolutionByDirections(const std::function<double(double)>& p_ms, double ms_mean_cosine,
                                                      const PhaseFunction& single, int n)
-    : m_p_ms(p_ms), m_single(single), m_around_a(single, ms_mean_cosine), m_around_b(single, single.mean_cosine()), m_n(n) {
+    : m_p_ms(p_ms),
+      m_single(single),
+      m_around_a(single, ms_mean_cosine),
+      m_around_b(single, single.mean_cosine()),
+      m_n(n) {
     const Vec3 z(0.0, 0.0, 1.0);
     // Stratified deterministic points (i + 1/2)/n on [0,1)^2, along a rank-1 lattice
     // (Fibonacci: the second coordinate steps by the golden ratio).
@@ -186,7 +198,9 @@ double MsConvolutionByDirections::operator()(double cos_gamma) const {
     const Vec3 a(0.0, 0.0, 1.0), b(sin_gamma, 0.0, cos_gamma);
     // The lobe around b is the one around a turned by gamma about y: the phase function and
     // the lobe's own pdf at its directions do not change with gamma.
-    auto turned = [&](const Vec3& d) { return Vec3(d.x * cos_gamma + d.z * sin_gamma, d.y, d.z * cos_gamma - d.x * sin_gamma); };
+    auto turned = [&](const Vec3& d) {
+        return Vec3(d.x * cos_gamma + d.z * sin_gamma, d.y, d.z * cos_gamma - d.x * sin_gamma);
+    };
     // The balance heuristic over the three techniques, n directions each.
     double sum = 0.0;
     for (const Direction& s : m_around_b_directions) {
@@ -240,12 +254,15 @@ RGB MsAngularTable::eval(double cos_gamma, const RGB& ell) const {
 
 double MsAngularTable::eval_at(const AngleNode& a, double ell) const {
     if (ell > m_diffused_beyond) return k_inv_4pi;
-    const double v = std::clamp((std::log(std::max(ell, 1e-300)) - k_table_log_min) / (k_table_log_max - k_table_log_min), 0.0, 1.0) *
-                     (k_ell_entries - 1);
+    const double v =
+        std::clamp((std::log(std::max(ell, 1e-300)) - k_table_log_min) / (k_table_log_max - k_table_log_min), 0.0,
+                   1.0) *
+        (k_ell_entries - 1);
     const int i = a.i, j = std::min(int(v), k_ell_entries - 2);
     const double fu = a.u - i, fv = v - j;
     auto at = [&](int x, int y) { return m_values[size_t(y) * k_gamma_entries + x]; };
-    return (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i + 1, j)) + fv * ((1 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
+    return (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i + 1, j)) +
+           fv * ((1 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
 }
 
 }  // namespace pivol

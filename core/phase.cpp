@@ -6,9 +6,7 @@
 
 namespace pivol {
 
-PhaseSample IsotropicPhase::sample(const Vec3&, const Vec2& u) const {
-    return {sample_uniform_sphere(u), k_inv_4pi};
-}
+PhaseSample IsotropicPhase::sample(const Vec3&, const Vec2& u) const { return {sample_uniform_sphere(u), k_inv_4pi}; }
 
 double HenyeyGreensteinPhase::eval(const Vec3& w_in, const Vec3& w_out) const {
     const Vec3 d = w_in - w_out;
@@ -90,8 +88,10 @@ PhaseSample PhaseFunction::sample(const Vec3& w_in, SampleStream& stream) const 
     if (const auto* gauss = std::get_if<GaussianPhase>(&m_kind)) return gauss->sample(w_in, u, stream);
     return std::visit(
         [&](const auto& p) -> PhaseSample {
-            if constexpr (std::is_same_v<std::decay_t<decltype(p)>, GaussianPhase>) return {};
-            else return p.sample(w_in, u);
+            if constexpr (std::is_same_v<std::decay_t<decltype(p)>, GaussianPhase>)
+                return {};
+            else
+                return p.sample(w_in, u);
         },
         m_kind);
 }

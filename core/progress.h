@@ -12,9 +12,9 @@
 namespace pivol {
 
 struct ProgressGoal {
-    int tiles = 1;            // per pass
-    int spp_from = 0;         // samples per pixel held before the run (a resumed film's)
-    int spp_to = 1;           // the target, or the cap with a time budget
+    int tiles = 1;             // per pass
+    int spp_from = 0;          // samples per pixel held before the run (a resumed film's)
+    int spp_to = 1;            // the target, or the cap with a time budget
     double time_budget = 0.0;  // seconds; 0: the run ends at spp_to
 };
 
@@ -31,7 +31,7 @@ public:
     // A pass of the run that takes every pixel from spp_before to spp_after samples; called
     // between passes, never while tiles are running.
     void begin_pass(int spp_before, int spp_after);
-    void tile_done();  // thread-safe
+    void tile_done();              // thread-safe
     void finish(int spp_reached);  // the bar's last state and end of line
 
 private:

@@ -23,7 +23,7 @@ struct RenderOptions {
     double time_budget = 0.0;  // seconds; 0: render all spp in one pass
     int tile_size = 16;
     uint64_t seed = 0;
-    bool progress = true;      // one display for the whole run on stderr (core/progress.h)
+    bool progress = true;                     // one display for the whole run on stderr (core/progress.h)
     const std::atomic<bool>* stop = nullptr;  // raised: finish the current sample and return
 };
 

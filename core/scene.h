@@ -53,7 +53,7 @@ struct IntegratorSettings {
 struct Scene {
     std::string file;
     std::string units = "m";
-    std::string content_hash;  // of everything the image depends on (not spp or output paths)
+    std::string content_hash;              // of everything the image depends on (not spp or output paths)
     std::vector<std::string> input_files;  // meshes and grids read, resolved
     CameraSettings camera;
     FilmSettings film;

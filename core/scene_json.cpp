@@ -68,7 +68,8 @@ private:
         f.width = r.integer("width", {}, 1, k_max_dimension);
         f.height = r.integer("height", {}, 1, k_max_dimension);
         if (const auto why = memory_shortfall(Film::estimate_peak_bytes(f.width, f.height)))
-            r.fail("width", "the film of " + std::to_string(f.width) + " x " + std::to_string(f.height) + " pixels " + *why);
+            r.fail("width",
+                   "the film of " + std::to_string(f.width) + " x " + std::to_string(f.height) + " pixels " + *why);
         f.spp = r.integer("spp", 16, 1, k_max_spp);
         f.output = r.string("output", std::string("out/image.exr"));
         if (f.output.empty()) r.fail("output", "the output path is empty");
@@ -80,9 +81,11 @@ private:
 
     CameraSettings parse_camera(JsonReader& r) {
         CameraSettings c;
-        const std::string type = r.choice("type", {"pinhole", "orthographic", "equirectangular"}, std::string("pinhole"));
-        c.type = type == "pinhole" ? CameraType::pinhole
-                 : type == "orthographic" ? CameraType::orthographic : CameraType::equirectangular;
+        const std::string type =
+            r.choice("type", {"pinhole", "orthographic", "equirectangular"}, std::string("pinhole"));
+        c.type = type == "pinhole"        ? CameraType::pinhole
+                 : type == "orthographic" ? CameraType::orthographic
+                                          : CameraType::equirectangular;
         c.eye = r.vec3("eye");
         c.look_at = r.vec3("look_at");
         c.up = r.unit_vec3("up", Vec3(0, 1, 0));
@@ -92,7 +95,8 @@ private:
             r.fail("up", "up is parallel to the view direction");
         if (c.type == CameraType::pinhole) {
             c.fov_y_deg = r.number("fov_y", 45.0);
-            if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0)) r.fail("fov_y", "expected a field of view in (0, 180) degrees");
+            if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0))
+                r.fail("fov_y", "expected a field of view in (0, 180) degrees");
         }
         if (c.type == CameraType::orthographic) c.view_height = r.positive("view_height");
         r.finish();
@@ -100,7 +104,8 @@ private:
     }
 
     PhaseFunction parse_phase(JsonReader& r) {
-        const std::string type = r.choice("phase", {"isotropic", "henyey_greenstein", "gaussian"}, std::string("isotropic"));
+        const std::string type =
+            r.choice("phase", {"isotropic", "henyey_greenstein", "gaussian"}, std::string("isotropic"));
         if (type == "henyey_greenstein") {
             // |g| = 1 is a delta function, not a density: reject it (pbrt-v4#333 NaNs).
             return PhaseFunction(HenyeyGreensteinPhase{r.number("g", {}, -0.999999, 0.999999)});
@@ -113,7 +118,8 @@ private:
     Coefficients parse_coefficients(JsonReader& r) {
         const bool by_albedo = r.has("albedo") || r.has("sigma_t");
         if (by_albedo && (r.has("sigma_a") || r.has("sigma_s")))
-            r.fail(r.has("sigma_a") ? "sigma_a" : "sigma_s", "give either sigma_a and sigma_s, or albedo and sigma_t, not both");
+            r.fail(r.has("sigma_a") ? "sigma_a" : "sigma_s",
+                   "give either sigma_a and sigma_s, or albedo and sigma_t, not both");
         if (by_albedo) {
             const RGB albedo = r.rgb("albedo");
             for (int c = 0; c < 3; ++c)
@@ -128,8 +134,10 @@ private:
         Mat4 m(1.0);
         const Vec3 t = r.vec3("translate", Vec3(0.0));
         Vec3 scale(1.0);
-        if (r.has("scale") && r.json()["scale"].is_number()) scale = Vec3(r.positive("scale"));
-        else scale = r.vec3("scale", Vec3(1.0));
+        if (r.has("scale") && r.json()["scale"].is_number())
+            scale = Vec3(r.positive("scale"));
+        else
+            scale = r.vec3("scale", Vec3(1.0));
         for (int a = 0; a < 3; ++a)
             if (!(scale[a] > 0.0)) r.fail("scale", "scale factors must be positive");
         m = glm::translate(m, t);
@@ -167,7 +175,8 @@ private:
             const std::string file = r.string("file");
             const std::string grid_name = r.string("grid", std::string("density"));
             const BadVoxelPolicy policy = r.choice("bad_voxels", {"reject", "clamp"}, std::string("reject")) == "clamp"
-                                              ? BadVoxelPolicy::clamp : BadVoxelPolicy::reject;
+                                              ? BadVoxelPolicy::clamp
+                                              : BadVoxelPolicy::reject;
             Mat4 xf(1.0);
             if (r.has("transform")) {
                 JsonReader t = r.object("transform");
@@ -219,8 +228,9 @@ private:
                 if (s.material->reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
             m.finish();
             if (s.interior_medium >= 0)
-                r.fail("material", "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
-                                   "boundary index-matched");
+                r.fail("material",
+                       "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
+                       "boundary index-matched");
         }
         if (type == "sphere") {
             s.type = ShapeType::sphere;
@@ -243,9 +253,8 @@ private:
                 for (Vec3& p : s.mesh.positions) p = transform_point(xf, p);
             }
             if (s.interior_medium >= 0)
-                prepare_medium_boundary(s.mesh, m_file, r.pointer("file"), s.type == ShapeType::mesh
-                                                                               ? "mesh \"" + r.string("file") + "\""
-                                                                               : "the box");
+                prepare_medium_boundary(s.mesh, m_file, r.pointer("file"),
+                                        s.type == ShapeType::mesh ? "mesh \"" + r.string("file") + "\"" : "the box");
         }
         if (s.type != ShapeType::sphere) {
             for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);
@@ -317,7 +326,8 @@ void apply_override(Json& root, const std::string& assignment, const std::string
     }
     try {
         const Json::json_pointer ptr(path);
-        if (!root.contains(ptr.parent_pointer()) || !(root[ptr.parent_pointer()].is_object() || root[ptr.parent_pointer()].is_array()))
+        if (!root.contains(ptr.parent_pointer()) ||
+            !(root[ptr.parent_pointer()].is_object() || root[ptr.parent_pointer()].is_array()))
             throw InputError(file, path, "override target's parent does not exist in the scene");
         root[ptr] = value;
     } catch (const Json::exception& e) {
@@ -349,7 +359,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
     // A different integrator on the command line starts from its own defaults: the scene's
     // parameters belong to the scene's integrator.
     if (!integrator.empty() && root.is_object() &&
-        !(root.contains("integrator") && root["integrator"].is_object() && root["integrator"].value("type", "") == integrator))
+        !(root.contains("integrator") && root["integrator"].is_object() &&
+          root["integrator"].value("type", "") == integrator))
         root["integrator"] = Json{{"type", integrator}};
     for (const auto& o : overrides) apply_override(root, o, file);
     Scene s = SceneParser(root, file).parse();

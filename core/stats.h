@@ -5,8 +5,8 @@
 namespace pivol {
 
 struct RenderCounters {
-    uint64_t rays = 0;               // boundary (Embree) queries, camera and shadow
-    uint64_t medium_lookups = 0;     // density / coefficient evaluations
+    uint64_t rays = 0;            // boundary (Embree) queries, camera and shadow
+    uint64_t medium_lookups = 0;  // density / coefficient evaluations
     uint64_t camera_samples = 0;
     uint64_t discarded_samples = 0;  // NaN/Inf/negative radiance, never added to the film
     uint64_t path_cap_hits = 0;      // paths stopped by a safety cap on their vertex count

@@ -36,10 +36,10 @@ public:
 
     void need(uint64_t bytes, const std::string& what) const {
         if (m_pos > m_end || bytes > m_end - m_pos)
-            throw std::runtime_error(what + " at byte " + std::to_string(m_pos) + " needs " + std::to_string(bytes) +
-                                     " bytes but only " + std::to_string(m_pos > m_end ? 0 : m_end - m_pos) + " remain" +
-                                     (m_end == m_size ? " in the file (" + std::to_string(m_size) + " bytes; truncated?)"
-                                                      : " in its grid"));
+            throw std::runtime_error(
+                what + " at byte " + std::to_string(m_pos) + " needs " + std::to_string(bytes) + " bytes but only " +
+                std::to_string(m_pos > m_end ? 0 : m_end - m_pos) + " remain" +
+                (m_end == m_size ? " in the file (" + std::to_string(m_size) + " bytes; truncated?)" : " in its grid"));
     }
     template <typename T>
     T read(const std::string& what) {
@@ -64,8 +64,8 @@ public:
     }
     void seek(uint64_t offset, const std::string& what) {
         if (offset > m_size)
-            throw std::runtime_error(what + " points to byte " + std::to_string(offset) + ", past the end of the file (" +
-                                     std::to_string(m_size) + " bytes; truncated?)");
+            throw std::runtime_error(what + " points to byte " + std::to_string(offset) +
+                                     ", past the end of the file (" + std::to_string(m_size) + " bytes; truncated?)");
         m_in.clear();
         m_in.seekg(std::streamoff(offset));
         m_pos = offset;
@@ -80,10 +80,10 @@ private:
 // The value sizes of OpenVDB's fixed-size metadata types (Metadata.h); other types carry
 // their own length, which is checked against the file.
 uint32_t fixed_metadata_size(const std::string& type) {
-    static const std::map<std::string, uint32_t> sizes = {
-        {"bool", 1},   {"int32", 4},  {"int64", 8},  {"float", 4},  {"double", 8},  {"vec2i", 8},
-        {"vec2s", 8},  {"vec2d", 16}, {"vec3i", 12}, {"vec3s", 12}, {"vec3d", 24},  {"vec4i", 16},
-        {"vec4s", 16}, {"vec4d", 32}, {"mat4s", 64}, {"mat4d", 128}};
+    static const std::map<std::string, uint32_t> sizes = {{"bool", 1},   {"int32", 4},  {"int64", 8},  {"float", 4},
+                                                          {"double", 8}, {"vec2i", 8},  {"vec2s", 8},  {"vec2d", 16},
+                                                          {"vec3i", 12}, {"vec3s", 12}, {"vec3d", 24}, {"vec4i", 16},
+                                                          {"vec4s", 16}, {"vec4d", 32}, {"mat4s", 64}, {"mat4d", 128}};
     const auto it = sizes.find(type);
     return it == sizes.end() ? 0 : it->second;
 }
@@ -128,17 +128,22 @@ void check_metadata(BoundedReader& in, const std::string& owner) {
             throw std::runtime_error(item + " (\"" + name + "\", " + type + ") says it holds " + std::to_string(bytes) +
                                      " bytes; that type has " + std::to_string(fixed));
         in.need(bytes, item + " (\"" + name + "\")");
-        if (type == "__delayedload") check_delayed_load_metadata(in, bytes, item);
-        else in.skip(bytes, item);
+        if (type == "__delayedload")
+            check_delayed_load_metadata(in, bytes, item);
+        else
+            in.skip(bytes, item);
     }
 }
 
 // The bytes each linear map of math/Maps.h stores after its type name.
 uint64_t map_payload_bytes(const std::string& type, const std::string& grid) {
-    static const std::map<std::string, uint64_t> sizes = {
-        {"AffineMap", 128},       {"UnitaryMap", 128},        {"ScaleMap", 120},
-        {"UniformScaleMap", 120}, {"TranslationMap", 24},     {"ScaleTranslateMap", 144},
-        {"UniformScaleTranslateMap", 144}};
+    static const std::map<std::string, uint64_t> sizes = {{"AffineMap", 128},
+                                                          {"UnitaryMap", 128},
+                                                          {"ScaleMap", 120},
+                                                          {"UniformScaleMap", 120},
+                                                          {"TranslationMap", 24},
+                                                          {"ScaleTranslateMap", 144},
+                                                          {"UniformScaleTranslateMap", 144}};
     const auto it = sizes.find(type);
     if (it == sizes.end())
         throw std::runtime_error("grid \"" + grid + "\" has transform type \"" + type +
@@ -164,21 +169,24 @@ void check_grid(BoundedReader& in, const std::string& grid, const std::string& t
     const uint64_t tiles = in.read<uint32_t>("the root tile count of " + where);
     const uint64_t children = in.read<uint32_t>("the root child count of " + where);
     // A root tile is a coordinate, a value and an active flag; a child starts with its coordinate.
-    in.need(tiles * (12 + 4 + 1) + children * 12, "the " + std::to_string(tiles) + " root tiles and " +
-                                                       std::to_string(children) + " children of " + where);
+    in.need(tiles * (12 + 4 + 1) + children * 12,
+            "the " + std::to_string(tiles) + " root tiles and " + std::to_string(children) + " children of " + where);
     in.set_end(in.size());
 }
 
 void check_header(BoundedReader& in) {
-    if (in.read<int64_t>("the magic number") != k_vdb_magic) throw std::runtime_error("not a VDB file (wrong magic number)");
+    if (in.read<int64_t>("the magic number") != k_vdb_magic)
+        throw std::runtime_error("not a VDB file (wrong magic number)");
     const uint32_t version = in.read<uint32_t>("the file format version");
     if (version < k_oldest_version || version > openvdb::OPENVDB_FILE_VERSION)
-        throw std::runtime_error("file format version " + std::to_string(version) + " is not supported (this build reads " +
-                                 std::to_string(k_oldest_version) + " to " + std::to_string(openvdb::OPENVDB_FILE_VERSION) + ")");
+        throw std::runtime_error("file format version " + std::to_string(version) +
+                                 " is not supported (this build reads " + std::to_string(k_oldest_version) + " to " +
+                                 std::to_string(openvdb::OPENVDB_FILE_VERSION) + ")");
     in.skip(8, "the library version");
     if (in.read<char>("the grid-offsets flag") == 0)
-        throw std::runtime_error("the file was written as a stream, without grid offsets; re-save it with OpenVDB's "
-                                 "io::File (or vdb_print/vdb_tool) to render it");
+        throw std::runtime_error(
+            "the file was written as a stream, without grid offsets; re-save it with OpenVDB's "
+            "io::File (or vdb_print/vdb_tool) to render it");
     in.skip(36, "the file's UUID");
     check_metadata(in, "the file");
 }
@@ -201,11 +209,12 @@ void check_vdb_file_structure(const std::string& path) {
         const auto block_pos = in.read<int64_t>("the block offset of grid \"" + name + "\"");
         const auto end_pos = in.read<int64_t>("the end offset of grid \"" + name + "\"");
         if (!(int64_t(in.position()) <= grid_pos && grid_pos <= block_pos && block_pos <= end_pos))
-            throw std::runtime_error("grid \"" + name + "\" has inconsistent offsets (grid " + std::to_string(grid_pos) +
-                                     ", blocks " + std::to_string(block_pos) + ", end " + std::to_string(end_pos) + ")");
+            throw std::runtime_error("grid \"" + name + "\" has inconsistent offsets (grid " +
+                                     std::to_string(grid_pos) + ", blocks " + std::to_string(block_pos) + ", end " +
+                                     std::to_string(end_pos) + ")");
         if (uint64_t(end_pos) > in.size())
-            throw std::runtime_error("grid \"" + name + "\" ends at byte " + std::to_string(end_pos) + " but the file has " +
-                                     std::to_string(in.size()) + " bytes (truncated?)");
+            throw std::runtime_error("grid \"" + name + "\" ends at byte " + std::to_string(end_pos) +
+                                     " but the file has " + std::to_string(in.size()) + " bytes (truncated?)");
         in.seek(uint64_t(grid_pos), "the offset of grid \"" + name + "\"");
         in.set_end(uint64_t(end_pos));
         check_grid(in, name, type, !parent.empty(), uint64_t(block_pos));

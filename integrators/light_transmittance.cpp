@@ -6,7 +6,8 @@ namespace pivol {
 namespace {
 LightTransmittance::CacheMode read_cache_mode(JsonReader& p) {
     using Mode = LightTransmittance::CacheMode;
-    if (p.has("light_cache") && p.json()["light_cache"].is_boolean()) return p.boolean("light_cache", true) ? Mode::on : Mode::off;
+    if (p.has("light_cache") && p.json()["light_cache"].is_boolean())
+        return p.boolean("light_cache", true) ? Mode::on : Mode::off;
     const std::string s = p.choice("light_cache", {"auto", "on", "off"}, std::string("auto"));
     return s == "on" ? Mode::on : s == "off" ? Mode::off : Mode::automatic;
 }
@@ -37,12 +38,14 @@ void LightTransmittance::prepare(const Scene& scene, const SceneAccel& accel, Bu
     m_caches = std::make_unique<LightCaches>(scene, accel, m_resolution, wanted);
     if (m_caches->count() == 0) return;
     const glm::ivec3 r = m_caches->first_resolution();
-    log.add("light cache", std::to_string(m_caches->count()) + " grid(s), first " + std::to_string(r.x) + "x" +
-                               std::to_string(r.y) + "x" + std::to_string(r.z),
+    log.add("light cache",
+            std::to_string(m_caches->count()) + " grid(s), first " + std::to_string(r.x) + "x" + std::to_string(r.y) +
+                "x" + std::to_string(r.z),
             m_caches->build_seconds(), m_caches->memory_bytes());
 }
 
-RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream) const {
+RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region,
+                                SampleStream& stream) const {
     if (m_caches)
         if (const LightCache* c = m_caches->get(light, region)) return c->transmittance(x);
     return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
@@ -55,7 +58,8 @@ RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ve
         const LightArrival a = light.arrival(p);
         const double cos_theta = glm::dot(n, a.to_light);
         if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
-        L += a.irradiance * (cos_theta * k_inv_pi) * scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream);
+        L += a.irradiance * (cos_theta * k_inv_pi) *
+             scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream);
     }
     return L;
 }

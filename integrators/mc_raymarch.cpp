@@ -30,7 +30,8 @@ void McRaymarchIntegrator::prepare(const Scene& scene, const SceneAccel& accel, 
         m_region_dx.push_back(m_dx > 0.0 ? m_dx : glm::length(r.bounds.extent()) / 32.0);
 }
 
-RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int depth_left, SampleStream& stream) const {
+RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int depth_left,
+                                 SampleStream& stream) const {
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     const Vec3 w_out = -dir;
     RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
@@ -38,8 +39,8 @@ RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int
         // No recursion left: the environment still arrives unscattered (one direction).
         if (!m_scene->environment) return L;
         const PhaseSample ps = phase.sample(dir, stream);
-        return L + m_scene->environment->radiance *
-                       scene_transmittance(*m_scene, *m_accel, Ray{x, ps.dir}, k_infinity, m_lights.shadow_method(), stream);
+        return L + m_scene->environment->radiance * scene_transmittance(*m_scene, *m_accel, Ray{x, ps.dir}, k_infinity,
+                                                                        m_lights.shadow_method(), stream);
     }
     RGB sum;
     for (int j = 0; j < m_directions; ++j) {

@@ -26,8 +26,9 @@ double region_density(const Scene& scene, int region, const Vec3& x) {
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
                   double depth_total, double sigma_s_max, const MppMarchParams& params,
                   const std::function<bool(const MppStep&)>& visit) {
-    return march_mpp(scene, accel, region, x_in, [&](const Vec3&, double t) { return dir.at(t); }, depth_total,
-                     sigma_s_max, params, visit);
+    return march_mpp(
+        scene, accel, region, x_in, [&](const Vec3&, double t) { return dir.at(t); }, depth_total, sigma_s_max, params,
+        visit);
 }
 
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,

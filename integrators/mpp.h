@@ -32,17 +32,17 @@ struct MppStep {
 };
 
 struct MppExit {
-    Vec3 x{0.0};            // where the march ended
-    double depth = 0.0;     // density optical depth reached there
+    Vec3 x{0.0};         // where the march ended
+    double depth = 0.0;  // density optical depth reached there
     bool left_region = false;
     bool reached_total = false;  // only with MppMarchParams::stop_at_total
     int steps = 0;
 };
 
 struct MppMarchParams {
-    double dl = 0.1;         // step in scattering optical depth ...
+    double dl = 0.1;          // step in scattering optical depth ...
     double dl_growth = 0.05;  // ... or this fraction of the depth l reached, if larger
-    double max_step = 1.0;   // longest step, scene units
+    double max_step = 1.0;    // longest step, scene units
     int max_steps = 100000;
     // End the march exactly at depth_total (reading B builds each sample as the end of its own
     // path) instead of continuing straight along the light direction (reading A).

@@ -14,11 +14,17 @@ void read_probe_families(JsonReader& p, bool& axes, bool& diagonals, bool& view,
     std::stringstream list(text);
     std::string item;
     while (std::getline(list, item, ',')) {
-        if (item == "axes") axes = true;
-        else if (item == "diagonals") diagonals = true;
-        else if (item == "view") view = true;
-        else if (item == "light") light = true;
-        else p.fail("probes", "unknown probe family \"" + item + "\" (expected a comma-separated subset of axes, diagonals, view, light)");
+        if (item == "axes")
+            axes = true;
+        else if (item == "diagonals")
+            diagonals = true;
+        else if (item == "view")
+            view = true;
+        else if (item == "light")
+            light = true;
+        else
+            p.fail("probes", "unknown probe family \"" + item +
+                                 "\" (expected a comma-separated subset of axes, diagonals, view, light)");
     }
     if (!(axes || diagonals || view || light)) p.fail("probes", "names no probe family");
 }
@@ -35,9 +41,9 @@ PiWkbIntegrator::PiWkbIntegrator(JsonReader& p)
       m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("action")) == "action"),
       m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0),
       m_phase_mode(p.choice("phase_ms", {"exact", "paper"}, std::string("exact")) == "paper" ? MsPhaseMode::paper
-                                                                                           : MsPhaseMode::exact),
+                                                                                             : MsPhaseMode::exact),
       m_angular(p.choice("angular", {"table", "sampled"}, std::string("table")) == "sampled" ? MsAngularMode::sampled
-                                                                                           : MsAngularMode::table) {
+                                                                                             : MsAngularMode::table) {
     read_probe_families(p, m_probe_axes, m_probe_diagonals, m_probe_view, m_probe_light);
 }
 
@@ -49,7 +55,8 @@ std::string PiWkbIntegrator::parameter_summary() const {
        << " weights=" << (m_action_weights ? "action" : "uniform");
     if (m_alpha > 0.0) os << " alpha=" << m_alpha;
     os << " phase_ms=" << (m_phase_mode == MsPhaseMode::paper ? "paper" : "exact")
-       << " angular=" << (m_angular == MsAngularMode::sampled ? "sampled" : "table") << " path=" << (m_reading_b ? "B" : "A");
+       << " angular=" << (m_angular == MsAngularMode::sampled ? "sampled" : "table")
+       << " path=" << (m_reading_b ? "B" : "A");
     return os.str();
 }
 
@@ -85,7 +92,8 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
     if (!m_tables.empty())
         log.add("MS tables",
                 std::string("zonal convolution C(cos, l), ") +
-                    (m_phase_mode == MsPhaseMode::exact && m_angular == MsAngularMode::table ? "closed form" : "directions") +
+                    (m_phase_mode == MsPhaseMode::exact && m_angular == MsAngularMode::table ? "closed form"
+                                                                                             : "directions") +
                     ", " + std::to_string(m_tables.size()) + " medium(s)",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
@@ -111,7 +119,8 @@ const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const 
     if (m_probe_view && !m_probe_axes) dirs.push_back(e1);  // d_v is the first axis
     if (m_probe_light) dirs.push_back(to_light);
     if (m_probe_diagonals)
-        for (int c = 0; c < 8; ++c) dirs.push_back(glm::normalize((c & 1 ? e1 : -e1) + (c & 2 ? e2 : -e2) + (c & 4 ? e3 : -e3)));
+        for (int c = 0; c < 8; ++c)
+            dirs.push_back(glm::normalize((c & 1 ? e1 : -e1) + (c & 2 ? e2 : -e2) + (c & 4 ? e3 : -e3)));
     for (const Vec3& d : dirs) {
         m_accel->trace(Ray{x_in, d}, k_infinity, probe);
         double depth = 0.0;
@@ -159,9 +168,9 @@ struct PiWkbIntegrator::SegmentContext {
     const MsAngularTable& table;
     Coefficients unit;  // coefficients per unit density
     double sigma_s_max;
-    Vec3 x_in;          // just inside the entry point, so boundary queries see it as inside
+    Vec3 x_in;  // just inside the entry point, so boundary queries see it as inside
     const MppMarchParams& march;
-    double alpha;       // curvature constant of the action
+    double alpha;  // curvature constant of the action
     double sigma_a_mean;
     SampleStream& stream;
 
@@ -196,9 +205,12 @@ RGB exponential_mean(const RGB& T0, const RGB& T1) {
     RGB m;
     for (int c = 0; c < 3; ++c) {
         const double a = T0[c], b = T1[c];
-        if (a <= 0.0 || b <= 0.0) m[c] = 0.5 * (a + b);
-        else if (std::abs(a - b) <= 1e-9 * std::max(a, b)) m[c] = 0.5 * (a + b);
-        else m[c] = (a - b) / std::log(a / b);
+        if (a <= 0.0 || b <= 0.0)
+            m[c] = 0.5 * (a + b);
+        else if (std::abs(a - b) <= 1e-9 * std::max(a, b))
+            m[c] = 0.5 * (a + b);
+        else
+            m[c] = (a - b) / std::log(a / b);
     }
     return m;
 }
@@ -213,15 +225,15 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, i
     RGB T_last;  // T_L at last_end: consecutive steps share their end points
     r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, total, ctx.sigma_s_max, ctx.march,
                        [&](const MppStep& s) {
-        if (light < 0 || s.density <= 0.0) return true;
-        const RGB w = ctx.w(s.depth);
-        if (w.max() < m_epsilon && s.depth * ctx.sigma_s_max > 1.0) return false;  // absorbed
-        const RGB T0 = s.start == last_end ? T_last : light_transmittance(ctx, light, s.start);
-        T_last = light_transmittance(ctx, light, s.end);
-        last_end = s.end;
-        r.msc += source(ctx, light, s.x, s.depth, s.density * s.ds, w, exponential_mean(T0, T_last));
-        return true;
-    });
+                           if (light < 0 || s.density <= 0.0) return true;
+                           const RGB w = ctx.w(s.depth);
+                           if (w.max() < m_epsilon && s.depth * ctx.sigma_s_max > 1.0) return false;  // absorbed
+                           const RGB T0 = s.start == last_end ? T_last : light_transmittance(ctx, light, s.start);
+                           T_last = light_transmittance(ctx, light, s.end);
+                           last_end = s.end;
+                           r.msc += source(ctx, light, s.x, s.depth, s.density * s.ds, w, exponential_mean(T0, T_last));
+                           return true;
+                       });
     const double theta = angle_between(ctx.ray.dir, dir(ctx.x_in, 1.0));
     r.action = ctx.sigma_a_mean * std::min(r.exit.depth, total) + ctx.alpha * theta * theta / (ctx.sigma_s_max * total);
     return r;
@@ -239,7 +251,8 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, i
     const double cap = m_l_cap / ctx.sigma_s_max;
     RGB T_last = light >= 0 ? light_transmittance(ctx, light, ctx.x_in) : RGB(0.0);
     for (double depth = 0.0; depth < cap;) {
-        const double next = std::min(cap, depth + std::max(m_dl, m_dl_growth * ctx.sigma_s_max * depth) / ctx.sigma_s_max);
+        const double next =
+            std::min(cap, depth + std::max(m_dl, m_dl_growth * ctx.sigma_s_max * depth) / ctx.sigma_s_max);
         r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, next, ctx.sigma_s_max, to_the_end,
                            [](const MppStep&) { return true; });
         const double reached = std::min(r.exit.depth, next), mid = 0.5 * (depth + reached);
@@ -262,7 +275,9 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
                                  RGB& L_msc, RGB& L_env) const {
     const Vec3 d_v = ctx.ray.dir;
     const MppDirection fixed(d_v, to_light);
-    const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind) ? &m_scene->lights[light] : nullptr;
+    const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind)
+                             ? &m_scene->lights[light]
+                             : nullptr;
     const MppDirectionField dir = [&](const Vec3& x, double t) {
         return point ? MppDirection(d_v, point->arrival(x).to_light).at(t) : fixed.at(t);
     };

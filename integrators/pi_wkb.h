@@ -27,15 +27,14 @@
 // |-----------|--------|---------|------------------------------------------------------|
 // | n_w       | int    | 3       | quasi-MPPs per light (quantiles of the probe depths)  |
 // | probes    | string | axes,diagonals,view,light | straight probes for l_tot (comma-separated subset) |
-// | path      | string | A       | "A": fixed l_tot per path (docs/physics.md 1.4); "B": every sample is the end of its own path |
-// | dl        | number | 0.1     | MPP step in scattering optical depth ...              |
-// | dl_growth | number | 0.05    | ... or this fraction of the depth l reached, if larger |
-// | l_cap     | number | 1e4     | largest total scattering depth of a path              |
-// | epsilon   | number | 1e-12   | a path ends once its weight w is below this (and l > 1) |
-// | weights   | string | action  | W_i: "action" (exp(-A_i), summed to 1; measured best) or "uniform" (1/n_w) |
-// | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha theta^2/l_tot |
-// | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  |
-// | angular   | string | table   | C: "table" (closed form / dense quadrature) or "sampled" (the paper's direction set) |
+// | path      | string | A       | "A": fixed l_tot per path (docs/physics.md 1.4); "B": every sample is the end of its
+// own path | | dl        | number | 0.1     | MPP step in scattering optical depth ...              | | dl_growth |
+// number | 0.05    | ... or this fraction of the depth l reached, if larger | | l_cap     | number | 1e4     | largest
+// total scattering depth of a path              | | epsilon   | number | 1e-12   | a path ends once its weight w is
+// below this (and l > 1) | | weights   | string | action  | W_i: "action" (exp(-A_i), summed to 1; measured best) or
+// "uniform" (1/n_w) | | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha
+// theta^2/l_tot | | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  | |
+// angular   | string | table   | C: "table" (closed form / dense quadrature) or "sampled" (the paper's direction set) |
 // | and every parameter of `direct` except env_samples                                  |
 #pragma once
 #include <vector>
@@ -57,7 +56,7 @@ public:
 private:
     struct SegmentContext;
     struct PathResult {
-        RGB msc;      // sum over the path of b E T_L w C ds
+        RGB msc;  // sum over the path of b E T_L w C ds
         MppExit exit;
         double action = 0.0;
     };

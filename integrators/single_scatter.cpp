@@ -15,7 +15,8 @@ SingleScatterIntegrator::SingleScatterIntegrator(JsonReader& p, bool environment
 
 std::string SingleScatterIntegrator::parameter_summary() const {
     std::ostringstream os;
-    os << m_lights.summary() << " scatter_samples=" << m_scatter_samples << " step=" << m_step << " env_samples=" << m_env_samples;
+    os << m_lights.summary() << " scatter_samples=" << m_scatter_samples << " step=" << m_step
+       << " env_samples=" << m_env_samples;
     return os.str();
 }
 
@@ -35,7 +36,8 @@ RGB SingleScatterIntegrator::in_scattered(const Vec3& x, int region, const Ray& 
             // Incident propagation direction sampled from the phase function around w_out
             // (symmetric), so phase/pdf = 1; look back along it for the environment.
             const PhaseSample ps = medium.phase().sample(w_out, stream);
-            env += scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_lights.shadow_method(), stream);
+            env +=
+                scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_lights.shadow_method(), stream);
         }
         L += m_scene->environment->radiance * env / double(m_env_samples);
     }
@@ -94,8 +96,8 @@ RGB SingleScatterIntegrator::grid_segment(const Ray& ray, const MediumSegment& s
             if (rho <= 0.0) continue;
             const RGB T_view = exp_neg(sigma_t_unit * tau_density);
             if (T_view.max() < 1e-12) return false;  // nothing further can be seen
-            L += T_view * grid.sigma_per_density.sigma_s * (rho * dt) *
-                 in_scattered(ray.at(t), seg.region, ray, stream);
+            L +=
+                T_view * grid.sigma_per_density.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, stream);
         }
         return true;
     });
@@ -125,7 +127,8 @@ RGB SingleScatterIntegrator::radiance_along(const Ray& ray, const RayPath& path,
     RGB L, T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-        const RGB L_seg = medium.is_homogeneous() ? homogeneous_segment(ray, seg, stream) : grid_segment(ray, seg, stream);
+        const RGB L_seg =
+            medium.is_homogeneous() ? homogeneous_segment(ray, seg, stream) : grid_segment(ray, seg, stream);
         L += T_view * L_seg;
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) return L;

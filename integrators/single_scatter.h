@@ -16,12 +16,13 @@
 //
 // | parameter              | type   | default    | meaning                                          |
 // |------------------------|--------|------------|--------------------------------------------------|
-// | light_cache            | bool or "auto" | auto | transmittance to lights from the light cache; auto: for grid media only |
-// | light_cache_resolution | int    | 0 (auto)   | cache nodes along the region's longest axis      |
-// | transmittance          | string | ratio_tracking | shadow rays the cache does not serve (environment, or cache off): ratio_tracking (unbiased, cost ~ majorant optical depth) or quadrature (deterministic, cost ~ voxels crossed) |
-// | scatter_samples        | int    | 4          | distance samples per homogeneous segment         |
-// | step                   | number | 0 (auto)   | grid march step in scene units (auto: 1 voxel)   |
-// | env_samples            | int    | 1          | phase-sampled environment directions per point   |
+// | light_cache            | bool or "auto" | auto | transmittance to lights from the light cache; auto: for grid media
+// only | | light_cache_resolution | int    | 0 (auto)   | cache nodes along the region's longest axis      | |
+// transmittance          | string | ratio_tracking | shadow rays the cache does not serve (environment, or cache off):
+// ratio_tracking (unbiased, cost ~ majorant optical depth) or quadrature (deterministic, cost ~ voxels crossed) | |
+// scatter_samples        | int    | 4          | distance samples per homogeneous segment         | | step | number | 0
+// (auto)   | grid march step in scene units (auto: 1 voxel)   | | env_samples            | int    | 1          |
+// phase-sampled environment directions per point   |
 #pragma once
 #include "integrators/integrator.h"
 #include "integrators/light_transmittance.h"

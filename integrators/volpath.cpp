@@ -3,9 +3,9 @@
 
 #include <sstream>
 
-#include "integrators/light_transmittance.h"
 #include "core/sampling.h"
 #include "core/stats.h"
+#include "integrators/light_transmittance.h"
 
 namespace pivol {
 
@@ -22,7 +22,8 @@ struct VolPathIntegrator::Collision {
 };
 
 VolPathIntegrator::VolPathIntegrator(JsonReader& p)
-    : m_max_depth(p.integer("max_depth", -1, -1, k_vertex_cap)), m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap)) {}
+    : m_max_depth(p.integer("max_depth", -1, -1, k_vertex_cap)),
+      m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap)) {}
 
 std::string VolPathIntegrator::parameter_summary() const {
     std::ostringstream os;
@@ -106,9 +107,10 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
         // Light sampling half of the environment MIS: a uniform direction to look along.
         const Vec3 v = sample_uniform_sphere(stream.next2());
         const double p_phase = phase.eval(-v, w_out);
-        const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, v}, k_infinity, TransmittanceMethod::ratio_tracking,
-                                          stream);
-        L += m_scene->environment->radiance * T * (p_phase * balance(uniform_sphere_pdf(), p_phase) / uniform_sphere_pdf());
+        const RGB T =
+            scene_transmittance(*m_scene, *m_accel, Ray{x, v}, k_infinity, TransmittanceMethod::ratio_tracking, stream);
+        L += m_scene->environment->radiance * T *
+             (p_phase * balance(uniform_sphere_pdf(), p_phase) / uniform_sphere_pdf());
     }
     return L;
 }
@@ -151,7 +153,8 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
         } else {  // an opaque diffuse surface
             const Vec3 n = path.surface_normal, p = path.surface_point(ray);
             w.beta *= m_scene->shapes[path.surface_shape].material->reflectance;
-            L += throughput() * diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream);
+            L += throughput() *
+                 diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream);
             ray = Ray{p, Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()))};
             env_phase_pdf = 0.0;  // no environment light sampling at surfaces: weight 1 on escape
         }

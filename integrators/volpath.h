@@ -43,7 +43,8 @@ private:
     };
     // Samples the next real (scattering) collision along the ray, updating the weights for
     // every event on the way; false when the ray leaves all media without one.
-    bool sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream, Collision& out) const;
+    bool sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,
+                          Collision& out) const;
     RGB next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
 
     int m_max_depth;

@@ -8,7 +8,7 @@ packages=(
   libopenvdb-dev libboost-iostreams-dev libglm-dev
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox fonts-dejavu-core
+  gnuplot-nox fonts-dejavu-core clang-format
 )
 # Targets that need more (make fuzz) name their extra packages here.
 # shellcheck disable=SC2206

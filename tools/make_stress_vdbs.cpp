@@ -32,7 +32,8 @@ Fill ball(int n, float peak) {
         for (int x = -n / 2; x < n / 2; ++x)
             for (int y = -n / 2; y < n / 2; ++y)
                 for (int z = -n / 2; z < n / 2; ++z) {
-                    const double d = std::sqrt((x + 0.5) * (x + 0.5) + (y + 0.5) * (y + 0.5) + (z + 0.5) * (z + 0.5)) / r;
+                    const double d =
+                        std::sqrt((x + 0.5) * (x + 0.5) + (y + 0.5) * (y + 0.5) + (z + 0.5) * (z + 0.5)) / r;
                     if (d < 1.0) a.setValue(openvdb::Coord(x, y, z), float(peak * (1.0 - d * d)));
                 }
     };
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
     openvdb::initialize();
     const std::string dir = argv[1];
     write_grid(dir + "/empty.vdb", 0.1, [](openvdb::FloatGrid::Accessor&) {});
-    write_grid(dir + "/single_voxel.vdb", 0.5, [](openvdb::FloatGrid::Accessor& a) { a.setValue(openvdb::Coord(0), 1.0f); });
+    write_grid(dir + "/single_voxel.vdb", 0.5,
+               [](openvdb::FloatGrid::Accessor& a) { a.setValue(openvdb::Coord(0), 1.0f); });
     write_grid(dir + "/density_1e4.vdb", 1.0 / 8.0, ball(16, 1e4f));
     write_grid(dir + "/bad_voxels.vdb", 1.0 / 8.0, [](openvdb::FloatGrid::Accessor& a) {
         ball(16, 1.0f)(a);

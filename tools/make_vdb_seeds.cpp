@@ -4,8 +4,8 @@
 // blosc where OpenVDB has it), half-float storage, linear transforms (uniform scale, scale and
 // translation, non-uniform scale, rotation), file and grid metadata of every fixed-size type,
 // several grids in one file, an instanced grid, a vector grid beside the float one, tiles.
-#include <openvdb/openvdb.h>
 #include <openvdb/io/Compression.h>
+#include <openvdb/openvdb.h>
 
 #include <cstdio>
 #include <string>

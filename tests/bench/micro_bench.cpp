@@ -53,7 +53,8 @@ static void BM_CloudTransmittance(benchmark::State& state) {
     for (auto _ : state) {
         const Vec3 d = glm::normalize(Vec3(s.next() - 0.5, 1.0, s.next() - 0.5));
         const Ray r{Vec3(s.next() - 0.5, -1.5, s.next() - 0.5), d};
-        sum += segment_transmittance(m, r, 0.0, 4.0, ratio ? TransmittanceMethod::ratio_tracking : TransmittanceMethod::quadrature, s);
+        sum += segment_transmittance(m, r, 0.0, 4.0,
+                                     ratio ? TransmittanceMethod::ratio_tracking : TransmittanceMethod::quadrature, s);
     }
     benchmark::DoNotOptimize(sum);
     state.SetLabel(ratio ? "ratio tracking" : "quadrature");
@@ -85,8 +86,9 @@ static void BM_MppMarchThroughCloud(benchmark::State& state) {
     const MppDirection dir(Vec3(0, 0, -1), Vec3(1, 0, 0));
     int64_t steps = 0;
     for (auto _ : state)
-        steps += march_mpp(scene, accel, 0, Vec3(0.01, 0.02, 0.03), dir, 20.0 / 19.8, 19.8, params,
-                           [](const MppStep&) { return true; }).steps;
+        steps += march_mpp(scene, accel, 0, Vec3(0.01, 0.02, 0.03), dir, 20.0 / 19.8, 19.8, params, [](const MppStep&) {
+                     return true;
+                 }).steps;
     state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_MppMarchThroughCloud);
@@ -104,7 +106,8 @@ BENCHMARK(BM_MsAngularTableEval);
 // Building the numeric table (eq. 12, or the Gaussian): part of pi-wkb's preparation.
 static void BM_MsAngularTableBuild(benchmark::State& state) {
     const bool gaussian = state.range(0) == 1;
-    const PhaseFunction phase = gaussian ? PhaseFunction(GaussianPhase(0.11)) : PhaseFunction(HenyeyGreensteinPhase{0.85});
+    const PhaseFunction phase =
+        gaussian ? PhaseFunction(GaussianPhase(0.11)) : PhaseFunction(HenyeyGreensteinPhase{0.85});
     for (auto _ : state) benchmark::DoNotOptimize(MsAngularTable(phase, MsPhaseMode::paper, MsAngularMode::table));
     state.SetLabel(gaussian ? "Gaussian mu 0.11" : "HG 0.85, eq. 12");
 }

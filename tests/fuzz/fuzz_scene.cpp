@@ -5,6 +5,7 @@
 #include "tests/fuzz/untrusted_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    pivol::fuzz::process_untrusted(pivol::fuzz::InputKind::scene, std::string(reinterpret_cast<const char*>(data), size));
+    pivol::fuzz::process_untrusted(pivol::fuzz::InputKind::scene,
+                                   std::string(reinterpret_cast<const char*>(data), size));
     return 0;
 }

@@ -1,12 +1,13 @@
 // Temporary-then-rename writes: the whole text lands, nothing is left beside it, and a write
 // that cannot complete leaves the target as it was.
+#include "core/atomic_file.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "core/atomic_file.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;

@@ -50,10 +50,14 @@ struct Chi2Result {
 };
 
 // `sample` returns a unit direction; `pdf` its solid-angle density. Axis: the lobe's axis.
-inline Chi2Result chi2_direction_test(const std::function<Vec3(int)>& sample, const std::function<double(const Vec3&)>& pdf,
-                                      const Vec3& axis, int n_samples, int theta_bins = 40, int phi_bins = 8) {
+inline Chi2Result chi2_direction_test(const std::function<Vec3(int)>& sample,
+                                      const std::function<double(const Vec3&)>& pdf, const Vec3& axis, int n_samples,
+                                      int theta_bins = 40, int phi_bins = 8) {
     const Frame frame = Frame::from_normal(axis);
-    auto theta_edge = [&](int i) { const double f = double(i) / theta_bins; return k_pi * f * f; };
+    auto theta_edge = [&](int i) {
+        const double f = double(i) / theta_bins;
+        return k_pi * f * f;
+    };
     std::vector<double> observed(theta_bins * phi_bins, 0.0), expected(theta_bins * phi_bins, 0.0);
     for (int i = 0; i < n_samples; ++i) {
         const Vec3 local = frame.to_local(sample(i));
@@ -76,7 +80,8 @@ inline Chi2Result chi2_direction_test(const std::function<Vec3(int)>& sample, co
                     const double th = t0 + (t1 - t0) * a / (2 * sub), ph = p0 + (p1 - p0) * b / 4;
                     const double wa = (a == 0 || a == 2 * sub) ? 1 : (a % 2 ? 4 : 2);
                     const double wb = (b == 0 || b == 4) ? 1 : (b % 2 ? 4 : 2);
-                    const Vec3 d = frame.to_world({std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
+                    const Vec3 d =
+                        frame.to_world({std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
                     sum += wa * wb * pdf(d) * std::sin(th);
                 }
             expected[t * phi_bins + p] = sum * (t1 - t0) / (6 * sub) * (p1 - p0) / 12 * n_samples;
@@ -89,8 +94,10 @@ inline Chi2Result chi2_direction_test(const std::function<Vec3(int)>& sample, co
         acc_o += observed[i];
         acc_e += expected[i];
         if (acc_e >= 5.0 || i + 1 == observed.size()) {
-            if (acc_e > 0) chi2 += (acc_o - acc_e) * (acc_o - acc_e) / acc_e;
-            else if (acc_o > 0) chi2 = 1e300;  // samples where the pdf is zero
+            if (acc_e > 0)
+                chi2 += (acc_o - acc_e) * (acc_o - acc_e) / acc_e;
+            else if (acc_o > 0)
+                chi2 = 1e300;  // samples where the pdf is zero
             r.table += std::to_string(int(acc_o)) + "/" + std::to_string(acc_e) + " ";
             ++cells;
             acc_o = acc_e = 0;

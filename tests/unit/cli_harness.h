@@ -38,7 +38,9 @@ inline std::string shell_quoted(const std::string& text) {
 }
 
 // pivol with these arguments; stderr is a pipe, not a terminal.
-inline RunResult run_pivol(const std::string& args) { return run_shell(std::string(PIVOL_BINARY) + " " + args + " 2>&1"); }
+inline RunResult run_pivol(const std::string& args) {
+    return run_shell(std::string(PIVOL_BINARY) + " " + args + " 2>&1");
+}
 
 // pivol with these arguments (quiet), sent SIGINT after `seconds`.
 inline RunResult run_pivol_interrupted(const std::string& args, int seconds) {
@@ -49,10 +51,12 @@ inline RunResult run_pivol_interrupted(const std::string& args, int seconds) {
 // A homogeneous sphere, 12x8 pixels at 2 spp: renders in milliseconds.
 inline std::string tiny_scene(const std::string& output, const std::string& extra = "") {
     return R"({"version":1, "camera":{"eye":[0,0,40],"look_at":[0,0,0],"fov_y":35},
-      "film":{"width":12,"height":8,"spp":2,"output":")" + output + R"("},
+      "film":{"width":12,"height":8,"spp":2,"output":")" +
+           output + R"("},
       "media":[{"name":"m","type":"homogeneous","sigma_a":0.01,"sigma_s":1,"phase":"henyey_greenstein","g":0.9}],
       "shapes":[{"type":"sphere","radius":10,"interior":"m"}],
-      "lights":[{"type":"directional","to_light":[-1,1,1],"irradiance":3.14}])" + extra + "}";
+      "lights":[{"type":"directional","to_light":[-1,1,1],"irradiance":3.14}])" +
+           extra + "}";
 }
 
 inline std::string read_text(const std::string& path) {

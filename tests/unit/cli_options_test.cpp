@@ -20,7 +20,8 @@ namespace {
 void expect_bad_input(const std::string& args, const std::vector<std::string>& expected) {
     const RunResult r = run_pivol(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-    for (const std::string& e : expected) EXPECT_NE(r.output.find(e), std::string::npos) << args << ": " << e << "\n" << r.output;
+    for (const std::string& e : expected)
+        EXPECT_NE(r.output.find(e), std::string::npos) << args << ": " << e << "\n" << r.output;
 }
 
 // Each option's entry in a help text: its first line and the description lines below it.
@@ -28,8 +29,10 @@ std::vector<std::string> help_entries(const std::string& help) {
     std::vector<std::string> entries;
     std::istringstream in(help);
     for (std::string line; std::getline(in, line);) {
-        if (line.rfind("  -", 0) == 0) entries.push_back(line);
-        else if (!entries.empty() && line.rfind("    ", 0) == 0) entries.back() += " " + line;
+        if (line.rfind("  -", 0) == 0)
+            entries.push_back(line);
+        else if (!entries.empty() && line.rfind("    ", 0) == 0)
+            entries.back() += " " + line;
     }
     return entries;
 }
@@ -41,7 +44,8 @@ TEST(CliOptions, UnknownOptionsAndCommandsSuggestTheNearest) {
     write_text(scene, tiny_scene(temp_path("options.exr")));
     expect_bad_input("render " + scene + " --sp 4", {"unknown option \"--sp\"", "did you mean --spp?"});
     expect_bad_input("render " + scene + " --time=2", {"did you mean --time-budget?"});
-    expect_bad_input("render " + scene + " --frobnicate", {"\"--frobnicate\"", "the options are", "--time-budget", "-o/--output"});
+    expect_bad_input("render " + scene + " --frobnicate",
+                     {"\"--frobnicate\"", "the options are", "--time-budget", "-o/--output"});
     expect_bad_input("compare " + scene + " --budget 1", {"did you mean --budgets?"});
     expect_bad_input("rendr " + scene, {"unknown command \"rendr\"", "did you mean render?"});
 }

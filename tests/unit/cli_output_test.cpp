@@ -33,7 +33,8 @@ TEST(CliOutput, OutputMovesThePreviewBesideIt) {
     EXPECT_TRUE(fs::is_regular_file(dir + "/new/x.png"));
     EXPECT_FALSE(fs::exists(dir + "/out")) << "the scene's own preview path was used";
 
-    const RunResult elsewhere = run_shell(render + " -o " + dir + "/y.exr --png " + dir + "/previews/y_preview.png 2>&1");
+    const RunResult elsewhere =
+        run_shell(render + " -o " + dir + "/y.exr --png " + dir + "/previews/y_preview.png 2>&1");
     ASSERT_EQ(elsewhere.exit_code, 0) << elsewhere.output;
     EXPECT_TRUE(fs::is_regular_file(dir + "/previews/y_preview.png"));
     EXPECT_FALSE(fs::exists(dir + "/y.png"));
@@ -81,6 +82,7 @@ TEST(CliOutput, AFolderThatCannotBeCreatedFailsBeforeRendering) {
         const RunResult r = run_pivol("render " + scene + option + file + "/sub/x.png" + k_slow);
         EXPECT_EQ(r.exit_code, 2) << r.output;
         EXPECT_LT(r.seconds, 10.0) << "it rendered first";
-        EXPECT_NE(r.output.find(std::string(pointer) + ": cannot create the output folder"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(std::string(pointer) + ": cannot create the output folder"), std::string::npos)
+            << r.output;
     }
 }

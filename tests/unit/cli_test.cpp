@@ -27,7 +27,8 @@ TEST(Cli, VersionAndHelp) {
 }
 
 TEST(Cli, RendersATinySceneWithMetadata) {
-    const std::string exr = test::temp_path("tiny.exr"), png = test::temp_path("tiny.png"), scene = test::temp_path("tiny.json");
+    const std::string exr = test::temp_path("tiny.exr"), png = test::temp_path("tiny.png"),
+                      scene = test::temp_path("tiny.json");
     fs::remove(exr);
     fs::remove(png);
     test::write_text(scene, tiny_scene(exr));
@@ -120,13 +121,15 @@ TEST(Cli, InterruptWritesAPartialImageThatResumes) {
     EXPECT_EQ(other.exit_code, 2);
     EXPECT_NE(other.output.find("pivol:sceneHash"), std::string::npos) << other.output;
     // So is more samples than requested, and a file without render state.
-    EXPECT_EQ(run_pivol("render " + scene + " --spp 1 -D film/width=64 -D film/height=64 --resume " + partial).exit_code, 2);
+    EXPECT_EQ(
+        run_pivol("render " + scene + " --spp 1 -D film/width=64 -D film/height=64 --resume " + partial).exit_code, 2);
     EXPECT_EQ(run_pivol(render + " --resume " + scene).exit_code, 2);
 
     // Resumed and interrupted again: it went on from where it stopped.
     EXPECT_EQ(run_pivol_interrupted(render + " --resume " + partial, 3).exit_code, 130);
     const ImageRGB second = read_exr(partial);
-    EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")), std::get<int>(first.metadata.at("samplesPerPixel")));
+    EXPECT_GE(std::get<int>(second.metadata.at("samplesPerPixel")),
+              std::get<int>(first.metadata.at("samplesPerPixel")));
     EXPECT_GT(std::get<float>(second.metadata.at("renderTimeSeconds")),
               std::get<float>(first.metadata.at("renderTimeSeconds")) + 1.0f);
 }
@@ -151,7 +154,8 @@ TEST(Cli, ResumeCountsItsOwnSamplesAndRemovesThePartial) {
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 32; ++x) taken_before += stored.film.taken(x, y);
 
-    const RunResult r = run_pivol("render " + scene + size + " --spp " + std::to_string(target) + " --resume " + partial);
+    const RunResult r =
+        run_pivol("render " + scene + size + " --spp " + std::to_string(target) + " --resume " + partial);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const uint64_t this_run = uint64_t(target) * 32 * 32 - taken_before;
     std::smatch taken;

@@ -1,9 +1,10 @@
 // The comparison strip's layout: no text overlaps another text or an image, at tiny image sizes
 // (where labels are far wider than the images) as at ordinary ones, and the written PNG has
 // the layout's size.
+#include "core/comparison_strip.h"
+
 #include <gtest/gtest.h>
 
-#include "core/comparison_strip.h"
 #include "core/image_io.h"
 #include "tests/unit/test_scenes.h"
 
@@ -22,14 +23,16 @@ void expect_nothing_overlaps(const StripLayout& l, const std::string& size) {
         const StripBox& b = parts[i].second;
         EXPECT_TRUE(b.x0 >= 0 && b.y0 >= 0 && b.x1 <= l.width && b.y1 <= l.height) << size << ": " << parts[i].first;
         for (size_t j = i + 1; j < parts.size(); ++j)
-            EXPECT_FALSE(b.overlaps(parts[j].second)) << size << ": " << parts[i].first << " overlaps " << parts[j].first;
+            EXPECT_FALSE(b.overlaps(parts[j].second))
+                << size << ": " << parts[i].first << " overlaps " << parts[j].first;
     }
 }
 
 }  // namespace
 
 TEST(ComparisonStrip, NoLabelOverlapsAtAnySize) {
-    for (const auto& [w, h] : {std::pair{1, 1}, std::pair{4, 3}, std::pair{12, 8}, std::pair{64, 48}, std::pair{512, 384}}) {
+    for (const auto& [w, h] :
+         {std::pair{1, 1}, std::pair{4, 3}, std::pair{12, 8}, std::pair{64, 48}, std::pair{512, 384}}) {
         const StripLayout l = layout_comparison_strip(w, h, k_labels, StripSettings{});
         EXPECT_EQ(l.images.size(), 2 * k_labels.size() + 1);
         EXPECT_EQ(l.texts.size(), k_labels.size() + 3);

@@ -20,11 +20,20 @@ std::string slab_scene(double light_theta_deg, bool from_below, const std::strin
     const double th = light_theta_deg * k_pi / 180.0;
     Json j = {
         {"version", 1},
-        {"camera", {{"type", "orthographic"}, {"eye", {0, 0, from_below ? -5 : 5}}, {"look_at", {0, 0, from_below ? -6 : 0}},
-                    {"up", {0, 1, 0}}, {"view_height", 0.5}}},
+        {"camera",
+         {{"type", "orthographic"},
+          {"eye", {0, 0, from_below ? -5 : 5}},
+          {"look_at", {0, 0, from_below ? -6 : 0}},
+          {"up", {0, 1, 0}},
+          {"view_height", 0.5}}},
         {"film", {{"width", 8}, {"height", 8}, {"spp", 64}, {"output", "unused.exr"}}},
-        {"media", {{{"name", "slab"}, {"type", "homogeneous"}, {"albedo", 0.6}, {"sigma_t", 1.0},
-                    {"phase", "henyey_greenstein"}, {"g", 0.3}}}},
+        {"media",
+         {{{"name", "slab"},
+           {"type", "homogeneous"},
+           {"albedo", 0.6},
+           {"sigma_t", 1.0},
+           {"phase", "henyey_greenstein"},
+           {"g", 0.3}}}},
         {"shapes", {{{"type", "box"}, {"min", {-200, -200, -1}}, {"max", {200, 200, 0}}, {"interior", "slab"}}}},
         {"lights", {{{"type", "directional"}, {"to_light", {std::sin(th), 0.0, std::cos(th)}}, {"irradiance", 3.0}}}},
         {"integrator", Json::parse(integrator)},
@@ -33,7 +42,9 @@ std::string slab_scene(double light_theta_deg, bool from_below, const std::strin
     return j.dump();
 }
 
-double hg(double g, double cos_theta) { return (1 - g * g) / (4 * k_pi * std::pow(1 + g * g - 2 * g * cos_theta, 1.5)); }
+double hg(double g, double cos_theta) {
+    return (1 - g * g) / (4 * k_pi * std::pow(1 + g * g - 2 * g * cos_theta, 1.5));
+}
 
 double film_mean(const Film& f, int channel) {
     double sum = 0.0;
@@ -48,7 +59,7 @@ TEST(Direct, SlabReflectionMatchesClosedForm) {
     const double E = 3.0, a = 0.6, tau = 1.0, g = 0.3, mu = 1.0;
     for (double theta : {0.0, 60.0})
         for (const char* integ : {R"({"type":"direct","light_cache":"on","scatter_samples":32})",
-                                 R"({"type":"direct","light_cache":"off","scatter_samples":32})"}) {
+                                  R"({"type":"direct","light_cache":"off","scatter_samples":32})"}) {
             const double mu0 = std::cos(theta * k_pi / 180.0);
             // Light arrives along -to_light, leaves towards +z: cos(Theta) = -mu0.
             const double expected = E * a * hg(g, -mu0) * mu0 / (mu0 + mu) * (1 - std::exp(-tau * (1 / mu0 + 1 / mu)));
@@ -62,7 +73,8 @@ TEST(Direct, SlabTransmissionMatchesClosedForm) {
     // plus nothing unscattered (a directional light is not seen directly).
     const double E = 3.0, a = 0.6, tau = 1.0, g = 0.3;
     const double expected = E * a * hg(g, 1.0) * tau * std::exp(-tau);
-    const Film f = render_film(prepare_scene(slab_scene(0.0, true, R"({"type":"direct","light_cache":"on","scatter_samples":32})")));
+    const Film f = render_film(
+        prepare_scene(slab_scene(0.0, true, R"({"type":"direct","light_cache":"on","scatter_samples":32})")));
     EXPECT_NEAR(film_mean(f, 0) / expected, 1.0, 1e-3);
 }
 
@@ -85,8 +97,14 @@ TEST(Direct, GridSlabAgreesWithHomogeneousSlab) {
         {"version", 1},
         {"camera", {{"eye", {0, 0, 4.5}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
         {"film", {{"width", 8}, {"height", 8}, {"spp", 64}, {"output", "unused.exr"}}},
-        {"media", {{{"name", "c"}, {"type", "noise"}, {"resolution", 24}, {"sigma_a", 0.2}, {"sigma_s", 9.8},
-                    {"phase", "henyey_greenstein"}, {"g", 0.5}}}},
+        {"media",
+         {{{"name", "c"},
+           {"type", "noise"},
+           {"resolution", 24},
+           {"sigma_a", 0.2},
+           {"sigma_s", 9.8},
+           {"phase", "henyey_greenstein"},
+           {"g", 0.5}}}},
         {"lights", {{{"type", "directional"}, {"to_light", {0.3, 1, 0.2}}, {"irradiance", 3.14}}}},
         {"integrator", {{"type", "direct"}, {"light_cache", "off"}}},
     };

@@ -42,14 +42,15 @@ std::string damaged_bytes(const Json& c) {
 
 std::string scene_with(const std::string& output, const std::string& member) {
     return R"({"version":1, "camera":{"eye":[0,0,40],"look_at":[0,0,0],"fov_y":35},
-      "film":{"width":12,"height":8,"spp":1,"output":")" + output + R"("},)" + member + R"(,
+      "film":{"width":12,"height":8,"spp":1,"output":")" +
+           output + R"("},)" + member + R"(,
       "lights":[{"type":"directional","to_light":[-1,1,1],"irradiance":3.14}]})";
 }
 
 struct Invocation {
-    std::string args;         // what follows `pivol render`
-    std::string named_file;   // the file (or folder) the message must name
-    std::string image;        // the image that must not appear
+    std::string args;        // what follows `pivol render`
+    std::string named_file;  // the file (or folder) the message must name
+    std::string image;       // the image that must not appear
 };
 
 // Writes the case's files into `dir` and says how to run it.
@@ -62,14 +63,19 @@ Invocation prepare(const Json& c, const fs::path& dir) {
     };
     if (kind == "vdb") {
         write("damaged.vdb", damaged_bytes(c));
-        write("scene.json", scene_with(exr, R"("media":[{"name":"c","type":"vdb","file":"damaged.vdb","grid":"density","sigma_a":0.1,"sigma_s":1}])"));
+        write(
+            "scene.json",
+            scene_with(
+                exr,
+                R"("media":[{"name":"c","type":"vdb","file":"damaged.vdb","grid":"density","sigma_a":0.1,"sigma_s":1}])"));
         return {scene + extra, "damaged.vdb", exr};
     }
     if (kind == "obj" || kind == "ply") {
         const std::string mesh = "damaged." + kind;
         write(mesh, damaged_bytes(c));
         write("scene.json", scene_with(exr, R"("media":[{"name":"m","type":"homogeneous","sigma_a":0.1,"sigma_s":1}],
-            "shapes":[{"type":"mesh","file":")" + mesh + R"(","interior":"m"}])"));
+            "shapes":[{"type":"mesh","file":")" +
+                                                mesh + R"(","interior":"m"}])"));
         return {scene + extra, mesh, exr};
     }
     if (kind == "scene") {
@@ -80,8 +86,10 @@ Invocation prepare(const Json& c, const fs::path& dir) {
     write("scene.json", test::tiny_scene(exr));
     if (kind == "resume") {
         const std::string partial = (dir / "damaged.partial.exr").string();
-        if (c.value("exr_without_state", false)) EXPECT_EQ(test::run_pivol("render " + scene + " -q -o " + partial).exit_code, 0);
-        else write("damaged.partial.exr", damaged_bytes(c));
+        if (c.value("exr_without_state", false))
+            EXPECT_EQ(test::run_pivol("render " + scene + " -q -o " + partial).exit_code, 0);
+        else
+            write("damaged.partial.exr", damaged_bytes(c));
         return {scene + " --resume " + partial + extra, "damaged.partial.exr", exr};
     }
     std::string output = c["output"];  // kind "output"
@@ -108,7 +116,9 @@ TEST(HostileInputs, EachEndsWithItsExitCodeAndAMessageNamingTheFileAndTheDamage)
         EXPECT_EQ(r.exit_code, c.value("exit", 2));
         EXPECT_NE(r.output.find(c["expect"].get<std::string>()), std::string::npos);
         EXPECT_NE(r.output.find(run.named_file), std::string::npos);
-        if (!run.image.empty()) EXPECT_FALSE(fs::exists(run.image));
+        if (!run.image.empty()) {
+            EXPECT_FALSE(fs::exists(run.image));
+        }
     }
 }
 
@@ -120,7 +130,8 @@ std::string markdown_cell(std::string text) {
 }
 
 std::string generated_table() {
-    std::string table = k_table_begin + "\n\n| input | damage | pivol's answer (exit code: part of the message) |\n|---|---|---|\n";
+    std::string table =
+        k_table_begin + "\n\n| input | damage | pivol's answer (exit code: part of the message) |\n|---|---|---|\n";
     for (const Json& c : load_cases())
         table += "| " + c["input"].get<std::string>() + " | " + markdown_cell(c["damage"]) + " | " +
                  std::to_string(c.value("exit", 2)) + ": \"" + markdown_cell(c["expect"]) + "\" |\n";

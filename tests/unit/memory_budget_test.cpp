@@ -1,12 +1,13 @@
 // The memory budget: sizes on the command line, refusal under a cap, and that every estimate
 // made before an allocation equals the memory the build log then reports for it.
+#include "core/memory_budget.h"
+
 #include <gtest/gtest.h>
 
 #include "core/density_grid.h"
 #include "core/error.h"
 #include "core/grid_sources.h"
 #include "core/light_cache.h"
-#include "core/memory_budget.h"
 
 using namespace pivol;
 
@@ -18,7 +19,8 @@ TEST(MemoryBudget, ParsesSizesWithBinaryUnits) {
     EXPECT_EQ(parse_byte_size("8gb"), 8ull << 30);
     EXPECT_EQ(parse_byte_size("1.5T"), 3ull << 39);
     EXPECT_EQ(parse_byte_size("64k"), 64ull << 10);
-    for (const char* bad : {"", "abc", "-1", "0", "8X", "8GG", "1e30T", "nan"}) EXPECT_FALSE(parse_byte_size(bad)) << bad;
+    for (const char* bad : {"", "abc", "-1", "0", "8X", "8GG", "1e30T", "nan"})
+        EXPECT_FALSE(parse_byte_size(bad)) << bad;
 }
 
 TEST(MemoryBudget, RefusesWhatExceedsTheCapWithTheFigures) {

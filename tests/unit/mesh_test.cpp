@@ -34,8 +34,10 @@ TEST(Mesh, OpenNonManifoldAndMisorientedAreReported) {
         prepare_medium_boundary(open, "s.json", "/shapes/0/file", "mesh \"open.obj\"");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("s.json: /shapes/0/file: mesh \"open.obj\" bounds a medium but is not closed: 3 open edges, e.g. ("),
-                  std::string::npos)
+        EXPECT_NE(
+            std::string(e.what()).find(
+                "s.json: /shapes/0/file: mesh \"open.obj\" bounds a medium but is not closed: 3 open edges, e.g. ("),
+            std::string::npos)
             << e.what();
     }
 }
@@ -60,15 +62,21 @@ TEST(Mesh, WeldingJoinsSplitVerticesAndDropsDegenerates) {
 TEST(Mesh, ObjAndPlyReadersAgree) {
     const TriangleMesh box = make_box_mesh(Vec3(0), Vec3(1));
     std::string obj, ply_ascii;
-    for (const Vec3& p : box.positions) obj += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
-    for (const auto& t : box.triangles) obj += "f " + std::to_string(t.x + 1) + " " + std::to_string(t.y + 1) + " " + std::to_string(t.z + 1) + "\n";
-    ply_ascii = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
-                "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
-    for (const Vec3& p : box.positions) ply_ascii += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
-    for (const auto& t : box.triangles) ply_ascii += "3 " + std::to_string(t.x) + " " + std::to_string(t.y) + " " + std::to_string(t.z) + "\n";
+    for (const Vec3& p : box.positions)
+        obj += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+    for (const auto& t : box.triangles)
+        obj += "f " + std::to_string(t.x + 1) + " " + std::to_string(t.y + 1) + " " + std::to_string(t.z + 1) + "\n";
+    ply_ascii =
+        "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const Vec3& p : box.positions)
+        ply_ascii += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+    for (const auto& t : box.triangles)
+        ply_ascii += "3 " + std::to_string(t.x) + " " + std::to_string(t.y) + " " + std::to_string(t.z) + "\n";
     // Binary little-endian with double coordinates and a uint index list.
-    std::string ply_bin = "ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
-                          "property double z\nelement face 12\nproperty list uchar uint vertex_indices\nend_header\n";
+    std::string ply_bin =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+        "property double z\nelement face 12\nproperty list uchar uint vertex_indices\nend_header\n";
     for (const Vec3& p : box.positions) ply_bin.append(reinterpret_cast<const char*>(&p), 3 * sizeof(double));
     for (const auto& t : box.triangles) {
         ply_bin.push_back(3);
@@ -99,10 +107,14 @@ TEST(Mesh, CorruptFilesGiveClearErrors) {
     write_text(temp_path("empty.obj"), "");
     write_text(temp_path("mesh.stl"), "solid");
     const std::vector<std::pair<std::string, std::string>> cases = {
-        {"truncated.ply", "ends early"},       {"garbage.ply", "not a PLY file"},
-        {"overclaiming.ply", "announces more data than the file holds"}, {"no_xyz.ply", "lacks x, y or z"},
-        {"bad_index.obj", "vertex"},           {"empty.obj", "no triangles"},
-        {"mesh.stl", "unknown mesh format"},   {"missing.obj", "does not exist"},
+        {"truncated.ply", "ends early"},
+        {"garbage.ply", "not a PLY file"},
+        {"overclaiming.ply", "announces more data than the file holds"},
+        {"no_xyz.ply", "lacks x, y or z"},
+        {"bad_index.obj", "vertex"},
+        {"empty.obj", "no triangles"},
+        {"mesh.stl", "unknown mesh format"},
+        {"missing.obj", "does not exist"},
     };
     for (const auto& [file, expected] : cases) {
         try {
@@ -126,7 +138,8 @@ Scene scene_with(std::vector<std::pair<Shape, int>> shapes, int media) {
 }  // namespace
 
 TEST(Accel, IntervalsThroughSphereBoxAndNesting) {
-    const Scene s = scene_with({{sphere_shape(Vec3(0), 1.0), 0}, {sphere_shape(Vec3(0), 0.5), 1},
+    const Scene s = scene_with({{sphere_shape(Vec3(0), 1.0), 0},
+                                {sphere_shape(Vec3(0), 0.5), 1},
                                 {mesh_shape(make_box_mesh(Vec3(-1, -1, -20), Vec3(1, 1, -18))), 0}},
                                2);
     const SceneAccel accel(s);
@@ -172,8 +185,10 @@ TEST(Accel, NoLeaksThroughEdgesAndVertices) {
                 const Vec3 a = mesh.positions[tri.x];
                 const Vec3 n = glm::normalize(glm::cross(mesh.positions[tri.y] - a, mesh.positions[tri.z] - a));
                 const double dn = glm::dot(ray.dir, n), t = glm::dot(a - ray.origin, n) / dn;
-                if (dn < 0) t_in = std::max(t_in, t);
-                else t_out = std::min(t_out, t);
+                if (dn < 0)
+                    t_in = std::max(t_in, t);
+                else
+                    t_out = std::min(t_out, t);
             }
             accel.trace(ray, k_infinity, path);
             ASSERT_EQ(path.segments.size(), 1u) << "ray at " << target.x << " " << target.y << " " << target.z;

@@ -1,8 +1,8 @@
 // The multiply-scattered phase function against docs/physics.md 1.5: normalisation for l from 1e-6
 // to 1e5 in both modes, and the tabulated mean cosines of eq. 12 and of the exact mixture.
-#include <gtest/gtest.h>
-
 #include "core/ms_phase.h"
+
+#include <gtest/gtest.h>
 
 using namespace pivol;
 
@@ -34,13 +34,14 @@ TEST(MsPhase, StableHelpers) {
 
 TEST(MsPhase, NormalisedInBothModes) {
     for (const PhaseFunction& single :
-         {PhaseFunction(HenyeyGreensteinPhase{0.9}), PhaseFunction(HenyeyGreensteinPhase{0.85}), PhaseFunction(GaussianPhase(0.11)),
-          PhaseFunction(IsotropicPhase{})})
+         {PhaseFunction(HenyeyGreensteinPhase{0.9}), PhaseFunction(HenyeyGreensteinPhase{0.85}),
+          PhaseFunction(GaussianPhase(0.11)), PhaseFunction(IsotropicPhase{})})
         for (MsPhaseMode mode : {MsPhaseMode::paper, MsPhaseMode::exact}) {
             const MultipleScatteringPhase ms(single, mode);
             for (double ell : {1e-6, 1e-3, 0.1, 1.0, 10.0, 100.0, 1e3, 1e5}) {
                 const double integral = sphere_integral([&](double c) { return ms.eval(c, ell); });
-                EXPECT_NEAR(integral, 1.0, 1e-4) << "g=" << single.mean_cosine() << " l=" << ell << " mode " << int(mode);
+                EXPECT_NEAR(integral, 1.0, 1e-4)
+                    << "g=" << single.mean_cosine() << " l=" << ell << " mode " << int(mode);
                 EXPECT_TRUE(std::isfinite(ms.eval(1.0, ell)));
             }
         }
@@ -48,7 +49,9 @@ TEST(MsPhase, NormalisedInBothModes) {
 
 TEST(MsPhase, MeanCosinesMatchTheTable) {
     // docs/physics.md 1.5: mean cosine of eq. 12 and of the exact mixture, HG g = 0.9 and 0.85.
-    const struct { double ell, paper_09, exact_09, paper_085, exact_085; } rows[] = {
+    const struct {
+        double ell, paper_09, exact_09, paper_085, exact_085;
+    } rows[] = {
         {0.001, 0.89999, 0.89995, 0.84998, 0.84994}, {0.1, 0.89882, 0.89544, 0.84831, 0.84355},
         {1, 0.88587, 0.84946, 0.82977, 0.77964},     {2, 0.86926, 0.79036, 0.80619, 0.70025},
         {5, 0.82181, 0.60386, 0.74034, 0.46879},     {10, 0.76365, 0.36785, 0.66275, 0.22309},

@@ -82,9 +82,8 @@ TEST(OutputFailure, FolderTurningReadOnlyMidRenderExitsOneAndKeepsTheEarlierImag
     // A progressive render of 8 s whose snapshot after 1 s shows that it has started; then the
     // folder becomes read-only, before the final image is written.
     test::RunResult r;
-    std::thread render([&] {
-        r = test::run_pivol("render " + scene + " --width 32 --height 24 --snapshots 1,8 -t 1 -q");
-    });
+    std::thread render(
+        [&] { r = test::run_pivol("render " + scene + " --width 32 --height 24 --snapshots 1,8 -t 1 -q"); });
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (!fs::exists(folder.path("image_1s.exr")) && std::chrono::steady_clock::now() < give_up)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -121,7 +120,8 @@ TEST(OutputFailure, ConcurrentRendersToOneOutputLeaveExactlyOneCompleteImage) {
     }
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".exr" || e.path().filename().string().starts_with(".")) names.push_back(e.path().filename().string());
+        if (e.path().extension() == ".exr" || e.path().filename().string().starts_with("."))
+            names.push_back(e.path().filename().string());
     EXPECT_EQ(names, std::vector<std::string>{"image.exr"});
     // Complete: it reads back whole, with every pixel of one of the renders.
     const ImageRGB image = read_exr(exr);

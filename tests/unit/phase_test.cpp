@@ -1,8 +1,9 @@
 // Phase functions: normalisation, mean cosine, orientation, sampled value = pdf, and a
 // chi-square test of every sampler against its pdf.
+#include "core/phase.h"
+
 #include <gtest/gtest.h>
 
-#include "core/phase.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "tests/unit/chi2.h"
@@ -114,9 +115,9 @@ TEST(Phase, ChiSquareDetectsAWrongSampler) {
 
 TEST(Sampling, CosineHemisphereChiSquare) {
     SampleStream s(8);
-    const auto r = test::chi2_direction_test([&](int) { return sample_cosine_hemisphere(s.next2()); },
-                                             [](const Vec3& d) { return std::max(0.0, d.z) * k_inv_pi; }, Vec3(0, 0, 1),
-                                             200000);
+    const auto r =
+        test::chi2_direction_test([&](int) { return sample_cosine_hemisphere(s.next2()); },
+                                  [](const Vec3& d) { return std::max(0.0, d.z) * k_inv_pi; }, Vec3(0, 0, 1), 200000);
     EXPECT_GT(r.p_value, 1e-3) << r.table;
 }
 
@@ -131,9 +132,9 @@ TEST(Sampling, VonMisesFisherChiSquareAndMeanCosine) {
     SampleStream s(10);
     for (double kappa : {1e-9, 0.5, 82.6, 1e4}) {
         const Vec3 axis = glm::normalize(Vec3(0.3, -0.2, 1.0));
-        const auto r = test::chi2_direction_test([&](int) { return sample_von_mises_fisher(axis, kappa, s.next2()); },
-                                                 [&](const Vec3& d) { return von_mises_fisher_pdf(glm::dot(d, axis), kappa); },
-                                                 axis, 200000);
+        const auto r = test::chi2_direction_test(
+            [&](int) { return sample_von_mises_fisher(axis, kappa, s.next2()); },
+            [&](const Vec3& d) { return von_mises_fisher_pdf(glm::dot(d, axis), kappa); }, axis, 200000);
         EXPECT_GT(r.p_value, 1e-3) << "kappa " << kappa << "\n" << r.table;
     }
     for (double m : {1e-4, 0.3, 0.988, 0.9999}) {
@@ -148,7 +149,9 @@ TEST(Sampling, TruncatedExponentialMatchesItsCdf) {
     for (double tau : {1e-8, 0.3, 5.0, 1e4}) {
         const double sigma = tau, length = 1.0;
         const double t_max = std::min(length, 20.0 / sigma);
-        auto cdf = [&](double t) { return tau < 1e-6 ? t / length : std::expm1(-sigma * t) / std::expm1(-sigma * length); };
+        auto cdf = [&](double t) {
+            return tau < 1e-6 ? t / length : std::expm1(-sigma * t) / std::expm1(-sigma * length);
+        };
         const int bins = 50, n = 100000;
         std::vector<double> obs(bins, 0.0);
         SampleStream s(uint64_t(tau * 1e3) + 1);

@@ -68,8 +68,10 @@ TEST(Mpp, HomogeneousPathIsAnArcOfRadiusSOverTheta) {
 
 TEST(Mpp, StraightThroughEmptySpace) {
     // A noise cloud whose density is zero near its box faces: there the path must not turn.
-    Scene s = parse_scene(R"({"version":1,"camera":{"eye":[0,0,5],"look_at":[0,0,0]},"film":{"width":2,"height":2,"output":"u.exr"},
-      "media":[{"name":"c","type":"noise","resolution":16,"sigma_a":0,"sigma_s":10}]})", "t.json");
+    Scene s = parse_scene(
+        R"({"version":1,"camera":{"eye":[0,0,5],"look_at":[0,0,0]},"film":{"width":2,"height":2,"output":"u.exr"},
+      "media":[{"name":"c","type":"noise","resolution":16,"sigma_a":0,"sigma_s":10}]})",
+        "t.json");
     const SceneAccel accel(s);
     const MppDirection dir(Vec3(0, 0, -1), Vec3(1, 0, 0));
     std::vector<MppStep> steps;
@@ -91,11 +93,17 @@ Json pi_scene(double albedo, double sigma_t, double radius) {
     return {{"version", 1},
             {"camera", {{"eye", {0, 0, 3 * radius}}, {"look_at", {0, 0, 0}}, {"fov_y", 40}}},
             {"film", {{"width", 6}, {"height", 6}, {"spp", 2}, {"output", "u.exr"}}},
-            {"media", {{{"name", "m"}, {"type", "homogeneous"}, {"albedo", albedo}, {"sigma_t", sigma_t},
-                        {"phase", "henyey_greenstein"}, {"g", 0.9}}}},
+            {"media",
+             {{{"name", "m"},
+               {"type", "homogeneous"},
+               {"albedo", albedo},
+               {"sigma_t", sigma_t},
+               {"phase", "henyey_greenstein"},
+               {"g", 0.9}}}},
             {"shapes", {{{"type", "sphere"}, {"radius", radius}, {"interior", "m"}}}},
-            {"lights", {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 3.14}},
-                        {{"type", "environment"}, {"radiance", 0.3}}}},
+            {"lights",
+             {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 3.14}},
+              {{"type", "environment"}, {"radiance", 0.3}}}},
             {"integrator", {{"type", "pi-wkb"}}}};
 }
 }  // namespace
@@ -139,7 +147,8 @@ TEST(PiWkb, SampledDirectionsAgreeWithTheTable) {
                 const double scale = table.eval(1.0, ell);
                 for (double c : {-0.9, 0.0, 0.5, 0.9, 0.99, 1.0})
                     EXPECT_NEAR(sampled.eval(c, ell), table.eval(c, ell), 0.03 * scale)
-                        << "g " << g << (mode == MsPhaseMode::paper ? " paper" : " exact") << " l " << ell << " cos " << c;
+                        << "g " << g << (mode == MsPhaseMode::paper ? " paper" : " exact") << " l " << ell << " cos "
+                        << c;
             }
         }
 }
@@ -177,7 +186,8 @@ TEST(PiWkb, RotatingSceneLightAndCameraTogetherLeavesTheImage) {
 namespace {
 
 // A wide slab of depth D (z from -D to 0) and one camera ray straight down through its middle.
-Json slab_scene(double D, double sigma_a, double sigma_s, const Json& phase, const Json& lights, const Json& integrator) {
+Json slab_scene(double D, double sigma_a, double sigma_s, const Json& phase, const Json& lights,
+                const Json& integrator) {
     Json medium = {{"name", "m"}, {"type", "homogeneous"}, {"sigma_a", sigma_a}, {"sigma_s", sigma_s}};
     medium.update(phase);
     return {{"version", 1},
@@ -205,7 +215,8 @@ const Json k_iso = {{"phase", "isotropic"}};
 // any n_w (W_i = 1/n_w) and any phase function (P_MS is normalised).
 TEST(PiWkb, ForwardOnlySlabUnderASkyIsExactAndInvariantUnderNw) {
     const double D = 1.5, a = 0.3, b = 1.7, L0 = 0.8;
-    for (const Json& phase : {k_iso, Json{{"phase", "henyey_greenstein"}, {"g", 0.999}}, Json{{"phase", "gaussian"}, {"mu", 0.11}}})
+    for (const Json& phase :
+         {k_iso, Json{{"phase", "henyey_greenstein"}, {"g", 0.999}}, Json{{"phase", "gaussian"}, {"mu", 0.11}}})
         for (int n_w : {1, 3, 7}) {
             const Json lights = {{{"type", "environment"}, {"radiance", L0}}};
             const RGB L = radiance_down(slab_scene(D, a, b, phase, lights, {{"type", "pi-wkb"}, {"n_w", n_w}}));
@@ -257,7 +268,8 @@ TEST(PiWkb, PerpendicularLightGivesNoMultipleScatteringAsGTendsToOne) {
 TEST(PiWkb, ActionWeightsSumToOne) {
     const double D = 1.5, a = 0.3, b = 1.7, L0 = 0.8;
     const Json lights = {{{"type", "environment"}, {"radiance", L0}}};
-    const RGB L = radiance_down(slab_scene(D, a, b, k_iso, lights, {{"type", "pi-wkb"}, {"n_w", 5}, {"weights", "action"}}));
+    const RGB L =
+        radiance_down(slab_scene(D, a, b, k_iso, lights, {{"type", "pi-wkb"}, {"n_w", 5}, {"weights", "action"}}));
     EXPECT_NEAR(L.g, L0 * std::exp(-a * D), 1e-6 * L0);
 }
 
@@ -275,7 +287,8 @@ TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
     params.max_step = 0.5;
     params.stop_at_total = true;
     for (double total_depth : {0.3, 1.0, 4.0}) {
-        const MppExit end = march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, [](const MppStep&) { return true; });
+        const MppExit end =
+            march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, [](const MppStep&) { return true; });
         ASSERT_TRUE(end.reached_total);
         EXPECT_NEAR(end.depth, total_depth, 1e-6 * total_depth);
         const double theta = dir.angle(), chord = 2.0 * total_depth * std::sin(theta / 2.0) / theta;
@@ -393,7 +406,8 @@ TEST(PiWkb, ThinLitSkinIsIntegratedIndependentlyOfTheStepSize) {
 // direction set agrees with the dense quadrature for the Gaussian too.
 TEST(PiWkb, AngularTableIntegratesToOneForEveryPhaseFunctionAndMode) {
     const PhaseFunction gaussian(GaussianPhase(0.11)), hg(HenyeyGreensteinPhase{0.9});
-    const MsAngularTable tables[] = {{hg, MsPhaseMode::exact}, {hg, MsPhaseMode::paper}, {gaussian, MsPhaseMode::exact}};
+    const MsAngularTable tables[] = {
+        {hg, MsPhaseMode::exact}, {hg, MsPhaseMode::paper}, {gaussian, MsPhaseMode::exact}};
     for (const MsAngularTable& table : tables)
         for (double ell : {1e-3, 0.5, 5.0, 60.0, 1000.0}) {
             // 2 pi int C d(cos gamma), midpoint rule on gamma = pi x^2 (the table's own spacing).
@@ -408,7 +422,8 @@ TEST(PiWkb, AngularTableIntegratesToOneForEveryPhaseFunctionAndMode) {
     const MsAngularTable sampled(gaussian, MsPhaseMode::exact, MsAngularMode::sampled);
     for (double ell : {1e-3, 2.0, 300.0})
         for (double c : {-0.5, 0.9, 0.99, 1.0})
-            EXPECT_NEAR(sampled.eval(c, ell), tables[2].eval(c, ell), 0.03 * tables[2].eval(1.0, ell)) << ell << " " << c;
+            EXPECT_NEAR(sampled.eval(c, ell), tables[2].eval(c, ell), 0.03 * tables[2].eval(1.0, ell))
+                << ell << " " << c;
 }
 
 // A point light far away is a directional light: the paths that turn towards it as seen from

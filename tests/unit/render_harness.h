@@ -30,8 +30,9 @@ inline Film render_film(const PreparedScene& r, uint64_t seed = 0) {
     o.spp = r.scene.film.spp;
     o.seed = seed;
     o.progress = false;
-    render_image(Camera(r.scene.camera, film.width(), film.height()),
-                 [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
+    render_image(
+        Camera(r.scene.camera, film.width(), film.height()),
+        [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
     return film;
 }
 

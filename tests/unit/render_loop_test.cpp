@@ -21,8 +21,9 @@ const char* k_scene = R"({"version":1, "camera":{"eye":[0,0,4],"look_at":[0,0,0]
   "integrator":{"type":"volpath"}})";
 
 RenderResult render_with(const PreparedScene& r, const RenderOptions& o, Film& film) {
-    return render_image(Camera(r.scene.camera, film.width(), film.height()),
-                        [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
+    return render_image(
+        Camera(r.scene.camera, film.width(), film.height()),
+        [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
 }
 }  // namespace
 
@@ -69,10 +70,13 @@ TEST(RenderLoop, InterruptedAndResumedThroughAPartialExrEqualsUninterrupted) {
         std::atomic<int> samples{0};
         o.stop = &stop;
         Film first(16, 12);
-        const RenderResult interrupted = render_image(camera, [&](const Ray& ray, SampleStream& s) {
-            if (++samples >= stop_after) stop = true;
-            return r.integrator->radiance(ray, s);
-        }, o, first);
+        const RenderResult interrupted = render_image(
+            camera,
+            [&](const Ray& ray, SampleStream& s) {
+                if (++samples >= stop_after) stop = true;
+                return r.integrator->radiance(ray, s);
+            },
+            o, first);
         ASSERT_TRUE(interrupted.interrupted);
         EXPECT_LT(first.min_taken(), 7u);
         const std::string partial = temp_path("resume_" + std::to_string(stop_after) + ".partial.exr");

@@ -1,7 +1,7 @@
 // Counter-based random numbers: determinism, range, and independence of streams.
-#include <gtest/gtest.h>
-
 #include "core/rng.h"
+
+#include <gtest/gtest.h>
 
 using namespace pivol;
 

@@ -59,8 +59,9 @@ TEST(SceneJson, OverridesUseJsonPointers) {
 }
 
 TEST(SceneJson, AlbedoAndSigmaT) {
-    const Scene s = parse_scene(k_base, "test.json",
-                                {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":0.75,\"sigma_t\":[4,8,2]}"});
+    const Scene s =
+        parse_scene(k_base, "test.json",
+                    {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":0.75,\"sigma_t\":[4,8,2]}"});
     EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_s, RGB(3, 6, 1.5));
     EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(1, 2, 0.5));
 }
@@ -78,39 +79,58 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         {"wrong type", {"/film/width=\"wide\""}, "/film/width: expected an integer"},
         {"zero resolution", {"/film/width=0"}, "/film/width: value 0 is out of range"},
         {"negative spp", {"/film/spp=-4"}, "/film/spp: value -4 is out of range"},
-        {"absurd size", {"/film/width=60000", "/film/height=60000"}, "/film/width: the film of 60000 x 60000 pixels needs 724.2 GiB, but only"},
-        {"negative coefficient", {"/media/0/sigma_a/1=-0.5"}, "/media/0/sigma_a/1: value -0.500000 is below the minimum"},
+        {"absurd size",
+         {"/film/width=60000", "/film/height=60000"},
+         "/film/width: the film of 60000 x 60000 pixels needs 724.2 GiB, but only"},
+        {"negative coefficient",
+         {"/media/0/sigma_a/1=-0.5"},
+         "/media/0/sigma_a/1: value -0.500000 is below the minimum"},
         {"rgb of wrong length", {"/media/0/sigma_a=[1,2]"}, "/media/0/sigma_a: expected 3 numbers"},
         {"g out of range", {"/media/0/g=1.0"}, "/media/0/g: value 1 is out of range"},
         {"missing g", {"/media/0/g=null"}, "/media/0/g: expected a number"},
-        {"unknown phase", {"/media/0/phase=\"rayleigh\""}, "/media/0/phase: unknown value \"rayleigh\"; expected one of"},
+        {"unknown phase",
+         {"/media/0/phase=\"rayleigh\""},
+         "/media/0/phase: unknown value \"rayleigh\"; expected one of"},
         {"unknown medium type", {"/media/0/type=\"fog\""}, "/media/0/type: unknown value \"fog\""},
-        {"albedo above one", {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":1.5,\"sigma_t\":1}"},
+        {"albedo above one",
+         {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":1.5,\"sigma_t\":1}"},
          "/media/0/albedo: albedo must lie in [0, 1]"},
         {"both parametrisations", {"/media/0/albedo=0.5"}, "give either sigma_a and sigma_s, or albedo and sigma_t"},
-        {"undefined medium", {"/shapes/0/interior=\"milk\""}, "/shapes/0/interior: no medium named \"milk\"; media defined: m"},
-        {"duplicate medium", {"/media/1={\"name\":\"m\",\"type\":\"homogeneous\",\"sigma_a\":0,\"sigma_s\":1}"},
+        {"undefined medium",
+         {"/shapes/0/interior=\"milk\""},
+         "/shapes/0/interior: no medium named \"milk\"; media defined: m"},
+        {"duplicate medium",
+         {"/media/1={\"name\":\"m\",\"type\":\"homogeneous\",\"sigma_a\":0,\"sigma_s\":1}"},
          "/media/1/name: a medium named \"m\" is already defined"},
-        {"unbounded homogeneous", {"/shapes=[]"}, "/media/0: homogeneous medium \"m\" is not the interior of any shape"},
+        {"unbounded homogeneous",
+         {"/shapes=[]"},
+         "/media/0: homogeneous medium \"m\" is not the interior of any shape"},
         {"negative radius", {"/shapes/0/radius=-1"}, "/shapes/0/radius: expected a positive number"},
         {"zero direction", {"/lights/0/to_light=[0,0,0]"}, "/lights/0/to_light: expected a non-zero direction"},
-        {"two environments", {"/lights/1={\"type\":\"environment\",\"radiance\":1}", "/lights/2={\"type\":\"environment\",\"radiance\":1}"},
+        {"two environments",
+         {"/lights/1={\"type\":\"environment\",\"radiance\":1}", "/lights/2={\"type\":\"environment\",\"radiance\":1}"},
          "/lights/2/type: only one environment light"},
         {"eye equals look_at", {"/camera/look_at=[0,0,5]"}, "/camera/look_at: look_at equals eye"},
         {"up along view", {"/camera/up=[0,0,1]"}, "/camera/up: up is parallel to the view direction"},
         {"bad fov", {"/camera/fov_y=180"}, "/camera/fov_y: expected a field of view in (0, 180)"},
         {"orthographic without height", {"/camera/type=\"orthographic\""}, "/camera/view_height: required"},
         {"missing film", {"/film=null"}, "/film: expected an object"},
-        {"missing mesh file", {"/shapes/0={\"type\":\"mesh\",\"file\":\"nope.obj\",\"interior\":\"m\"}"},
+        {"missing mesh file",
+         {"/shapes/0={\"type\":\"mesh\",\"file\":\"nope.obj\",\"interior\":\"m\"}"},
          "/shapes/0/file: mesh file \"nope.obj\" does not exist"},
-        {"missing vdb file", {"/media/0={\"name\":\"m\",\"type\":\"vdb\",\"file\":\"nope.vdb\",\"sigma_a\":0,\"sigma_s\":1}"},
+        {"missing vdb file",
+         {"/media/0={\"name\":\"m\",\"type\":\"vdb\",\"file\":\"nope.vdb\",\"sigma_a\":0,\"sigma_s\":1}"},
          "/media/0/file: VDB file \"nope.vdb\" does not exist"},
         {"inert shape", {"/shapes/0/interior=null"}, "/shapes/0/interior: expected a string"},
-        {"opaque boundary", {"/shapes/0/material={\"type\":\"diffuse\"}"}, "/shapes/0/material: an opaque (diffuse) surface cannot bound"},
+        {"opaque boundary",
+         {"/shapes/0/material={\"type\":\"diffuse\"}"},
+         "/shapes/0/material: an opaque (diffuse) surface cannot bound"},
         {"override without parent", {"/nothing/here=1"}, "/nothing/here: override target's parent does not exist"},
         {"override without =", {"film/spp"}, "is not of the form path=value"},
         {"bad version", {"/version=2"}, "/version: value 2 is out of range [1, 1]"},
-        {"open mesh", {"/shapes/0={\"type\":\"mesh\",\"file\":\"" PIVOL_SOURCE_DIR "/scenes/tests/open_box.obj\",\"interior\":\"m\"}"},
+        {"open mesh",
+         {"/shapes/0={\"type\":\"mesh\",\"file\":\"" PIVOL_SOURCE_DIR
+          "/scenes/tests/open_box.obj\",\"interior\":\"m\"}"},
          "/scenes/tests/open_box.obj\" bounds a medium but is not closed: 4 open edges, e.g. ("},
     };
     for (const ErrorCase& c : cases) {
@@ -161,11 +181,13 @@ TEST(SceneJson, IntegratorParametersAreChecked) {
         return "";
     };
     EXPECT_EQ(integrator_error({"/integrator={\"type\":\"direct\",\"scatter_samples\":8}"}), "");
-    EXPECT_NE(integrator_error({"/integrator={\"type\":\"magic\"}"}).find("/integrator/type: unknown integrator \"magic\"; known integrators: direct"),
+    EXPECT_NE(integrator_error({"/integrator={\"type\":\"magic\"}"})
+                  .find("/integrator/type: unknown integrator \"magic\"; known integrators: direct"),
               std::string::npos);
     EXPECT_NE(integrator_error({"/integrator={\"type\":\"direct\",\"spp\":8}"}).find("/integrator/spp: unknown field"),
               std::string::npos);
-    EXPECT_NE(integrator_error({"/integrator={\"type\":\"direct\",\"scatter_samples\":0}"}).find("/integrator/scatter_samples"),
+    EXPECT_NE(integrator_error({"/integrator={\"type\":\"direct\",\"scatter_samples\":0}"})
+                  .find("/integrator/scatter_samples"),
               std::string::npos);
 }
 

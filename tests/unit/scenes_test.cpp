@@ -2,7 +2,6 @@
 // NaN, infinite, negative or discarded samples, and shows some light.
 #include <gtest/gtest.h>
 
-
 #include "core/render_loop.h"
 #include "core/stats.h"
 #include "integrators/integrator.h"
@@ -23,8 +22,9 @@ TEST_P(ShippedScene, RendersFiniteAndLit) {
     o.spp = scene.film.spp;
     o.progress = false;
     reset_counters();
-    render_image(Camera(scene.camera, film.width(), film.height()),
-                 [&](const Ray& r, SampleStream& s) { return integrator->radiance(r, s); }, o, film);
+    render_image(
+        Camera(scene.camera, film.width(), film.height()),
+        [&](const Ray& r, SampleStream& s) { return integrator->radiance(r, s); }, o, film);
     EXPECT_EQ(total_counters().discarded_samples, 0u);
     double max_value = 0.0;
     for (float v : film.mean_rgb()) {

@@ -26,7 +26,8 @@ Json read_scene_json(const std::string& path) {
 // Every stress scene's sky is uniform; the bounds below are in its units.
 RGB sky_radiance(const Json& scene) {
     for (const Json& light : scene["lights"])
-        if (light["type"] == "environment") return RGB(light["radiance"][0], light["radiance"][1], light["radiance"][2]);
+        if (light["type"] == "environment")
+            return RGB(light["radiance"][0], light["radiance"][1], light["radiance"][2]);
     return RGB(0.0);
 }
 
@@ -103,8 +104,10 @@ TEST(StressScene, FarFromTheOriginRendersAsAtTheOrigin) {
             move(j["camera"]["eye"]);
             move(j["camera"]["look_at"]);
             if (box)
-                j["shapes"][0] = {{"type", "box"}, {"min", {offset - 1, offset - 1, offset - 1}},
-                                  {"max", {offset + 1, offset + 1, offset + 1}}, {"interior", "m"}};
+                j["shapes"][0] = {{"type", "box"},
+                                  {"min", {offset - 1, offset - 1, offset - 1}},
+                                  {"max", {offset + 1, offset + 1, offset + 1}},
+                                  {"interior", "m"}};
             else
                 move(j["shapes"][0]["center"]);
             j["integrator"] = {{"type", "direct"}};

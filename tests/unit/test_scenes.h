@@ -1,7 +1,6 @@
 // Helpers that build small scenes in code for tests: a medium, boundaries, lights.
 #pragma once
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,8 +21,10 @@ inline Medium homogeneous_medium(const std::string& name, RGB sigma_a, RGB sigma
 // Adds a shape bounding medium `medium` and its region.
 inline void add_bounded_shape(Scene& s, Shape shape, int medium) {
     shape.interior_medium = medium;
-    if (shape.type == ShapeType::sphere) shape.bounds = {shape.center - Vec3(shape.radius), shape.center + Vec3(shape.radius)};
-    else for (const Vec3& p : shape.mesh.positions) shape.bounds.expand(p);
+    if (shape.type == ShapeType::sphere)
+        shape.bounds = {shape.center - Vec3(shape.radius), shape.center + Vec3(shape.radius)};
+    else
+        for (const Vec3& p : shape.mesh.positions) shape.bounds.expand(p);
     s.shapes.push_back(shape);
     s.regions.push_back({medium, int(s.shapes.size()) - 1, s.shapes.back().bounds});
 }

@@ -1,11 +1,12 @@
 // Transmittance: analytic (homogeneous) vs quadrature vs ratio tracking on grids; majorant
 // bounds; VDB loading and bad-voxel handling.
+#include "core/transmittance.h"
+
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
 #include "core/error.h"
 #include "core/grid_sources.h"
-#include "core/transmittance.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -39,7 +40,8 @@ TEST(Transmittance, HomogeneousIsAnalytic) {
 }
 
 TEST(Transmittance, ConstantGridEqualsHomogeneous) {
-    const Medium g = grid_medium(16, [](int, int, int) { return 1.0; }, RGB(0.3, 0.6, 1.2));
+    const Medium g = grid_medium(
+        16, [](int, int, int) { return 1.0; }, RGB(0.3, 0.6, 1.2));
     const Ray r{Vec3(2, 3, -5), glm::normalize(Vec3(0.2, 0.1, 1))};
     // Inside the voxel centres (t from ~7 to ~17) the trilinear density is exactly 1.
     const double t0 = 7.5, t1 = 10.0;
@@ -61,7 +63,8 @@ TEST(Transmittance, ConstantGridEqualsHomogeneous) {
 
 TEST(Transmittance, QuadratureIsExactForLinearDensity) {
     // Density = i (the index): trilinear reproduces it, so tau = integral of a linear function.
-    const Medium g = grid_medium(12, [](int i, int, int) { return double(i); }, RGB(1.0));
+    const Medium g = grid_medium(
+        12, [](int i, int, int) { return double(i); }, RGB(1.0));
     const Ray r{Vec3(1, 5.2, 5.7), glm::normalize(Vec3(1, 0.1, 0))};
     const double t0 = 0.5, t1 = 9.0;
     // world x -> index x + 0.5 - ... : index = x + 0.5; density(index) = index
@@ -105,7 +108,8 @@ TEST(Transmittance, MajorantBoundsTheDensity) {
     const Vec3 ext = cloud->index_bounds().extent();
     for (int i = 0; i < 100000; ++i) {
         const Vec3 p = Vec3(s.next(), s.next(), s.next()) * ext;
-        const glm::ivec3 c = glm::clamp(glm::ivec3(p / cloud->majorant_cell_size()), glm::ivec3(0), cloud->majorant_dims() - 1);
+        const glm::ivec3 c =
+            glm::clamp(glm::ivec3(p / cloud->majorant_cell_size()), glm::ivec3(0), cloud->majorant_dims() - 1);
         ASSERT_GE(cloud->majorant(c.x, c.y, c.z) + 1e-6, cloud->lookup_index(p));
     }
 }
@@ -134,7 +138,8 @@ std::string load_error(const std::string& path, const std::string& grid = "densi
 
 TEST(Vdb, VoxelValuesAndTransformSurviveLoading) {
     const std::string path = write_vdb("two.vdb", {{openvdb::Coord(2, 3, 4), 0.8f}, {openvdb::Coord(3, 3, 4), 0.4f}});
-    const auto g = load_vdb_density(path, "density", glm::translate(Mat4(1.0), Vec3(10, 0, 0)), BadVoxelPolicy::reject, "s", "/");
+    const auto g =
+        load_vdb_density(path, "density", glm::translate(Mat4(1.0), Vec3(10, 0, 0)), BadVoxelPolicy::reject, "s", "/");
     // Voxel (2,3,4) has its centre at world 0.5*(2,3,4), then moved by +10 in x.
     EXPECT_NEAR(g->lookup_world(Vec3(11.0, 1.5, 2.0)), 0.8, 1e-6);
     EXPECT_NEAR(g->lookup_world(Vec3(11.25, 1.5, 2.0)), 0.6, 1e-6);  // trilinear halfway
@@ -157,7 +162,9 @@ TEST(Vdb, MissingGridListsTheGridsPresent) {
     const std::string path = write_vdb("one.vdb", {{openvdb::Coord(0), 1.0f}});
     EXPECT_NE(load_error(path, "smoke").find("has no grid named \"smoke\"; grids present: density"), std::string::npos);
     test::write_text(test::temp_path("corrupt.vdb"), "not a vdb at all");
-    EXPECT_NE(load_error(test::temp_path("corrupt.vdb")).find("is damaged or unsupported: not a VDB file (wrong magic number)"), std::string::npos);
+    EXPECT_NE(load_error(test::temp_path("corrupt.vdb"))
+                  .find("is damaged or unsupported: not a VDB file (wrong magic number)"),
+              std::string::npos);
 }
 
 TEST(Vdb, EmptyGridIsAnEmptyMedium) {

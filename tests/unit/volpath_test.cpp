@@ -2,7 +2,6 @@
 // and the exact radiance of a semi-infinite isotropic medium (Chandrasekhar H-function,
 // docs/physics.md 4.4).
 #include <gtest/gtest.h>
-
 #include <openvdb/openvdb.h>
 
 #include "tests/unit/render_harness.h"
@@ -27,11 +26,31 @@ Json furnace_scene(const Json& medium, bool with_shape, double eye_z = 4.0) {
 TEST(VolPath, WhiteFurnaceIsOneEverywhere) {
     const std::vector<std::pair<Json, bool>> cases = {
         {{{"name", "iso"}, {"type", "homogeneous"}, {"albedo", 1.0}, {"sigma_t", 3.0}}, true},
-        {{{"name", "hg"}, {"type", "homogeneous"}, {"albedo", 1.0}, {"sigma_t", [] { return Json{1.0, 4.0, 9.0}; }()},
-          {"phase", "henyey_greenstein"}, {"g", 0.8}}, true},
-        {{{"name", "gauss"}, {"type", "homogeneous"}, {"albedo", 1.0}, {"sigma_t", 2.0}, {"phase", "gaussian"}, {"mu", 0.3}}, true},
-        {{{"name", "cloud"}, {"type", "noise"}, {"resolution", 24}, {"albedo", 1.0}, {"sigma_t", 30.0},
-          {"phase", "henyey_greenstein"}, {"g", -0.5}}, false},
+        {{{"name", "hg"},
+          {"type", "homogeneous"},
+          {"albedo", 1.0},
+          {"sigma_t",
+           [] {
+               return Json{1.0, 4.0, 9.0};
+           }()},
+          {"phase", "henyey_greenstein"},
+          {"g", 0.8}},
+         true},
+        {{{"name", "gauss"},
+          {"type", "homogeneous"},
+          {"albedo", 1.0},
+          {"sigma_t", 2.0},
+          {"phase", "gaussian"},
+          {"mu", 0.3}},
+         true},
+        {{{"name", "cloud"},
+          {"type", "noise"},
+          {"resolution", 24},
+          {"albedo", 1.0},
+          {"sigma_t", 30.0},
+          {"phase", "henyey_greenstein"},
+          {"g", -0.5}},
+         false},
     };
     for (const auto& [medium, with_shape] : cases) {
         const Film f = render_film(prepare_scene(furnace_scene(medium, with_shape).dump()));
@@ -49,8 +68,12 @@ TEST(VolPath, WhiteFurnaceIsOneEverywhere) {
 }
 
 TEST(VolPath, FurnaceWithTheCameraInsideTheMedium) {
-    const Json medium = {{"name", "m"}, {"type", "homogeneous"}, {"albedo", 1.0}, {"sigma_t", {2.0, 3.0, 5.0}},
-                         {"phase", "henyey_greenstein"}, {"g", 0.6}};
+    const Json medium = {{"name", "m"},
+                         {"type", "homogeneous"},
+                         {"albedo", 1.0},
+                         {"sigma_t", {2.0, 3.0, 5.0}},
+                         {"phase", "henyey_greenstein"},
+                         {"g", 0.6}};
     const Film f = render_film(prepare_scene(furnace_scene(medium, true, 0.3).dump()));
     for (int c = 0; c < 3; ++c) {
         const Estimate e = image_mean(f, c);
@@ -65,11 +88,17 @@ TEST(VolPath, DepthOneAgreesWithDirect) {
     Json j = {{"version", 1},
               {"camera", {{"eye", {0, 0, 5}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
               {"film", {{"width", 8}, {"height", 8}, {"spp", 256}, {"output", "u.exr"}}},
-              {"media", {{{"name", "m"}, {"type", "homogeneous"}, {"sigma_a", {0.1, 0.2, 0.4}}, {"sigma_s", {0.8, 1.6, 2.4}},
-                          {"phase", "henyey_greenstein"}, {"g", 0.6}}}},
+              {"media",
+               {{{"name", "m"},
+                 {"type", "homogeneous"},
+                 {"sigma_a", {0.1, 0.2, 0.4}},
+                 {"sigma_s", {0.8, 1.6, 2.4}},
+                 {"phase", "henyey_greenstein"},
+                 {"g", 0.6}}}},
               {"shapes", {{{"type", "sphere"}, {"radius", 1.0}, {"interior", "m"}}}},
-              {"lights", {{{"type", "directional"}, {"to_light", {1, 0.5, -0.5}}, {"irradiance", 3.0}},
-                          {{"type", "environment"}, {"radiance", {0.2, 0.3, 0.5}}}}},
+              {"lights",
+               {{{"type", "directional"}, {"to_light", {1, 0.5, -0.5}}, {"irradiance", 3.0}},
+                {{"type", "environment"}, {"radiance", {0.2, 0.3, 0.5}}}}},
               {"integrator", {{"type", "volpath"}, {"max_depth", 1}}}};
     const Film path = render_film(prepare_scene(j.dump()));
     j["integrator"] = {{"type", "direct"}, {"scatter_samples", 4}, {"env_samples", 4}};
@@ -110,10 +139,16 @@ Estimate slab_hemispherical(double albedo, double g, double tau, bool above) {
     const double eye_z = above ? 1e-3 : -tau - 1e-3;
     const Json j = {
         {"version", 1},
-        {"camera", {{"type", "equirectangular"}, {"eye", {0, 0, eye_z}}, {"look_at", {1, 0, eye_z}}, {"up", {0, 0, 1}}}},
+        {"camera",
+         {{"type", "equirectangular"}, {"eye", {0, 0, eye_z}}, {"look_at", {1, 0, eye_z}}, {"up", {0, 0, 1}}}},
         {"film", {{"width", width}, {"height", height}, {"spp", 2048}, {"output", "u.exr"}}},
-        {"media", {{{"name", "m"}, {"type", "homogeneous"}, {"albedo", albedo}, {"sigma_t", 1.0},
-                    {"phase", "henyey_greenstein"}, {"g", g}}}},
+        {"media",
+         {{{"name", "m"},
+           {"type", "homogeneous"},
+           {"albedo", albedo},
+           {"sigma_t", 1.0},
+           {"phase", "henyey_greenstein"},
+           {"g", g}}}},
         {"shapes", {{{"type", "box"}, {"min", {-1e5, -1e5, -tau}}, {"max", {1e5, 1e5, 0}}, {"interior", "m"}}}},
         {"lights", {{{"type", "directional"}, {"to_light", {0, 0, 1}}, {"irradiance", 1.0}}}},
         {"integrator", {{"type", "volpath"}}}};
@@ -139,7 +174,8 @@ TEST(VolPath, SlabMatchesVanDeHulst) {
     EXPECT_NEAR(r.mean, 0.09739, 3 * r.standard_error + 2e-4) << "se " << r.standard_error;
     const Estimate t = slab_hemispherical(0.9, 0.75, 2.0, false);
     EXPECT_NEAR(t.mean + std::exp(-2.0), 0.66096, 3 * t.standard_error + 2e-4) << "se " << t.standard_error;
-    std::printf("slab R %.5f +- %.5f, T %.5f +- %.5f\n", r.mean, r.standard_error, t.mean + std::exp(-2.0), t.standard_error);
+    std::printf("slab R %.5f +- %.5f, T %.5f +- %.5f\n", r.mean, r.standard_error, t.mean + std::exp(-2.0),
+                t.standard_error);
     EXPECT_LT(r.standard_error, 1e-3);
     EXPECT_LT(t.standard_error, 2e-3);
 }
@@ -157,11 +193,17 @@ TEST(VolPath, ConstantGridEqualsHomogeneous) {
     Json j = {{"version", 1},
               {"camera", {{"eye", {0.3, 0.2, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 35}}},
               {"film", {{"width", 8}, {"height", 8}, {"spp", 256}, {"output", "u.exr"}}},
-              {"media", {{{"name", "m"}, {"type", "homogeneous"}, {"sigma_a", {0.2, 0.1, 0.4}}, {"sigma_s", {1.5, 2.5, 3.0}},
-                          {"phase", "henyey_greenstein"}, {"g", 0.7}}}},
+              {"media",
+               {{{"name", "m"},
+                 {"type", "homogeneous"},
+                 {"sigma_a", {0.2, 0.1, 0.4}},
+                 {"sigma_s", {1.5, 2.5, 3.0}},
+                 {"phase", "henyey_greenstein"},
+                 {"g", 0.7}}}},
               {"shapes", {{{"type", "box"}, {"min", {-1, -1, -1}}, {"max", {1, 1, 1}}, {"interior", "m"}}}},
-              {"lights", {{{"type", "directional"}, {"to_light", {-1, 1, 0.5}}, {"irradiance", 3.0}},
-                          {{"type", "environment"}, {"radiance", 0.2}}}},
+              {"lights",
+               {{{"type", "directional"}, {"to_light", {-1, 1, 0.5}}, {"irradiance", 3.0}},
+                {{"type", "environment"}, {"radiance", 0.2}}}},
               {"integrator", {{"type", "volpath"}}}};
     const Film homogeneous = render_film(prepare_scene(j.dump()));
     j["media"][0]["type"] = "vdb";
@@ -180,8 +222,13 @@ TEST(McRaymarch, DepthZeroIsSingleScatteringAndDepthConvergesUpToVolpath) {
     Json j = {{"version", 1},
               {"camera", {{"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
               {"film", {{"width", 6}, {"height", 6}, {"spp", 64}, {"output", "u.exr"}}},
-              {"media", {{{"name", "m"}, {"type", "homogeneous"}, {"albedo", 0.9}, {"sigma_t", 2.0},
-                          {"phase", "henyey_greenstein"}, {"g", 0.5}}}},
+              {"media",
+               {{{"name", "m"},
+                 {"type", "homogeneous"},
+                 {"albedo", 0.9},
+                 {"sigma_t", 2.0},
+                 {"phase", "henyey_greenstein"},
+                 {"g", 0.5}}}},
               {"shapes", {{{"type", "sphere"}, {"radius", 1.0}, {"interior", "m"}}}},
               {"lights", {{{"type", "directional"}, {"to_light", {0.5, 1, 0.5}}, {"irradiance", 3.0}}}},
               {"integrator", {{"type", "mc-raymarch"}, {"depth", 0}, {"dx", 0.1}}}};
@@ -197,6 +244,6 @@ TEST(McRaymarch, DepthZeroIsSingleScatteringAndDepthConvergesUpToVolpath) {
     const Estimate path = image_mean(render_film(prepare_scene(j.dump())), 1);
     EXPECT_GT(march1.mean, march0.mean + 4 * std::hypot(march1.standard_error, march0.standard_error));
     EXPECT_LT(march1.mean, path.mean + 4 * std::hypot(march1.standard_error, path.standard_error));
-    std::printf("mc-raymarch depth 0 %.5f, depth 1 %.5f, direct %.5f, volpath %.5f (+- %.5f)\n", march0.mean, march1.mean,
-                direct.mean, path.mean, path.standard_error);
+    std::printf("mc-raymarch depth 0 %.5f, depth 1 %.5f, direct %.5f, volpath %.5f (+- %.5f)\n", march0.mean,
+                march1.mean, direct.mean, path.mean, path.standard_error);
 }
