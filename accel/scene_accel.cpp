@@ -243,7 +243,7 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     thread_local std::vector<signed char> last_state;  // per region: -1 unknown, 0 outside, 1 inside
     collect_crossings(ray, crossings);
     if (!crossings.empty() && crossings.back().region == -2) {
-        out.truncated = true;
+        ++thread_counters().truncated_rays;  // biased: reported after the render
         crossings.pop_back();
     }
     // Embree reports hits in order and the few analytic box crossings come first, so the list

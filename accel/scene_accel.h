@@ -20,7 +20,6 @@ struct RayPath {
     double surface_t = k_infinity;        // first opaque surface, if any
     int surface_shape = -1;
     Vec3 surface_normal{0.0};  // unit, facing the ray's origin side
-    bool truncated = false;    // too many crossings: the ray was cut short
 
     // The surface hit, moved off the surface towards the ray's side so that rays leaving it
     // do not hit it again.
@@ -33,7 +32,6 @@ struct RayPath {
         segments.clear();
         surface_t = k_infinity;
         surface_shape = -1;
-        truncated = false;
     }
 };
 

@@ -102,12 +102,7 @@ Reference auto_reference(const CompareCommandOptions& o, const std::string& fold
         ro.stop = &interrupt_flag();
         const RenderResult r = session.render(ro, film);
         if (r.interrupted) throw CompareInterrupted{};
-        write_film_exr(path, film,
-                       {{"pivol:integrator", std::string("volpath")},
-                        {"pivol:sceneHash", session.scene().content_hash},
-                        {"samplesPerPixel", r.spp},
-                        {"renderTimeSeconds", float(r.seconds)}},
-                       false);
+        write_film_exr(path, film, session.image_metadata(r, ro.seed), false);
     } else if (!o.quiet) {
         std::fprintf(stderr, "compare: reusing the cached reference %s\n", path.c_str());
     }
@@ -175,12 +170,7 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
                               RGB(0.0),  name + "_" + budget_name(o.budgets[next]) + ".exr"};
             for (int c = 0; c < 3; ++c)
                 row.relative_bias[c] = ref.info.mean[c] > 0.0 ? row.metrics.mean_bias[c] / ref.info.mean[c] : 0.0;
-            write_film_exr(folder + "/" + row.image, film,
-                           {{"pivol:integrator", name},
-                            {"pivol:parameters", session.integrator().parameter_summary()},
-                            {"samplesPerPixel", r.spp},
-                            {"renderTimeSeconds", float(r.seconds)}},
-                           false);
+            write_film_exr(folder + "/" + row.image, film, session.image_metadata(r, session.scene().seed), false);
             rows.push_back(row);
         }
     });

@@ -50,8 +50,9 @@ void check_difference_path(const std::string& path) {
     }
 }
 
+// Images of one scene by other integrators or seeds (what diff is for) share this hash.
 std::string scene_hash(const ImageRGB& image) {
-    const auto it = image.metadata.find("pivol:sceneHash");
+    const auto it = image.metadata.find("pivol:sceneOnlyHash");
     const std::string* hash = it == image.metadata.end() ? nullptr : std::get_if<std::string>(&it->second);
     return hash ? *hash : "";
 }
@@ -61,8 +62,8 @@ void warn_about_inputs(const DiffCommandOptions& o, const ImageRGB& a, const Ima
     const std::string ha = scene_hash(a), hb = scene_hash(b);
     if (!ha.empty() && !hb.empty() && ha != hb)
         std::fprintf(stderr,
-                     "pivol: warning: the images were rendered from different scenes, overrides or seeds "
-                     "(pivol:sceneHash %s and %s): the difference is not only error\n",
+                     "pivol: warning: the images were rendered from different scenes or overrides "
+                     "(pivol:sceneOnlyHash %s and %s): the difference is not only error\n",
                      ha.c_str(), hb.c_str());
     for (const auto& [path, image] : {std::pair{&o.image, &a}, std::pair{&o.reference, &b}})
         if (!image->stored_as_float)

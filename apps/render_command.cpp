@@ -105,6 +105,11 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
                  (unsigned long long)c.camera_samples, double(c.camera_samples) / std::max(result.seconds, 1e-9),
                  (unsigned long long)c.rays, (unsigned long long)c.medium_lookups,
                  (unsigned long long)c.discarded_samples);
+    if (c.truncated_rays > 0)
+        std::fprintf(stderr,
+                     "Warning: %llu rays met more than 4096 boundary crossings and were cut short there (biased; "
+                     "a pathological mesh?)\n",
+                     (unsigned long long)c.truncated_rays);
     if (c.path_cap_hits > 0)
         std::fprintf(stderr, "Warning: %llu paths reached the safety cap of 1e6 vertices and were cut short (biased)\n",
                      (unsigned long long)c.path_cap_hits);
@@ -116,21 +121,6 @@ std::string snapshot_path(const std::string& output, double seconds) {
     char t[32];
     std::snprintf(t, sizeof t, "_%gs", seconds);
     return (p.parent_path() / (p.stem().string() + t + p.extension().string())).string();
-}
-
-// `earlier_seconds`: the render time of the partial image this render resumed.
-ImageMetadata make_metadata(const Scene& scene, const Integrator& integ, const RenderResult& r,
-                            double earlier_seconds) {
-    return {{"pivol:version", std::string(PIVOL_VERSION)},
-            {"pivol:integrator", integ.name()},
-            {"pivol:parameters", integ.parameter_summary()},
-            {"pivol:scene", scene.file},
-            {"pivol:sceneHash", scene.content_hash},
-            {"pivol:seed", int(scene.seed)},
-            {"pivol:threads", r.threads},
-            {"samplesPerPixel", r.spp},
-            {"pivol:passes", r.passes},
-            {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
 }
 
 RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, const std::vector<double>& snapshots) {
@@ -179,19 +169,18 @@ int render(const RenderCommandOptions& o) {
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
     reset_counters();
     session.prepare();
-    const Integrator& integrator = session.integrator();
     install_interrupt_handlers();
     // Snapshots: the film as it stands after the first pass that ends past each moment.
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
         for (; next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]; ++next_snapshot)
             write_film_exr(snapshot_path(out.exr, snapshots[next_snapshot]), film,
-                           make_metadata(scene, integrator, r, start.earlier_seconds), false);
+                           session.image_metadata(r, scene.seed, start.earlier_seconds), false);
     };
     const RenderResult result =
         session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
-    const ImageMetadata meta = make_metadata(scene, integrator, result, start.earlier_seconds);
+    const ImageMetadata meta = session.image_metadata(result, scene.seed, start.earlier_seconds);
     if (result.interrupted) return save_interrupted(out, film, meta, result.seconds);
     write_outputs(out, film, meta, o.exposure, scene.film.exposure);
     if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);

@@ -39,6 +39,25 @@ void RenderSession::prepare() {
     m_prepare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+ImageMetadata RenderSession::image_metadata(const RenderResult& r, uint64_t seed, double earlier_seconds) const {
+    std::string overrides;
+    for (const std::string& o : m_scene.overrides) overrides += (overrides.empty() ? "" : "\n") + o;
+    return {{"pivol:version", std::string(PIVOL_VERSION)},
+            {"pivol:integrator", m_integrator->name()},
+            {"pivol:parameters", m_integrator->parameter_summary()},
+            {"pivol:scene", m_scene.file},
+            {"pivol:sceneHash", m_scene.content_hash},
+            {"pivol:sceneOnlyHash", m_scene.scene_only_hash},
+            {"pivol:overrides", overrides},
+            {"pivol:resolvedScene", m_scene.resolved_json},
+            {"pivol:units", m_scene.units},
+            {"pivol:seed", int(seed)},
+            {"pivol:threads", r.threads},
+            {"samplesPerPixel", r.spp},
+            {"pivol:passes", r.passes},
+            {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
+}
+
 RenderResult RenderSession::render(const RenderOptions& options, Film& film, const PassCallback& after_pass) const {
     const Camera camera(m_scene.camera, film.width(), film.height());
     return render_image(

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/image_io.h"
 #include "core/render_loop.h"
 #include "integrators/integrator.h"
 
@@ -22,6 +23,12 @@ public:
 
     void prepare();  // builds what the scene needs, recording each part in log()
     RenderResult render(const RenderOptions& options, Film& film, const PassCallback& after_pass = {}) const;
+
+    // The header of every image rendered from this session (render's outputs, snapshots and
+    // partial files, compare's references and budget images): enough to reproduce it, with the
+    // overrides and the resolved scene. `seed` is the one the render used; `earlier_seconds`
+    // the render time of a resumed partial image.
+    ImageMetadata image_metadata(const RenderResult& result, uint64_t seed, double earlier_seconds = 0.0) const;
 
     const Scene& scene() const { return m_scene; }
     const Integrator& integrator() const { return *m_integrator; }

@@ -54,6 +54,10 @@ struct Scene {
     std::string file;
     std::string units = "m";
     std::string content_hash;              // of everything the image depends on (not spp or output paths)
+    std::string scene_only_hash;           // the same without the integrator and the seed, which
+                                           // images compared with each other may differ in
+    std::vector<std::string> overrides;    // the "-D json/pointer=value" applied, in order
+    std::string resolved_json;             // the scene after overrides: what an image header records
     std::vector<std::string> input_files;  // meshes and grids read, resolved
     CameraSettings camera;
     FilmSettings film;

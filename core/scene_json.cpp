@@ -365,6 +365,14 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
     for (const auto& o : overrides) apply_override(root, o, file);
     Scene s = SceneParser(root, file).parse();
     s.content_hash = scene_content_hash(root, s.input_files);
+    Json scene_only = root;
+    if (scene_only.is_object()) {
+        scene_only.erase("integrator");
+        scene_only.erase("seed");
+    }
+    s.scene_only_hash = scene_content_hash(scene_only, s.input_files);
+    s.overrides = overrides;
+    s.resolved_json = root.dump();
     return s;
 }
 

@@ -10,6 +10,7 @@ struct RenderCounters {
     uint64_t camera_samples = 0;
     uint64_t discarded_samples = 0;  // NaN/Inf/negative radiance, never added to the film
     uint64_t path_cap_hits = 0;      // paths stopped by a safety cap on their vertex count
+    uint64_t truncated_rays = 0;     // boundary queries cut short by the cap on crossings per ray
 
     RenderCounters& operator+=(const RenderCounters& o) {
         rays += o.rays;
@@ -17,6 +18,7 @@ struct RenderCounters {
         camera_samples += o.camera_samples;
         discarded_samples += o.discarded_samples;
         path_cap_hits += o.path_cap_hits;
+        truncated_rays += o.truncated_rays;
         return *this;
     }
 };

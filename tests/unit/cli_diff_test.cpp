@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Two renders of one scene (same pivol:sceneHash) at different spp, one of another scene, and
+// Two renders of one scene (same pivol:sceneOnlyHash) at different spp, one of another scene, and
 // an 8-bit preview of the first.
 struct DiffInputs {
     std::string low, high, other, preview;
@@ -78,6 +78,13 @@ TEST(CliDiff, WarnsAboutOtherScenesAndEightBitImages) {
     EXPECT_EQ(scenes.exit_code, 0) << scenes.output;
     EXPECT_NE(scenes.output.find("warning: the images were rendered from different scenes"), std::string::npos)
         << scenes.output;
+    // Another integrator and seed on the same scene is what diff is for: no warning.
+    const std::string volpath = temp_path("volpath.exr");
+    ASSERT_EQ(run_pivol("render " + temp_path("diff.json") + " -q --integrator volpath --seed 3 --spp 2 -o " + volpath)
+                  .exit_code,
+              0);
+    const RunResult same_scene = run_pivol("diff " + volpath + " " + in.high);
+    EXPECT_EQ(same_scene.output.find("warning"), std::string::npos) << same_scene.output;
     const RunResult preview = run_pivol("diff " + in.preview + " " + in.low);
     EXPECT_EQ(preview.exit_code, 0) << preview.output;
     EXPECT_NE(preview.output.find("warning: " + in.preview + " stores uint8 integers, not floats"), std::string::npos)

@@ -49,6 +49,26 @@ TEST(Cli, RendersATinySceneWithMetadata) {
         EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
+TEST(Cli, AnImageIsReproducedFromItsHeaderAlone) {
+    const std::string exr = test::temp_path("original.exr"), scene = test::temp_path("original.json");
+    test::write_text(scene, tiny_scene(exr));
+    const RunResult first = run_pivol("render " + scene + " --spp 3 --seed 9 -D media/0/g=0.5 -q");
+    ASSERT_EQ(first.exit_code, 0) << first.output;
+    const ImageRGB original = read_exr(exr);
+    EXPECT_EQ(std::get<std::string>(original.metadata.at("pivol:overrides")).find("media/0/g=0.5") != std::string::npos,
+              true);
+    // The recorded scene, rendered with no overrides, gives the same image bit for bit.
+    const std::string replay_exr = test::temp_path("replayed.exr"), replay = test::temp_path("replayed.json");
+    Json resolved = Json::parse(std::get<std::string>(original.metadata.at("pivol:resolvedScene")));
+    resolved["film"]["output"] = replay_exr;
+    test::write_text(replay, resolved.dump());
+    const RunResult second = run_pivol("render " + replay + " -q");
+    ASSERT_EQ(second.exit_code, 0) << second.output;
+    const ImageRGB replayed = read_exr(replay_exr);
+    EXPECT_EQ(replayed.rgb, original.rgb);
+    EXPECT_EQ(std::get<int>(replayed.metadata.at("pivol:seed")), 9);
+}
+
 TEST(Cli, BadInputExitsTwoAndWritesNothing) {
     const std::string exr = test::temp_path("keep.exr");
     test::write_text(exr, "precious");  // an existing output that must survive

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "core/stats.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -163,6 +164,20 @@ TEST(Accel, IntervalsThroughSphereBoxAndNesting) {
     accel.trace({Vec3(0, 0, 0.1), Vec3(0, 0, 1)}, 0.2, path);
     ASSERT_EQ(path.segments.size(), 1u);
     EXPECT_NEAR(path.segments[0].t1, 0.2, 1e-12);
+}
+
+TEST(Accel, RaysPastTheCrossingCapAreCountedAsCutShort) {
+    // 2,100 nested spheres: a ray through their centre crosses 4,200 boundaries, past the cap.
+    std::vector<std::pair<Shape, int>> shells;
+    for (int i = 1; i <= 2100; ++i) shells.push_back({sphere_shape(Vec3(0), double(i)), 0});
+    const Scene s = scene_with(shells, 1);
+    const SceneAccel accel(s);
+    RayPath path;
+    reset_counters();
+    accel.trace({Vec3(0, 0, 3000), Vec3(0, 0, -1)}, k_infinity, path);
+    EXPECT_EQ(total_counters().truncated_rays, 1u);
+    accel.trace({Vec3(0, 0, 3000), Vec3(0, 0, 1)}, k_infinity, path);  // meets none
+    EXPECT_EQ(total_counters().truncated_rays, 1u);
 }
 
 TEST(Accel, NoLeaksThroughEdgesAndVertices) {

@@ -64,6 +64,7 @@ TEST_P(StressScene, EveryIntegratorStaysFiniteNonNegativeAndWithinPhysicalBounds
         const Film f = render_film(prepare_scene(j.dump(), GetParam()));
         EXPECT_EQ(total_counters().discarded_samples, 0u) << integrator;
         EXPECT_EQ(total_counters().path_cap_hits, 0u) << integrator;
+        EXPECT_EQ(total_counters().truncated_rays, 0u) << integrator;
         for (float v : f.mean_rgb()) {
             ASSERT_TRUE(std::isfinite(v)) << integrator;
             ASSERT_GE(v, 0.0f) << integrator;
