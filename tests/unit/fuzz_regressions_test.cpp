@@ -12,11 +12,11 @@ using namespace pivol;
 namespace fs = std::filesystem;
 
 namespace {
-// Under AddressSanitizer, OpenVDB's request for a buffer of a garbage size aborts in ASan's
-// allocator instead of throwing std::bad_alloc (which pivol turns into exit 2), so the files
-// named for that case are replayed only in builds without it.
-bool aborts_under_address_sanitizer(const fs::path& file) {
-#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer or ThreadSanitizer, OpenVDB's request for a buffer of a garbage size
+// aborts in the sanitizer's allocator instead of throwing std::bad_alloc (which pivol turns into
+// exit 2), so the files named for that case are replayed only in builds without them.
+bool aborts_under_a_sanitizer_allocator(const fs::path& file) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
     return file.filename().string().find("size_garbage") != std::string::npos;
 #else
     (void)file;
@@ -28,7 +28,7 @@ bool aborts_under_address_sanitizer(const fs::path& file) {
 TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
     int replayed = 0;
     for (const auto& e : fs::directory_iterator(PIVOL_SOURCE_DIR "/tests/fuzz/regressions")) {
-        if (aborts_under_address_sanitizer(e.path())) continue;
+        if (aborts_under_a_sanitizer_allocator(e.path())) continue;
         std::ifstream in(e.path(), std::ios::binary);
         std::stringstream ss;
         ss << in.rdbuf();
