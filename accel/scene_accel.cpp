@@ -14,8 +14,6 @@ namespace pivol {
 
 namespace {
 
-constexpr int k_max_crossings = 4096;
-
 // Embree reports errors through a device callback, which must not throw: remember the first
 // message and raise it after the call that caused it.
 struct EmbreeError {
@@ -191,7 +189,7 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
     query.dir = ray.dir;
     const double scale = max_abs_component(query.origin) + 1.0;
     double t_near = 0.0;
-    for (int i = 0; i < k_max_crossings; ++i) {
+    for (int i = 0; i < k_max_crossings_per_ray; ++i) {
         rtcInitIntersectContext(&query.embree);
         RTCRayHit rh;
         rh.ray.org_x = float(query.origin.x);

@@ -35,6 +35,10 @@ struct RayPath {
     }
 };
 
+// Boundary crossings collected along one ray at most (a pathological mesh could give any
+// number); a ray past it is cut short there and counted (RenderCounters::truncated_rays).
+constexpr int k_max_crossings_per_ray = 4096;
+
 class SceneAccel {
 public:
     explicit SceneAccel(const Scene& scene);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "accel/scene_accel.h"
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
 #include "apps/render_outputs.h"
@@ -107,9 +108,9 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
                  (unsigned long long)c.discarded_samples);
     if (c.truncated_rays > 0)
         std::fprintf(stderr,
-                     "Warning: %llu rays met more than 4096 boundary crossings and were cut short there (biased; "
+                     "Warning: %llu rays met more than %d boundary crossings and were cut short there (biased; "
                      "a pathological mesh?)\n",
-                     (unsigned long long)c.truncated_rays);
+                     (unsigned long long)c.truncated_rays, k_max_crossings_per_ray);
     if (c.path_cap_hits > 0)
         std::fprintf(stderr, "Warning: %llu paths reached the safety cap of 1e6 vertices and were cut short (biased)\n",
                      (unsigned long long)c.path_cap_hits);
