@@ -44,7 +44,7 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 
 # --- libraries -------------------------------------------------------------------------------
-file(GLOB PIVOL_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+file(GLOB_RECURSE PIVOL_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(pivol_core STATIC ${PIVOL_CORE_SOURCES})
 target_include_directories(pivol_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(pivol_core PUBLIC GLM_FORCE_XYZW_ONLY PIVOL_VERSION="${PROJECT_VERSION}")
@@ -55,7 +55,7 @@ file(GLOB PIVOL_ACCEL_SOURCES CONFIGURE_DEPENDS accel/*.cpp)
 add_library(pivol_accel STATIC ${PIVOL_ACCEL_SOURCES})
 target_link_libraries(pivol_accel PUBLIC pivol_core PRIVATE embree)
 
-file(GLOB PIVOL_INTEGRATOR_SOURCES CONFIGURE_DEPENDS integrators/*.cpp)
+file(GLOB_RECURSE PIVOL_INTEGRATOR_SOURCES CONFIGURE_DEPENDS integrators/*.cpp)
 add_library(pivol_integrators STATIC ${PIVOL_INTEGRATOR_SOURCES})
 target_link_libraries(pivol_integrators PUBLIC pivol_accel)
 

@@ -175,11 +175,8 @@ SceneAccel::~SceneAccel() = default;
 void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) const {
     out.clear();
     for (int r : m_standalone_regions) {
-        const DensityGrid& g = *m_scene.media[m_scene.regions[r].medium].grid()->density;
         double t0, t1;
-        const Vec3 o = transform_point(g.world_to_index(), ray.origin),
-                   d = transform_vector(g.world_to_index(), ray.dir);
-        if (!g.index_bounds().intersect(o, d, t0, t1) || t1 <= 0.0) continue;
+        if (!m_scene.media[m_scene.regions[r].medium].density().own_bounds_interval(ray, t0, t1) || t1 <= 0.0) continue;
         if (t0 > 0.0) out.push_back({t0, r, -1, true, Vec3(0.0)});
         out.push_back({t1, r, -1, false, Vec3(0.0)});
     }

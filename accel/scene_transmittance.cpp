@@ -67,12 +67,8 @@ RGB signed_optical_depth(const Scene& scene, const SceneAccel& accel, const Ligh
 }  // namespace
 
 int automatic_cache_resolution(const Scene& scene, int region) {
-    const Medium& m = scene.media[scene.regions[region].medium];
-    if (const GridMedium* g = m.grid()) {
-        const glm::ivec3 d = g->density->dims();
-        return std::clamp(std::max({d.x, d.y, d.z}), 8, 64);
-    }
-    return 64;
+    const int detail = scene.media[scene.regions[region].medium].density().detail_resolution();
+    return detail > 0 ? std::clamp(detail, 8, 64) : 64;
 }
 
 LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolution, const std::vector<bool>& wanted)

@@ -13,13 +13,7 @@ void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& l
                 "Embree, " + std::to_string(scene.shapes.size()) + " shape(s), " +
                     std::to_string(accel.triangle_count()) + " triangles",
                 accel.build_seconds(), accel.triangle_count() * 48);
-    for (const Medium& m : scene.media)
-        if (const GridMedium* g = m.grid()) {
-            const glm::ivec3 d = g->density->dims();
-            log.add("grid",
-                    g->source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
-                    g->load_seconds, g->density->memory_bytes());
-        }
+    for (const Medium& m : scene.media) m.density().record_build(log);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include "core/camera.h"
 #include "core/json_reader.h"
 #include "core/light.h"
-#include "core/medium.h"
+#include "core/media/medium.h"
 #include "core/mesh.h"
 
 namespace pivol {

@@ -9,6 +9,8 @@
 #include "core/content_hash.h"
 #include "core/film.h"
 #include "core/grid_sources.h"
+#include "core/media/constant_density.h"
+#include "core/media/grid_density.h"
 #include "core/memory_budget.h"
 #include "core/scene.h"
 
@@ -162,14 +164,14 @@ private:
         if (type == "homogeneous") {
             const Coefficients sigma = parse_coefficients(r);
             r.finish();
-            return Medium(name, phase, HomogeneousMedium{sigma});
+            return Medium(name, phase, sigma, std::make_shared<ConstantDensity>());
         }
         const double scale = r.number("density_scale", 1.0, 0.0, 1e12);
         Coefficients sigma = parse_coefficients(r);
         sigma.sigma_a *= scale;
         sigma.sigma_s *= scale;
-        GridMedium grid;
-        grid.sigma_per_density = sigma;
+        std::shared_ptr<const DensityGrid> grid;
+        std::string source;
         const auto start = std::chrono::steady_clock::now();
         if (type == "vdb") {
             const std::string file = r.string("file");
@@ -184,8 +186,8 @@ private:
                 t.finish();
             }
             r.finish();
-            grid.density = load_vdb_density(resolve(file), grid_name, xf, policy, m_file, r.pointer("file"));
-            grid.source = "vdb " + file + ":" + grid_name;
+            grid = load_vdb_density(resolve(file), grid_name, xf, policy, m_file, r.pointer("file"));
+            source = "vdb " + file + ":" + grid_name;
         } else {
             NoiseParams p;
             p.box.lo = r.vec3("box_min", Vec3(-1.0));
@@ -199,11 +201,11 @@ private:
             p.sharpness = r.positive("sharpness", 3.0);
             p.seed = uint64_t(r.integer("seed", 1, 0, 2147483647));
             r.finish();
-            grid.density = bake_noise_density(p);
-            grid.source = "noise (baked " + std::to_string(p.resolution) + "^3)";
+            grid = bake_noise_density(p);
+            source = "noise (baked " + std::to_string(p.resolution) + "^3)";
         }
-        grid.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return Medium(name, phase, grid);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return Medium(name, phase, sigma, std::make_shared<GridDensity>(std::move(grid), source, seconds));
     }
 
     int find_medium(JsonReader& r, const std::string& key, const std::vector<Medium>& media) {
@@ -288,12 +290,14 @@ private:
         }
         for (size_t m = 0; m < s.media.size(); ++m) {
             if (bounded[m]) continue;
-            if (const GridMedium* g = s.media[m].grid()) {
-                s.regions.push_back({int(m), -1, g->density->world_aabb()});
+            const DensityField& field = s.media[m].density();
+            if (const std::optional<Bounds3> box = field.own_bounds()) {
+                s.regions.push_back({int(m), -1, *box});
             } else {
                 throw InputError(m_file, "/media/" + std::to_string(m),
-                                 "homogeneous medium \"" + s.media[m].name() +
-                                     "\" is not the interior of any shape; a homogeneous medium needs a boundary");
+                                 field.kind() + " medium \"" + s.media[m].name() +
+                                     "\" is not the interior of any shape; a " + field.kind() +
+                                     " medium needs a boundary");
             }
         }
     }

@@ -1,8 +1,8 @@
-// Transmittance along a segment inside one medium: analytic for homogeneous media; for grid
-// media a deterministic quadrature of the optical depth, or unbiased ratio tracking over the
-// majorant grid (Novak, Selle, Jarosz 2014, "Residual Ratio Tracking", Sec. 3).
+// Transmittance along a segment inside one medium: analytic where the density is constant; else
+// the exact optical depth (DensityField::integral), or unbiased ratio tracking over the
+// field's majorant segments (Novak, Selle, Jarosz 2014, "Residual Ratio Tracking", Sec. 3).
 #pragma once
-#include "core/medium.h"
+#include "core/media/medium.h"
 #include "core/rng.h"
 
 namespace pivol {

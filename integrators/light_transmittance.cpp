@@ -34,7 +34,7 @@ void LightTransmittance::prepare(const Scene& scene, const SceneAccel& accel, Bu
     if (m_mode == CacheMode::off || scene.lights.empty()) return;
     std::vector<bool> wanted(scene.regions.size());
     for (size_t r = 0; r < wanted.size(); ++r)
-        wanted[r] = m_mode == CacheMode::on || !scene.media[scene.regions[r].medium].is_homogeneous();
+        wanted[r] = m_mode == CacheMode::on || !scene.media[scene.regions[r].medium].uniform();
     m_caches = std::make_unique<LightCaches>(scene, accel, m_resolution, wanted);
     if (m_caches->count() == 0) return;
     const glm::ivec3 r = m_caches->first_resolution();

@@ -18,9 +18,7 @@ Vec3 MppDirection::at(double t) const {
 }
 
 double region_density(const Scene& scene, int region, const Vec3& x) {
-    const Medium& m = scene.media[scene.regions[region].medium];
-    if (m.is_homogeneous()) return 1.0;
-    return m.grid()->density->lookup_world(x);
+    return scene.media[scene.regions[region].medium].density_at(x);
 }
 
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,

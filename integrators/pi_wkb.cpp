@@ -81,12 +81,10 @@ void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, Build
         mp.dl = m_dl;
         mp.dl_growth = m_dl_growth;
         mp.max_step = glm::length(r.bounds.extent()) / 64.0;
-        if (const GridMedium* g = scene.media[r.medium].grid()) {
-            const Mat4& m = g->density->index_to_world();
-            // Two voxels: the trilinear density is smooth at that scale (one-voxel steps took
-            // 1.4 times as long on cloud_vdb for a relative MSE change of 2e-5).
-            mp.max_step = 2.0 * std::min({glm::length(Vec3(m[0])), glm::length(Vec3(m[1])), glm::length(Vec3(m[2]))});
-        }
+        // Two voxels: the trilinear density is smooth at that scale (one-voxel steps took 1.4
+        // times as long on cloud_vdb for a relative MSE change of 2e-5).
+        if (const double feature = scene.media[r.medium].density().feature_size(); feature > 0.0)
+            mp.max_step = 2.0 * feature;
         m_march.push_back(mp);
     }
     if (!m_tables.empty())
@@ -140,7 +138,7 @@ const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const 
 // is a heuristic (the paper: "naive approach worked well"), and the exact cell-by-cell depth
 // of the 15 probes had cost a fifth of the render.
 double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const {
-    if (m_scene->media[m_scene->regions[region].medium].is_homogeneous()) return length;
+    if (m_scene->media[m_scene->regions[region].medium].uniform()) return length;
     constexpr int k_probe_samples = 16;
     const int n = std::clamp(int(std::ceil(length / m_march[region].max_step)), 1, k_probe_samples);
     double sum = 0.0;
@@ -307,7 +305,7 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const MsAngularTable* table = m_tables[m_scene->regions[seg.region].medium].get();
     if (!table) return RGB(0.0);
-    const Coefficients unit = medium.homogeneous() ? medium.homogeneous()->sigma : medium.grid()->sigma_per_density;
+    const Coefficients unit = medium.unit();
     const SegmentContext ctx{ray,
                              seg.region,
                              *table,

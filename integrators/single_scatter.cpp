@@ -46,7 +46,7 @@ RGB SingleScatterIntegrator::in_scattered(const Vec3& x, int region, const Ray& 
 
 RGB SingleScatterIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-    const Coefficients& sigma = medium.homogeneous()->sigma;
+    const Coefficients& sigma = medium.unit();  // the density is 1 everywhere
     if (sigma.sigma_s.is_black()) return RGB(0.0);
     const RGB sigma_t = sigma.sigma_t();
     const double length = seg.t1 - seg.t0;
@@ -65,39 +65,35 @@ RGB SingleScatterIntegrator::homogeneous_segment(const Ray& ray, const MediumSeg
     return L / double(m_scatter_samples);
 }
 
-RGB SingleScatterIntegrator::grid_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+RGB SingleScatterIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-    const GridMedium& grid = *medium.grid();
-    const DensityGrid& density = *grid.density;
-    if (grid.sigma_per_density.sigma_s.is_black()) return RGB(0.0);
-    const Vec3 o = transform_point(density.world_to_index(), ray.origin);
-    const Vec3 d = transform_vector(density.world_to_index(), ray.dir);
-    const double voxel_t = 1.0 / std::max(max_abs_component(d), 1e-300);  // one voxel along the ray
-    const double dt = m_step > 0.0 ? m_step : voxel_t;
+    const Coefficients& unit = medium.unit();
+    if (unit.sigma_s.is_black()) return RGB(0.0);
+    const double cell_t = medium.density().cell_length_along(ray.dir);  // one voxel along the ray
+    const double dt = m_step > 0.0 ? m_step : cell_t;
     const double jitter = stream.next();
-    const RGB sigma_t_unit = grid.sigma_per_density.sigma_t();
+    const RGB sigma_t_unit = unit.sigma_t();
     double tau_density = 0.0;  // optical depth per unit sigma_t_unit, from seg.t0
     double t_prev = seg.t0, density_prev = 0.0;
     RGB L;
-    walk_majorant_cells(density, o, d, seg.t0, seg.t1, [&](double ta, double tb, double maj) {
-        if (maj <= 0.0) {  // empty cell: no scattering, no extinction
-            t_prev = tb;
+    medium.density().for_each_majorant(ray, seg.t0, seg.t1, [&](const MajorantSegment& maj, DensityAlongRay density) {
+        if (maj.max_density <= 0.0) {  // empty cell: no scattering, no extinction
+            t_prev = maj.t1;
             density_prev = 0.0;
             return true;
         }
-        for (double k = std::ceil((ta - seg.t0) / dt - jitter);; k += 1.0) {
+        for (double k = std::ceil((maj.t0 - seg.t0) / dt - jitter);; k += 1.0) {
             const double t = seg.t0 + (k + jitter) * dt;
-            if (t >= tb) break;
-            if (t < ta) continue;
-            const double rho = density.lookup_index(o + t * d);
+            if (t >= maj.t1) break;
+            if (t < maj.t0) continue;
+            const double rho = density(t);
             tau_density += 0.5 * (density_prev + rho) * (t - t_prev);  // trapezoid
             t_prev = t;
             density_prev = rho;
             if (rho <= 0.0) continue;
             const RGB T_view = exp_neg(sigma_t_unit * tau_density);
             if (T_view.max() < 1e-12) return false;  // nothing further can be seen
-            L +=
-                T_view * grid.sigma_per_density.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, stream);
+            L += T_view * unit.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, stream);
         }
         return true;
     });
@@ -127,8 +123,8 @@ RGB SingleScatterIntegrator::radiance_along(const Ray& ray, const RayPath& path,
     RGB L, T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-        const RGB L_seg =
-            medium.is_homogeneous() ? homogeneous_segment(ray, seg, stream) : grid_segment(ray, seg, stream);
+        // A uniform medium has closed-form free flights: a deliberate fast path.
+        const RGB L_seg = medium.uniform() ? homogeneous_segment(ray, seg, stream) : marched_segment(ray, seg, stream);
         L += T_view * L_seg;
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) return L;

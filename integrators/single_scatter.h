@@ -7,7 +7,7 @@
 //
 // Homogeneous media: per segment, stratified distance samples drawn from the mixture of the
 // three channels' truncated exponentials (one-sample balance heuristic), unbiased.
-// Grid media: jittered ray marching over non-empty majorant cells; biased only through the
+// Other media: jittered ray marching over non-empty majorant segments; biased only through the
 // trapezoidal view transmittance at the step size. T_i comes from the light cache (biased by
 // its resolution) or from a shadow ray per sample. "auto" caches grid media only: a shadow
 // ray through a homogeneous medium costs one boundary query and is exact, while the cache's
@@ -45,7 +45,7 @@ public:
 private:
     // Single scattering gathered along one medium segment, seen from the segment's start.
     RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
-    RGB grid_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    RGB marched_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
     // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and environment.
     RGB in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const;
     RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;

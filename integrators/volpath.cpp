@@ -3,6 +3,7 @@
 
 #include <sstream>
 
+#include "core/media/tracking.h"
 #include "core/sampling.h"
 #include "core/stats.h"
 #include "integrators/light_transmittance.h"
@@ -46,48 +47,44 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, Pa
     };
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-        if (const auto* hm = medium.homogeneous()) {
-            // Exponential distance with the hero's extinction; absorption folded into f.
-            const RGB sigma_t = hm->sigma.sigma_t();
-            const double length = seg.t1 - seg.t0;
-            const double t = sigma_t[h] > 0.0 ? -std::log1p(-stream.next()) / sigma_t[h] : k_infinity;
-            if (t < length) {
-                const RGB T = exp_neg(sigma_t * t);
-                record(hm->sigma.sigma_s * T, sigma_t * T);
-                out = {seg.t0 + t, seg.region};
-                return true;
-            }
-            const RGB T = exp_neg(sigma_t * length);
-            record(T, T);
-            if (w.beta.is_black()) return false;
-            continue;
-        }
-        // Grid: delta tracking against one majorant for all channels; at each tentative
-        // collision a real (scattering) or null event, chosen with the hero's probabilities.
-        const GridMedium& g = *medium.grid();
-        const DensityGrid& grid = *g.density;
-        const Vec3 o = transform_point(grid.world_to_index(), ray.origin);
-        const Vec3 d = transform_vector(grid.world_to_index(), ray.dir);
-        const double unit_max = g.sigma_per_density.sigma_t().max();
+        const Coefficients& unit = medium.unit();
+        const RGB unit_sigma_t = unit.sigma_t();
         bool collided = false;
-        walk_majorant_cells(grid, o, d, seg.t0, seg.t1, [&](double ta, double tb, double maj) {
-            const double sigma_maj = maj * unit_max;
-            if (sigma_maj <= 0.0) return true;
-            for (double t = ta;;) {
-                t -= std::log1p(-stream.next()) / sigma_maj;
-                if (t >= tb) return true;
-                const double rho = grid.lookup_index(o + t * d);
-                const RGB sigma_t = g.sigma_per_density.sigma_t() * rho;
-                if (stream.next() * sigma_maj < sigma_t[h]) {
-                    record(g.sigma_per_density.sigma_s * rho, sigma_t);
-                    out = {t, seg.region};
-                    collided = true;
-                    return false;
+        auto collide = [&](double t, const RGB& f, const RGB& pdf) {
+            record(f, pdf);
+            out = {t, seg.region};
+            collided = true;
+            return false;
+        };
+        medium.density().for_each_majorant(
+            ray, seg.t0, seg.t1, [&](const MajorantSegment& maj, DensityAlongRay density) {
+                if (maj.tight) {
+                    // The majorant is the extinction itself: the hero's exponential free flight,
+                    // no null collisions, absorption folded into f.
+                    const RGB sigma_t = unit_sigma_t * maj.max_density;
+                    const bool passed =
+                        sample_tentative_collisions(maj.t0, maj.t1, sigma_t[h], stream, [&](double t, double step) {
+                            const RGB T = exp_neg(sigma_t * step);
+                            return collide(t, unit.sigma_s * maj.max_density * T, sigma_t * T);
+                        });
+                    if (!passed) return false;
+                    const RGB T = exp_neg(sigma_t * (maj.t1 - maj.t0));
+                    record(T, T);
+                    return !w.beta.is_black();
                 }
-                const RGB sigma_n = RGB(sigma_maj) - sigma_t;
-                record(sigma_n, sigma_n);
-            }
-        });
+                // Delta tracking against one grey majorant for all channels (its transmittance is
+                // the same in every channel and cancels in f / pdf); at each tentative collision a
+                // real (scattering) or null event, chosen with the hero's probabilities.
+                const double sigma_maj = maj.max_density * unit_sigma_t.max();
+                return sample_tentative_collisions(maj.t0, maj.t1, sigma_maj, stream, [&](double t, double) {
+                    const double rho = density(t);
+                    const RGB sigma_t = unit_sigma_t * rho;
+                    if (stream.next() * sigma_maj < sigma_t[h]) return collide(t, unit.sigma_s * rho, sigma_t);
+                    const RGB sigma_n = RGB(sigma_maj) - sigma_t;
+                    record(sigma_n, sigma_n);
+                    return true;
+                });
+            });
         if (collided || w.beta.is_black()) return collided;
     }
     return false;

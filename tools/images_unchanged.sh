@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Renders every shipped scene with two pivol binaries and requires identical images (pivol diff
-# MSE 0): the check that a refactoring changed no image.
+# Renders every shipped scene with two pivol binaries and every integrator and requires
+# identical images (pivol diff MSE 0): the check that a refactoring changed no image.
 #   tools/images_unchanged.sh OLD_PIVOL NEW_PIVOL [WIDTH HEIGHT SPP]
-# Small images by default (64x48, 2 spp) so that all scenes take about a minute on 2 cores.
+# INTEGRATORS (default: all four) picks the integrators. Small images by default (64x48, 2 spp)
+# so that all scenes and integrators take a few minutes on 2 cores.
 set -euo pipefail
 [ $# -ge 2 ] || { echo "usage: $0 OLD_PIVOL NEW_PIVOL [WIDTH HEIGHT SPP]" >&2; exit 2; }
 old=$1 new=$2 width=${3:-64} height=${4:-48} spp=${5:-2}
@@ -11,13 +12,20 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 changed=0
 for scene in scenes/*.json scenes/tests/*.json scenes/stress/*.json; do
-    name=$(echo "$scene" | tr '/' '_')
-    for which in old new; do
-        binary=$old; [ "$which" = new ] && binary=$new
-        "$binary" render "$scene" --width "$width" --height "$height" --spp "$spp" -t 2 -q --png "$work/$name.$which.png" \
-            -o "$work/$name.$which.exr" > /dev/null
+    for integrator in ${INTEGRATORS:-direct pi-wkb volpath mc-raymarch}; do
+        name=$(echo "$scene.$integrator" | tr '/' '_')
+        for which in old new; do
+            binary=$old; [ "$which" = new ] && binary=$new
+            "$binary" render "$scene" --integrator "$integrator" --width "$width" --height "$height" --spp "$spp" \
+                -t 2 -q --png "$work/$name.$which.png" -o "$work/$name.$which.exr" > /dev/null
+        done
+        mse=$("$new" diff "$work/$name.new.exr" "$work/$name.old.exr" | awk '$1 == "MSE" { print $2 }')
+        if [ "$mse" = "0" ]; then
+            echo "same      $scene $integrator"
+        else
+            echo "CHANGED   $scene $integrator (MSE $mse)"
+            changed=1
+        fi
     done
-    mse=$("$new" diff "$work/$name.new.exr" "$work/$name.old.exr" | awk '$1 == "MSE" { print $2 }')
-    if [ "$mse" = "0" ]; then echo "same      $scene"; else echo "CHANGED   $scene (MSE $mse)"; changed=1; fi
 done
 exit $changed

@@ -6,6 +6,7 @@
 
 #include "accel/scene_transmittance.h"
 #include "core/grid_sources.h"
+#include "core/media/grid_density.h"
 #include "core/ms_phase.h"
 #include "core/phase.h"
 #include "integrators/mpp.h"
@@ -19,10 +20,8 @@ std::shared_ptr<const DensityGrid> cloud_density() {
     return grid;
 }
 Medium cloud_medium() {
-    GridMedium g;
-    g.density = cloud_density();
-    g.sigma_per_density = {RGB(0.2), RGB(19.8)};
-    return Medium("cloud", PhaseFunction(HenyeyGreensteinPhase{0.85}), g);
+    return Medium("cloud", PhaseFunction(HenyeyGreensteinPhase{0.85}), {RGB(0.2), RGB(19.8)},
+                  std::make_shared<GridDensity>(cloud_density(), "bench", 0.0));
 }
 }  // namespace
 
@@ -81,8 +80,7 @@ static void BM_MppMarchThroughCloud(benchmark::State& state) {
     const Scene scene = load_scene(PIVOL_SOURCE_DIR "/scenes/cloud_vdb.json");
     const SceneAccel accel(scene);
     MppMarchParams params;
-    const Mat4& m = scene.media[0].grid()->density->index_to_world();
-    params.max_step = 2.0 * glm::length(Vec3(m[0]));
+    params.max_step = 2.0 * scene.media[0].density().feature_size();
     const MppDirection dir(Vec3(0, 0, -1), Vec3(1, 0, 0));
     int64_t steps = 0;
     for (auto _ : state)

@@ -37,8 +37,9 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
 TEST(SceneJson, ParsesTheBaseScene) {
     const Scene s = parse_scene(k_base, "test.json");
     ASSERT_EQ(s.media.size(), 1u);
-    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_s, RGB(1.0));
-    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(0.1, 0.2, 0.3));
+    EXPECT_EQ(s.media[0].unit().sigma_s, RGB(1.0));
+    EXPECT_EQ(s.media[0].unit().sigma_a, RGB(0.1, 0.2, 0.3));
+    EXPECT_TRUE(s.media[0].uniform());
     EXPECT_DOUBLE_EQ(s.media[0].phase().mean_cosine(), 0.5);
     ASSERT_EQ(s.regions.size(), 1u);
     EXPECT_EQ(s.regions[0].shape, 0);
@@ -52,7 +53,7 @@ TEST(SceneJson, OverridesUseJsonPointers) {
     const Scene s = parse_scene(k_base, "test.json", {"media/0/g=0.8", "/film/spp=7", "media/0/sigma_a/1=2"});
     EXPECT_DOUBLE_EQ(s.media[0].phase().mean_cosine(), 0.8);
     EXPECT_EQ(s.film.spp, 7);
-    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(0.1, 2.0, 0.3));
+    EXPECT_EQ(s.media[0].unit().sigma_a, RGB(0.1, 2.0, 0.3));
     // sigma_s is a single number, so /media/0/sigma_s/1 has no parent array to write into.
     EXPECT_NE(error_of(k_base, {"media/0/sigma_s/1=2"}).find("/media/0/sigma_s/1: override target's parent"),
               std::string::npos);
@@ -62,8 +63,8 @@ TEST(SceneJson, AlbedoAndSigmaT) {
     const Scene s =
         parse_scene(k_base, "test.json",
                     {"/media/0={\"name\":\"m\",\"type\":\"homogeneous\",\"albedo\":0.75,\"sigma_t\":[4,8,2]}"});
-    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_s, RGB(3, 6, 1.5));
-    EXPECT_EQ(s.media[0].homogeneous()->sigma.sigma_a, RGB(1, 2, 0.5));
+    EXPECT_EQ(s.media[0].unit().sigma_s, RGB(3, 6, 1.5));
+    EXPECT_EQ(s.media[0].unit().sigma_a, RGB(1, 2, 0.5));
 }
 
 struct ErrorCase {

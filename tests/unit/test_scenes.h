@@ -9,13 +9,14 @@
 #include <map>
 #include <string>
 
+#include "core/media/constant_density.h"
 #include "core/scene.h"
 
 namespace pivol::test {
 
 inline Medium homogeneous_medium(const std::string& name, RGB sigma_a, RGB sigma_s, double g = 0.0) {
     const PhaseFunction phase = g == 0.0 ? PhaseFunction(IsotropicPhase{}) : PhaseFunction(HenyeyGreensteinPhase{g});
-    return Medium(name, phase, HomogeneousMedium{{sigma_a, sigma_s}});
+    return Medium(name, phase, {sigma_a, sigma_s}, std::make_shared<ConstantDensity>());
 }
 
 // Adds a shape bounding medium `medium` and its region.

@@ -7,6 +7,8 @@
 
 #include "core/error.h"
 #include "core/grid_sources.h"
+#include "core/media/constant_density.h"
+#include "core/media/grid_density.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -21,10 +23,9 @@ Medium grid_medium(int n, const std::function<double(int, int, int)>& f, RGB sig
             for (int i = 1; i <= n; ++i) v[(size_t(k) * m + j) * m + i] = float(f(i, j, k));
     // index i sits at world i - 1 + 0.5, so voxel centres fill [0, n]^3
     const Mat4 xf = glm::translate(Mat4(1.0), Vec3(-0.5));
-    GridMedium g;
-    g.density = std::make_shared<DensityGrid>(glm::ivec3(m), std::move(v), xf);
-    g.sigma_per_density = {sigma_t_unit * 0.25, sigma_t_unit * 0.75};
-    return Medium("grid", PhaseFunction(), g);
+    auto grid = std::make_shared<DensityGrid>(glm::ivec3(m), std::move(v), xf);
+    return Medium("grid", PhaseFunction(), {sigma_t_unit * 0.25, sigma_t_unit * 0.75},
+                  std::make_shared<GridDensity>(std::move(grid), "test", 0.0));
 }
 }  // namespace
 
@@ -77,10 +78,7 @@ TEST(Transmittance, QuadratureIsExactForLinearDensity) {
 TEST(Transmittance, RatioTrackingMatchesQuadratureOnTheCloud) {
     const auto cloud = load_vdb_density(PIVOL_SOURCE_DIR "/scenes/cloud.vdb", "density", Mat4(1.0),
                                         BadVoxelPolicy::reject, "t.json", "/media/0");
-    GridMedium gm;
-    gm.density = cloud;
-    gm.sigma_per_density = {RGB(0.2), RGB(19.8)};
-    const Medium m("cloud", PhaseFunction(), gm);
+    const Medium m("cloud", PhaseFunction(), {RGB(0.2), RGB(19.8)}, std::make_shared<GridDensity>(cloud, "test", 0.0));
     const Ray rays[] = {{Vec3(-2, 0, 0), Vec3(1, 0, 0)},
                         {Vec3(0.1, -2, 0.2), glm::normalize(Vec3(0.1, 1, 0.05))},
                         {Vec3(-1.5, -1.5, -1.5), glm::normalize(Vec3(1, 1, 1))}};
@@ -112,6 +110,50 @@ TEST(Transmittance, MajorantBoundsTheDensity) {
             glm::clamp(glm::ivec3(p / cloud->majorant_cell_size()), glm::ivec3(0), cloud->majorant_dims() - 1);
         ASSERT_GE(cloud->majorant(c.x, c.y, c.z) + 1e-6, cloud->lookup_index(p));
     }
+}
+
+namespace {
+// The contract every density field keeps along a ray: majorant segments in order, inside the
+// asked interval, each bounding the density on it (equal to it where tight), and the integral
+// equal to a fine midpoint sum of the density.
+void expect_field_contract(const DensityField& field, const Ray& ray, double t0, double t1) {
+    double last_end = t0, integral = 0.0;
+    int segments = 0;
+    SampleStream s(17);
+    field.for_each_majorant(ray, t0, t1, [&](const MajorantSegment& seg, DensityAlongRay density) {
+        EXPECT_GE(seg.t0, last_end - 1e-12);
+        EXPECT_LT(seg.t0, seg.t1);
+        EXPECT_LE(seg.t1, t1 + 1e-12);
+        for (int i = 0; i < 64; ++i) {
+            const double t = seg.t0 + s.next() * (seg.t1 - seg.t0);
+            EXPECT_NEAR(density(t), field.at(ray.at(t)), 1e-9);
+            EXPECT_GE(seg.max_density + 1e-6, density(t));
+            if (seg.tight) EXPECT_DOUBLE_EQ(density(t), seg.max_density);
+        }
+        const int n = 2000;
+        for (int i = 0; i < n; ++i)
+            integral += density(seg.t0 + (i + 0.5) * (seg.t1 - seg.t0) / n) * (seg.t1 - seg.t0) / n;
+        last_end = seg.t1;
+        ++segments;
+        return true;
+    });
+    EXPECT_GT(segments, 0);
+    EXPECT_NEAR(field.integral(ray, t0, t1), integral, 1e-4 * (1.0 + integral));
+}
+}  // namespace
+
+TEST(DensityField, ConstantAndGridFieldsKeepTheContract) {
+    const Ray ray{Vec3(-2, 0.1, -0.2), glm::normalize(Vec3(1, 0.05, 0.1))};
+    expect_field_contract(ConstantDensity(), ray, 0.5, 3.0);
+    const auto cloud = load_vdb_density(PIVOL_SOURCE_DIR "/scenes/cloud.vdb", "density", Mat4(1.0),
+                                        BadVoxelPolicy::reject, "t.json", "/media/0");
+    const GridDensity grid(cloud, "test", 0.0);
+    expect_field_contract(grid, ray, 0.0, 10.0);
+    EXPECT_GT(grid.integral(ray, 0.0, 10.0), 0.1);  // the ray crosses the cloud
+    EXPECT_FALSE(grid.uniform());
+    EXPECT_TRUE(ConstantDensity().uniform());
+    EXPECT_TRUE(grid.own_bounds().has_value());
+    EXPECT_FALSE(ConstantDensity().own_bounds().has_value());
 }
 
 namespace {
