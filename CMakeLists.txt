@@ -59,9 +59,15 @@ file(GLOB_RECURSE PIVOL_INTEGRATOR_SOURCES CONFIGURE_DEPENDS integrators/*.cpp)
 add_library(pivol_integrators STATIC ${PIVOL_INTEGRATOR_SOURCES})
 target_link_libraries(pivol_integrators PUBLIC pivol_accel)
 
+# The subcommands (render, compare, diff) and what they share, RenderSession first: one
+# library that the executable and the tests both link, so tests drive the real code.
 file(GLOB PIVOL_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
-add_executable(pivol ${PIVOL_APP_SOURCES})
-target_link_libraries(pivol PRIVATE pivol_integrators CLI11::CLI11)
+list(FILTER PIVOL_APP_SOURCES EXCLUDE REGEX "apps/main\\.cpp$")
+add_library(pivol_app STATIC ${PIVOL_APP_SOURCES})
+target_link_libraries(pivol_app PUBLIC pivol_integrators CLI11::CLI11 PRIVATE OpenImageIO::OpenImageIO)
+
+add_executable(pivol apps/main.cpp)
+target_link_libraries(pivol PRIVATE pivol_app)
 
 # Writes the grids of scenes/stress/grids/ (committed; rebuild them with
 # `cmake --build build --target make_stress_vdbs && build/bin/make_stress_vdbs scenes/stress/grids`).

@@ -32,7 +32,7 @@ check-sanitize: deps
 	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
 # The test suite under ThreadSanitizer (build-tsan/, RelWithDebInfo). pivol's parallel loops
-# run on std::threads in this build so the sanitizer sees every hand-over (core/parallel.h);
+# run on std::threads in this build so the sanitizer sees every hand-over (core/base/parallel.h);
 # tools/tsan.supp silences what happens inside Debian's uninstrumented Embree. Any report fails
 # the test that produced it.
 check-thread: deps

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "core/stats.h"
+#include "core/base/stats.h"
 
 namespace pivol {
 

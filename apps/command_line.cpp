@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "core/memory_budget.h"
+#include "core/base/memory_budget.h"
 
 namespace pivol {
 

@@ -25,7 +25,7 @@ CLI::Validator finite_number(const std::string& alternative = "");
 // and -t/--threads.
 void add_film_size_options(CLI::App& command, int& width, int& height);
 void add_threads_option(CLI::App& command, int& threads);
-// --max-memory SIZE (8G, 512M): caps what pivol allocates (core/memory_budget.h), so a render
+// --max-memory SIZE (8G, 512M): caps what pivol allocates (core/base/memory_budget.h), so a render
 // that would not fit is refused before it starts.
 void add_max_memory_option(CLI::App& command);
 

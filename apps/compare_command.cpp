@@ -15,11 +15,11 @@
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
 #include "apps/compare_report.h"
+#include "apps/comparison_strip.h"
+#include "apps/film_state.h"
+#include "apps/interrupt.h"
 #include "apps/render_session.h"
-#include "core/comparison_strip.h"
-#include "core/film_state.h"
-#include "core/image_io.h"
-#include "core/interrupt.h"
+#include "core/image/image_io.h"
 
 namespace pivol {
 

@@ -14,8 +14,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "core/atomic_file.h"
-#include "core/json_reader.h"
+#include "core/base/atomic_file.h"
+#include "core/base/json_reader.h"
 
 namespace pivol {
 

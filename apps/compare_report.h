@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/metrics.h"
+#include "apps/metrics.h"
 
 namespace pivol {
 

@@ -7,9 +7,9 @@
 
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
-#include "core/error.h"
-#include "core/image_io.h"
-#include "core/metrics.h"
+#include "apps/metrics.h"
+#include "core/base/error.h"
+#include "core/image/image_io.h"
 
 namespace pivol {
 

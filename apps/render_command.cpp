@@ -10,14 +10,14 @@
 #include "accel/scene_accel.h"
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
+#include "apps/film_state.h"
+#include "apps/interrupt.h"
 #include "apps/render_outputs.h"
 #include "apps/render_resume.h"
 #include "apps/render_session.h"
-#include "core/film_state.h"
-#include "core/image_io.h"
-#include "core/interrupt.h"
-#include "core/memory_budget.h"
-#include "core/stats.h"
+#include "core/base/memory_budget.h"
+#include "core/base/stats.h"
+#include "core/image/image_io.h"
 
 namespace pivol {
 

@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "core/error.h"
-#include "core/image_io.h"
+#include "core/base/error.h"
+#include "core/image/image_io.h"
 
 namespace pivol {
 

@@ -4,7 +4,7 @@
 #pragma once
 #include <string>
 
-#include "core/scene.h"
+#include "core/scene/scene.h"
 
 namespace pivol {
 

@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "core/error.h"
-#include "core/film_state.h"
+#include "apps/film_state.h"
+#include "core/base/error.h"
 
 namespace pivol {
 

@@ -4,8 +4,8 @@
 #pragma once
 #include <string>
 
-#include "core/film.h"
-#include "core/scene.h"
+#include "core/image/film.h"
+#include "core/scene/scene.h"
 
 namespace pivol {
 

@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "core/scene/scene_loader.h"
+
 namespace pivol {
 
 namespace {

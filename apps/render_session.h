@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/image_io.h"
-#include "core/render_loop.h"
+#include "core/image/image_io.h"
+#include "core/render/render_loop.h"
 #include "integrators/integrator.h"
 
 namespace pivol {

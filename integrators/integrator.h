@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "accel/scene_accel.h"
-#include "core/build_log.h"
-#include "core/rng.h"
+#include "core/base/build_log.h"
+#include "core/base/rng.h"
 
 namespace pivol {
 

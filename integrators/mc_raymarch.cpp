@@ -3,7 +3,7 @@
 
 #include <sstream>
 
-#include "core/sampling.h"
+#include "core/base/sampling.h"
 
 namespace pivol {
 

@@ -24,7 +24,7 @@
 // | light_cache, light_cache_resolution, transmittance | |   | as for `direct`                                      |
 #pragma once
 #include "integrators/integrator.h"
-#include "integrators/light_transmittance.h"
+#include "integrators/light_cache/light_transmittance.h"
 
 namespace pivol {
 

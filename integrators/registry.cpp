@@ -3,10 +3,10 @@
 #include <functional>
 #include <map>
 
+#include "integrators/direct.h"
 #include "integrators/integrator.h"
 #include "integrators/mc_raymarch.h"
-#include "integrators/pi_wkb.h"
-#include "integrators/single_scatter.h"
+#include "integrators/pi_wkb/pi_wkb.h"
 #include "integrators/volpath.h"
 
 namespace pivol {
@@ -15,7 +15,7 @@ namespace {
 using Factory = std::function<std::unique_ptr<Integrator>(JsonReader&)>;
 const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
-        {"direct", [](JsonReader& p) { return std::make_unique<SingleScatterIntegrator>(p); }},
+        {"direct", [](JsonReader& p) { return std::make_unique<DirectIntegrator>(p); }},
         {"mc-raymarch", [](JsonReader& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
         {"pi-wkb", [](JsonReader& p) { return std::make_unique<PiWkbIntegrator>(p); }},
         {"volpath", [](JsonReader& p) { return std::make_unique<VolPathIntegrator>(p); }},

@@ -3,10 +3,10 @@
 
 #include <sstream>
 
+#include "core/base/sampling.h"
+#include "core/base/stats.h"
 #include "core/media/tracking.h"
-#include "core/sampling.h"
-#include "core/stats.h"
-#include "integrators/light_transmittance.h"
+#include "integrators/light_cache/light_transmittance.h"
 
 namespace pivol {
 

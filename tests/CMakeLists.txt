@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB PIVOL_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(pivol_tests ${PIVOL_TEST_SOURCES})
-target_link_libraries(pivol_tests PRIVATE pivol_integrators GTest::gtest_main)
+target_link_libraries(pivol_tests PRIVATE pivol_app GTest::gtest_main)
 target_link_libraries(pivol_tests PRIVATE OpenVDB::openvdb)
 target_compile_definitions(pivol_tests PRIVATE
   PIVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

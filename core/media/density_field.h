@@ -8,9 +8,9 @@
 #include <optional>
 #include <string>
 
-#include "core/build_log.h"
-#include "core/function_ref.h"
-#include "core/math.h"
+#include "core/base/build_log.h"
+#include "core/base/function_ref.h"
+#include "core/base/math.h"
 
 namespace pivol {
 

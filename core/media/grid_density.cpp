@@ -59,8 +59,9 @@ void GridDensity::for_each_majorant(const Ray& ray, double t0, double t1, Majora
     const Vec3 o = transform_point(grid.world_to_index(), ray.origin);
     const Vec3 d = transform_vector(grid.world_to_index(), ray.dir);
     auto density = [&](double t) { return grid.lookup_index(o + t * d); };
-    walk_majorant_cells(grid, o, d, t0, t1,
-                        [&](double ta, double tb, double maj) { return visit({ta, tb, maj, false}, density); });
+    walk_majorant_cells(grid, o, d, t0, t1, [&](double ta, double tb, double maj) {
+        return visit({ta, tb, maj, false}, density);
+    });
 }
 
 bool GridDensity::own_bounds_interval(const Ray& ray, double& t0, double& t1) const {

@@ -1,11 +1,11 @@
-// The density field of a grid medium: a dense voxel grid (core/density_grid.h) read from an
-// OpenVDB file or baked from noise (core/grid_sources.h), with trilinear lookup and the grid's
+// The density field of a grid medium: a dense voxel grid (core/media/density_grid.h) read from an
+// OpenVDB file or baked from noise (core/media/grid_sources.h), with trilinear lookup and the grid's
 // coarse majorant cells as tracking segments.
 #pragma once
 #include <memory>
 
-#include "core/density_grid.h"
 #include "core/media/density_field.h"
+#include "core/media/density_grid.h"
 
 namespace pivol {
 

@@ -6,9 +6,9 @@
 #include <memory>
 #include <string>
 
-#include "core/color.h"
+#include "core/base/color.h"
 #include "core/media/density_field.h"
-#include "core/phase.h"
+#include "core/media/phase.h"
 
 namespace pivol {
 

@@ -6,7 +6,7 @@
 #pragma once
 #include <cmath>
 
-#include "core/rng.h"
+#include "core/base/rng.h"
 
 namespace pivol {
 

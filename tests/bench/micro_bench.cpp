@@ -5,11 +5,12 @@
 #include <benchmark/benchmark.h>
 
 #include "accel/scene_transmittance.h"
-#include "core/grid_sources.h"
 #include "core/media/grid_density.h"
-#include "core/ms_phase.h"
-#include "core/phase.h"
-#include "integrators/mpp.h"
+#include "core/media/grid_sources.h"
+#include "core/media/phase.h"
+#include "core/scene/scene_loader.h"
+#include "integrators/pi_wkb/mpp.h"
+#include "integrators/pi_wkb/ms_phase.h"
 
 using namespace pivol;
 

@@ -12,10 +12,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/grid_sources.h"
-#include "core/memory_budget.h"
-#include "core/mesh.h"
-#include "core/scene.h"
+#include "core/base/memory_budget.h"
+#include "core/media/grid_sources.h"
+#include "core/scene/mesh.h"
+#include "core/scene/scene_loader.h"
 
 namespace pivol::fuzz {
 

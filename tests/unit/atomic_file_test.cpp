@@ -1,6 +1,6 @@
 // Temporary-then-rename writes: the whole text lands, nothing is left beside it, and a write
 // that cannot complete leaves the target as it was.
-#include "core/atomic_file.h"
+#include "core/base/atomic_file.h"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/math.h"
+#include "core/base/math.h"
 
 namespace pivol::test {
 

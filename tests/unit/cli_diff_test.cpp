@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "core/image_io.h"
-#include "core/json_reader.h"
+#include "core/base/json_reader.h"
+#include "core/image/image_io.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 

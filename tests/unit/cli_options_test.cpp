@@ -7,7 +7,7 @@
 #include <regex>
 #include <sstream>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 #include "integrators/integrator.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"

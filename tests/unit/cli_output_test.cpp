@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 

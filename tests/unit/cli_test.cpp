@@ -7,9 +7,9 @@
 #include <regex>
 #include <sstream>
 
-#include "core/film_state.h"
-#include "core/image_io.h"
-#include "core/json_reader.h"
+#include "apps/film_state.h"
+#include "core/base/json_reader.h"
+#include "core/image/image_io.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 

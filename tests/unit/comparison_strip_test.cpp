@@ -1,11 +1,11 @@
 // The comparison strip's layout: no text overlaps another text or an image, at tiny image sizes
 // (where labels are far wider than the images) as at ordinary ones, and the written PNG has
 // the layout's size.
-#include "core/comparison_strip.h"
+#include "apps/comparison_strip.h"
 
 #include <gtest/gtest.h>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;

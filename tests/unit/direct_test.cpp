@@ -3,9 +3,10 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "accel/scene_transmittance.h"
-#include "core/render_loop.h"
+#include "core/render/render_loop.h"
+#include "core/scene/scene_loader.h"
 #include "integrators/integrator.h"
+#include "integrators/light_cache/light_caches.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/json_reader.h"
+#include "core/base/json_reader.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 

@@ -1,13 +1,13 @@
 // The memory budget: sizes on the command line, refusal under a cap, and that every estimate
 // made before an allocation equals the memory the build log then reports for it.
-#include "core/memory_budget.h"
+#include "core/base/memory_budget.h"
 
 #include <gtest/gtest.h>
 
-#include "core/density_grid.h"
-#include "core/error.h"
-#include "core/grid_sources.h"
-#include "core/light_cache.h"
+#include "core/base/error.h"
+#include "core/media/density_grid.h"
+#include "core/media/grid_sources.h"
+#include "integrators/light_cache/light_cache.h"
 
 using namespace pivol;
 

@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "accel/scene_accel.h"
-#include "core/error.h"
-#include "core/rng.h"
-#include "core/sampling.h"
-#include "core/stats.h"
+#include "core/base/error.h"
+#include "core/base/rng.h"
+#include "core/base/sampling.h"
+#include "core/base/stats.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;

@@ -1,9 +1,9 @@
 // Image metrics against values computed by hand on tiny images, and `pivol diff`.
-#include "core/metrics.h"
+#include "apps/metrics.h"
 
 #include <gtest/gtest.h>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;

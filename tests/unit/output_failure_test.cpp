@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 

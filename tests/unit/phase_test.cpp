@@ -1,11 +1,11 @@
 // Phase functions: normalisation, mean cosine, orientation, sampled value = pdf, and a
 // chi-square test of every sampler against its pdf.
-#include "core/phase.h"
+#include "core/media/phase.h"
 
 #include <gtest/gtest.h>
 
-#include "core/rng.h"
-#include "core/sampling.h"
+#include "core/base/rng.h"
+#include "core/base/sampling.h"
 #include "tests/unit/chi2.h"
 
 using namespace pivol;

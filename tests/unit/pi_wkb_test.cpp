@@ -4,8 +4,9 @@
 // and the angular table agrees with its closed form.
 #include <gtest/gtest.h>
 
-#include "core/ms_phase.h"
-#include "integrators/mpp.h"
+#include "core/scene/scene_loader.h"
+#include "integrators/pi_wkb/mpp.h"
+#include "integrators/pi_wkb/ms_phase.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 

@@ -1,7 +1,7 @@
 // The progress display: one bar for a whole progressive run (one end of line, however many
 // passes), plain lines when it is not drawn on a terminal, the share of the time budget as
 // the progress of a budgeted run, and nothing when disabled.
-#include "core/progress.h"
+#include "core/render/progress.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,8 @@
 #include <memory>
 #include <string>
 
-#include "core/render_loop.h"
+#include "core/render/render_loop.h"
+#include "core/scene/scene_loader.h"
 #include "integrators/integrator.h"
 
 namespace pivol::test {

@@ -5,7 +5,7 @@
 
 #include <atomic>
 
-#include "core/film_state.h"
+#include "apps/film_state.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 

@@ -1,5 +1,5 @@
 // Counter-based random numbers: determinism, range, and independence of streams.
-#include "core/rng.h"
+#include "core/base/rng.h"
 
 #include <gtest/gtest.h>
 

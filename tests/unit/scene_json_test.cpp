@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/scene.h"
+#include "core/scene/scene_loader.h"
 #include "integrators/integrator.h"
 
 using namespace pivol;

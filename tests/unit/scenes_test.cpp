@@ -2,8 +2,9 @@
 // NaN, infinite, negative or discarded samples, and shows some light.
 #include <gtest/gtest.h>
 
-#include "core/render_loop.h"
-#include "core/stats.h"
+#include "core/base/stats.h"
+#include "core/render/render_loop.h"
+#include "core/scene/scene_loader.h"
 #include "integrators/integrator.h"
 #include "tests/unit/test_scenes.h"
 

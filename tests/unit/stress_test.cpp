@@ -9,7 +9,8 @@
 #include <fstream>
 
 #include "accel/scene_transmittance.h"
-#include "core/stats.h"
+#include "core/base/stats.h"
+#include "core/scene/scene_loader.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 

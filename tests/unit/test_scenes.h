@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/media/constant_density.h"
-#include "core/scene.h"
+#include "core/scene/scene.h"
 
 namespace pivol::test {
 

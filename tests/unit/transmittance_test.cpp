@@ -1,14 +1,14 @@
 // Transmittance: analytic (homogeneous) vs quadrature vs ratio tracking on grids; majorant
 // bounds; VDB loading and bad-voxel handling.
-#include "core/transmittance.h"
+#include "core/media/transmittance.h"
 
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
-#include "core/error.h"
-#include "core/grid_sources.h"
+#include "core/base/error.h"
 #include "core/media/constant_density.h"
 #include "core/media/grid_density.h"
+#include "core/media/grid_sources.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;

@@ -1,0 +1,74 @@
+// Film state <-> EXR uint channels: each double is split into its two 32-bit halves.
+#include "apps/film_state.h"
+
+#include <bit>
+#include <stdexcept>
+
+namespace pivol {
+
+namespace {
+
+// Per pixel: sum R,G,B and sum_sq R,G,B as (hi, lo) word pairs, then count and taken.
+std::vector<std::string> state_channel_names() {
+    std::vector<std::string> names;
+    for (const char* quantity : {"sum", "sumsq"})
+        for (const char* c : {"R", "G", "B"})
+            for (const char* half : {"hi", "lo"}) names.push_back(std::string("state.") + quantity + c + "." + half);
+    names.push_back("state.count");
+    names.push_back("state.taken");
+    return names;
+}
+
+template <typename PerPixel>
+void for_each_pixel(int width, int height, PerPixel&& f) {
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) f(x, y, size_t(y) * width + x);
+}
+
+std::vector<RawChannel> state_channels(const Film& film) {
+    std::vector<RawChannel> channels;
+    for (const std::string& name : state_channel_names())
+        channels.push_back({name, std::vector<uint32_t>(size_t(film.width()) * film.height())});
+    for_each_pixel(film.width(), film.height(), [&](int x, int y, size_t i) {
+        const Film::Pixel& p = film.pixel(x, y);
+        int k = 0;
+        for (const RGB* v : {&p.sum, &p.sum_sq})
+            for (int c = 0; c < 3; ++c) {
+                const uint64_t bits = std::bit_cast<uint64_t>((*v)[c]);
+                channels[k++].words[i] = uint32_t(bits >> 32);
+                channels[k++].words[i] = uint32_t(bits);
+            }
+        channels[k++].words[i] = p.count;
+        channels[k].words[i] = p.taken;
+    });
+    return channels;
+}
+
+}  // namespace
+
+void write_film_exr(const std::string& path, const Film& film, const ImageMetadata& metadata, bool with_state) {
+    const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
+    write_exr(path, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}}, metadata,
+              with_state ? state_channels(film) : std::vector<RawChannel>{});
+}
+
+StoredFilm read_film_state(const std::string& path) {
+    const ImageRGB image = read_exr(path);
+    StoredFilm stored{Film(image.width, image.height), image.metadata};
+    const std::vector<RawChannel> channels = read_exr_raw_channels(path, state_channel_names());
+    for_each_pixel(image.width, image.height, [&](int x, int y, size_t i) {
+        Film::Pixel& p = stored.film.pixel(x, y);
+        int k = 0;
+        for (RGB* v : {&p.sum, &p.sum_sq})
+            for (int c = 0; c < 3; ++c) {
+                const uint64_t hi = channels[k++].words[i], lo = channels[k++].words[i];
+                (*v)[c] = std::bit_cast<double>(hi << 32 | lo);
+            }
+        p.count = channels[k++].words[i];
+        p.taken = channels[k].words[i];
+        if (p.count > p.taken) throw std::runtime_error("\"" + path + "\" has inconsistent sample counts");
+    });
+    return stored;
+}
+
+}  // namespace pivol

@@ -1,0 +1,23 @@
+// A film's complete accumulation state (double sums, sums of squares, counts and per-pixel
+// sample indices) as EXR uint channels beside the viewable mean, so `--resume` can continue an
+// interrupted render exactly: the resumed image equals an uninterrupted one bit for bit.
+#pragma once
+#include <string>
+
+#include "core/image/film.h"
+#include "core/image/image_io.h"
+
+namespace pivol {
+
+// Writes the mean (R,G,B), the variance of the mean (variance.R/G/B) and, with
+// `with_state`, the state channels (state.*).
+void write_film_exr(const std::string& path, const Film& film, const ImageMetadata& metadata, bool with_state);
+
+struct StoredFilm {
+    Film film;
+    ImageMetadata metadata;
+};
+// Reads a film written with its state. Throws std::runtime_error if the file has none.
+StoredFilm read_film_state(const std::string& path);
+
+}  // namespace pivol

@@ -1,0 +1,75 @@
+// Sampling warps shared by the integrators; each is tested against its pdf (tests/unit/sampling_test).
+#pragma once
+#include <cmath>
+
+#include "core/base/math.h"
+
+namespace pivol {
+
+inline Vec3 sample_uniform_sphere(const Vec2& u) {
+    const double z = 1.0 - 2.0 * u.x;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = 2.0 * k_pi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+inline constexpr double uniform_sphere_pdf() { return k_inv_4pi; }
+
+// Cosine-weighted hemisphere around +z (Malley's method); pdf = cos(theta)/pi.
+inline Vec3 sample_cosine_hemisphere(const Vec2& u) {
+    const double r = std::sqrt(u.x);
+    const double phi = 2.0 * k_pi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1.0 - u.x))};
+}
+
+// Direction with polar angle given by 1 - cos(theta) (kept separate for precision near the
+// pole) and azimuth 2 pi u, around the unit axis `axis`.
+inline Vec3 direction_around(const Vec3& axis, double one_minus_cos, double u_phi) {
+    one_minus_cos = std::clamp(one_minus_cos, 0.0, 2.0);
+    const double cos_theta = 1.0 - one_minus_cos;
+    const double sin_theta = std::sqrt(std::max(0.0, one_minus_cos * (2.0 - one_minus_cos)));
+    const double phi = 2.0 * k_pi * u_phi;
+    const Frame frame = Frame::from_normal(axis);
+    return frame.to_world({sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta});
+}
+
+// von Mises-Fisher lobe exp(kappa cos(theta)) around `axis`, normalised on the sphere:
+// pdf = kappa e^{kappa (cos - 1)} / (2 pi (1 - e^{-2 kappa})), written so that neither a large
+// kappa (overflow of e^kappa) nor a small one (cancellation in 1 - e^{-2 kappa}) hurts. Close
+// to a Gaussian in theta of variance 1/kappa, so it distributes quadrature directions like the
+// paper's Gaussian phase function.
+inline double von_mises_fisher_pdf(double cos_theta, double kappa) {
+    if (kappa < 1e-8) return k_inv_4pi;
+    return kappa * std::exp(kappa * (cos_theta - 1.0)) / (2.0 * k_pi * -std::expm1(-2.0 * kappa));
+}
+// Inverse cdf: 1 - cos(theta) = -log(1 - u (1 - e^{-2 kappa})) / kappa.
+inline Vec3 sample_von_mises_fisher(const Vec3& axis, double kappa, const Vec2& u) {
+    const double one_minus_cos = kappa < 1e-8 ? 2.0 * u.x : -std::log1p(u.x * std::expm1(-2.0 * kappa)) / kappa;
+    return direction_around(axis, one_minus_cos, u.y);
+}
+// kappa whose lobe has mean cosine m = coth(kappa) - 1/kappa, by bisection in log kappa.
+inline double von_mises_fisher_kappa(double mean_cosine) {
+    double lo = std::log(1e-8), hi = std::log(1e9);
+    for (int i = 0; i < 100; ++i) {
+        const double mid = 0.5 * (lo + hi), k = std::exp(mid);
+        const double m = k < 1e-3 ? k / 3.0 : 1.0 / std::tanh(k) - 1.0 / k;
+        (m < mean_cosine ? lo : hi) = mid;
+    }
+    return std::exp(0.5 * (lo + hi));
+}
+
+// Exponential distance with rate sigma truncated to [0, length]:
+// pdf(t) = sigma e^{-sigma t} / (1 - e^{-sigma length}); sigma -> 0 becomes uniform.
+// Written with expm1/log1p so that sigma*length from 1e-12 to 1e6 stays exact.
+inline double sample_truncated_exponential(double sigma, double length, double u) {
+    const double x = sigma * length;
+    if (x < 1e-12) return u * length;
+    const double t = -std::log1p(u * std::expm1(-x)) / sigma;
+    return std::min(t, length);
+}
+inline double truncated_exponential_pdf(double sigma, double length, double t) {
+    const double x = sigma * length;
+    if (x < 1e-12) return 1.0 / length;
+    return sigma * std::exp(-sigma * t) / (-std::expm1(-x));
+}
+
+}  // namespace pivol

@@ -1,0 +1,59 @@
+// Film accumulation.
+#include "core/image/film.h"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace pivol {
+
+Film::Film(int width, int height) : m_width(width), m_height(height), m_pixels(size_t(width) * height) {}
+
+void Film::add_sample(int x, int y, const RGB& v) {
+    Pixel& p = m_pixels[index(x, y)];
+    p.sum += v;
+    p.sum_sq += v * v;
+    ++p.count;
+    ++p.taken;
+}
+
+uint32_t Film::min_taken() const {
+    uint32_t m = UINT32_MAX;
+    for (const Pixel& p : m_pixels) m = std::min(m, p.taken);
+    return m_pixels.empty() ? 0 : m;
+}
+
+uint32_t Film::max_taken() const {
+    uint32_t m = 0;
+    for (const Pixel& p : m_pixels) m = std::max(m, p.taken);
+    return m;
+}
+
+RGB Film::mean(int x, int y) const {
+    const Pixel& p = m_pixels[index(x, y)];
+    return p.count ? p.sum / double(p.count) : RGB(0.0);
+}
+
+RGB Film::variance_of_mean(int x, int y) const {
+    const Pixel& p = m_pixels[index(x, y)];
+    if (p.count < 2) return RGB(0.0);
+    const double n = double(p.count);
+    const RGB m = p.sum / n;
+    RGB var = (p.sum_sq / n - m * m) * (n / (n - 1.0)) / n;
+    for (int c = 0; c < 3; ++c) var[c] = std::max(0.0, var[c]);
+    return var;
+}
+
+std::vector<float> Film::interleave(RGB (Film::*per_pixel)(int, int) const) const {
+    std::vector<float> out(m_pixels.size() * 3);
+    for (int y = 0; y < m_height; ++y)
+        for (int x = 0; x < m_width; ++x) {
+            const RGB v = (this->*per_pixel)(x, y);
+            for (int c = 0; c < 3; ++c) out[index(x, y) * 3 + c] = float(v[c]);
+        }
+    return out;
+}
+
+std::vector<float> Film::mean_rgb() const { return interleave(&Film::mean); }
+std::vector<float> Film::variance_rgb() const { return interleave(&Film::variance_of_mean); }
+
+}  // namespace pivol

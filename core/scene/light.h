@@ -1,0 +1,49 @@
+// Lights. Directional: irradiance E measured perpendicular to `to_light` (docs/reference-scenes.md);
+// point: radiant intensity I, irradiance I/r^2; environment: uniform radiance, seen by every
+// ray that leaves the scene.
+#pragma once
+#include <variant>
+
+#include "core/base/color.h"
+#include "core/base/math.h"
+
+namespace pivol {
+
+struct DirectionalLight {
+    Vec3 to_light;  // unit, from the scene towards the light
+    RGB irradiance;
+};
+
+struct PointLight {
+    Vec3 position;
+    RGB intensity;  // W/sr per channel
+};
+
+// Light arriving at a point from a delta light: the unit direction towards it, the distance
+// (infinite for directional lights) and the irradiance perpendicular to that direction,
+// before any attenuation by media.
+struct LightArrival {
+    Vec3 to_light;
+    double distance;
+    RGB irradiance;
+};
+
+struct Light {
+    std::variant<DirectionalLight, PointLight> kind;
+
+    LightArrival arrival(const Vec3& p) const {
+        if (const auto* d = std::get_if<DirectionalLight>(&kind)) return {d->to_light, k_infinity, d->irradiance};
+        const auto& pl = std::get<PointLight>(kind);
+        const Vec3 delta = pl.position - p;
+        const double r2 = glm::dot(delta, delta);
+        const double r = std::sqrt(r2);
+        if (!(r > 0.0)) return {Vec3(0, 0, 1), 0.0, RGB(0.0)};  // at the light itself: undefined, no contribution
+        return {delta / r, r, pl.intensity / r2};
+    }
+};
+
+struct EnvironmentLight {
+    RGB radiance;
+};
+
+}  // namespace pivol

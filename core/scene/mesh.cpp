@@ -1,0 +1,137 @@
+// Mesh welding, topology analysis and boundary preparation.
+#include "core/scene/mesh.h"
+
+#include <filesystem>
+#include <map>
+#include <tuple>
+
+#include "core/base/error.h"
+
+namespace pivol {
+
+TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& pointer) {
+    if (!std::filesystem::is_regular_file(path))
+        throw InputError(scene_file, pointer, "mesh file \"" + path + "\" does not exist or is not a file");
+    const std::string ext = std::filesystem::path(path).extension().string();
+    try {
+        TriangleMesh mesh;
+        if (ext == ".obj" || ext == ".OBJ")
+            mesh = load_obj(path);
+        else if (ext == ".ply" || ext == ".PLY")
+            mesh = load_ply(path);
+        else
+            throw std::runtime_error("unknown mesh format \"" + ext + "\"; expected .obj or .ply");
+        if (mesh.triangles.empty()) throw std::runtime_error("the mesh has no triangles");
+        return mesh;
+    } catch (const std::exception& e) {
+        if (dynamic_cast<const InputError*>(&e)) throw;
+        throw InputError(scene_file, pointer, "mesh \"" + path + "\": " + e.what());
+    }
+}
+
+void validate_mesh(const TriangleMesh& mesh) {
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k)
+            if (t[k] >= mesh.positions.size())
+                throw std::runtime_error("a face refers to a vertex that does not exist");
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!is_finite(mesh.positions[i])) throw std::runtime_error("vertex " + std::to_string(i) + " is not finite");
+}
+
+void weld_vertices(TriangleMesh& mesh) {
+    std::map<std::tuple<double, double, double>, unsigned> index_of;
+    std::vector<unsigned> remap(mesh.positions.size());
+    std::vector<Vec3> welded;
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Vec3& p = mesh.positions[i];
+        auto [it, inserted] = index_of.try_emplace({p.x, p.y, p.z}, unsigned(welded.size()));
+        if (inserted) welded.push_back(p);
+        remap[i] = it->second;
+    }
+    std::vector<glm::uvec3> tris;
+    for (const auto& t : mesh.triangles) {
+        const glm::uvec3 r(remap[t.x], remap[t.y], remap[t.z]);
+        if (r.x != r.y && r.y != r.z && r.z != r.x) tris.push_back(r);
+    }
+    mesh.positions = std::move(welded);
+    mesh.triangles = std::move(tris);
+}
+
+MeshTopology analyse_topology(const TriangleMesh& mesh) {
+    // For each undirected edge: how often it is used a->b (a < b) and b->a.
+    std::map<std::pair<unsigned, unsigned>, std::pair<int, int>> uses;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const unsigned a = t[k], b = t[(k + 1) % 3];
+            auto& u = uses[{std::min(a, b), std::max(a, b)}];
+            (a < b ? u.first : u.second) += 1;
+        }
+    MeshTopology topo;
+    for (const auto& [edge, u] : uses) {
+        const int total = u.first + u.second;
+        if (total == 1)
+            topo.open_edges.push_back(edge);
+        else if (total > 2)
+            topo.non_manifold_edges.push_back(edge);
+        else if (u.first != 1)
+            topo.misoriented_edges.push_back(edge);
+    }
+    return topo;
+}
+
+double signed_volume(const TriangleMesh& mesh) {
+    double v = 0.0;
+    for (const auto& t : mesh.triangles)
+        v += glm::dot(mesh.positions[t.x], glm::cross(mesh.positions[t.y], mesh.positions[t.z]));
+    return v / 6.0;
+}
+
+namespace {
+std::string list_edges(const TriangleMesh& mesh, const std::vector<std::pair<unsigned, unsigned>>& edges) {
+    std::string s;
+    for (size_t i = 0; i < std::min<size_t>(edges.size(), 5); ++i) {
+        const Vec3 &a = mesh.positions[edges[i].first], &b = mesh.positions[edges[i].second];
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s(%g %g %g)-(%g %g %g)", i ? ", " : "", a.x, a.y, a.z, b.x, b.y, b.z);
+        s += buf;
+    }
+    if (edges.size() > 5) s += ", ...";
+    return s;
+}
+}  // namespace
+
+void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer,
+                             const std::string& mesh_name) {
+    weld_vertices(mesh);
+    const MeshTopology topo = analyse_topology(mesh);
+    if (!topo.open_edges.empty())
+        throw InputError(scene_file, pointer,
+                         mesh_name + " bounds a medium but is not closed: " + std::to_string(topo.open_edges.size()) +
+                             " open edges, e.g. " + list_edges(mesh, topo.open_edges));
+    if (!topo.non_manifold_edges.empty())
+        throw InputError(
+            scene_file, pointer,
+            mesh_name + " bounds a medium but is not manifold: " + std::to_string(topo.non_manifold_edges.size()) +
+                " edges shared by more than two triangles, e.g. " + list_edges(mesh, topo.non_manifold_edges));
+    if (!topo.misoriented_edges.empty())
+        throw InputError(scene_file, pointer,
+                         mesh_name + ": its triangles are not consistently oriented: " +
+                             std::to_string(topo.misoriented_edges.size()) + " edges, e.g. " +
+                             list_edges(mesh, topo.misoriented_edges));
+    if (signed_volume(mesh) < 0.0)  // inverted normals: turn every triangle
+        for (auto& t : mesh.triangles) std::swap(t.y, t.z);
+}
+
+TriangleMesh make_box_mesh(const Vec3& lo, const Vec3& hi) {
+    TriangleMesh m;
+    for (int c = 0; c < 8; ++c) m.positions.emplace_back(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+    // Counter-clockwise seen from outside, so normals face outwards.
+    const unsigned quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& q : quads) {
+        m.triangles.emplace_back(q[0], q[1], q[2]);
+        m.triangles.emplace_back(q[0], q[2], q[3]);
+    }
+    return m;
+}
+
+}  // namespace pivol

@@ -1,0 +1,50 @@
+// Triangle meshes: loading (OBJ, PLY), vertex welding, and the closedness check that a mesh
+// bounding a medium must pass (every edge shared by exactly two triangles, consistently
+// oriented), so that rays can never leak through the boundary.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/base/math.h"
+
+namespace pivol {
+
+struct TriangleMesh {
+    std::vector<Vec3> positions;
+    std::vector<glm::uvec3> triangles;
+};
+
+// OBJ (tinyobjloader) or PLY (ASCII or binary, our reader), chosen by the file extension.
+// Throws InputError naming `scene_file` and `pointer` (the scene field that named the mesh).
+TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& pointer);
+TriangleMesh load_ply(const std::string& path);  // throws std::runtime_error
+TriangleMesh read_ply(std::istream& in);         // the same from a stream
+TriangleMesh load_obj(const std::string& path);  // throws std::runtime_error
+TriangleMesh read_obj(std::istream& in);         // the same from a stream (materials ignored)
+
+// Throws std::runtime_error for a face index past the vertices or a non-finite position; the
+// readers call it, so every mesh they return is safe to index.
+void validate_mesh(const TriangleMesh& mesh);
+
+// Merges vertices at identical positions and drops triangles with a repeated vertex.
+void weld_vertices(TriangleMesh& mesh);
+
+struct MeshTopology {
+    std::vector<std::pair<unsigned, unsigned>> open_edges;          // used by one triangle
+    std::vector<std::pair<unsigned, unsigned>> non_manifold_edges;  // by more than two
+    std::vector<std::pair<unsigned, unsigned>> misoriented_edges;   // two triangles, same direction
+    bool closed() const { return open_edges.empty() && non_manifold_edges.empty() && misoriented_edges.empty(); }
+};
+MeshTopology analyse_topology(const TriangleMesh& mesh);
+
+double signed_volume(const TriangleMesh& mesh);
+
+// Welds, checks closedness (InputError listing the offending edges) and turns the triangles
+// so their normals face outwards. Degenerate (zero-area) triangles stay in the topology but
+// can never be hit. `mesh_name` ("mesh \"torus.obj\"") starts the messages.
+void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer,
+                             const std::string& mesh_name);
+
+TriangleMesh make_box_mesh(const Vec3& lo, const Vec3& hi);
+
+}  // namespace pivol

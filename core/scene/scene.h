@@ -1,0 +1,75 @@
+// The scene as the renderer sees it, after parsing and validation (scene_loader.h).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/base/json_reader.h"
+#include "core/media/medium.h"
+#include "core/scene/camera.h"
+#include "core/scene/light.h"
+#include "core/scene/mesh.h"
+
+namespace pivol {
+
+struct DiffuseMaterial {
+    RGB reflectance;
+};
+
+enum class ShapeType { mesh, sphere, box };
+
+struct Shape {
+    std::string name;
+    ShapeType type = ShapeType::sphere;
+    TriangleMesh mesh;  // mesh and box shapes
+    Vec3 center{0.0};   // sphere
+    double radius = 1.0;
+    int interior_medium = -1;                 // index into Scene::media, or -1
+    std::optional<DiffuseMaterial> material;  // none: an index-matched, invisible boundary
+    Bounds3 bounds;
+};
+
+// A volume of space filled by one medium: the inside of a shape, or, for a grid medium that
+// no shape bounds, the grid's own box.
+struct MediumRegion {
+    int medium = -1;
+    int shape = -1;  // -1: bounded by the grid medium's box
+    Bounds3 bounds;
+};
+
+struct FilmSettings {
+    int width = 512, height = 384, spp = 16;
+    std::string output = "out/image.exr";
+    std::string png;  // empty: no preview
+    double exposure = 0.0;
+};
+
+struct IntegratorSettings {
+    std::string name = "direct";
+    Json params = Json::object();  // the "integrator" object without "type"
+    std::string pointer = "/integrator";
+};
+
+struct Scene {
+    std::string file;
+    std::string units = "m";
+    std::string content_hash;              // of everything the image depends on (not spp or output paths)
+    std::string scene_only_hash;           // the same without the integrator and the seed, which
+                                           // images compared with each other may differ in
+    std::vector<std::string> overrides;    // the "-D json/pointer=value" applied, in order
+    std::string resolved_json;             // the scene after overrides: what an image header records
+    std::vector<std::string> input_files;  // meshes and grids read, resolved
+    CameraSettings camera;
+    FilmSettings film;
+    std::vector<Medium> media;
+    std::vector<Shape> shapes;
+    std::vector<MediumRegion> regions;
+    std::vector<Light> lights;
+    std::optional<EnvironmentLight> environment;
+    IntegratorSettings integrator;
+    uint64_t seed = 0;
+
+    RGB environment_radiance() const { return environment ? environment->radiance : RGB(0.0); }
+};
+
+}  // namespace pivol

@@ -1,0 +1,393 @@
+// Scene file parsing and validation. The format is documented field by field in
+// docs/scene-format.md; every error names the file and the JSON pointer of the value.
+#include "core/scene/scene_loader.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/base/content_hash.h"
+#include "core/base/memory_budget.h"
+#include "core/image/film.h"
+#include "core/media/constant_density.h"
+#include "core/media/grid_density.h"
+#include "core/media/grid_sources.h"
+
+namespace pivol {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr long k_max_dimension = 65536;
+constexpr long k_max_spp = 1 << 24;
+
+class SceneParser {
+public:
+    SceneParser(const Json& root, std::string file) : m_root(root, file, ""), m_file(std::move(file)) {
+        m_dir = fs::path(m_file).parent_path();
+    }
+
+    Scene parse() {
+        Scene s;
+        parse_into(s);
+        s.input_files = m_inputs;
+        return s;
+    }
+
+private:
+    void parse_into(Scene& s) {
+        s.file = m_file;
+        m_root.integer("version", 1, 1, 1);
+        s.units = m_root.string("units", std::string("m"));
+        s.seed = uint64_t(m_root.integer("seed", 0, 0, 2147483647));
+        {
+            JsonReader film = m_root.object("film");
+            s.film = parse_film(film);
+        }
+        {
+            JsonReader cam = m_root.object("camera");
+            s.camera = parse_camera(cam);
+        }
+        for (JsonReader& m : m_root.array_of_objects("media")) s.media.push_back(parse_medium(m, s.media));
+        for (JsonReader& sh : m_root.array_of_objects("shapes")) s.shapes.push_back(parse_shape(sh, s.media));
+        for (JsonReader& l : m_root.array_of_objects("lights")) parse_light(l, s);
+        if (m_root.has("integrator")) {
+            JsonReader integ = m_root.object("integrator");
+            s.integrator.name = integ.string("type");
+            s.integrator.params = integ.json();
+            s.integrator.params.erase("type");
+            // The integrator's own parameters are checked by the integrator (registry.cpp).
+            s.integrator.pointer = "/integrator";
+        }
+        m_root.finish();
+        build_regions(s);
+    }
+
+    FilmSettings parse_film(JsonReader& r) {
+        FilmSettings f;
+        f.width = r.integer("width", {}, 1, k_max_dimension);
+        f.height = r.integer("height", {}, 1, k_max_dimension);
+        if (const auto why = memory_shortfall(Film::estimate_peak_bytes(f.width, f.height)))
+            r.fail("width",
+                   "the film of " + std::to_string(f.width) + " x " + std::to_string(f.height) + " pixels " + *why);
+        f.spp = r.integer("spp", 16, 1, k_max_spp);
+        f.output = r.string("output", std::string("out/image.exr"));
+        if (f.output.empty()) r.fail("output", "the output path is empty");
+        f.png = r.string("png", std::string());
+        f.exposure = r.number("exposure", 0.0, -64.0, 64.0);
+        r.finish();
+        return f;
+    }
+
+    CameraSettings parse_camera(JsonReader& r) {
+        CameraSettings c;
+        const std::string type =
+            r.choice("type", {"pinhole", "orthographic", "equirectangular"}, std::string("pinhole"));
+        c.type = type == "pinhole"        ? CameraType::pinhole
+                 : type == "orthographic" ? CameraType::orthographic
+                                          : CameraType::equirectangular;
+        c.eye = r.vec3("eye");
+        c.look_at = r.vec3("look_at");
+        c.up = r.unit_vec3("up", Vec3(0, 1, 0));
+        const Vec3 forward = c.look_at - c.eye;
+        if (!(glm::length(forward) > 0.0)) r.fail("look_at", "look_at equals eye; the view direction is undefined");
+        if (glm::length(glm::cross(glm::normalize(forward), c.up)) < 1e-9)
+            r.fail("up", "up is parallel to the view direction");
+        if (c.type == CameraType::pinhole) {
+            c.fov_y_deg = r.number("fov_y", 45.0);
+            if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0))
+                r.fail("fov_y", "expected a field of view in (0, 180) degrees");
+        }
+        if (c.type == CameraType::orthographic) c.view_height = r.positive("view_height");
+        r.finish();
+        return c;
+    }
+
+    PhaseFunction parse_phase(JsonReader& r) {
+        const std::string type =
+            r.choice("phase", {"isotropic", "henyey_greenstein", "gaussian"}, std::string("isotropic"));
+        if (type == "henyey_greenstein") {
+            // |g| = 1 is a delta function, not a density: reject it (pbrt-v4#333 NaNs).
+            return PhaseFunction(HenyeyGreensteinPhase{r.number("g", {}, -0.999999, 0.999999)});
+        }
+        if (type == "gaussian") return PhaseFunction(GaussianPhase(r.number("mu", {}, 1e-4, 10.0)));
+        return PhaseFunction(IsotropicPhase{});
+    }
+
+    // sigma_a + sigma_s, or albedo + sigma_t (both RGB, per unit length or per unit density).
+    Coefficients parse_coefficients(JsonReader& r) {
+        const bool by_albedo = r.has("albedo") || r.has("sigma_t");
+        if (by_albedo && (r.has("sigma_a") || r.has("sigma_s")))
+            r.fail(r.has("sigma_a") ? "sigma_a" : "sigma_s",
+                   "give either sigma_a and sigma_s, or albedo and sigma_t, not both");
+        if (by_albedo) {
+            const RGB albedo = r.rgb("albedo");
+            for (int c = 0; c < 3; ++c)
+                if (albedo[c] > 1.0) r.fail("albedo", "albedo must lie in [0, 1]");
+            const RGB sigma_t = r.rgb("sigma_t");
+            return {sigma_t * (RGB(1.0) - albedo), sigma_t * albedo};
+        }
+        return {r.rgb("sigma_a"), r.rgb("sigma_s")};
+    }
+
+    Mat4 parse_transform_object(JsonReader& r) {
+        Mat4 m(1.0);
+        const Vec3 t = r.vec3("translate", Vec3(0.0));
+        Vec3 scale(1.0);
+        if (r.has("scale") && r.json()["scale"].is_number())
+            scale = Vec3(r.positive("scale"));
+        else
+            scale = r.vec3("scale", Vec3(1.0));
+        for (int a = 0; a < 3; ++a)
+            if (!(scale[a] > 0.0)) r.fail("scale", "scale factors must be positive");
+        m = glm::translate(m, t);
+        if (r.has("rotate")) {
+            const Json& rot = r.raw("rotate");
+            if (!rot.is_array() || rot.size() != 4 ||
+                !std::all_of(rot.begin(), rot.end(), [](const Json& v) { return v.is_number(); }))
+                r.fail("rotate", "expected [axis_x, axis_y, axis_z, degrees]");
+            const Vec3 axis(rot[0].get<double>(), rot[1].get<double>(), rot[2].get<double>());
+            if (!(glm::length(axis) > 0.0)) r.fail("rotate", "the rotation axis is zero");
+            m = glm::rotate(m, rot[3].get<double>() * k_pi / 180.0, glm::normalize(axis));
+        }
+        return glm::scale(m, scale);
+    }
+
+    Medium parse_medium(JsonReader& r, const std::vector<Medium>& earlier) {
+        const std::string name = r.string("name");
+        for (const auto& m : earlier)
+            if (m.name() == name) r.fail("name", "a medium named \"" + name + "\" is already defined");
+        const std::string type = r.choice("type", {"homogeneous", "vdb", "noise"});
+        PhaseFunction phase = parse_phase(r);
+        if (type == "homogeneous") {
+            const Coefficients sigma = parse_coefficients(r);
+            r.finish();
+            return Medium(name, phase, sigma, std::make_shared<ConstantDensity>());
+        }
+        const double scale = r.number("density_scale", 1.0, 0.0, 1e12);
+        Coefficients sigma = parse_coefficients(r);
+        sigma.sigma_a *= scale;
+        sigma.sigma_s *= scale;
+        std::shared_ptr<const DensityGrid> grid;
+        std::string source;
+        const auto start = std::chrono::steady_clock::now();
+        if (type == "vdb") {
+            const std::string file = r.string("file");
+            const std::string grid_name = r.string("grid", std::string("density"));
+            const BadVoxelPolicy policy = r.choice("bad_voxels", {"reject", "clamp"}, std::string("reject")) == "clamp"
+                                              ? BadVoxelPolicy::clamp
+                                              : BadVoxelPolicy::reject;
+            Mat4 xf(1.0);
+            if (r.has("transform")) {
+                JsonReader t = r.object("transform");
+                xf = parse_transform_object(t);
+                t.finish();
+            }
+            r.finish();
+            grid = load_vdb_density(resolve(file), grid_name, xf, policy, m_file, r.pointer("file"));
+            source = "vdb " + file + ":" + grid_name;
+        } else {
+            NoiseParams p;
+            p.box.lo = r.vec3("box_min", Vec3(-1.0));
+            p.box.hi = r.vec3("box_max", Vec3(1.0));
+            if (p.box.empty() || !(p.box.extent().x > 0 && p.box.extent().y > 0 && p.box.extent().z > 0))
+                r.fail("box_max", "box_max must exceed box_min on every axis");
+            p.resolution = r.integer("resolution", 64, 2, 512);  // 512^3 floats: 0.5 GB
+            p.octaves = r.integer("octaves", 4, 1, 12);
+            p.frequency = r.positive("frequency", 4.0);
+            p.coverage = r.number("coverage", 0.5, 0.0, 1.0);
+            p.sharpness = r.positive("sharpness", 3.0);
+            p.seed = uint64_t(r.integer("seed", 1, 0, 2147483647));
+            r.finish();
+            grid = bake_noise_density(p);
+            source = "noise (baked " + std::to_string(p.resolution) + "^3)";
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return Medium(name, phase, sigma, std::make_shared<GridDensity>(std::move(grid), source, seconds));
+    }
+
+    int find_medium(JsonReader& r, const std::string& key, const std::vector<Medium>& media) {
+        const std::string name = r.string(key);
+        for (size_t i = 0; i < media.size(); ++i)
+            if (media[i].name() == name) return int(i);
+        std::string names;
+        for (const auto& m : media) names += (names.empty() ? "" : ", ") + m.name();
+        r.fail(key, "no medium named \"" + name + "\"; media defined: " + (names.empty() ? "none" : names));
+    }
+
+    Shape parse_shape(JsonReader& r, const std::vector<Medium>& media) {
+        Shape s;
+        s.name = r.string("name", std::string());
+        const std::string type = r.choice("type", {"sphere", "mesh", "box"});
+        if (r.has("interior")) s.interior_medium = find_medium(r, "interior", media);
+        if (r.has("material")) {
+            JsonReader m = r.object("material");
+            m.choice("type", {"diffuse"});
+            s.material = DiffuseMaterial{m.rgb("reflectance", RGB(0.5))};
+            for (int c = 0; c < 3; ++c)
+                if (s.material->reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
+            m.finish();
+            if (s.interior_medium >= 0)
+                r.fail("material",
+                       "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
+                       "boundary index-matched");
+        }
+        if (type == "sphere") {
+            s.type = ShapeType::sphere;
+            s.center = r.vec3("center", Vec3(0.0));
+            s.radius = r.positive("radius");
+            s.bounds = {s.center - Vec3(s.radius), s.center + Vec3(s.radius)};
+        } else if (type == "box") {
+            s.type = ShapeType::box;
+            const Vec3 lo = r.vec3("min"), hi = r.vec3("max");
+            if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) r.fail("max", "max must exceed min on every axis");
+            s.mesh = make_box_mesh(lo, hi);
+        } else {
+            s.type = ShapeType::mesh;
+            const std::string file = r.string("file");
+            s.mesh = load_mesh(resolve(file), m_file, r.pointer("file"));
+            if (r.has("transform")) {
+                JsonReader t = r.object("transform");
+                const Mat4 xf = parse_transform_object(t);
+                t.finish();
+                for (Vec3& p : s.mesh.positions) p = transform_point(xf, p);
+            }
+            if (s.interior_medium >= 0)
+                prepare_medium_boundary(s.mesh, m_file, r.pointer("file"),
+                                        s.type == ShapeType::mesh ? "mesh \"" + r.string("file") + "\"" : "the box");
+        }
+        if (s.type != ShapeType::sphere) {
+            for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);
+        }
+        if (s.interior_medium < 0 && !s.material)
+            r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
+        r.finish();
+        return s;
+    }
+
+    void parse_light(JsonReader& r, Scene& s) {
+        const std::string type = r.choice("type", {"directional", "point", "environment"});
+        if (type == "directional") {
+            s.lights.push_back({DirectionalLight{r.unit_vec3("to_light"), r.rgb("irradiance")}});
+        } else if (type == "point") {
+            s.lights.push_back({PointLight{r.vec3("position"), r.rgb("intensity")}});
+        } else {
+            if (s.environment) r.fail("type", "only one environment light is allowed");
+            s.environment = EnvironmentLight{r.rgb("radiance")};
+        }
+        r.finish();
+    }
+
+    void build_regions(Scene& s) {
+        std::vector<bool> bounded(s.media.size(), false);
+        for (size_t i = 0; i < s.shapes.size(); ++i) {
+            const Shape& sh = s.shapes[i];
+            if (sh.interior_medium < 0) continue;
+            bounded[sh.interior_medium] = true;
+            s.regions.push_back({sh.interior_medium, int(i), sh.bounds});
+        }
+        for (size_t m = 0; m < s.media.size(); ++m) {
+            if (bounded[m]) continue;
+            const DensityField& field = s.media[m].density();
+            if (const std::optional<Bounds3> box = field.own_bounds()) {
+                s.regions.push_back({int(m), -1, *box});
+            } else {
+                throw InputError(m_file, "/media/" + std::to_string(m),
+                                 field.kind() + " medium \"" + s.media[m].name() +
+                                     "\" is not the interior of any shape; a " + field.kind() +
+                                     " medium needs a boundary");
+            }
+        }
+    }
+
+    // Every external file the scene reads goes through here, so the content hash can cover it.
+    std::string resolve(const std::string& path) {
+        const fs::path p(path);
+        m_inputs.push_back(p.is_absolute() ? path : (m_dir / p).string());
+        return m_inputs.back();
+    }
+
+    JsonReader m_root;
+    std::string m_file;
+    fs::path m_dir;
+    std::vector<std::string> m_inputs;
+};
+
+void apply_override(Json& root, const std::string& assignment, const std::string& file) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError(file, "", "override \"" + assignment + "\" is not of the form path=value");
+    std::string path = assignment.substr(0, eq);
+    if (path[0] != '/') path = "/" + path;
+    const std::string text = assignment.substr(eq + 1);
+    Json value;
+    try {
+        value = Json::parse(text);
+    } catch (const Json::exception&) {
+        value = text;  // not JSON (or a number out of range): kept as a string
+    }
+    try {
+        const Json::json_pointer ptr(path);
+        if (!root.contains(ptr.parent_pointer()) ||
+            !(root[ptr.parent_pointer()].is_object() || root[ptr.parent_pointer()].is_array()))
+            throw InputError(file, path, "override target's parent does not exist in the scene");
+        root[ptr] = value;
+    } catch (const Json::exception& e) {
+        throw InputError(file, path, std::string("cannot apply override: ") + e.what());
+    }
+}
+
+// What the image depends on: the scene after overrides, less the film settings that only say
+// how many samples to take and where to write them, plus the bytes of every file it reads.
+std::string scene_content_hash(Json root, const std::vector<std::string>& input_files) {
+    if (root.contains("film") && root["film"].is_object())
+        for (const char* key : {"spp", "output", "png", "exposure"}) root["film"].erase(key);
+    uint64_t hash = fnv1a(root.dump());
+    for (const std::string& path : input_files) {
+        std::ifstream in(path, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        hash = fnv1a(bytes, hash);
+    }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)hash);
+    return buf;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                  const std::string& integrator) {
+    Json root = parse_json_text(text, file);
+    // A different integrator on the command line starts from its own defaults: the scene's
+    // parameters belong to the scene's integrator.
+    if (!integrator.empty() && root.is_object() &&
+        !(root.contains("integrator") && root["integrator"].is_object() &&
+          root["integrator"].value("type", "") == integrator))
+        root["integrator"] = Json{{"type", integrator}};
+    for (const auto& o : overrides) apply_override(root, o, file);
+    Scene s = SceneParser(root, file).parse();
+    s.content_hash = scene_content_hash(root, s.input_files);
+    Json scene_only = root;
+    if (scene_only.is_object()) {
+        scene_only.erase("integrator");
+        scene_only.erase("seed");
+    }
+    s.scene_only_hash = scene_content_hash(scene_only, s.input_files);
+    s.overrides = overrides;
+    s.resolved_json = root.dump();
+    return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator) {
+    if (fs::is_directory(path)) throw InputError(path, "", "is a folder, not a scene file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "", "cannot open the scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_scene(ss.str(), path, overrides, integrator);
+}
+
+}  // namespace pivol

@@ -1,0 +1,21 @@
+// Scene files: JSON text to a validated Scene, with "-D" overrides and an integrator switch.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/scene/scene.h"
+
+namespace pivol {
+
+// Reads and validates a scene file after applying `overrides` ("json/pointer=value", the
+// value parsed as JSON when it parses, else taken as a string). A non-empty `integrator`
+// replaces the scene's integrator (with default parameters unless it is the same one) before
+// the overrides. Throws InputError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {},
+                 const std::string& integrator = "");
+
+// The same from JSON text already in memory; `file` names it in errors and anchors relative paths.
+Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {},
+                  const std::string& integrator = "");
+
+}  // namespace pivol

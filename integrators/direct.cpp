@@ -1,0 +1,136 @@
+// The "direct" integrator: unscattered light plus single scattering; see direct.h.
+#include "integrators/direct.h"
+
+#include <sstream>
+
+#include "core/base/sampling.h"
+
+namespace pivol {
+
+DirectIntegrator::DirectIntegrator(JsonReader& p, bool environment_single_scattering)
+    : m_lights(p),
+      m_scatter_samples(p.integer("scatter_samples", 4, 1, 4096)),
+      m_step(p.number("step", 0.0, 0.0, k_infinity)),
+      m_env_samples(environment_single_scattering ? p.integer("env_samples", 1, 0, 4096) : 0) {}
+
+std::string DirectIntegrator::parameter_summary() const {
+    std::ostringstream os;
+    os << m_lights.summary() << " scatter_samples=" << m_scatter_samples << " step=" << m_step
+       << " env_samples=" << m_env_samples;
+    return os.str();
+}
+
+void DirectIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    m_scene = &scene;
+    m_accel = &accel;
+    m_lights.prepare(scene, accel, log);
+}
+
+RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
+    const Vec3 w_out = -ray.dir;  // towards the camera
+    RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
+    if (m_scene->environment && m_env_samples > 0) {
+        RGB env;
+        for (int i = 0; i < m_env_samples; ++i) {
+            // Incident propagation direction sampled from the phase function around w_out
+            // (symmetric), so phase/pdf = 1; look back along it for the environment.
+            const PhaseSample ps = medium.phase().sample(w_out, stream);
+            env +=
+                scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_lights.shadow_method(), stream);
+        }
+        L += m_scene->environment->radiance * env / double(m_env_samples);
+    }
+    return L;
+}
+
+RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+    const Coefficients& sigma = medium.unit();  // the density is 1 everywhere
+    if (sigma.sigma_s.is_black()) return RGB(0.0);
+    const RGB sigma_t = sigma.sigma_t();
+    const double length = seg.t1 - seg.t0;
+    const double jitter = stream.next();
+    RGB L;
+    for (int i = 0; i < m_scatter_samples; ++i) {
+        // Stratum i of [0,1) picks the channel (first third: red, ...) and the distance.
+        const double u = 3.0 * (i + jitter) / m_scatter_samples;
+        const int channel = std::min(2, int(u));
+        const double t = sample_truncated_exponential(sigma_t[channel], length, u - channel);
+        double pdf = 0.0;
+        for (int c = 0; c < 3; ++c) pdf += truncated_exponential_pdf(sigma_t[c], length, t) / 3.0;
+        const RGB T_view = exp_neg(sigma_t * t);
+        L += T_view * sigma.sigma_s * in_scattered(ray.at(seg.t0 + t), seg.region, ray, stream) / pdf;
+    }
+    return L / double(m_scatter_samples);
+}
+
+RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+    const Coefficients& unit = medium.unit();
+    if (unit.sigma_s.is_black()) return RGB(0.0);
+    const double cell_t = medium.density().cell_length_along(ray.dir);  // one voxel along the ray
+    const double dt = m_step > 0.0 ? m_step : cell_t;
+    const double jitter = stream.next();
+    const RGB sigma_t_unit = unit.sigma_t();
+    double tau_density = 0.0;  // optical depth per unit sigma_t_unit, from seg.t0
+    double t_prev = seg.t0, density_prev = 0.0;
+    RGB L;
+    medium.density().for_each_majorant(ray, seg.t0, seg.t1, [&](const MajorantSegment& maj, DensityAlongRay density) {
+        if (maj.max_density <= 0.0) {  // empty cell: no scattering, no extinction
+            t_prev = maj.t1;
+            density_prev = 0.0;
+            return true;
+        }
+        for (double k = std::ceil((maj.t0 - seg.t0) / dt - jitter);; k += 1.0) {
+            const double t = seg.t0 + (k + jitter) * dt;
+            if (t >= maj.t1) break;
+            if (t < maj.t0) continue;
+            const double rho = density(t);
+            tau_density += 0.5 * (density_prev + rho) * (t - t_prev);  // trapezoid
+            t_prev = t;
+            density_prev = rho;
+            if (rho <= 0.0) continue;
+            const RGB T_view = exp_neg(sigma_t_unit * tau_density);
+            if (T_view.max() < 1e-12) return false;  // nothing further can be seen
+            L += T_view * unit.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, stream);
+        }
+        return true;
+    });
+    return L;
+}
+
+RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+    const RGB albedo = m_scene->shapes[path.surface_shape].material->reflectance;
+    const Vec3 n = path.surface_normal, p = path.surface_point(ray);
+    RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream);
+    if (m_scene->environment) {
+        // Cosine-weighted direction: (albedo/pi) cos / pdf = albedo.
+        const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));
+        L += m_scene->environment->radiance *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_lights.shadow_method(), stream);
+    }
+    return albedo * L;
+}
+
+RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
+    thread_local RayPath path;
+    m_accel->trace(ray, k_infinity, path);
+    return radiance_along(ray, path, stream);
+}
+
+RGB DirectIntegrator::radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+    RGB L, T_view(1.0);
+    for (const MediumSegment& seg : path.segments) {
+        const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        // A uniform medium has closed-form free flights: a deliberate fast path.
+        const RGB L_seg = medium.uniform() ? homogeneous_segment(ray, seg, stream) : marched_segment(ray, seg, stream);
+        L += T_view * L_seg;
+        T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
+        if (T_view.max() < 1e-300) return L;
+    }
+    if (path.surface_shape >= 0) return L + T_view * surface_radiance(ray, path, stream);
+    return L + T_view * m_scene->environment_radiance();  // eq. 15: background seen through the media
+}
+
+}  // namespace pivol

@@ -1,0 +1,62 @@
+// `direct`: unscattered light plus single scattering, emission-free.
+//
+//   L = L_un + L_ssc                                   (Premoze et al. 2003, eqs. 15-17)
+//   L_un  = L_bg(d_v) exp(-tau(x_in -> x_out))         eq. 15: background through the media
+//   L_ssc = int T_v(s) sigma_s(x_s) sum_i P(-w_i, -d_v) E_i T_i(x_s) ds    eqs. 16-17
+//           + the environment's single scattering, by phase-sampled directions.
+//
+// Homogeneous media: per segment, stratified distance samples drawn from the mixture of the
+// three channels' truncated exponentials (one-sample balance heuristic), unbiased.
+// Other media: jittered ray marching over non-empty majorant segments; biased only through the
+// trapezoidal view transmittance at the step size. T_i comes from the light cache (biased by
+// its resolution) or from a shadow ray per sample. "auto" caches grid media only: a shadow
+// ray through a homogeneous medium costs one boundary query and is exact, while the cache's
+// trilinear depth cannot resolve skim milk's 0.05-0.14 mm mean free path at the terminator
+// (measured: see README, "Light cache").
+//
+// | parameter              | type   | default    | meaning                                          |
+// |------------------------|--------|------------|--------------------------------------------------|
+// | light_cache            | bool or "auto" | auto | transmittance to lights from the light cache; auto: for grid media
+// only | | light_cache_resolution | int    | 0 (auto)   | cache nodes along the region's longest axis      | |
+// transmittance          | string | ratio_tracking | shadow rays the cache does not serve (environment, or cache off):
+// ratio_tracking (unbiased, cost ~ majorant optical depth) or quadrature (deterministic, cost ~ voxels crossed) | |
+// scatter_samples        | int    | 4          | distance samples per homogeneous segment         | | step | number | 0
+// (auto)   | grid march step in scene units (auto: 1 voxel)   | | env_samples            | int    | 1          |
+// phase-sampled environment directions per point   |
+#pragma once
+#include "integrators/integrator.h"
+#include "integrators/light_cache/light_transmittance.h"
+
+namespace pivol {
+
+class DirectIntegrator : public Integrator {
+public:
+    // Without environment single scattering (pi-wkb's eq. 20 term carries all its orders),
+    // env_samples is not a parameter.
+    explicit DirectIntegrator(JsonReader& params, bool environment_single_scattering = true);
+    const LightTransmittance& lights() const { return m_lights; }
+    std::string name() const override { return "direct"; }
+    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    // The same for a ray whose boundary crossings are already traced (pi-wkb reuses them).
+    RGB radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const;
+    std::string parameter_summary() const override;
+
+private:
+    // Single scattering gathered along one medium segment, seen from the segment's start.
+    RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    RGB marched_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and environment.
+    RGB in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const;
+    RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
+
+    LightTransmittance m_lights;
+    int m_scatter_samples;
+    double m_step;
+    int m_env_samples;
+
+    const Scene* m_scene = nullptr;
+    const SceneAccel* m_accel = nullptr;
+};
+
+}  // namespace pivol

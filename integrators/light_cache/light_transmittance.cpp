@@ -1,0 +1,78 @@
+// Cached or exact transmittance towards delta lights.
+#include "integrators/light_cache/light_transmittance.h"
+
+namespace pivol {
+
+namespace {
+LightTransmittance::CacheMode read_cache_mode(JsonReader& p) {
+    using Mode = LightTransmittance::CacheMode;
+    if (p.has("light_cache") && p.json()["light_cache"].is_boolean())
+        return p.boolean("light_cache", true) ? Mode::on : Mode::off;
+    const std::string s = p.choice("light_cache", {"auto", "on", "off"}, std::string("auto"));
+    return s == "on" ? Mode::on : s == "off" ? Mode::off : Mode::automatic;
+}
+}  // namespace
+
+LightTransmittance::LightTransmittance(JsonReader& p)
+    : m_mode(read_cache_mode(p)),
+      m_resolution(p.integer("light_cache_resolution", 0, 0, 1024)),
+      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("ratio_tracking")) ==
+                              "ratio_tracking"
+                          ? TransmittanceMethod::ratio_tracking
+                          : TransmittanceMethod::quadrature) {}
+
+std::string LightTransmittance::summary() const {
+    const char* mode = m_mode == CacheMode::on ? "on" : m_mode == CacheMode::off ? "off" : "auto";
+    return std::string("light_cache=") + mode + " light_cache_resolution=" + std::to_string(m_resolution) +
+           " transmittance=" + (m_shadow_method == TransmittanceMethod::quadrature ? "quadrature" : "ratio_tracking");
+}
+
+void LightTransmittance::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    m_scene = &scene;
+    m_accel = &accel;
+    m_caches.reset();
+    if (m_mode == CacheMode::off || scene.lights.empty()) return;
+    std::vector<bool> wanted(scene.regions.size());
+    for (size_t r = 0; r < wanted.size(); ++r)
+        wanted[r] = m_mode == CacheMode::on || !scene.media[scene.regions[r].medium].uniform();
+    m_caches = std::make_unique<LightCaches>(scene, accel, m_resolution, wanted);
+    if (m_caches->count() == 0) return;
+    const glm::ivec3 r = m_caches->first_resolution();
+    log.add("light cache",
+            std::to_string(m_caches->count()) + " grid(s), first " + std::to_string(r.x) + "x" + std::to_string(r.y) +
+                "x" + std::to_string(r.z),
+            m_caches->build_seconds(), m_caches->memory_bytes());
+}
+
+RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region,
+                                SampleStream& stream) const {
+    if (m_caches)
+        if (const LightCache* c = m_caches->get(light, region)) return c->transmittance(x);
+    return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
+}
+
+RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
+                           TransmittanceMethod method, SampleStream& stream) {
+    RGB L;
+    for (const Light& light : scene.lights) {
+        const LightArrival a = light.arrival(p);
+        const double cos_theta = glm::dot(n, a.to_light);
+        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
+        L += a.irradiance * (cos_theta * k_inv_pi) *
+             scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream);
+    }
+    return L;
+}
+
+RGB LightTransmittance::delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const {
+    const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
+    RGB L;
+    for (size_t l = 0; l < m_scene->lights.size(); ++l) {
+        const LightArrival a = m_scene->lights[l].arrival(x);
+        if (a.irradiance.is_black()) continue;
+        L += a.irradiance * phase.eval(-a.to_light, w_out) * towards(int(l), a, x, region, stream);
+    }
+    return L;
+}
+
+}  // namespace pivol

@@ -1,0 +1,42 @@
+// Transmittance from a point in a medium towards each delta light, shared by the integrators
+// that gather single scattering (direct, mc-raymarch, later pi-wkb): from the light cache
+// where it is built, else by a shadow ray. Also the in-scattered radiance of all delta lights.
+#pragma once
+#include <memory>
+
+#include "core/base/build_log.h"
+#include "integrators/light_cache/light_caches.h"
+
+namespace pivol {
+
+// Radiance per unit albedo leaving a Lambertian surface point p (normal n) lit by the delta
+// lights: sum of E cos / pi times the transmittance of a shadow ray.
+RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
+                           TransmittanceMethod method, SampleStream& stream);
+
+class LightTransmittance {
+public:
+    enum class CacheMode { automatic, on, off };
+    // Reads `light_cache`, `light_cache_resolution` and `transmittance` from the parameters.
+    explicit LightTransmittance(JsonReader& params);
+    // Builds the caches this scene needs ("auto": grid media only) and logs them.
+    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log);
+
+    RGB towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream) const;
+    // sum over delta lights of E * P(-to_light, w_out) * T: radiance per unit sigma_s scattered
+    // at x towards w_out (a propagation direction).
+    RGB delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const;
+
+    TransmittanceMethod shadow_method() const { return m_shadow_method; }
+    std::string summary() const;
+
+private:
+    CacheMode m_mode;
+    int m_resolution;
+    TransmittanceMethod m_shadow_method;
+    const Scene* m_scene = nullptr;
+    const SceneAccel* m_accel = nullptr;
+    std::unique_ptr<LightCaches> m_caches;
+};
+
+}  // namespace pivol

@@ -1,0 +1,86 @@
+// Quasi-MPP direction field and marching.
+#include "integrators/pi_wkb/mpp.h"
+
+namespace pivol {
+
+MppDirection::MppDirection(const Vec3& from, const Vec3& to)
+    : m_from(from), m_to(to), m_theta(angle_between(from, to)), m_sin_theta(std::sin(m_theta)) {
+    // Used only when w_L = -d_v: any turning plane is as probable; a deterministic one
+    // (never cross(d, z), which degenerates at d = +-z).
+    m_ortho = Frame::from_normal(from).s;
+}
+
+Vec3 MppDirection::at(double t) const {
+    t = std::clamp(t, 0.0, 1.0);
+    if (m_theta < 1e-4) return glm::normalize((1.0 - t) * m_from + t * m_to);
+    if (k_pi - m_theta < 1e-4) return std::cos(t * k_pi) * m_from + std::sin(t * k_pi) * m_ortho;
+    return (std::sin((1.0 - t) * m_theta) * m_from + std::sin(t * m_theta) * m_to) / m_sin_theta;
+}
+
+double region_density(const Scene& scene, int region, const Vec3& x) {
+    return scene.media[scene.regions[region].medium].density_at(x);
+}
+
+MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
+                  double depth_total, double sigma_s_max, const MppMarchParams& params,
+                  const std::function<bool(const MppStep&)>& visit) {
+    return march_mpp(
+        scene, accel, region, x_in, [&](const Vec3&, double t) { return dir.at(t); }, depth_total, sigma_s_max, params,
+        visit);
+}
+
+MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
+                  const MppDirectionField& direction, double depth_total, double sigma_s_max,
+                  const MppMarchParams& params, const std::function<bool(const MppStep&)>& visit) {
+    thread_local RayPath path;
+    MppExit exit;
+    exit.x = x_in;
+    Vec3 x = x_in;
+    double depth = 0.0, rho_last = 0.0;
+    const double inv_total = depth_total > 0.0 ? 1.0 / depth_total : 0.0;
+    const double min_step = 1e-9 * params.max_step;
+    for (; exit.steps < params.max_steps; ++exit.steps) {
+        const double ell = sigma_s_max * depth;
+        const double d_depth = std::max(params.dl, params.dl_growth * ell) / std::max(sigma_s_max, 1e-300);
+        // Sized by the density where the last step's midpoint was (the density at x only
+        // sizes the step; one lookup fewer per step).
+        const double rho0 = exit.steps == 0 ? region_density(scene, region, x) : rho_last;
+        double ds = std::clamp(d_depth / std::max(rho0, 1e-12), min_step, params.max_step);
+        if (params.stop_at_total) ds = std::min(ds, std::max(depth_total - depth, 0.0) / std::max(rho0, 1e-12));
+        // Midpoint (RK2): direction and density half a step ahead.
+        const Vec3 x_half = x + 0.5 * ds * direction(x, depth * inv_total);
+        const double rho_half = region_density(scene, region, x_half);
+        const Vec3 beta = direction(x_half, (depth + 0.5 * rho_half * ds) * inv_total);
+        // Where does this step leave the region? The first interval of the region along the
+        // step that starts at x tells.
+        accel.trace(Ray{x, beta}, ds, path);
+        double inside = 0.0;
+        for (const MediumSegment& s : path.segments)
+            if (s.region == region && s.t0 <= 1e-12) inside = s.t1;
+        const bool leaves = inside < ds;
+        ds = std::max(std::min(ds, inside), 0.0);
+        if (ds > 0.0) {
+            const Vec3 xm = x + 0.5 * ds * beta, end = x + ds * beta;
+            const double rho = region_density(scene, region, xm);
+            rho_last = rho;
+            if (!visit({x, end, xm, ds, rho, depth + 0.5 * rho * ds})) return exit;
+            x = end;
+            depth += rho * ds;
+        }
+        exit.x = x;
+        exit.depth = depth;
+        if (leaves) {
+            exit.left_region = true;
+            return exit;
+        }
+        // The density at the step's midpoint may differ from rho0 that sized it: land within a
+        // relative 1e-6 of the total, or step on with the depth still missing.
+        if (params.stop_at_total && depth >= depth_total * (1.0 - 1e-6)) {
+            exit.reached_total = true;
+            return exit;
+        }
+    }
+    return exit;
+}
+
+}  // namespace pivol

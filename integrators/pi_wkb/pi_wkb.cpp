@@ -1,0 +1,344 @@
+// Path-integral (WKB) multiple scattering; see pi_wkb.h for the estimator.
+#include "integrators/pi_wkb/pi_wkb.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+
+namespace pivol {
+
+namespace {
+// The `probes` parameter: a comma-separated subset of the probe families.
+void read_probe_families(JsonReader& p, bool& axes, bool& diagonals, bool& view, bool& light) {
+    const std::string text = p.string("probes", std::string("axes,diagonals,view,light"));
+    std::stringstream list(text);
+    std::string item;
+    while (std::getline(list, item, ',')) {
+        if (item == "axes")
+            axes = true;
+        else if (item == "diagonals")
+            diagonals = true;
+        else if (item == "view")
+            view = true;
+        else if (item == "light")
+            light = true;
+        else
+            p.fail("probes", "unknown probe family \"" + item +
+                                 "\" (expected a comma-separated subset of axes, diagonals, view, light)");
+    }
+    if (!(axes || diagonals || view || light)) p.fail("probes", "names no probe family");
+}
+}  // namespace
+
+PiWkbIntegrator::PiWkbIntegrator(JsonReader& p)
+    : m_direct(p, /*environment_single_scattering=*/false),
+      m_nw(p.integer("n_w", 3, 1, 16)),
+      m_reading_b(p.choice("path", {"A", "B"}, std::string("A")) == "B"),
+      m_dl(p.number("dl", 0.1, 1e-5, 10.0)),
+      m_dl_growth(p.number("dl_growth", 0.05, 0.0, 1.0)),
+      m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6)),
+      m_epsilon(p.number("epsilon", 1e-12, 0.0, 0.1)),
+      m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("action")) == "action"),
+      m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0),
+      m_phase_mode(p.choice("phase_ms", {"exact", "paper"}, std::string("exact")) == "paper" ? MsPhaseMode::paper
+                                                                                             : MsPhaseMode::exact),
+      m_angular(p.choice("angular", {"table", "sampled"}, std::string("table")) == "sampled" ? MsAngularMode::sampled
+                                                                                             : MsAngularMode::table) {
+    read_probe_families(p, m_probe_axes, m_probe_diagonals, m_probe_view, m_probe_light);
+}
+
+std::string PiWkbIntegrator::parameter_summary() const {
+    std::ostringstream os;
+    os << m_direct.parameter_summary() << " n_w=" << m_nw << " probes=" << (m_probe_axes ? "axes," : "")
+       << (m_probe_diagonals ? "diagonals," : "") << (m_probe_view ? "view," : "") << (m_probe_light ? "light" : "")
+       << " dl=" << m_dl << " dl_growth=" << m_dl_growth << " l_cap=" << m_l_cap << " epsilon=" << m_epsilon
+       << " weights=" << (m_action_weights ? "action" : "uniform");
+    if (m_alpha > 0.0) os << " alpha=" << m_alpha;
+    os << " phase_ms=" << (m_phase_mode == MsPhaseMode::paper ? "paper" : "exact")
+       << " angular=" << (m_angular == MsAngularMode::sampled ? "sampled" : "table")
+       << " path=" << (m_reading_b ? "B" : "A");
+    return os.str();
+}
+
+void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+    m_scene = &scene;
+    m_accel = &accel;
+    m_direct.prepare(scene, accel, log);
+    const auto start = std::chrono::steady_clock::now();
+    m_tables.clear();
+    size_t bytes = 0;
+    for (size_t i = 0; i < scene.media.size(); ++i) {
+        if (!scene.media[i].scatters()) {  // no multiple scattering where nothing scatters
+            m_tables.push_back(nullptr);
+            continue;
+        }
+        m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
+        bytes += m_tables.back()->memory_bytes();
+    }
+    m_march.clear();
+    for (const MediumRegion& r : scene.regions) {
+        MppMarchParams mp;
+        mp.dl = m_dl;
+        mp.dl_growth = m_dl_growth;
+        mp.max_step = glm::length(r.bounds.extent()) / 64.0;
+        // Two voxels: the trilinear density is smooth at that scale (one-voxel steps took 1.4
+        // times as long on cloud_vdb for a relative MSE change of 2e-5).
+        if (const double feature = scene.media[r.medium].density().feature_size(); feature > 0.0)
+            mp.max_step = 2.0 * feature;
+        m_march.push_back(mp);
+    }
+    if (!m_tables.empty())
+        log.add("MS tables",
+                std::string("zonal convolution C(cos, l), ") +
+                    (m_phase_mode == MsPhaseMode::exact && m_angular == MsAngularMode::table ? "closed form"
+                                                                                             : "directions") +
+                    ", " + std::to_string(m_tables.size()) + " medium(s)",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
+}
+
+// Total density depths of the n_w paths: quantiles, from min to max, of the straight-line
+// depths to the region's boundary along the probes (docs/physics.md 1.9): the axes and body
+// diagonals of the frame of d_v and w_L (not the world's, so that rotating the whole scene
+// rotates the probes with it and the image does not change), d_v itself and w_L.
+const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region,
+                                                        const Vec3& to_light, double sigma_s_max) const {
+    // Per thread and reused: this runs for every camera ray and light.
+    thread_local RayPath probe;
+    thread_local std::vector<Vec3> dirs;
+    thread_local std::vector<double> depths, out;
+    dirs.clear();
+    depths.clear();
+    out.clear();
+    const Vec3 e1 = ray.dir;
+    const Vec3 across = to_light - glm::dot(to_light, e1) * e1;
+    const Vec3 e2 = glm::length(across) > 1e-6 ? glm::normalize(across) : Frame::from_normal(e1).s;
+    const Vec3 e3 = glm::cross(e1, e2);
+    if (m_probe_axes) dirs.insert(dirs.end(), {e1, -e1, e2, -e2, e3, -e3});
+    if (m_probe_view && !m_probe_axes) dirs.push_back(e1);  // d_v is the first axis
+    if (m_probe_light) dirs.push_back(to_light);
+    if (m_probe_diagonals)
+        for (int c = 0; c < 8; ++c)
+            dirs.push_back(glm::normalize((c & 1 ? e1 : -e1) + (c & 2 ? e2 : -e2) + (c & 4 ? e3 : -e3)));
+    for (const Vec3& d : dirs) {
+        m_accel->trace(Ray{x_in, d}, k_infinity, probe);
+        double depth = 0.0;
+        for (const MediumSegment& s : probe.segments)
+            if (s.region == region && s.t0 <= 1e-12) depth = probe_density_depth(region, x_in, d, s.t1);
+        depths.push_back(std::clamp(depth * sigma_s_max, 0.5, m_l_cap) / sigma_s_max);
+    }
+    std::sort(depths.begin(), depths.end());
+    for (int i = 0; i < m_nw; ++i) {
+        const double q = m_nw == 1 ? 0.5 : double(i) / (m_nw - 1);
+        out.push_back(depths[size_t(std::lround(q * (depths.size() - 1)))]);
+    }
+    return out;
+}
+
+// Density depth along a probe, by the midpoint rule with at most k_probe_samples points: l_tot
+// is a heuristic (the paper: "naive approach worked well"), and the exact cell-by-cell depth
+// of the 15 probes had cost a fifth of the render.
+double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const {
+    if (m_scene->media[m_scene->regions[region].medium].uniform()) return length;
+    constexpr int k_probe_samples = 16;
+    const int n = std::clamp(int(std::ceil(length / m_march[region].max_step)), 1, k_probe_samples);
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += region_density(*m_scene, region, x + (length * (i + 0.5) / n) * d);
+    return sum * length / n;
+}
+
+// W_i = 1/n_w, or exp(-A_i) normalised (docs/physics.md 1.7); the smallest action is subtracted
+// first, so the weights stay finite for any A.
+const std::vector<double>& PiWkbIntegrator::path_weights(const std::vector<double>& action) const {
+    thread_local std::vector<double> W;  // per camera ray: reused, not allocated
+    W.assign(action.size(), 1.0 / double(action.size()));
+    if (!m_action_weights) return W;
+    const double a_min = *std::min_element(action.begin(), action.end());
+    double sum = 0.0;
+    for (size_t i = 0; i < W.size(); ++i) sum += W[i] = std::exp(-(action[i] - a_min));
+    for (double& w : W) w /= sum;
+    return W;
+}
+
+// What every path of one camera ray's medium segment shares.
+struct PiWkbIntegrator::SegmentContext {
+    const Ray& ray;
+    int region;
+    const MsAngularTable& table;
+    Coefficients unit;  // coefficients per unit density
+    double sigma_s_max;
+    Vec3 x_in;  // just inside the entry point, so boundary queries see it as inside
+    const MppMarchParams& march;
+    double alpha;  // curvature constant of the action
+    double sigma_a_mean;
+    SampleStream& stream;
+
+    // w = exp(-tau_a) (1 - e^{-l}) per channel (eq. 19 in the stable form of docs/physics.md 2).
+    RGB w(double depth) const {
+        RGB v;
+        for (int c = 0; c < 3; ++c) v[c] = std::exp(-unit.sigma_a[c] * depth) * -std::expm1(-unit.sigma_s[c] * depth);
+        return v;
+    }
+};
+
+// b E T_L w C over a piece of path of density depth d_depth at x, reached at density depth
+// `depth` (eq. 18, docs/physics.md 1.7), with T_L the transmittance to the light over the piece;
+// E and C take the light direction seen from x.
+RGB PiWkbIntegrator::source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth,
+                            const RGB& w, const RGB& T) const {
+    if (T.max() <= 0.0) return RGB(0.0);
+    const LightArrival a = m_scene->lights[light].arrival(x);
+    const RGB C = ctx.table.eval(glm::dot(a.to_light, ctx.ray.dir), ctx.unit.sigma_s * depth);
+    return ctx.unit.sigma_s * d_depth * a.irradiance * T * w * C;
+}
+
+RGB PiWkbIntegrator::light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const {
+    return m_direct.lights().towards(light, m_scene->lights[light].arrival(x), x, ctx.region, ctx.stream);
+}
+
+namespace {
+// Mean of T over a straight step whose ends see T0 and T1, taking T exponential in between
+// (exact where the light comes through a locally flat boundary): the logarithmic mean. A
+// midpoint sample would alias the lit skin, one mean free path deep, that a long step crosses.
+RGB exponential_mean(const RGB& T0, const RGB& T1) {
+    RGB m;
+    for (int c = 0; c < 3; ++c) {
+        const double a = T0[c], b = T1[c];
+        if (a <= 0.0 || b <= 0.0)
+            m[c] = 0.5 * (a + b);
+        else if (std::abs(a - b) <= 1e-9 * std::max(a, b))
+            m[c] = 0.5 * (a + b);
+        else
+            m[c] = (a - b) / std::log(a / b);
+    }
+    return m;
+}
+}  // namespace
+
+// Reading A: one path of total density depth `total`, then straight along w_L; its action
+// A = tau_a + alpha theta^2 / l_tot (docs/physics.md 1.2, 1.9; channel mean of the absorption).
+PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir,
+                                                    double total) const {
+    PathResult r;
+    Vec3 last_end(k_infinity);
+    RGB T_last;  // T_L at last_end: consecutive steps share their end points
+    r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, total, ctx.sigma_s_max, ctx.march,
+                       [&](const MppStep& s) {
+                           if (light < 0 || s.density <= 0.0) return true;
+                           const RGB w = ctx.w(s.depth);
+                           if (w.max() < m_epsilon && s.depth * ctx.sigma_s_max > 1.0) return false;  // absorbed
+                           const RGB T0 = s.start == last_end ? T_last : light_transmittance(ctx, light, s.start);
+                           T_last = light_transmittance(ctx, light, s.end);
+                           last_end = s.end;
+                           r.msc += source(ctx, light, s.x, s.depth, s.density * s.ds, w, exponential_mean(T0, T_last));
+                           return true;
+                       });
+    const double theta = angle_between(ctx.ray.dir, dir(ctx.x_in, 1.0));
+    r.action = ctx.sigma_a_mean * std::min(r.exit.depth, total) + ctx.alpha * theta * theta / (ctx.sigma_s_max * total);
+    return r;
+}
+
+// Reading B: the sample at depth l_k is the end of a quasi-MPP of total depth l_k, built anew
+// from the entry point; the depths grow as reading A's steps do, until an end point lies
+// outside the medium (that path's exit is the sky's entry) or the weight w has died out. T_L
+// is averaged between consecutive end points as over reading A's steps.
+PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, int light,
+                                                    const MppDirectionField& dir) const {
+    MppMarchParams to_the_end = ctx.march;
+    to_the_end.stop_at_total = true;
+    PathResult r;
+    const double cap = m_l_cap / ctx.sigma_s_max;
+    RGB T_last = light >= 0 ? light_transmittance(ctx, light, ctx.x_in) : RGB(0.0);
+    for (double depth = 0.0; depth < cap;) {
+        const double next =
+            std::min(cap, depth + std::max(m_dl, m_dl_growth * ctx.sigma_s_max * depth) / ctx.sigma_s_max);
+        r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, next, ctx.sigma_s_max, to_the_end,
+                           [](const MppStep&) { return true; });
+        const double reached = std::min(r.exit.depth, next), mid = 0.5 * (depth + reached);
+        const RGB w = ctx.w(mid);
+        if (w.max() < m_epsilon && mid * ctx.sigma_s_max > 1.0) break;
+        if (light >= 0 && reached > depth) {
+            const RGB T = light_transmittance(ctx, light, r.exit.x);
+            r.msc += source(ctx, light, r.exit.x, mid, reached - depth, w, exponential_mean(T_last, T));
+            T_last = T;
+        }
+        if (!r.exit.reached_total) break;  // this end point left the medium (or ran out of steps)
+        depth = next;
+    }
+    return r;
+}
+
+// One bundle of paths turning from d_v towards `to_light` (light < 0: straight along d_v, for
+// the sky only), weighted by W_i and added to L_msc and to the sky's weight L_env.
+void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky,
+                                 RGB& L_msc, RGB& L_env) const {
+    const Vec3 d_v = ctx.ray.dir;
+    const MppDirection fixed(d_v, to_light);
+    const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind)
+                             ? &m_scene->lights[light]
+                             : nullptr;
+    const MppDirectionField dir = [&](const Vec3& x, double t) {
+        return point ? MppDirection(d_v, point->arrival(x).to_light).at(t) : fixed.at(t);
+    };
+    if (m_reading_b) {
+        const PathResult r = path_b(ctx, light, dir);
+        L_msc += r.msc;
+        if (collect_sky && r.exit.left_region) L_env += ctx.w(r.exit.depth);
+        return;
+    }
+    // Per thread and reused: this runs for every camera ray that meets a medium.
+    thread_local std::vector<PathResult> paths;
+    thread_local std::vector<double> action;
+    paths.clear();
+    action.clear();
+    for (double total : path_depths(ctx.x_in, ctx.ray, ctx.region, to_light, ctx.sigma_s_max)) {
+        paths.push_back(path_a(ctx, light, dir, total));
+        action.push_back(paths.back().action);
+    }
+    const std::vector<double>& W = path_weights(action);
+    for (size_t i = 0; i < W.size(); ++i) {
+        L_msc += W[i] * paths[i].msc;
+        if (collect_sky && paths[i].exit.left_region) L_env += W[i] * ctx.w(paths[i].exit.depth);
+    }
+}
+
+RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+    const MsAngularTable* table = m_tables[m_scene->regions[seg.region].medium].get();
+    if (!table) return RGB(0.0);
+    const Coefficients unit = medium.unit();
+    const SegmentContext ctx{ray,
+                             seg.region,
+                             *table,
+                             unit,
+                             unit.sigma_s.max(),
+                             ray.at(seg.t0 + 1e-6 * (seg.t1 - seg.t0)),
+                             m_march[seg.region],
+                             m_alpha > 0.0 ? m_alpha : 0.25 / (1.0 - medium.phase().mean_cosine()),
+                             (unit.sigma_a.r + unit.sigma_a.g + unit.sigma_a.b) / 3.0,
+                             stream};
+    RGB L_msc, L_env;
+    const bool sky = m_scene->environment.has_value();
+    for (size_t l = 0; l < m_scene->lights.size(); ++l) {
+        const LightArrival a = m_scene->lights[l].arrival(ctx.x_in);
+        if (a.distance == 0.0) continue;
+        add_bundle(ctx, int(l), a.to_light, sky && l == 0, L_msc, L_env);
+    }
+    if (sky && m_scene->lights.empty()) add_bundle(ctx, -1, ray.dir, true, L_msc, L_env);
+    return L_msc + L_env * m_scene->environment_radiance();
+}
+
+RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
+    thread_local RayPath path;
+    m_accel->trace(ray, k_infinity, path);
+    RGB L = m_direct.radiance_along(ray, path, stream);
+    RGB T_view(1.0);
+    for (const MediumSegment& seg : path.segments) {
+        const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        L += T_view * multiple_scattering(ray, seg, stream);
+        T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
+        if (T_view.max() < 1e-300) break;
+    }
+    return L;
+}
+
+}  // namespace pivol

@@ -1,0 +1,91 @@
+// `pi-wkb`: the path-integral approximation of Premoze, Ashikhmin & Shirley 2003 (Sec. 4-5,
+// Algorithm 1), as made exact in docs/physics.md section 1:
+//
+//   L = L_un + L_ssc + L_msc + L_env
+//   L_un, L_ssc: exactly the `direct` integrator (eqs. 15-17), without its environment single
+//                scattering, which L_env carries;
+//   L_msc (eqs. 18-19, docs/physics.md 1.7): for each delta light, n_w quasi-MPPs from the medium
+//                entry (mpp.h), each with its own total depth l_tot from straight probes
+//                (6 axes, 8 diagonals, d_v and w_L: quantiles from min to max), averaged with
+//                W_i = 1/n_w (or normalised exp(-A_i)); along each, ds b(x) E T_L(x) w C(w_L . d_v; l) with
+//                w = exp(-tau_a)(1 - e^{-l}) (never exp(+l)) and C the zonal convolution of
+//                P_MS (exact Poisson-HG mixture, or eq. 12) with the phase function (ms_phase.h);
+//   L_env (eqs. 20-21, docs/physics.md 1.8): uniform sky entering where each path of the first
+//                light's bundle (straight paths along d_v if there is no delta light) leaves
+//                the medium, weighted by w_b.
+//   path = B (docs/physics.md 1.4, for experiments): the k-th sample is the end point of its own
+//                quasi-MPP of total depth l_k (rebuilt from the entry: O(N^2) steps), up to
+//                where that end point leaves the medium; there is one such curve per light,
+//                so n_w and the probes do not apply.
+// Deterministic per camera ray: spp only antialiases (and averages the direct part's
+// samples). Chromatic media with sigma = sigma0 * density build each path once and carry
+// l and tau per channel. A point light's direction is taken from each step's position, both
+// as the end direction of the path's turn and in C. Biased by construction (an
+// approximation); measured against volpath in the README.
+//
+// | parameter | type   | default | meaning                                              |
+// |-----------|--------|---------|------------------------------------------------------|
+// | n_w       | int    | 3       | quasi-MPPs per light (quantiles of the probe depths)  |
+// | probes    | string | axes,diagonals,view,light | straight probes for l_tot (comma-separated subset) |
+// | path      | string | A       | "A": fixed l_tot per path (docs/physics.md 1.4); "B": every sample is the end of its
+// own path | | dl        | number | 0.1     | MPP step in scattering optical depth ...              | | dl_growth |
+// number | 0.05    | ... or this fraction of the depth l reached, if larger | | l_cap     | number | 1e4     | largest
+// total scattering depth of a path              | | epsilon   | number | 1e-12   | a path ends once its weight w is
+// below this (and l > 1) | | weights   | string | action  | W_i: "action" (exp(-A_i), summed to 1; measured best) or
+// "uniform" (1/n_w) | | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha
+// theta^2/l_tot | | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  | |
+// angular   | string | table   | C: "table" (closed form / dense quadrature) or "sampled" (the paper's direction set) |
+// | and every parameter of `direct` except env_samples                                  |
+#pragma once
+#include <vector>
+
+#include "integrators/direct.h"
+#include "integrators/pi_wkb/mpp.h"
+#include "integrators/pi_wkb/ms_phase.h"
+
+namespace pivol {
+
+class PiWkbIntegrator : public Integrator {
+public:
+    explicit PiWkbIntegrator(JsonReader& params);
+    std::string name() const override { return "pi-wkb"; }
+    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    std::string parameter_summary() const override;
+
+private:
+    struct SegmentContext;
+    struct PathResult {
+        RGB msc;  // sum over the path of b E T_L w C ds
+        MppExit exit;
+        double action = 0.0;
+    };
+    RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
+                    RGB& L_env) const;
+    PathResult path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir, double total) const;
+    PathResult path_b(const SegmentContext& ctx, int light, const MppDirectionField& dir) const;
+    RGB source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth, const RGB& w,
+               const RGB& T) const;
+    RGB light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const;
+    double probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const;
+    const std::vector<double>& path_weights(const std::vector<double>& action) const;
+    const std::vector<double>& path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
+                                           double sigma_s_max) const;
+
+    DirectIntegrator m_direct;
+    int m_nw;
+    bool m_probe_axes = false, m_probe_diagonals = false, m_probe_view = false, m_probe_light = false;
+    bool m_reading_b;
+    double m_dl, m_dl_growth, m_l_cap, m_epsilon;
+    bool m_action_weights;
+    double m_alpha;  // 0: 1/(4(1-g)) of the medium
+    MsPhaseMode m_phase_mode;
+    MsAngularMode m_angular;
+    const Scene* m_scene = nullptr;
+    const SceneAccel* m_accel = nullptr;
+    std::vector<std::unique_ptr<MsAngularTable>> m_tables;  // per medium; null if it does not scatter
+    std::vector<MppMarchParams> m_march;                    // per region
+};
+
+}  // namespace pivol
