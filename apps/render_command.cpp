@@ -23,8 +23,21 @@ namespace pivol {
 
 namespace fs = std::filesystem;
 
+namespace {
+// Every integrator's parameters with their defaults, for the end of `render --help`.
+std::string integrator_parameters_help() {
+    std::string text = "Integrator parameters (set with -D /integrator/NAME=VALUE; docs/integrators.md explains each):";
+    for (const std::string& name : integrator_names()) {
+        text += "\n  " + name + ":";
+        for (const ParameterDescription& p : integrator_parameters(name)) text += " " + p.name + "=" + p.default_value;
+    }
+    return text;
+}
+}  // namespace
+
 void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to a linear EXR (and optional PNG preview)");
+    cmd->footer(integrator_parameters_help());
     cmd->add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
     cmd->add_option("-o,--output", o.output,
                     with_default("Output EXR, or a .png: that preview with the EXR beside it; the scene's PNG "

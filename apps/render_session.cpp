@@ -31,7 +31,7 @@ void RenderSession::prepare() {
     const auto start = std::chrono::steady_clock::now();
     m_accel = std::make_unique<SceneAccel>(m_scene);
     record_scene_parts(m_scene, *m_accel, m_log);
-    m_integrator->prepare(m_scene, *m_accel, m_log);
+    m_integrator->prepare({m_scene, *m_accel, m_log});
     m_prepare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

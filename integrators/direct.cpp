@@ -7,23 +7,21 @@
 
 namespace pivol {
 
-DirectIntegrator::DirectIntegrator(JsonReader& p, bool environment_single_scattering)
+DirectIntegrator::DirectIntegrator(Parameters& p, bool environment_single_scattering)
     : m_lights(p),
-      m_scatter_samples(p.integer("scatter_samples", 4, 1, 4096)),
-      m_step(p.number("step", 0.0, 0.0, k_infinity)),
-      m_env_samples(environment_single_scattering ? p.integer("env_samples", 1, 0, 4096) : 0) {}
+      m_scatter_samples(
+          p.integer("scatter_samples", 4, 1, 4096, "stratified distance samples per uniform (homogeneous) segment")),
+      m_step(p.number("step", 0.0, 0.0, k_infinity, "ray-march step in other (grid) media, scene units; 0: one voxel")),
+      m_env_samples(
+          environment_single_scattering
+              ? p.integer("env_samples", 1, 0, 4096, "phase-sampled environment directions per scattering sample")
+              : 0) {}
 
-std::string DirectIntegrator::parameter_summary() const {
-    std::ostringstream os;
-    os << m_lights.summary() << " scatter_samples=" << m_scatter_samples << " step=" << m_step
-       << " env_samples=" << m_env_samples;
-    return os.str();
-}
-
-void DirectIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+void DirectIntegrator::prepare(const PrepareContext& context) {
+    const auto& [scene, accel, log] = context;
     m_scene = &scene;
     m_accel = &accel;
-    m_lights.prepare(scene, accel, log);
+    m_lights.prepare(context);
 }
 
 RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const {

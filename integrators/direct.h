@@ -14,15 +14,7 @@
 // trilinear depth cannot resolve skim milk's 0.05-0.14 mm mean free path at the terminator
 // (measured: see README, "Light cache").
 //
-// | parameter              | type   | default    | meaning                                          |
-// |------------------------|--------|------------|--------------------------------------------------|
-// | light_cache            | bool or "auto" | auto | transmittance to lights from the light cache; auto: for grid media
-// only | | light_cache_resolution | int    | 0 (auto)   | cache nodes along the region's longest axis      | |
-// transmittance          | string | ratio_tracking | shadow rays the cache does not serve (environment, or cache off):
-// ratio_tracking (unbiased, cost ~ majorant optical depth) or quadrature (deterministic, cost ~ voxels crossed) | |
-// scatter_samples        | int    | 4          | distance samples per homogeneous segment         | | step | number | 0
-// (auto)   | grid march step in scene units (auto: 1 voxel)   | | env_samples            | int    | 1          |
-// phase-sampled environment directions per point   |
+// Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
 #include "integrators/integrator.h"
 #include "integrators/light_cache/light_transmittance.h"
@@ -33,14 +25,13 @@ class DirectIntegrator : public Integrator {
 public:
     // Without environment single scattering (pi-wkb's eq. 20 term carries all its orders),
     // env_samples is not a parameter.
-    explicit DirectIntegrator(JsonReader& params, bool environment_single_scattering = true);
+    explicit DirectIntegrator(Parameters& params, bool environment_single_scattering = true);
     const LightTransmittance& lights() const { return m_lights; }
     std::string name() const override { return "direct"; }
-    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
     // The same for a ray whose boundary crossings are already traced (pi-wkb reuses them).
     RGB radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const;
-    std::string parameter_summary() const override;
 
 private:
     // Single scattering gathered along one medium segment, seen from the segment's start.

@@ -1,15 +1,16 @@
-// The integrator interface. Integrators compute radiance along camera rays; they never start
-// threads, touch files or read the clock (the render loop owns those). prepare() builds what
-// the integrator needs (light caches, tables) once, before rendering, and records each built
-// part in the build log.
+// The integrator interface. Integrators compute radiance along camera rays; radiance() never
+// starts threads, touches files or reads the clock (the render loop owns those). prepare()
+// builds what the integrator needs (light caches, tables) once, before rendering, and records
+// each built part, with the time it took, in the build log. Parameters are declared once, in
+// the constructor (parameters.h).
 #pragma once
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "accel/scene_accel.h"
-#include "core/base/build_log.h"
 #include "core/base/rng.h"
+#include "integrators/parameters.h"
+#include "integrators/prepare_context.h"
 
 namespace pivol {
 
@@ -17,16 +18,22 @@ class Integrator {
 public:
     virtual ~Integrator() = default;
     virtual std::string name() const = 0;
-    virtual void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) = 0;
+    virtual void prepare(const PrepareContext& context) = 0;
     // Radiance arriving at the ray origin from -ray.dir (pixel value L(x, -d_v)).
     virtual RGB radiance(const Ray& ray, SampleStream& stream) const = 0;
-    // "key=value" pairs describing the parameters in effect (recorded in the EXR header).
-    virtual std::string parameter_summary() const = 0;
+    // "key=value" pairs of the parameters in effect (recorded in the EXR header).
+    const std::string& parameter_summary() const { return m_parameter_summary; }
+
+private:
+    friend std::unique_ptr<Integrator> create_integrator(const IntegratorSettings&, const std::string&);
+    std::string m_parameter_summary;
 };
 
 // Creates the integrator named in `settings`, reading (and checking) its parameters.
 // Throws InputError for an unknown name (listing the known ones) or a bad parameter.
 std::unique_ptr<Integrator> create_integrator(const IntegratorSettings& settings, const std::string& scene_file);
 std::vector<std::string> integrator_names();
+// The parameters integrator `name` declares, in order (for docs/integrators.md and --help).
+std::vector<ParameterDescription> integrator_parameters(const std::string& name);
 
 }  // namespace pivol

@@ -7,24 +7,22 @@
 
 namespace pivol {
 
-McRaymarchIntegrator::McRaymarchIntegrator(JsonReader& p)
+McRaymarchIntegrator::McRaymarchIntegrator(Parameters& p)
     : m_lights(p),
-      m_dx(p.number("dx", 0.0, 0.0, k_infinity)),
-      m_directions(p.integer("directions_per_step", 4, 1, 1024)),
-      m_depth(p.integer("depth", 1, 0, 16)),
-      m_phase_sampling(p.choice("directions", {"uniform", "phase"}, std::string("uniform")) == "phase") {}
+      m_dx(p.number("dx", 0.0, 0.0, k_infinity,
+                    "march step in scene units; 0: the medium region's bounding-box diagonal / 32")),
+      m_directions(p.integer("directions_per_step", 4, 1, 1024, "M, directions gathered recursively at each step")),
+      m_depth(p.integer("depth", 1, 0, 16, "recursion levels; 0 is single scattering only")),
+      m_phase_sampling(
+          p.choice("directions", {"uniform", "phase"}, "uniform",
+                   "uniform on the sphere with weight 4 pi / M (the paper) or sampled from the phase function") ==
+          "phase") {}
 
-std::string McRaymarchIntegrator::parameter_summary() const {
-    std::ostringstream os;
-    os << m_lights.summary() << " dx=" << m_dx << " directions_per_step=" << m_directions << " depth=" << m_depth
-       << " directions=" << (m_phase_sampling ? "phase" : "uniform");
-    return os.str();
-}
-
-void McRaymarchIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+void McRaymarchIntegrator::prepare(const PrepareContext& context) {
+    const auto& [scene, accel, log] = context;
     m_scene = &scene;
     m_accel = &accel;
-    m_lights.prepare(scene, accel, log);
+    m_lights.prepare(context);
     m_region_dx.clear();
     for (const MediumRegion& r : scene.regions)
         m_region_dx.push_back(m_dx > 0.0 ? m_dx : glm::length(r.bounds.extent()) / 32.0);

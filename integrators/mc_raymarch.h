@@ -15,13 +15,7 @@
 // media each step's point is uniformly jittered and T is exact, so depth 0 is unbiased single
 // scattering. Cost grows as (steps * M)^depth.
 //
-// | parameter              | type   | default   | meaning                                              |
-// |------------------------|--------|-----------|------------------------------------------------------|
-// | dx                     | number | 0 (auto)  | march step, scene units; auto: region diagonal / 32  |
-// | directions_per_step    | int    | 4         | M, recursive directions per step                     |
-// | depth                  | int    | 1         | recursion levels (0: single scattering only)         |
-// | directions             | string | uniform   | uniform (the paper) or phase (importance sampled)    |
-// | light_cache, light_cache_resolution, transmittance | |   | as for `direct`                                      |
+// Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
 #include "integrators/integrator.h"
 #include "integrators/light_cache/light_transmittance.h"
@@ -30,11 +24,10 @@ namespace pivol {
 
 class McRaymarchIntegrator : public Integrator {
 public:
-    explicit McRaymarchIntegrator(JsonReader& params);
+    explicit McRaymarchIntegrator(Parameters& params);
     std::string name() const override { return "mc-raymarch"; }
-    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override { return march(ray, m_depth, stream); }
-    std::string parameter_summary() const override;
 
 private:
     RGB march(const Ray& ray, int depth_left, SampleStream& stream) const;

@@ -12,13 +12,13 @@
 namespace pivol {
 
 namespace {
-using Factory = std::function<std::unique_ptr<Integrator>(JsonReader&)>;
+using Factory = std::function<std::unique_ptr<Integrator>(Parameters&)>;
 const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
-        {"direct", [](JsonReader& p) { return std::make_unique<DirectIntegrator>(p); }},
-        {"mc-raymarch", [](JsonReader& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
-        {"pi-wkb", [](JsonReader& p) { return std::make_unique<PiWkbIntegrator>(p); }},
-        {"volpath", [](JsonReader& p) { return std::make_unique<VolPathIntegrator>(p); }},
+        {"direct", [](Parameters& p) { return std::make_unique<DirectIntegrator>(p); }},
+        {"mc-raymarch", [](Parameters& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
+        {"pi-wkb", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p); }},
+        {"volpath", [](Parameters& p) { return std::make_unique<VolPathIntegrator>(p); }},
     };
     return table;
 }
@@ -38,10 +38,22 @@ std::unique_ptr<Integrator> create_integrator(const IntegratorSettings& settings
         throw InputError(scene_file, settings.pointer + "/type",
                          "unknown integrator \"" + settings.name + "\"; known integrators: " + known);
     }
-    JsonReader params(settings.params, scene_file, settings.pointer);
+    JsonReader reader(settings.params, scene_file, settings.pointer);
+    Parameters params(reader);
     std::unique_ptr<Integrator> integrator = it->second(params);
-    params.finish();
+    reader.finish();
+    integrator->m_parameter_summary = params.summary();
     return integrator;
+}
+
+std::vector<ParameterDescription> integrator_parameters(const std::string& name) {
+    const auto it = factories().find(name);
+    if (it == factories().end()) return {};
+    const Json defaults = Json::object();
+    JsonReader reader(defaults, "", "/integrator");
+    Parameters params(reader);
+    it->second(params);
+    return params.descriptions();
 }
 
 }  // namespace pivol

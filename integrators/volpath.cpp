@@ -1,8 +1,6 @@
 // Unbiased volumetric path tracing; see volpath.h for the estimator.
 #include "integrators/volpath.h"
 
-#include <sstream>
-
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
 #include "core/media/tracking.h"
@@ -22,19 +20,17 @@ struct VolPathIntegrator::Collision {
     int region;
 };
 
-VolPathIntegrator::VolPathIntegrator(JsonReader& p)
-    : m_max_depth(p.integer("max_depth", -1, -1, k_vertex_cap)),
-      m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap)) {}
+VolPathIntegrator::VolPathIntegrator(Parameters& p)
+    : m_max_depth(
+          p.integer("max_depth", -1, -1, k_vertex_cap,
+                    "scattering (or surface) vertices allowed; -1 is unlimited; 1 gives single scattering plus the "
+                    "unscattered light")),
+      m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap,
+                           "vertices before Russian roulette (on the throughput) may end a path")) {}
 
-std::string VolPathIntegrator::parameter_summary() const {
-    std::ostringstream os;
-    os << "max_depth=" << m_max_depth << " rr_depth=" << m_rr_depth;
-    return os.str();
-}
-
-void VolPathIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog&) {
-    m_scene = &scene;
-    m_accel = &accel;
+void VolPathIntegrator::prepare(const PrepareContext& context) {
+    m_scene = &context.scene;
+    m_accel = &context.accel;
 }
 
 bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,

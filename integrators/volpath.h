@@ -16,10 +16,7 @@
 // - Russian roulette on the throughput only; index-matched boundaries change the medium and
 //   nothing else (they are not vertices and never counted).
 //
-// | parameter   | type | default  | meaning                                                     |
-// |-------------|------|----------|-------------------------------------------------------------|
-// | max_depth   | int  | -1       | scattering vertices allowed; -1 unlimited (safety cap 1e6)  |
-// | rr_depth    | int  | 3        | vertices before Russian roulette may end a path             |
+// Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
 #include "integrators/integrator.h"
 
@@ -27,11 +24,10 @@ namespace pivol {
 
 class VolPathIntegrator : public Integrator {
 public:
-    explicit VolPathIntegrator(JsonReader& params);
+    explicit VolPathIntegrator(Parameters& params);
     std::string name() const override { return "volpath"; }
-    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
-    std::string parameter_summary() const override;
 
 private:
     struct Collision;

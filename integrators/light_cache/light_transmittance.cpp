@@ -4,30 +4,39 @@
 namespace pivol {
 
 namespace {
-LightTransmittance::CacheMode read_cache_mode(JsonReader& p) {
+LightTransmittance::CacheMode read_cache_mode(Parameters& p) {
     using Mode = LightTransmittance::CacheMode;
-    if (p.has("light_cache") && p.json()["light_cache"].is_boolean())
-        return p.boolean("light_cache", true) ? Mode::on : Mode::off;
-    const std::string s = p.choice("light_cache", {"auto", "on", "off"}, std::string("auto"));
-    return s == "on" ? Mode::on : s == "off" ? Mode::off : Mode::automatic;
+    Mode mode = Mode::automatic;
+    p.custom({"light_cache", "true, false, or one of auto, on, off", "auto",
+              "transmittance towards delta lights from the light cache; auto caches non-uniform (grid) media only"},
+             [&](JsonReader& r) {
+                 if (r.has("light_cache") && r.json()["light_cache"].is_boolean())
+                     mode = r.boolean("light_cache", true) ? Mode::on : Mode::off;
+                 else {
+                     const std::string s = r.choice("light_cache", {"auto", "on", "off"}, std::string("auto"));
+                     mode = s == "on" ? Mode::on : s == "off" ? Mode::off : Mode::automatic;
+                 }
+                 return std::string(mode == Mode::on ? "on" : mode == Mode::off ? "off" : "auto");
+             });
+    return mode;
 }
 }  // namespace
 
-LightTransmittance::LightTransmittance(JsonReader& p)
+LightTransmittance::LightTransmittance(Parameters& p)
     : m_mode(read_cache_mode(p)),
-      m_resolution(p.integer("light_cache_resolution", 0, 0, 1024)),
-      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, std::string("ratio_tracking")) ==
-                              "ratio_tracking"
+      m_resolution(
+          p.integer("light_cache_resolution", 0, 0, 1024,
+                    "cache nodes along the region's longest axis; 0: the grid's voxel count capped at 64, or 64")),
+      m_shadow_method(p.choice("transmittance", {"quadrature", "ratio_tracking"}, "ratio_tracking",
+                               "estimator for shadow rays the cache does not serve (environment directions, or all "
+                               "with the cache off): ratio tracking is unbiased and costs about the majorant optical "
+                               "depth; quadrature is deterministic (exact optical depth) and costs about the voxels "
+                               "crossed") == "ratio_tracking"
                           ? TransmittanceMethod::ratio_tracking
                           : TransmittanceMethod::quadrature) {}
 
-std::string LightTransmittance::summary() const {
-    const char* mode = m_mode == CacheMode::on ? "on" : m_mode == CacheMode::off ? "off" : "auto";
-    return std::string("light_cache=") + mode + " light_cache_resolution=" + std::to_string(m_resolution) +
-           " transmittance=" + (m_shadow_method == TransmittanceMethod::quadrature ? "quadrature" : "ratio_tracking");
-}
-
-void LightTransmittance::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+void LightTransmittance::prepare(const PrepareContext& context) {
+    const auto& [scene, accel, log] = context;
     m_scene = &scene;
     m_accel = &accel;
     m_caches.reset();

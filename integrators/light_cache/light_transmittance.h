@@ -4,8 +4,9 @@
 #pragma once
 #include <memory>
 
-#include "core/base/build_log.h"
 #include "integrators/light_cache/light_caches.h"
+#include "integrators/parameters.h"
+#include "integrators/prepare_context.h"
 
 namespace pivol {
 
@@ -18,9 +19,9 @@ class LightTransmittance {
 public:
     enum class CacheMode { automatic, on, off };
     // Reads `light_cache`, `light_cache_resolution` and `transmittance` from the parameters.
-    explicit LightTransmittance(JsonReader& params);
+    explicit LightTransmittance(Parameters& params);
     // Builds the caches this scene needs ("auto": grid media only) and logs them.
-    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log);
+    void prepare(const PrepareContext& context);
 
     RGB towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream) const;
     // sum over delta lights of E * P(-to_light, w_out) * T: radiance per unit sigma_s scattered
@@ -28,7 +29,6 @@ public:
     RGB delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const;
 
     TransmittanceMethod shadow_method() const { return m_shadow_method; }
-    std::string summary() const;
 
 private:
     CacheMode m_mode;

@@ -9,8 +9,11 @@ namespace pivol {
 
 namespace {
 // The `probes` parameter: a comma-separated subset of the probe families.
-void read_probe_families(JsonReader& p, bool& axes, bool& diagonals, bool& view, bool& light) {
-    const std::string text = p.string("probes", std::string("axes,diagonals,view,light"));
+void read_probe_families(Parameters& p, bool& axes, bool& diagonals, bool& view, bool& light) {
+    const std::string text = p.text("probes", "axes,diagonals,view,light",
+                                    "the probes from the entry point to the medium's boundary, a comma-separated "
+                                    "subset of axes, diagonals, view, light: the 6 axes and 8 body diagonals of the "
+                                    "frame of d_v and w_L, d_v (the first axis), w_L");
     std::stringstream list(text);
     std::string item;
     while (std::getline(list, item, ',')) {
@@ -30,40 +33,47 @@ void read_probe_families(JsonReader& p, bool& axes, bool& diagonals, bool& view,
 }
 }  // namespace
 
-PiWkbIntegrator::PiWkbIntegrator(JsonReader& p)
+PiWkbIntegrator::PiWkbIntegrator(Parameters& p)
     : m_direct(p, /*environment_single_scattering=*/false),
-      m_nw(p.integer("n_w", 3, 1, 16)),
-      m_reading_b(p.choice("path", {"A", "B"}, std::string("A")) == "B"),
-      m_dl(p.number("dl", 0.1, 1e-5, 10.0)),
-      m_dl_growth(p.number("dl_growth", 0.05, 0.0, 1.0)),
-      m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6)),
-      m_epsilon(p.number("epsilon", 1e-12, 0.0, 0.1)),
-      m_action_weights(p.choice("weights", {"uniform", "action"}, std::string("action")) == "action"),
-      m_alpha(p.has("alpha") ? p.number("alpha", {}, 1e-6, 1e6) : 0.0),
-      m_phase_mode(p.choice("phase_ms", {"exact", "paper"}, std::string("exact")) == "paper" ? MsPhaseMode::paper
-                                                                                             : MsPhaseMode::exact),
-      m_angular(p.choice("angular", {"table", "sampled"}, std::string("table")) == "sampled" ? MsAngularMode::sampled
-                                                                                             : MsAngularMode::table) {
+      m_nw(p.integer("n_w", 3, 1, 16,
+                     "quasi-MPPs per light; their total depths are quantiles (min to max; 1: the median) of the "
+                     "straight probes")),
+      m_reading_b(p.choice("path", {"A", "B"}, "A",
+                           "reading A: each path has a fixed total depth and then runs straight along w_L; "
+                           "reading B (for experiments; O(N^2) steps): every sample is the end point of its own "
+                           "path of the depth reached, up to where that end point leaves the medium (one curve per "
+                           "light: n_w, probes, weights do not apply); docs/physics.md 1.4") == "B"),
+      m_dl(p.number("dl", 0.1, 1e-5, 10.0, "MPP step in scattering optical depth ...")),
+      m_dl_growth(p.number("dl_growth", 0.05, 0.0, 1.0, "... or this fraction of the depth l reached, if larger")),
+      m_l_cap(p.number("l_cap", 1e4, 1.0, 1e6, "largest total scattering depth of a path")),
+      m_epsilon(p.number("epsilon", 1e-12, 0.0, 0.1,
+                         "a path ends once its weight w = exp(-tau_a)(1 - exp(-l)) is below this in every "
+                         "channel (and l > 1)")),
+      m_action_weights(
+          p.choice("weights", {"uniform", "action"}, "action",
+                   "W_i = exp(-A_i) normalised, A = tau_a + alpha theta^2 / l_tot (measured closer to volpath: "
+                   "README), or uniform: 1/n_w") == "action"),
+      m_alpha(p.optional_number("alpha", 1e-6, 1e6, "1/(4(1-g))", "alpha of the action (only with action weights)")
+                  .value_or(0.0)),
+      m_phase_mode(p.choice("phase_ms", {"exact", "paper"}, "exact",
+                            "P_MS: the Poisson mixture of HG(g^n) (docs/physics.md 1.5), or eq. 12 literally; for the "
+                            "Gaussian phase function both are eq. 12, which is self-consistent there") == "paper"
+                       ? MsPhaseMode::paper
+                       : MsPhaseMode::exact),
+      m_angular(p.choice("angular", {"table", "sampled"}, "table",
+                         "C(cos gamma; l): closed form (exact HG) or dense direction quadrature (paper, Gaussian), or "
+                         "the paper's fixed direction set (96 per technique), each tabulated once per medium") ==
+                        "sampled"
+                    ? MsAngularMode::sampled
+                    : MsAngularMode::table) {
     read_probe_families(p, m_probe_axes, m_probe_diagonals, m_probe_view, m_probe_light);
 }
 
-std::string PiWkbIntegrator::parameter_summary() const {
-    std::ostringstream os;
-    os << m_direct.parameter_summary() << " n_w=" << m_nw << " probes=" << (m_probe_axes ? "axes," : "")
-       << (m_probe_diagonals ? "diagonals," : "") << (m_probe_view ? "view," : "") << (m_probe_light ? "light" : "")
-       << " dl=" << m_dl << " dl_growth=" << m_dl_growth << " l_cap=" << m_l_cap << " epsilon=" << m_epsilon
-       << " weights=" << (m_action_weights ? "action" : "uniform");
-    if (m_alpha > 0.0) os << " alpha=" << m_alpha;
-    os << " phase_ms=" << (m_phase_mode == MsPhaseMode::paper ? "paper" : "exact")
-       << " angular=" << (m_angular == MsAngularMode::sampled ? "sampled" : "table")
-       << " path=" << (m_reading_b ? "B" : "A");
-    return os.str();
-}
-
-void PiWkbIntegrator::prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) {
+void PiWkbIntegrator::prepare(const PrepareContext& context) {
+    const auto& [scene, accel, log] = context;
     m_scene = &scene;
     m_accel = &accel;
-    m_direct.prepare(scene, accel, log);
+    m_direct.prepare(context);
     const auto start = std::chrono::steady_clock::now();
     m_tables.clear();
     size_t bytes = 0;

@@ -23,19 +23,8 @@
 // as the end direction of the path's turn and in C. Biased by construction (an
 // approximation); measured against volpath in the README.
 //
-// | parameter | type   | default | meaning                                              |
-// |-----------|--------|---------|------------------------------------------------------|
-// | n_w       | int    | 3       | quasi-MPPs per light (quantiles of the probe depths)  |
-// | probes    | string | axes,diagonals,view,light | straight probes for l_tot (comma-separated subset) |
-// | path      | string | A       | "A": fixed l_tot per path (docs/physics.md 1.4); "B": every sample is the end of its
-// own path | | dl        | number | 0.1     | MPP step in scattering optical depth ...              | | dl_growth |
-// number | 0.05    | ... or this fraction of the depth l reached, if larger | | l_cap     | number | 1e4     | largest
-// total scattering depth of a path              | | epsilon   | number | 1e-12   | a path ends once its weight w is
-// below this (and l > 1) | | weights   | string | action  | W_i: "action" (exp(-A_i), summed to 1; measured best) or
-// "uniform" (1/n_w) | | alpha     | number | 1/(4(1-g)) | curvature constant of the action A = tau_a + alpha
-// theta^2/l_tot | | phase_ms  | string | exact   | P_MS: "exact" Poisson-HG mixture or "paper" (eq. 12 literally)  | |
-// angular   | string | table   | C: "table" (closed form / dense quadrature) or "sampled" (the paper's direction set) |
-// | and every parameter of `direct` except env_samples                                  |
+// Parameters (all of `direct`'s but env_samples, then its own): docs/integrators.md, written from
+// the declarations in the constructor.
 #pragma once
 #include <vector>
 
@@ -47,11 +36,10 @@ namespace pivol {
 
 class PiWkbIntegrator : public Integrator {
 public:
-    explicit PiWkbIntegrator(JsonReader& params);
+    explicit PiWkbIntegrator(Parameters& params);
     std::string name() const override { return "pi-wkb"; }
-    void prepare(const Scene& scene, const SceneAccel& accel, BuildLog& log) override;
+    void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
-    std::string parameter_summary() const override;
 
 private:
     struct SegmentContext;

@@ -21,7 +21,7 @@ inline PreparedScene prepare_scene(const std::string& json_text, const std::stri
     r.accel = std::make_unique<SceneAccel>(r.scene);
     r.integrator = create_integrator(r.scene.integrator, r.scene.file);
     BuildLog log;
-    r.integrator->prepare(r.scene, *r.accel, log);
+    r.integrator->prepare({r.scene, *r.accel, log});
     return r;
 }
 

@@ -17,7 +17,7 @@ TEST_P(ShippedScene, RendersFiniteAndLit) {
     const SceneAccel accel(scene);
     auto integrator = create_integrator(scene.integrator, scene.file);
     BuildLog log;
-    integrator->prepare(scene, accel, log);
+    integrator->prepare({scene, accel, log});
     Film film(scene.film.width, scene.film.height);
     RenderOptions o;
     o.spp = scene.film.spp;
