@@ -20,6 +20,7 @@
 #include "apps/interrupt.h"
 #include "apps/render_session.h"
 #include "core/image/image_io.h"
+#include "core/scene/scene_loader.h"
 
 namespace pivol {
 
@@ -86,8 +87,8 @@ struct Reference {
 struct CompareInterrupted {};
 
 // A volpath render for `budget` seconds, cached as reference_<hash>_<budget>.exr.
-Reference auto_reference(const CompareCommandOptions& o, const std::string& folder, double budget) {
-    RenderSession session(o.scene, overrides_of(o), "volpath");
+Reference auto_reference(const CompareCommandOptions& o, const Scene& scene, const std::string& folder, double budget) {
+    RenderSession session(with_integrator(scene, "volpath"));
     const std::string name = "reference_" + session.scene().content_hash + "_" + budget_name(budget) + ".exr";
     const std::string path = folder + "/" + name;
     if (!fs::exists(path)) {
@@ -115,11 +116,11 @@ Reference auto_reference(const CompareCommandOptions& o, const std::string& fold
     return ref;
 }
 
-Reference load_reference(const CompareCommandOptions& o, const std::string& folder) {
+Reference load_reference(const CompareCommandOptions& o, const Scene& scene, const std::string& folder) {
     const double budget = o.reference_budget > 0.0 ? o.reference_budget : 16.0 * o.budgets.back();
     Reference ref;
     if (o.reference == "auto") {
-        ref = auto_reference(o, folder, budget);
+        ref = auto_reference(o, scene, folder, budget);
     } else {
         if (!fs::is_regular_file(o.reference)) throw InputError(o.reference, "", "the reference image does not exist");
         try {
@@ -140,10 +141,10 @@ Reference load_reference(const CompareCommandOptions& o, const std::string& fold
 
 // One integrator: a progressive render for the largest budget; at the end of the first pass
 // past each budget, the image is measured and written as <integrator>_<budget>.exr.
-std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, const std::string& name,
-                                              const std::string& folder, const Reference& ref,
+std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, const Scene& loaded,
+                                              const std::string& name, const std::string& folder, const Reference& ref,
                                               std::vector<float>& final_image) {
-    RenderSession session(o.scene, overrides_of(o), name);
+    RenderSession session(with_integrator(loaded, name));
     const Scene& scene = session.scene();
     if (scene.film.width != ref.image.width || scene.film.height != ref.image.height)
         throw InputError(o.reference, "",
@@ -179,7 +180,7 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     return rows;
 }
 
-void write_comparison(const CompareCommandOptions& opt, const std::string& folder);
+void write_comparison(const CompareCommandOptions& opt, const Scene& scene, const std::string& folder);
 
 int compare(const CompareCommandOptions& o) {
     CompareCommandOptions opt = o;
@@ -192,11 +193,14 @@ int compare(const CompareCommandOptions& o) {
         throw InputError(folder, "", "cannot create the output folder: " + ec.message());
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
-    for (const std::string& name : opt.integrators) RenderSession check(o.scene, overrides_of(opt), name);
+    // Loaded once: every integrator's session (and each one's check, here, before any render)
+    // starts from this scene without reading its files again.
+    const Scene scene = load_scene(o.scene, overrides_of(opt));
+    for (const std::string& name : opt.integrators) RenderSession check(with_integrator(scene, name));
 
     install_interrupt_handlers();
     try {
-        write_comparison(opt, folder);
+        write_comparison(opt, scene, folder);
     } catch (const CompareInterrupted&) {
         std::fprintf(stderr, "compare: interrupted; the images finished so far are in %s, no report was written\n",
                      folder.c_str());
@@ -207,11 +211,11 @@ int compare(const CompareCommandOptions& o) {
 
 // Renders the reference and every integrator, then writes the strip, the tables, the plot
 // and the report.
-void write_comparison(const CompareCommandOptions& opt, const std::string& folder) {
-    const Reference ref = load_reference(opt, folder);
+void write_comparison(const CompareCommandOptions& opt, const Scene& scene, const std::string& folder) {
+    const Reference ref = load_reference(opt, scene, folder);
     Comparison c;
     c.scene_file = opt.scene;
-    c.scene_hash = RenderSession(opt.scene, overrides_of(opt), "volpath").scene().content_hash;
+    c.scene_hash = with_integrator(scene, "volpath").content_hash;
     c.machine = describe_machine();
     c.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     c.width = ref.image.width;
@@ -220,7 +224,7 @@ void write_comparison(const CompareCommandOptions& opt, const std::string& folde
     c.reference = ref.info;
     std::vector<std::vector<float>> finals(opt.integrators.size());
     for (size_t i = 0; i < opt.integrators.size(); ++i) {
-        std::vector<ComparisonRow> rows = compare_integrator(opt, opt.integrators[i], folder, ref, finals[i]);
+        std::vector<ComparisonRow> rows = compare_integrator(opt, scene, opt.integrators[i], folder, ref, finals[i]);
         c.rows.insert(c.rows.end(), rows.begin(), rows.end());
     }
 

@@ -22,8 +22,10 @@ void record_scene_parts(const Scene& scene, const SceneAccel& accel, BuildLog& l
 
 RenderSession::RenderSession(const std::string& scene_path, const std::vector<std::string>& overrides,
                              const std::string& integrator)
-    : m_scene(load_scene(scene_path, overrides, integrator)),
-      m_integrator(create_integrator(m_scene.integrator, m_scene.file)) {}
+    : RenderSession(load_scene(scene_path, overrides, integrator)) {}
+
+RenderSession::RenderSession(Scene scene)
+    : m_scene(std::move(scene)), m_integrator(create_integrator(m_scene.integrator, m_scene.file)) {}
 
 RenderSession::~RenderSession() = default;
 

@@ -18,6 +18,7 @@ public:
     // Throws InputError for a bad scene or integrator parameter.
     RenderSession(const std::string& scene_path, const std::vector<std::string>& overrides,
                   const std::string& integrator);
+    explicit RenderSession(Scene scene);           // a scene loaded already (compare, tests)
     RenderSession(const RenderSession&) = delete;  // the accelerator refers to the scene
     ~RenderSession();
 
@@ -32,6 +33,7 @@ public:
 
     const Scene& scene() const { return m_scene; }
     const Integrator& integrator() const { return *m_integrator; }
+    const SceneAccel& accel() const { return *m_accel; }  // after prepare()
     const BuildLog& log() const { return m_log; }
     double prepare_seconds() const { return m_prepare_seconds; }
 

@@ -25,9 +25,9 @@ void Parameters::record(ParameterDescription description, std::string value) {
 
 int Parameters::integer(const std::string& name, int fallback, int min, int max, const std::string& meaning) {
     const int value = m_reader.integer(name, fallback, min, max);
-    record({name, "int in [" + std::to_string(min) + ", " + std::to_string(max) + "]", std::to_string(fallback),
-            meaning},
-           std::to_string(value));
+    record(
+        {name, "int in [" + std::to_string(min) + ", " + std::to_string(max) + "]", std::to_string(fallback), meaning},
+        std::to_string(value));
     return value;
 }
 
@@ -64,8 +64,7 @@ std::string Parameters::text(const std::string& name, const std::string& fallbac
     return value;
 }
 
-void Parameters::custom(const ParameterDescription& description,
-                        const std::function<std::string(JsonReader&)>& read) {
+void Parameters::custom(const ParameterDescription& description, const std::function<std::string(JsonReader&)>& read) {
     record(description, read(m_reader));
 }
 

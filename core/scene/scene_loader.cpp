@@ -22,6 +22,19 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr long k_max_dimension = 65536;
+
+// The integrator's name and its parameters; the parameters themselves are checked by the
+// integrator (registry.cpp).
+IntegratorSettings parse_integrator_settings(JsonReader& root) {
+    IntegratorSettings settings;
+    if (!root.has("integrator")) return settings;
+    JsonReader integrator = root.object("integrator");
+    settings.name = integrator.string("type");
+    settings.params = integrator.json();
+    settings.params.erase("type");
+    settings.pointer = "/integrator";
+    return settings;
+}
 constexpr long k_max_spp = 1 << 24;
 
 class SceneParser {
@@ -54,14 +67,7 @@ private:
         for (JsonReader& m : m_root.array_of_objects("media")) s.media.push_back(parse_medium(m, s.media));
         for (JsonReader& sh : m_root.array_of_objects("shapes")) s.shapes.push_back(parse_shape(sh, s.media));
         for (JsonReader& l : m_root.array_of_objects("lights")) parse_light(l, s);
-        if (m_root.has("integrator")) {
-            JsonReader integ = m_root.object("integrator");
-            s.integrator.name = integ.string("type");
-            s.integrator.params = integ.json();
-            s.integrator.params.erase("type");
-            // The integrator's own parameters are checked by the integrator (registry.cpp).
-            s.integrator.pointer = "/integrator";
-        }
+        s.integrator = parse_integrator_settings(m_root);
         m_root.finish();
         build_regions(s);
     }
@@ -340,44 +346,74 @@ void apply_override(Json& root, const std::string& assignment, const std::string
     }
 }
 
-// What the image depends on: the scene after overrides, less the film settings that only say
-// how many samples to take and where to write them, plus the bytes of every file it reads.
-std::string scene_content_hash(Json root, const std::vector<std::string>& input_files) {
-    if (root.contains("film") && root["film"].is_object())
-        for (const char* key : {"spp", "output", "png", "exposure"}) root["film"].erase(key);
-    uint64_t hash = fnv1a(root.dump());
+// The bytes of every file the scene reads (meshes, grids), hashed once per load.
+uint64_t input_files_hash(const std::vector<std::string>& input_files) {
+    uint64_t hash = k_fnv_offset_basis;
     for (const std::string& path : input_files) {
         std::ifstream in(path, std::ios::binary);
         const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         hash = fnv1a(bytes, hash);
     }
+    return hash;
+}
+
+// What the image depends on: the scene after overrides, less the film settings that only say
+// how many samples to take and where to write them, plus the bytes of every file it reads.
+std::string scene_content_hash(Json root, uint64_t inputs_hash) {
+    if (root.contains("film") && root["film"].is_object())
+        for (const char* key : {"spp", "output", "png", "exposure"}) root["film"].erase(key);
     char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)inputs_hash);
+    const uint64_t hash = fnv1a(buf, fnv1a(root.dump()));
     std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)hash);
     return buf;
+}
+
+// The scene file's JSON with the command line applied: a different integrator first (which
+// starts from its own defaults: the scene's parameters belong to the scene's integrator), then
+// the overrides, in order.
+Json resolved_root(Json root, const std::vector<std::string>& overrides, const std::string& integrator,
+                   const std::string& file) {
+    if (!integrator.empty() && root.is_object() &&
+        !(root.contains("integrator") && root["integrator"].is_object() &&
+          root["integrator"].value("type", "") == integrator))
+        root["integrator"] = Json{{"type", integrator}};
+    for (const auto& o : overrides) apply_override(root, o, file);
+    return root;
+}
+
+// The hashes and the resolved JSON that every image header records.
+void record_provenance(Scene& s, const Json& root) {
+    s.content_hash = scene_content_hash(root, s.inputs_hash);
+    Json scene_only = root;
+    if (scene_only.is_object()) {
+        scene_only.erase("integrator");
+        scene_only.erase("seed");
+    }
+    s.scene_only_hash = scene_content_hash(scene_only, s.inputs_hash);
+    s.resolved_json = root.dump();
 }
 
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                   const std::string& integrator) {
-    Json root = parse_json_text(text, file);
-    // A different integrator on the command line starts from its own defaults: the scene's
-    // parameters belong to the scene's integrator.
-    if (!integrator.empty() && root.is_object() &&
-        !(root.contains("integrator") && root["integrator"].is_object() &&
-          root["integrator"].value("type", "") == integrator))
-        root["integrator"] = Json{{"type", integrator}};
-    for (const auto& o : overrides) apply_override(root, o, file);
+    const Json source = parse_json_text(text, file);
+    const Json root = resolved_root(source, overrides, integrator, file);
     Scene s = SceneParser(root, file).parse();
-    s.content_hash = scene_content_hash(root, s.input_files);
-    Json scene_only = root;
-    if (scene_only.is_object()) {
-        scene_only.erase("integrator");
-        scene_only.erase("seed");
-    }
-    s.scene_only_hash = scene_content_hash(scene_only, s.input_files);
+    s.source_json = source.dump();
     s.overrides = overrides;
-    s.resolved_json = root.dump();
+    s.inputs_hash = input_files_hash(s.input_files);
+    record_provenance(s, root);
+    return s;
+}
+
+Scene with_integrator(const Scene& scene, const std::string& integrator) {
+    const Json root = resolved_root(Json::parse(scene.source_json), scene.overrides, integrator, scene.file);
+    Scene s = scene;  // media, grids and meshes are shared or copied, never read again
+    JsonReader reader(root, scene.file, "");
+    s.integrator = parse_integrator_settings(reader);
+    record_provenance(s, root);
     return s;
 }
 

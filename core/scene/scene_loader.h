@@ -18,4 +18,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {},
                   const std::string& integrator = "");
 
+// The scene as load_scene(scene.file, scene.overrides, integrator) would give it, without
+// reading or building its media, grids and meshes again: how `pivol compare` renders one scene
+// with several integrators from one load.
+Scene with_integrator(const Scene& scene, const std::string& integrator);
+
 }  // namespace pivol

@@ -203,7 +203,7 @@ Json slab_scene(double D, double sigma_a, double sigma_s, const Json& phase, con
 RGB radiance_down(const Json& scene) {
     const PreparedScene r = prepare_scene(scene.dump());
     SampleStream stream(0, 0, 0);
-    return r.integrator->radiance(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)}, stream);
+    return r->integrator().radiance(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)}, stream);
 }
 
 const Json k_iso = {{"phase", "isotropic"}};

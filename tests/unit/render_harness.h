@@ -1,39 +1,31 @@
-// Renders a scene given as JSON text in-process, for statistical tests of integrators.
+// Renders a scene given as JSON text in-process, for statistical tests of integrators, through
+// the RenderSession that `pivol render` uses.
 #pragma once
 #include <memory>
 #include <string>
 
-#include "core/render/render_loop.h"
+#include "apps/render_session.h"
 #include "core/scene/scene_loader.h"
-#include "integrators/integrator.h"
 
 namespace pivol::test {
 
-struct PreparedScene {
-    Scene scene;
-    std::unique_ptr<SceneAccel> accel;
-    std::unique_ptr<Integrator> integrator;
-};
+// A scene prepared as `pivol render` prepares it: the same RenderSession.
+using PreparedScene = std::unique_ptr<RenderSession>;
 
 // `file` anchors the scene's relative paths (meshes, grids).
 inline PreparedScene prepare_scene(const std::string& json_text, const std::string& file = "test.json") {
-    PreparedScene r{parse_scene(json_text, file), nullptr, nullptr};
-    r.accel = std::make_unique<SceneAccel>(r.scene);
-    r.integrator = create_integrator(r.scene.integrator, r.scene.file);
-    BuildLog log;
-    r.integrator->prepare({r.scene, *r.accel, log});
-    return r;
+    auto session = std::make_unique<RenderSession>(parse_scene(json_text, file));
+    session->prepare();
+    return session;
 }
 
 inline Film render_film(const PreparedScene& r, uint64_t seed = 0) {
-    Film film(r.scene.film.width, r.scene.film.height);
+    Film film(r->scene().film.width, r->scene().film.height);
     RenderOptions o;
-    o.spp = r.scene.film.spp;
+    o.spp = r->scene().film.spp;
     o.seed = seed;
     o.progress = false;
-    render_image(
-        Camera(r.scene.camera, film.width(), film.height()),
-        [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
+    r->render(o, film);
     return film;
 }
 

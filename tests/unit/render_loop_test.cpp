@@ -20,11 +20,7 @@ const char* k_scene = R"({"version":1, "camera":{"eye":[0,0,4],"look_at":[0,0,0]
   "lights":[{"type":"directional","to_light":[1,1,1],"irradiance":3}],
   "integrator":{"type":"volpath"}})";
 
-RenderResult render_with(const PreparedScene& r, const RenderOptions& o, Film& film) {
-    return render_image(
-        Camera(r.scene.camera, film.width(), film.height()),
-        [&](const Ray& ray, SampleStream& s) { return r.integrator->radiance(ray, s); }, o, film);
-}
+RenderResult render_with(const PreparedScene& r, const RenderOptions& o, Film& film) { return r->render(o, film); }
 }  // namespace
 
 TEST(RenderLoop, ProgressivePassesEqualOnePass) {
@@ -58,7 +54,7 @@ TEST(RenderLoop, TimeBudgetStopsWithinOnePass) {
 
 TEST(RenderLoop, InterruptedAndResumedThroughAPartialExrEqualsUninterrupted) {
     const PreparedScene r = prepare_scene(k_scene);
-    const Camera camera(r.scene.camera, 16, 12);
+    const Camera camera(r->scene().camera, 16, 12);
     RenderOptions o;
     o.progress = false;
     o.spp = 7;
@@ -74,7 +70,7 @@ TEST(RenderLoop, InterruptedAndResumedThroughAPartialExrEqualsUninterrupted) {
             camera,
             [&](const Ray& ray, SampleStream& s) {
                 if (++samples >= stop_after) stop = true;
-                return r.integrator->radiance(ray, s);
+                return r->integrator().radiance(ray, s);
             },
             o, first);
         ASSERT_TRUE(interrupted.interrupted);

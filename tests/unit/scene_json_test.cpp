@@ -7,6 +7,7 @@
 
 #include "core/scene/scene_loader.h"
 #include "integrators/integrator.h"
+#include "tests/unit/test_scenes.h"
 
 using namespace pivol;
 
@@ -206,4 +207,33 @@ TEST(SceneJson, ReferenceScenesParse) {
         EXPECT_EQ(s.film.height, 384);
         EXPECT_EQ(s.lights.size(), 1u);
     }
+}
+
+// compare loads a scene once and makes each integrator's scene from it: the result must be the
+// scene a fresh load with that integrator gives, and making it must read no file.
+TEST(SceneJson, WithIntegratorEqualsAFreshLoadAndReadsNoFile) {
+    const std::string dir = test::temp_path("with_integrator");
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(PIVOL_SOURCE_DIR "/scenes/cloud.vdb", dir + "/cloud.vdb",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(PIVOL_SOURCE_DIR "/scenes/cloud_vdb.json", dir + "/scene.json",
+                               std::filesystem::copy_options::overwrite_existing);
+    const std::vector<std::string> overrides = {"/film/width=40", "/integrator/light_cache=false"};
+    const std::vector<std::string> names = {"direct", "pi-wkb", "volpath", "mc-raymarch"};
+    std::vector<Scene> fresh;
+    for (const std::string& name : names) fresh.push_back(load_scene(dir + "/scene.json", overrides, name));
+    const Scene loaded = load_scene(dir + "/scene.json", overrides);
+    std::filesystem::remove(dir + "/cloud.vdb");  // nothing may read it again
+    for (size_t i = 0; i < names.size(); ++i) {
+        const Scene s = with_integrator(loaded, names[i]);
+        EXPECT_EQ(s.integrator.name, fresh[i].integrator.name);
+        EXPECT_EQ(s.integrator.params, fresh[i].integrator.params) << names[i];
+        EXPECT_EQ(s.content_hash, fresh[i].content_hash) << names[i];
+        EXPECT_EQ(s.scene_only_hash, fresh[i].scene_only_hash) << names[i];
+        EXPECT_EQ(s.resolved_json, fresh[i].resolved_json) << names[i];
+        EXPECT_EQ(s.film.width, 40);
+        EXPECT_EQ(&s.media[0].density(), &loaded.media[0].density()) << "the grid was not shared";
+    }
+    EXPECT_NE(fresh[0].content_hash, fresh[2].content_hash);  // the integrator is part of the image
+    EXPECT_EQ(fresh[0].scene_only_hash, fresh[2].scene_only_hash);
 }

@@ -2,10 +2,8 @@
 // NaN, infinite, negative or discarded samples, and shows some light.
 #include <gtest/gtest.h>
 
+#include "apps/render_session.h"
 #include "core/base/stats.h"
-#include "core/render/render_loop.h"
-#include "core/scene/scene_loader.h"
-#include "integrators/integrator.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -13,19 +11,14 @@ using namespace pivol;
 class ShippedScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedScene, RendersFiniteAndLit) {
-    const Scene scene = load_scene(GetParam(), {"/film/width=24", "/film/height=18", "/film/spp=2"});
-    const SceneAccel accel(scene);
-    auto integrator = create_integrator(scene.integrator, scene.file);
-    BuildLog log;
-    integrator->prepare({scene, accel, log});
-    Film film(scene.film.width, scene.film.height);
+    RenderSession session(GetParam(), {"/film/width=24", "/film/height=18", "/film/spp=2"}, "");
+    session.prepare();
+    Film film(session.scene().film.width, session.scene().film.height);
     RenderOptions o;
-    o.spp = scene.film.spp;
+    o.spp = session.scene().film.spp;
     o.progress = false;
     reset_counters();
-    render_image(
-        Camera(scene.camera, film.width(), film.height()),
-        [&](const Ray& r, SampleStream& s) { return integrator->radiance(r, s); }, o, film);
+    session.render(o, film);
     EXPECT_EQ(total_counters().discarded_samples, 0u);
     double max_value = 0.0;
     for (float v : film.mean_rgb()) {
