@@ -1,4 +1,5 @@
-// Image error metrics against a reference (ECOSYSTEM.md section 6), on linear RGB.
+// Image error metrics against a reference, on linear RGB: MSE, RMSE, relative MSE with an
+// epsilon (the relative MSE pbrt-v4 and Mitsuba 3 report) and per-channel mean bias.
 #pragma once
 #include <string>
 #include <vector>
