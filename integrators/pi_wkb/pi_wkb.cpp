@@ -110,12 +110,11 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
 // depths to the region's boundary along the probes (docs/physics.md 1.9): the axes and body
 // diagonals of the frame of d_v and w_L (not the world's, so that rotating the whole scene
 // rotates the probes with it and the image does not change), d_v itself and w_L.
-const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region,
-                                                        const Vec3& to_light, double sigma_s_max) const {
-    // Per thread and reused: this runs for every camera ray and light.
-    thread_local RayPath probe;
-    thread_local std::vector<Vec3> dirs;
-    thread_local std::vector<double> depths, out;
+void PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
+                                  double sigma_s_max, BundleScratch& scratch) const {
+    RayPath& probe = scratch.probe;
+    std::vector<Vec3>& dirs = scratch.probe_dirs;
+    std::vector<double>&depths = scratch.probe_depths, &out = scratch.totals;
     dirs.clear();
     depths.clear();
     out.clear();
@@ -141,7 +140,6 @@ const std::vector<double>& PiWkbIntegrator::path_depths(const Vec3& x_in, const 
         const double q = m_nw == 1 ? 0.5 : double(i) / (m_nw - 1);
         out.push_back(depths[size_t(std::lround(q * (depths.size() - 1)))]);
     }
-    return out;
 }
 
 // Density depth along a probe, by the midpoint rule with at most k_probe_samples points: l_tot
@@ -158,15 +156,15 @@ double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec
 
 // W_i = 1/n_w, or exp(-A_i) normalised (docs/physics.md 1.7); the smallest action is subtracted
 // first, so the weights stay finite for any A.
-const std::vector<double>& PiWkbIntegrator::path_weights(const std::vector<double>& action) const {
-    thread_local std::vector<double> W;  // per camera ray: reused, not allocated
+void PiWkbIntegrator::path_weights(BundleScratch& scratch) const {
+    const std::vector<double>& action = scratch.action;
+    std::vector<double>& W = scratch.weights;
     W.assign(action.size(), 1.0 / double(action.size()));
-    if (!m_action_weights) return W;
+    if (!m_action_weights) return;
     const double a_min = *std::min_element(action.begin(), action.end());
     double sum = 0.0;
     for (size_t i = 0; i < W.size(); ++i) sum += W[i] = std::exp(-(action[i] - a_min));
     for (double& w : W) w /= sum;
-    return W;
 }
 
 // What every path of one camera ray's medium segment shares.
@@ -295,16 +293,17 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
         if (collect_sky && r.exit.left_region) L_env += ctx.w(r.exit.depth);
         return;
     }
-    // Per thread and reused: this runs for every camera ray that meets a medium.
-    thread_local std::vector<PathResult> paths;
-    thread_local std::vector<double> action;
+    thread_local BundleScratch scratch;
+    std::vector<PathResult>& paths = scratch.paths;
     paths.clear();
-    action.clear();
-    for (double total : path_depths(ctx.x_in, ctx.ray, ctx.region, to_light, ctx.sigma_s_max)) {
+    scratch.action.clear();
+    path_depths(ctx.x_in, ctx.ray, ctx.region, to_light, ctx.sigma_s_max, scratch);
+    for (double total : scratch.totals) {
         paths.push_back(path_a(ctx, light, dir, total));
-        action.push_back(paths.back().action);
+        scratch.action.push_back(paths.back().action);
     }
-    const std::vector<double>& W = path_weights(action);
+    path_weights(scratch);
+    const std::vector<double>& W = scratch.weights;
     for (size_t i = 0; i < W.size(); ++i) {
         L_msc += W[i] * paths[i].msc;
         if (collect_sky && paths[i].exit.left_region) L_env += W[i] * ctx.w(paths[i].exit.depth);

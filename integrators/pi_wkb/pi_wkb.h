@@ -57,9 +57,17 @@ private:
                const RGB& T) const;
     RGB light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const;
     double probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const;
-    const std::vector<double>& path_weights(const std::vector<double>& action) const;
-    const std::vector<double>& path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
-                                           double sigma_s_max) const;
+    // One thread's reusable buffers for a bundle of paths (add_bundle runs for every camera ray
+    // and light): owned by add_bundle, filled by the helpers below, never allocated per ray.
+    struct BundleScratch {
+        RayPath probe;
+        std::vector<Vec3> probe_dirs;
+        std::vector<double> probe_depths, totals, action, weights;
+        std::vector<PathResult> paths;
+    };
+    void path_weights(BundleScratch& scratch) const;  // scratch.action -> scratch.weights
+    void path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light, double sigma_s_max,
+                     BundleScratch& scratch) const;  // -> scratch.totals
 
     DirectIntegrator m_direct;
     int m_nw;
