@@ -8,15 +8,32 @@ namespace pivol {
 
 namespace {
 
-// Per pixel: sum R,G,B and sum_sq R,G,B as (hi, lo) word pairs, then count and taken.
-std::vector<std::string> state_channel_names() {
+// Per pixel: sum R,G,B and sum_sq R,G,B as (hi, lo) word pairs, then count and taken, then
+// the rounding errors of the sums (film.h) as word pairs. Images from before the error terms
+// existed have none: read as zero, they resume as they were written.
+std::vector<std::string> double_channel_names(const std::vector<const char*>& quantities) {
     std::vector<std::string> names;
-    for (const char* quantity : {"sum", "sumsq"})
+    for (const char* quantity : quantities)
         for (const char* c : {"R", "G", "B"})
             for (const char* half : {"hi", "lo"}) names.push_back(std::string("state.") + quantity + c + "." + half);
+    return names;
+}
+std::vector<std::string> state_channel_names() {
+    std::vector<std::string> names = double_channel_names({"sum", "sumsq"});
     names.push_back("state.count");
     names.push_back("state.taken");
     return names;
+}
+std::vector<std::string> error_channel_names() { return double_channel_names({"sumerr", "sumsqerr"}); }
+
+void put_double(std::vector<RawChannel>& channels, int& k, size_t i, double value) {
+    const uint64_t bits = std::bit_cast<uint64_t>(value);
+    channels[k++].words[i] = uint32_t(bits >> 32);
+    channels[k++].words[i] = uint32_t(bits);
+}
+double get_double(const std::vector<RawChannel>& channels, int& k, size_t i) {
+    const uint64_t hi = channels[k++].words[i], lo = channels[k++].words[i];
+    return std::bit_cast<double>(hi << 32 | lo);
 }
 
 template <typename PerPixel>
@@ -27,19 +44,19 @@ void for_each_pixel(int width, int height, PerPixel&& f) {
 
 std::vector<RawChannel> state_channels(const Film& film) {
     std::vector<RawChannel> channels;
-    for (const std::string& name : state_channel_names())
+    std::vector<std::string> names = state_channel_names();
+    for (const std::string& name : error_channel_names()) names.push_back(name);
+    for (const std::string& name : names)
         channels.push_back({name, std::vector<uint32_t>(size_t(film.width()) * film.height())});
     for_each_pixel(film.width(), film.height(), [&](int x, int y, size_t i) {
         const Film::Pixel& p = film.pixel(x, y);
         int k = 0;
         for (const RGB* v : {&p.sum, &p.sum_sq})
-            for (int c = 0; c < 3; ++c) {
-                const uint64_t bits = std::bit_cast<uint64_t>((*v)[c]);
-                channels[k++].words[i] = uint32_t(bits >> 32);
-                channels[k++].words[i] = uint32_t(bits);
-            }
+            for (int c = 0; c < 3; ++c) put_double(channels, k, i, (*v)[c]);
         channels[k++].words[i] = p.count;
-        channels[k].words[i] = p.taken;
+        channels[k++].words[i] = p.taken;
+        for (const RGB* v : {&p.sum_err, &p.sum_sq_err})
+            for (int c = 0; c < 3; ++c) put_double(channels, k, i, (*v)[c]);
     });
     return channels;
 }
@@ -56,17 +73,21 @@ StoredFilm read_film_state(const std::string& path) {
     const ImageRGB image = read_exr(path);
     StoredFilm stored{Film(image.width, image.height), image.metadata};
     const std::vector<RawChannel> channels = read_exr_raw_channels(path, state_channel_names());
+    std::vector<RawChannel> errors;
+    if (has_exr_channel(path, error_channel_names().front()))
+        errors = read_exr_raw_channels(path, error_channel_names());
     for_each_pixel(image.width, image.height, [&](int x, int y, size_t i) {
         Film::Pixel& p = stored.film.pixel(x, y);
         int k = 0;
         for (RGB* v : {&p.sum, &p.sum_sq})
-            for (int c = 0; c < 3; ++c) {
-                const uint64_t hi = channels[k++].words[i], lo = channels[k++].words[i];
-                (*v)[c] = std::bit_cast<double>(hi << 32 | lo);
-            }
+            for (int c = 0; c < 3; ++c) (*v)[c] = get_double(channels, k, i);
         p.count = channels[k++].words[i];
         p.taken = channels[k].words[i];
         if (p.count > p.taken) throw std::runtime_error("\"" + path + "\" has inconsistent sample counts");
+        k = 0;
+        if (!errors.empty())
+            for (RGB* v : {&p.sum_err, &p.sum_sq_err})
+                for (int c = 0; c < 3; ++c) (*v)[c] = get_double(errors, k, i);
     });
     return stored;
 }

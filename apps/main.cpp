@@ -5,6 +5,7 @@
 #include "apps/command_line.h"
 #include "apps/compare_command.h"
 #include "apps/diff_command.h"
+#include "apps/merge_command.h"
 #include "apps/render_command.h"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
     pivol::add_compare_command(app, compare);
     pivol::DiffCommandOptions diff;
     pivol::add_diff_command(app, diff);
+    pivol::MergeCommandOptions merge;
+    pivol::add_merge_command(app, merge);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
@@ -27,5 +30,6 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("render")) return pivol::run_render_command(render);
     if (app.got_subcommand("compare")) return pivol::run_compare_command(compare);
     if (app.got_subcommand("diff")) return pivol::run_diff_command(diff);
+    if (app.got_subcommand("merge")) return pivol::run_merge_command(merge);
     return 2;
 }

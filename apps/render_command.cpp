@@ -15,6 +15,7 @@
 #include "apps/render_outputs.h"
 #include "apps/render_resume.h"
 #include "apps/render_session.h"
+#include "apps/sample_ranges.h"
 #include "core/base/memory_budget.h"
 #include "core/base/stats.h"
 #include "core/image/image_io.h"
@@ -48,22 +49,26 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     cmd->add_flag("--no-png", o.no_png, "Write no PNG preview")->excludes(png);
     cmd->add_option("--integrator", o.integrator,
                     with_default("Integrator: " + joined(integrator_names()), "the scene's integrator.type"));
-    cmd->add_option("--spp", o.spp, with_default("Samples per pixel", "the scene's film.spp; 2^24 with a time budget"))
-        ->check(whole_number())
-        ->check(CLI::Range(1, 1 << 24));
-    cmd->add_option("--time-budget", o.time_budget,
-                    with_default("Render progressively until this many seconds have passed (the spp cap is then "
-                                 "2^24 unless --spp)",
-                                 "none: --spp in one pass"))
-        ->check(finite_number())
-        ->check(CLI::Range(1e-3, 1e7));
-    cmd->add_option("--snapshots", o.snapshots,
-                    with_default("Write the image as OUT_<t>s.exr at each of these moments (seconds) of one "
-                                 "progressive run; the time budget defaults to the last one",
-                                 "none"))
-        ->delimiter(',')
-        ->check(finite_number())
-        ->check(CLI::Range(1e-3, 1e7));
+    CLI::Option* spp =
+        cmd->add_option("--spp", o.spp,
+                        with_default("Samples per pixel", "the scene's film.spp; 2^24 with a time budget"))
+            ->check(whole_number())
+            ->check(CLI::Range(1, 1 << 24));
+    CLI::Option* budget =
+        cmd->add_option("--time-budget", o.time_budget,
+                        with_default("Render progressively until this many seconds have passed (the spp cap is then "
+                                     "2^24 unless --spp)",
+                                     "none: --spp in one pass"))
+            ->check(finite_number())
+            ->check(CLI::Range(1e-3, 1e7));
+    CLI::Option* snapshots =
+        cmd->add_option("--snapshots", o.snapshots,
+                        with_default("Write the image as OUT_<t>s.exr at each of these moments (seconds) of one "
+                                     "progressive run; the time budget defaults to the last one",
+                                     "none"))
+            ->delimiter(',')
+            ->check(finite_number())
+            ->check(CLI::Range(1e-3, 1e7));
     add_film_size_options(*cmd, o.width, o.height);
     cmd->add_option("--exposure", o.exposure,
                     with_default("Exposure of the PNG preview in stops, or 'auto': the 99th percentile at white",
@@ -83,6 +88,20 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
                                  "and seed) to the requested spp; the result equals an uninterrupted render bit for "
                                  "bit",
                                  "none"));
+    cmd->add_option("--samples", o.samples,
+                    with_default("Render only sample indices [A, B) of every pixel (A:B) and keep the film's state "
+                                 "in the EXR: parts of one image for `pivol merge`",
+                                 "all of 0:spp"))
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+                return parse_sample_ranges(text) && parse_sample_ranges(text)->size() == 1
+                           ? std::string()
+                           : "expected A:B with 0 <= A < B <= 16777216, got \"" + text + "\"";
+            },
+            "A:B"))
+        ->excludes(spp)
+        ->excludes(budget)
+        ->excludes(snapshots);
     cmd->add_flag("-q,--quiet", o.quiet, "No progress or statistics");
     add_max_memory_option(*cmd);
 }
@@ -137,10 +156,11 @@ std::string snapshot_path(const std::string& output, double seconds) {
     return (p.parent_path() / (p.stem().string() + t + p.extension().string())).string();
 }
 
-RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, const std::vector<double>& snapshots) {
+RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, const std::vector<double>& snapshots,
+                             const std::optional<SampleRange>& samples) {
     RenderOptions ro;
     ro.time_budget = o.time_budget > 0.0 ? o.time_budget : (snapshots.empty() ? 0.0 : snapshots.back());
-    ro.spp = ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
+    ro.spp = samples ? int(samples->end) : ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
@@ -160,9 +180,10 @@ int save_interrupted(const RenderOutputs& out, const Film& film, ImageMetadata m
     return 130;
 }
 
+// A part (--samples) keeps its state for `pivol merge`.
 void write_outputs(const RenderOutputs& out, const Film& film, const ImageMetadata& meta, const std::string& exposure,
-                   double scene_exposure) {
-    write_film_exr(out.exr, film, meta, false);
+                   double scene_exposure, bool part) {
+    write_film_exr(out.exr, film, meta, part);
     if (out.png.empty()) return;
     const std::vector<float> mean = film.mean_rgb();
     write_png(out.png, film.width(), film.height(), mean, exposure == "auto" ? auto_exposure(mean) : scene_exposure);
@@ -174,10 +195,13 @@ int render(const RenderCommandOptions& o) {
     const RenderOutputs out = resolve_render_outputs(scene, {o.output, o.png, o.no_png});
     std::vector<double> snapshots = o.snapshots;
     std::sort(snapshots.begin(), snapshots.end());
-    const RenderOptions ro = render_options(o, scene, snapshots);
+    std::optional<SampleRange> samples;
+    if (!o.samples.empty()) samples = parse_sample_ranges(o.samples)->front();
+    const RenderOptions ro = render_options(o, scene, snapshots, samples);
     ResumedFilm start = o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
                                          : load_resumed_film(o.resume, scene, ro.spp);
     Film& film = start.film;
+    if (samples && o.resume.empty()) film.start_at_sample(samples->first);
     prepare_render_outputs(scene, out);  // the last check, as it creates folders
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
@@ -194,9 +218,11 @@ int render(const RenderCommandOptions& o) {
     const RenderResult result =
         session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
 
-    const ImageMetadata meta = session.image_metadata(result, scene.seed, start.earlier_seconds);
+    ImageMetadata meta = session.image_metadata(result, scene.seed, start.earlier_seconds);
+    if (samples) meta["pivol:samples"] = sample_ranges_text({*samples});
     if (result.interrupted) return save_interrupted(out, film, meta, result.seconds);
-    write_outputs(out, film, meta, o.exposure, scene.film.exposure);
+    if (samples) meta["samplesPerPixel"] = int(samples->end - samples->first);
+    write_outputs(out, film, meta, o.exposure, scene.film.exposure, samples.has_value());
     if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);
     if (!o.quiet) print_statistics(session.log(), result, start.spp);
     std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());

@@ -16,7 +16,8 @@ struct RenderCommandOptions {
     std::vector<double> snapshots;  // seconds
     long long seed = -1;
     std::vector<std::string> defines;
-    std::string resume;  // a partial image to continue
+    std::string resume;   // a partial image to continue
+    std::string samples;  // "A:B": render only sample indices [A, B) of every pixel
     bool quiet = false;
 };
 

@@ -1,7 +1,13 @@
-// The film: per pixel the sum and sum of squares of the radiance samples and their count, in
-// double, so the mean and the variance of the mean come for free. It also records how many
-// samples each pixel has taken (discarded ones included), so an interrupted render can be
-// continued exactly where each pixel stopped (film_state.h stores all of it losslessly).
+// The film: per pixel the sum and sum of squares of the radiance samples and their count, so
+// the mean and the variance of the mean come for free. It also records how many samples each
+// pixel has taken (discarded ones included), so an interrupted render can be continued exactly
+// where each pixel stopped (film_state.h stores all of it losslessly).
+//
+// Each sum is a double plus the running sum of its rounding errors (Knuth's TwoSum: the error
+// of every addition is exact), so the value read, sum + error, is the correctly rounded total
+// of the samples whatever order or grouping added them (short of the error term's own rounding,
+// some 1e-32 relative). Films of disjoint sample ranges therefore merge into the image one
+// run gives, bit for bit (`pivol merge`).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -13,21 +19,27 @@ namespace pivol {
 class Film {
 public:
     struct Pixel {
-        RGB sum, sum_sq;
-        uint32_t count = 0;  // samples added
-        uint32_t taken = 0;  // samples taken: added plus discarded (NaN/Inf/negative)
+        RGB sum, sum_sq;          // the running double sums ...
+        RGB sum_err, sum_sq_err;  // ... and the exact rounding errors of their additions
+        uint32_t count = 0;       // samples added
+        uint32_t taken = 0;       // samples taken: added plus discarded (NaN/Inf/negative)
         bool operator==(const Pixel&) const = default;
     };
 
     Film(int width, int height);
     // The most a width x height film needs at once, for checking before it is allocated: its
     // pixels, plus the buffers of the largest image written from it: a partial EXR, whose
-    // writer holds per pixel the mean and variance (6 floats), 14 words of state
-    // (film_state.cpp) and all 20 channels interleaved (image_io.cpp).
+    // writer holds per pixel the mean and variance (6 floats), 26 words of state
+    // (film_state.cpp) and all 32 channels interleaved (image_io.cpp).
     static uint64_t estimate_peak_bytes(int width, int height) {
-        return uint64_t(width) * height * (sizeof(Pixel) + (6 + 14 + 20) * sizeof(uint32_t));
+        return uint64_t(width) * height * (sizeof(Pixel) + (6 + 26 + 32) * sizeof(uint32_t));
     }
     void add_sample(int x, int y, const RGB& value);
+    // Every pixel's next sample index becomes `first` (a film of the sample range [first, ...)).
+    void start_at_sample(uint32_t first);
+    // Adds the samples of `other`, a film of the same size holding a disjoint sample range;
+    // each pixel then stands at the later of the two next sample indices.
+    void merge(const Film& other);
     void discard_sample(int x, int y) { ++m_pixels[index(x, y)].taken; }
     int width() const { return m_width; }
     int height() const { return m_height; }

@@ -154,6 +154,11 @@ ImageRGB read_exr(const std::string& path, const std::string& layer) {
     return img;
 }
 
+bool has_exr_channel(const std::string& path, const std::string& name) {
+    auto in = ImageInput::open(path);
+    return in && in->spec().channelindex(name) >= 0;
+}
+
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names) {
     auto in = ImageInput::open(path);
     if (!in) throw std::runtime_error("cannot read \"" + path + "\": " + OIIO::geterror());

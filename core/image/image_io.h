@@ -52,6 +52,7 @@ struct ImageRGB {
 ImageRGB read_exr(const std::string& path, const std::string& layer = "");
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
+bool has_exr_channel(const std::string& path, const std::string& name);
 
 // The extension of `path` in lower case (".exr"): what decides the format of an image file.
 std::string image_extension(const std::string& path);
