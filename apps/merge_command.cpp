@@ -17,8 +17,7 @@ void add_merge_command(CLI::App& app, MergeCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand(
         "merge", "Combine the parts written by `render --samples A:B` into the image one run would give");
     cmd->add_option("parts", o.parts, "Part EXRs of one image (disjoint sample ranges)")->required();
-    cmd->add_option("-o,--output", o.output, "Merged EXR (keeps the state, so merges can be merged again)")
-        ->required();
+    cmd->add_option("-o,--output", o.output, "Merged EXR (keeps the state, so merges can be merged again)")->required();
     cmd->add_option("--png", o.png, with_default("Also write an sRGB preview here (exposure 0)", "none"));
 }
 
@@ -37,8 +36,7 @@ std::string field_text(const ImageMetadata& meta, const std::string& key) {
 
 // Before any part is combined: the right extension, and a folder that exists (or is created).
 void check_output_path(const std::string& path, const std::string& extension, const std::string& option) {
-    if (image_extension(path) != extension)
-        throw InputError(option, "", "\"" + path + "\" must end in " + extension);
+    if (image_extension(path) != extension) throw InputError(option, "", "\"" + path + "\" must end in " + extension);
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {
@@ -68,18 +66,19 @@ Part read_part(const std::string& path) {
     part.range = ranges->front();
     const Film& f = part.stored.film;
     if (f.min_taken() != part.range.end || f.max_taken() != part.range.end)
-        throw InputError(path, "", "is incomplete: its pixels stopped between samples " +
-                                       std::to_string(f.min_taken()) + " and " + std::to_string(f.max_taken()) +
-                                       " of " + sample_ranges_text({part.range}) + " (finish it with --resume)");
+        throw InputError(path, "",
+                         "is incomplete: its pixels stopped between samples " + std::to_string(f.min_taken()) +
+                             " and " + std::to_string(f.max_taken()) + " of " + sample_ranges_text({part.range}) +
+                             " (finish it with --resume)");
     return part;
 }
 
 void check_belongs(const Part& part, const Part& first) {
     const Film &f = part.stored.film, &g = first.stored.film;
     if (f.width() != g.width() || f.height() != g.height())
-        throw InputError(part.path, "", "is " + std::to_string(f.width()) + "x" + std::to_string(f.height()) + ", " +
-                                            first.path + " is " + std::to_string(g.width()) + "x" +
-                                            std::to_string(g.height()));
+        throw InputError(part.path, "",
+                         "is " + std::to_string(f.width()) + "x" + std::to_string(f.height()) + ", " + first.path +
+                             " is " + std::to_string(g.width()) + "x" + std::to_string(g.height()));
     for (const char* key : k_shared_fields)
         if (field_text(part.stored.metadata, key) != field_text(first.stored.metadata, key))
             throw InputError(part.path, key,
@@ -125,7 +124,8 @@ int merge(const MergeCommandOptions& o) {
     meta["pivol:mergedParts"] = int(parts.size());
     write_film_exr(o.output, merged, meta, true);
     if (!o.png.empty()) write_png(o.png, merged.width(), merged.height(), merged.mean_rgb(), 0.0);
-    std::printf("wrote %s (%zu parts, samples %s)\n", o.output.c_str(), parts.size(), sample_ranges_text(ranges).c_str());
+    std::printf("wrote %s (%zu parts, samples %s)\n", o.output.c_str(), parts.size(),
+                sample_ranges_text(ranges).c_str());
     return 0;
 }
 

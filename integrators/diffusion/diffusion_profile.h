@@ -38,10 +38,10 @@ class DiffusionProfile {
 public:
     DiffusionProfile(const Coefficients& sigma, double g, DiffusionModel model);
 
-    RGB exitance(double r) const;                          // R(r) per channel, tabulated
-    RGB total_reflectance() const { return m_total; }      // integral of R(r) 2 pi r dr to r_max
-    double sample_radius(int channel, double u) const;     // r with density pdf_radius
-    double pdf_radius(int channel, double r) const;        // density of r in [0, r_max]: 2 pi r R / total
+    RGB exitance(double r) const;                       // R(r) per channel, tabulated
+    RGB total_reflectance() const { return m_total; }   // integral of R(r) 2 pi r dr to r_max
+    double sample_radius(int channel, double u) const;  // r with density pdf_radius
+    double pdf_radius(int channel, double r) const;     // density of r in [0, r_max]: 2 pi r R / total
     double max_radius(int channel) const { return m_radii[channel].back(); }
     size_t memory_bytes() const;
 

@@ -98,8 +98,9 @@ echo 4242
 )");
     std::filesystem::permissions(bin + "/sbatch", std::filesystem::perms::owner_all);
     const std::string out = f.dir + "/slurm.exr";
-    const test::RunResult r = test::run_shell("cd " PIVOL_SOURCE_DIR " && PATH=" + bin + ":$PATH PIVOL=" PIVOL_BINARY
-                                              " tools/slurm_render.sh " + f.scene + " " + out + " 7 3 2>&1");
+    const test::RunResult r =
+        test::run_shell("cd " PIVOL_SOURCE_DIR " && PATH=" + bin +
+                        ":$PATH PIVOL=" PIVOL_BINARY " tools/slurm_render.sh " + f.scene + " " + out + " 7 3 2>&1");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const std::string whole = f.render("whole", "--spp 7");
     ASSERT_TRUE(std::filesystem::exists(out)) << r.output;

@@ -1,13 +1,14 @@
 // The film's sums are exact (film.h): the same samples added in one run or in parts merged in
 // any grouping give the same mean and variance, bit for bit, even when their magnitudes span
 // many orders (where plain double sums depend on the order).
+#include "core/image/film.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
 #include "core/base/rng.h"
-#include "core/image/film.h"
 
 using namespace pivol;
 

@@ -83,7 +83,7 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         {"negative spp", {"/film/spp=-4"}, "/film/spp: value -4 is out of range"},
         {"absurd size",
          {"/film/width=60000", "/film/height=60000"},
-         "/film/width: the film of 60000 x 60000 pixels needs 724.2 GiB, but only"},
+         "/film/width: the film of 60000 x 60000 pixels needs 1.2 TiB, but only"},
         {"negative coefficient",
          {"/media/0/sigma_a/1=-0.5"},
          "/media/0/sigma_a/1: value -0.500000 is below the minimum"},
