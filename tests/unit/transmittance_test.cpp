@@ -128,7 +128,9 @@ void expect_field_contract(const DensityField& field, const Ray& ray, double t0,
             const double t = seg.t0 + s.next() * (seg.t1 - seg.t0);
             EXPECT_NEAR(density(t), field.at(ray.at(t)), 1e-9);
             EXPECT_GE(seg.max_density + 1e-6, density(t));
-            if (seg.tight) EXPECT_DOUBLE_EQ(density(t), seg.max_density);
+            if (seg.tight) {
+                EXPECT_DOUBLE_EQ(density(t), seg.max_density);
+            }
         }
         const int n = 2000;
         for (int i = 0; i < n; ++i)
