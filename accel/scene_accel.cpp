@@ -231,6 +231,19 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
     out.push_back({k_infinity, -2, -1, false, Vec3(0.0)});
 }
 
+void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const {
+    out.clear();
+    thread_local std::vector<Crossing> crossings;
+    collect_crossings(ray, crossings);
+    int last_entering = -1;  // a repeat of the same direction is one crossing reported twice
+    for (const Crossing& c : crossings) {
+        if (c.shape != shape || !(c.t > 0.0 && c.t < t_max)) continue;
+        if (int(c.entering) == last_entering) continue;
+        last_entering = int(c.entering);
+        out.push_back({c.t, c.normal});
+    }
+}
+
 void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     out.clear();
     thread_local std::vector<Crossing> crossings;

@@ -52,6 +52,14 @@ public:
     // origins inside media need no special case.
     void trace(const Ray& ray, double t_max, RayPath& out) const;
 
+    struct SurfaceHit {
+        double t;
+        Vec3 normal;  // unit, outward
+    };
+    // Where the ray crosses shape `shape`'s boundary for t in (0, t_max), in order (a shared
+    // edge reported twice counts once): the surface probes of the diffusion integrator.
+    void shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const;
+
     bool has_bvh() const { return m_embree != nullptr; }
     double build_seconds() const { return m_build_seconds; }
     size_t triangle_count() const { return m_triangles; }

@@ -3,6 +3,7 @@
 #include <functional>
 #include <map>
 
+#include "integrators/diffusion/diffusion.h"
 #include "integrators/direct.h"
 #include "integrators/integrator.h"
 #include "integrators/mc_raymarch.h"
@@ -15,6 +16,7 @@ namespace {
 using Factory = std::function<std::unique_ptr<Integrator>(Parameters&)>;
 const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
+        {"diffusion", [](Parameters& p) { return std::make_unique<DiffusionIntegrator>(p); }},
         {"direct", [](Parameters& p) { return std::make_unique<DirectIntegrator>(p); }},
         {"mc-raymarch", [](Parameters& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
         {"pi-wkb", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p); }},

@@ -58,7 +58,7 @@ struct Scene {
                                            // images compared with each other may differ in
     std::vector<std::string> overrides;    // the "-D json/pointer=value" applied, in order
     std::string resolved_json;             // the scene after overrides: what an image header records
-    std::string source_json;               // the file's JSON before the overrides (with_integrator)
+    std::string source_json;               // the file's text, before the overrides (with_integrator)
     uint64_t inputs_hash = 0;              // of the bytes of input_files
     std::vector<std::string> input_files;  // meshes and grids read, resolved
     CameraSettings camera;

@@ -398,10 +398,11 @@ void record_provenance(Scene& s, const Json& root) {
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                   const std::string& integrator) {
-    const Json source = parse_json_text(text, file);
-    const Json root = resolved_root(source, overrides, integrator, file);
+    // Moved, not copied, until the parser has accepted it: a deep copy of a hostile, deeply
+    // nested file would recurse as deep as the file does.
+    const Json root = resolved_root(parse_json_text(text, file), overrides, integrator, file);
     Scene s = SceneParser(root, file).parse();
-    s.source_json = source.dump();
+    s.source_json = text;
     s.overrides = overrides;
     s.inputs_hash = input_files_hash(s.input_files);
     record_provenance(s, root);
@@ -409,7 +410,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
 }
 
 Scene with_integrator(const Scene& scene, const std::string& integrator) {
-    const Json root = resolved_root(Json::parse(scene.source_json), scene.overrides, integrator, scene.file);
+    const Json root =
+        resolved_root(parse_json_text(scene.source_json, scene.file), scene.overrides, integrator, scene.file);
     Scene s = scene;  // media, grids and meshes are shared or copied, never read again
     JsonReader reader(root, scene.file, "");
     s.integrator = parse_integrator_settings(reader);

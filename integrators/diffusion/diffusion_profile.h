@@ -1,51 +1,72 @@
-// Radial diffusion profiles of a homogeneous medium behind an index-matched boundary: R(r), the
-// multiply scattered radiant exitance at distance r from where unit power enters a semi-infinite
-// half-space (docs/physics.md section 5). Two models:
+// The radial profile of multiple scattering in a homogeneous medium behind an index-matched
+// boundary: R(r), the radiant exitance at distance r from where unit power enters a
+// semi-infinite half-space, by photon beam diffusion (Habel, Christensen, Jarosz 2013, "Photon
+// Beam Diffusion: A Hybrid Monte Carlo Method for Subsurface Scattering", Sec. 4; pbrt-v4's
+// BeamDiffusionMS follows it). The entering beam first scatters at depth z with density
+// sigma'_t e^{-sigma'_t z}; each such event starts a dipole (a real source at z, a mirrored
+// negative one above the extrapolated boundary), and the dipoles are summed over z by quadrature.
+// Grosjean's diffusion coefficient D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) and the exitance
+// phi/4 + E_n/2 of fluence and flux (d'Eon 2012, "A better dipole") replace the classical ones.
+// Orders >= 2 only: the integrator computes single scattering exactly along the view ray.
 //
-// - beam: photon beam diffusion (Habel, Christensen, Jarosz 2013, "Photon Beam Diffusion",
-//   eqs. 9-11): the entering beam's first scattering at depth z (density sigma'_t e^{-sigma'_t z})
-//   starts a dipole; the dipoles are summed over z by 100-point quadrature, with Grosjean's
-//   diffusion coefficient D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) and the exitance of
-//   fluence and flux (the "better dipole", d'Eon 2012). Orders >= 2 only: single scattering is
-//   computed exactly along the view ray by `direct`.
-// - dipole: the classical dipole of Jensen, Marschner, Levoy, Hanrahan 2001 (eq. 4), a single
-//   point source at depth 1/sigma'_t, which includes single scattering in its total.
+// Index-matched boundary (A = 1): the Fresnel moments vanish, so the extrapolation distance is
+// 2D (docs/physics.md section 7).
 //
-// Index-matched boundary (A = 1): the Fresnel moments vanish, the extrapolation distance is 2D
-// and the exitance is phi/4 + E_n/2 (pbrt-v4 and Habel et al. with eta = 1).
-//
-// Each channel's profile is tabulated once on a geometric radius grid, with the cumulative
+// Each channel's profile is tabulated once on a geometric grid of radii, with the cumulative
 // distribution of 2 pi r R(r) for importance sampling the radius of a surface probe.
+//
+// Energy: diffusion overestimates the semi-infinite medium's multiple scattering by up to a
+// quarter at high albedo (docs/physics.md section 7), which at albedo 1 would send out more light
+// than enters. The table is therefore capped so that its total never exceeds 1 - R_ss, all the
+// light that single scattering (computed exactly, for the medium's own phase function) does not
+// already send back from the half-space at normal incidence.
 #pragma once
 #include <array>
-#include <string>
 #include <vector>
 
 #include "core/media/medium.h"
 
 namespace pivol {
 
-enum class DiffusionModel { beam, dipole };
+// Fluence phi and outgoing flux E_n at the surface, distance r from the axis of a dipole whose
+// real source (unit power) is at depth z_real and whose negative image is at height z_virtual
+// above the surface (Jensen et al. 2001, eq. 4 and the fluence before it).
+struct DipoleSurfaceField {
+    double fluence, flux;
+};
+DipoleSurfaceField dipole_surface_field(double r, double z_real, double z_virtual, double D, double sigma_tr);
 
-// R(r) of one channel (per unit area and unit entering power), untabulated.
+// R(r) of one channel by photon beam diffusion, per unit area and unit entering power.
 double beam_diffusion_exitance(double sigma_a, double sigma_s, double g, double r);
+
+// The classical dipole (Jensen et al. 2001): R_d(r) = alpha' E_n with the source at 1/sigma'_t
+// and D = 1 / (3 sigma'_t), and its closed-form total, integral of R_d(r) 2 pi r dr =
+// (alpha'/2)(1 + e^{-(4/3) sqrt(3(1 - alpha'))}) e^{-sqrt(3(1 - alpha'))} for A = 1. The two
+// check the dipole's flux against each other (tests); pivol renders with the beam profile.
 double classical_dipole_exitance(double sigma_a, double sigma_s, double g, double r);
-// Jensen et al. 2001's closed form of the dipole's total diffuse reflectance,
-// integral of R(r) 2 pi r dr, for reduced albedo alpha' = sigma'_s / sigma'_t and A = 1.
 double classical_dipole_total_reflectance(double reduced_albedo);
+
+// Single scattering's total reflectance of a semi-infinite medium of this albedo and phase
+// function at normal incidence: the integral over the hemisphere of a P mu / (1 + mu) (the
+// closed-form slab of docs/physics.md 4.5 with tau -> infinity).
+double single_scattering_reflectance(double albedo, const PhaseFunction& phase);
 
 class DiffusionProfile {
 public:
-    DiffusionProfile(const Coefficients& sigma, double g, DiffusionModel model);
+    DiffusionProfile(const Coefficients& sigma, const PhaseFunction& phase);
 
-    RGB exitance(double r) const;                       // R(r) per channel, tabulated
-    RGB total_reflectance() const { return m_total; }   // integral of R(r) 2 pi r dr to r_max
-    double sample_radius(int channel, double u) const;  // r with density pdf_radius
-    double pdf_radius(int channel, double r) const;     // density of r in [0, r_max]: 2 pi r R / total
+    RGB exitance(double r) const;                      // R(r) per channel, interpolated in the table
+    RGB total_reflectance() const { return m_total; }  // integral of R(r) 2 pi r dr up to max_radius
+    // A radius with density pdf_radius(channel, r), for u in [0, 1).
+    double sample_radius(int channel, double u) const;
+    // The density of sample_radius's r: 2 pi r R(r) / total, piecewise constant per table cell.
+    double pdf_radius(int channel, double r) const;
     double max_radius(int channel) const { return m_radii[channel].back(); }
     size_t memory_bytes() const;
 
 private:
+    // Per channel: radii r_0 = 0 < r_1 < ..., R at each, and the cumulative mass of 2 pi r R
+    // (trapezoids), normalised to 1 at the last radius.
     std::array<std::vector<double>, 3> m_radii, m_values, m_cdf;
     RGB m_total;
 };

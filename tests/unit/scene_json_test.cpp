@@ -184,7 +184,7 @@ TEST(SceneJson, IntegratorParametersAreChecked) {
     };
     EXPECT_EQ(integrator_error({"/integrator={\"type\":\"direct\",\"scatter_samples\":8}"}), "");
     EXPECT_NE(integrator_error({"/integrator={\"type\":\"magic\"}"})
-                  .find("/integrator/type: unknown integrator \"magic\"; known integrators: direct"),
+                  .find("/integrator/type: unknown integrator \"magic\"; known integrators: diffusion, direct"),
               std::string::npos);
     EXPECT_NE(integrator_error({"/integrator={\"type\":\"direct\",\"spp\":8}"}).find("/integrator/spp: unknown field"),
               std::string::npos);

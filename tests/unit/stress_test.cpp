@@ -41,7 +41,7 @@ void expect_physical_bound(const std::string& scene, const std::string& integrat
             ASSERT_NEAR(rgb[i], s, 1e-6) << integrator;
         } else if (scene == "albedo_0") {
             ASSERT_LE(rgb[i], s + 1e-6) << integrator;
-        } else if (scene == "furnace_albedo_1" && integrator != "volpath") {
+        } else if (scene == "furnace_albedo_1" && integrator != "volpath" && integrator != "diffusion") {
             ASSERT_LE(rgb[i], s * (1.0 + 1e-4)) << integrator;
         }
         mean += rgb[i] / s;
@@ -49,6 +49,10 @@ void expect_physical_bound(const std::string& scene, const std::string& integrat
     // 1024 samples of about 0.1 standard deviation each: 3 % of 0.5 is more than 4 sigma.
     if (scene == "furnace_albedo_1" && integrator == "volpath") {
         EXPECT_NEAR(mean / rgb.size(), 1.0, 0.03);
+    }
+    // Diffusion's probes are random too: its mean, not each pixel, stays within the sky's.
+    if (scene == "furnace_albedo_1" && integrator == "diffusion") {
+        EXPECT_LE(mean / rgb.size(), 1.03);
     }
 }
 
@@ -58,7 +62,7 @@ class StressScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(StressScene, EveryIntegratorStaysFiniteNonNegativeAndWithinPhysicalBounds) {
     const std::string name = std::filesystem::path(GetParam()).stem().string();
-    for (const char* integrator : {"direct", "pi-wkb", "volpath", "mc-raymarch"}) {
+    for (const char* integrator : {"direct", "pi-wkb", "volpath", "mc-raymarch", "diffusion"}) {
         Json j = read_scene_json(GetParam());
         j["integrator"] = {{"type", integrator}};
         reset_counters();
