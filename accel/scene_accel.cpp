@@ -280,13 +280,19 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     crossings.resize(kept);
 
     double t_prev = 0.0;
+    const Crossing* start = nullptr;  // the crossing at t_prev
     auto emit = [&](double t_end) {
-        if (!stack.empty() && t_end > t_prev) out.segments.push_back({t_prev, t_end, stack.back()});
+        if (stack.empty() || !(t_end > t_prev)) return;
+        const int region = stack.back();
+        const bool entered = start && start->entering && start->region == region && start->shape >= 0;
+        out.segments.push_back(
+            {t_prev, t_end, region, entered ? start->shape : -1, entered ? start->normal : Vec3(0.0)});
     };
     for (const Crossing& c : crossings) {
         if (c.t >= t_max) break;
         emit(c.t);
         t_prev = c.t;
+        start = &c;
         if (c.region < 0) {  // opaque surface: the ray ends here
             out.surface_t = c.t;
             out.surface_shape = c.shape;

@@ -13,6 +13,10 @@ namespace pivol {
 struct MediumSegment {
     double t0, t1;
     int region;  // index into Scene::regions
+    // Set when the segment starts where the ray enters its region's own shape: that shape and
+    // its outward normal there (the diffusion integrator's exit point); else -1.
+    int entry_shape = -1;
+    Vec3 entry_normal{0.0};
 };
 
 struct RayPath {

@@ -42,22 +42,16 @@ void DiffusionIntegrator::prepare(const PrepareContext& context) {
 
 RGB DiffusionIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
-    thread_local std::vector<SceneAccel::SurfaceHit> entry;
     m_accel->trace(ray, k_infinity, path);
     RGB L = m_direct.radiance_along(ray, path, stream);
     RGB T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
         const MediumRegion& region = m_scene->regions[seg.region];
         const DiffusionProfile* profile = region.shape >= 0 ? m_profiles[region.medium].get() : nullptr;
-        if (profile && seg.t0 > 0.0) {
-            // Where the view ray enters the object through its own boundary (a segment may
-            // also start where a nested region ends): the last crossing up to seg.t0.
-            const double slack = 1e-9 * (1.0 + seg.t0);
-            m_accel->shape_hits(ray, seg.t0 + slack, region.shape, entry);
-            if (!entry.empty() && std::abs(entry.back().t - seg.t0) <= slack &&
-                glm::dot(entry.back().normal, ray.dir) < 0.0)
-                L += T_view * multiple_scattering(ray.at(seg.t0), entry.back().normal, seg.region, stream);
-        }
+        // Where the view ray enters the object through its own boundary (a segment may also
+        // start where a nested region ends, or at the camera inside it).
+        if (profile && seg.entry_shape == region.shape)
+            L += T_view * multiple_scattering(ray.at(seg.t0), seg.entry_normal, seg.region, stream);
         T_view *= exp_neg(optical_depth(m_scene->media[region.medium], ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) break;
     }
