@@ -9,7 +9,7 @@ namespace pivol {
 
 struct CompareCommandOptions {
     std::string scene;
-    std::vector<std::string> integrators{"direct", "pi-wkb", "volpath", "mc-raymarch"};
+    std::vector<std::string> integrators{"direct", "pi-wkb", "hybrid", "volpath", "mc-raymarch"};
     std::string reference = "auto";
     double reference_budget = 0.0;  // seconds; 0: 16 times the largest budget
     std::vector<double> budgets{1, 2, 4, 8, 16, 32};

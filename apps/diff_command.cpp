@@ -1,4 +1,5 @@
-// `pivol diff IMAGE REFERENCE`: prints MSE, RMSE, relMSE, MAE and per-channel bias; with
+// `pivol diff IMAGE REFERENCE`: prints MSE, RMSE, relMSE, MAE, per-channel bias and the
+// object's speckle and block agreement (object_metrics.h); with
 // --tolerance, exits 1 when the RMSE exceeds it; with --out, writes image - reference.
 #include "apps/diff_command.h"
 
@@ -8,6 +9,7 @@
 #include "apps/command_errors.h"
 #include "apps/command_line.h"
 #include "apps/metrics.h"
+#include "apps/object_metrics.h"
 #include "core/base/error.h"
 #include "core/image/image_io.h"
 
@@ -79,12 +81,14 @@ std::vector<float> difference(const std::vector<float>& image, const std::vector
     return d;
 }
 
-void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m) {
+void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m, const ObjectMetrics& object) {
     if (o.json) {
         std::printf(
             "{\"mse\": %.9g, \"rmse\": %.9g, \"rel_mse\": %.9g, \"mae\": %.9g, \"epsilon\": %g, "
-            "\"mean_bias\": [%.9g, %.9g, %.9g]",
-            m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
+            "\"mean_bias\": [%.9g, %.9g, %.9g], \"object_pixels\": %zu, \"speckle_fraction\": %.9g, "
+            "\"object_blocks\": %zu, \"blocks_within_10_percent\": %.9g",
+            m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b,
+            object.object_pixels, object.speckle_fraction, object.blocks, object.blocks_within_10_percent);
         if (o.tolerance)
             std::printf(", \"tolerance\": %.9g, \"within_tolerance\": %s", *o.tolerance,
                         m.rmse <= *o.tolerance ? "true" : "false");
@@ -92,8 +96,12 @@ void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m) {
     } else {
         std::printf(
             "MSE      %.6g\nRMSE     %.6g\nrelMSE   %.6g  (epsilon %g)\nMAE      %.6g\n"
-            "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n",
-            m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
+            "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n"
+            "speckle  %.4g %%  of %zu object pixels (off their 3x3 median by more than 50 %%)\n"
+            "blocks   %.4g %%  of %zu 8x8 object blocks within 10 %% of the reference\n",
+            m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b,
+            100.0 * object.speckle_fraction, object.object_pixels, 100.0 * object.blocks_within_10_percent,
+            object.blocks);
     }
 }
 
@@ -111,7 +119,7 @@ int diff(const DiffCommandOptions& o) {
         write_exr(o.out, a.width, a.height, {{"", &d}},
                   {{"pivol:difference", o.image + " - " + o.reference}, {"pivol:rmse", float(m.rmse)}});
     }
-    print_metrics(o, m);
+    print_metrics(o, m, object_metrics(a.rgb, b.rgb, a.width, a.height));
     if (o.tolerance && m.rmse > *o.tolerance) {
         std::fprintf(stderr, "pivol: RMSE %.6g exceeds the tolerance %.6g\n", m.rmse, *o.tolerance);
         return 1;

@@ -7,15 +7,15 @@
 
 namespace pivol {
 
-DirectIntegrator::DirectIntegrator(Parameters& p, bool environment_single_scattering)
+DirectIntegrator::DirectIntegrator(Parameters& p, bool environment_samples_parameter)
     : m_lights(p),
       m_scatter_samples(
           p.integer("scatter_samples", 4, 1, 4096, "stratified distance samples per uniform (homogeneous) segment")),
       m_step(p.number("step", 0.0, 0.0, k_infinity, "ray-march step in other (grid) media, scene units; 0: one voxel")),
       m_env_samples(
-          environment_single_scattering
+          environment_samples_parameter
               ? p.integer("env_samples", 1, 0, 4096, "phase-sampled environment directions per scattering sample")
-              : 0) {}
+              : 1) {}
 
 void DirectIntegrator::prepare(const PrepareContext& context) {
     const auto& [scene, accel, log] = context;
@@ -24,11 +24,12 @@ void DirectIntegrator::prepare(const PrepareContext& context) {
     m_lights.prepare(context);
 }
 
-RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const {
+RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, const RGB& env_share,
+                                   SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     const Vec3 w_out = -ray.dir;  // towards the camera
     RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
-    if (m_scene->environment && m_env_samples > 0) {
+    if (m_scene->environment && m_env_samples > 0 && !env_share.is_black()) {
         RGB env;
         for (int i = 0; i < m_env_samples; ++i) {
             // Incident propagation direction sampled from the phase function around w_out
@@ -37,12 +38,13 @@ RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, Sa
             env +=
                 scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_lights.shadow_method(), stream);
         }
-        L += m_scene->environment->radiance * env / double(m_env_samples);
+        L += env_share * m_scene->environment->radiance * env / double(m_env_samples);
     }
     return L;
 }
 
-RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share,
+                                          SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const Coefficients& sigma = medium.unit();  // the density is 1 everywhere
     if (sigma.sigma_s.is_black()) return RGB(0.0);
@@ -58,12 +60,13 @@ RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& s
         double pdf = 0.0;
         for (int c = 0; c < 3; ++c) pdf += truncated_exponential_pdf(sigma_t[c], length, t) / 3.0;
         const RGB T_view = exp_neg(sigma_t * t);
-        L += T_view * sigma.sigma_s * in_scattered(ray.at(seg.t0 + t), seg.region, ray, stream) / pdf;
+        L += T_view * sigma.sigma_s * in_scattered(ray.at(seg.t0 + t), seg.region, ray, env_share, stream) / pdf;
     }
     return L / double(m_scatter_samples);
 }
 
-RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share,
+                                      SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const Coefficients& unit = medium.unit();
     if (unit.sigma_s.is_black()) return RGB(0.0);
@@ -91,7 +94,7 @@ RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, 
             if (rho <= 0.0) continue;
             const RGB T_view = exp_neg(sigma_t_unit * tau_density);
             if (T_view.max() < 1e-12) return false;  // nothing further can be seen
-            L += T_view * unit.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, stream);
+            L += T_view * unit.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, env_share, stream);
         }
         return true;
     });
@@ -117,12 +120,16 @@ RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     return radiance_along(ray, path, stream);
 }
 
-RGB DirectIntegrator::radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+RGB DirectIntegrator::radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream,
+                                     const std::vector<RGB>& environment_share) const {
     RGB L, T_view(1.0);
-    for (const MediumSegment& seg : path.segments) {
+    for (size_t i = 0; i < path.segments.size(); ++i) {
+        const MediumSegment& seg = path.segments[i];
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        const RGB env_share = environment_share.empty() ? RGB(1.0) : environment_share[i];
         // A uniform medium has closed-form free flights: a deliberate fast path.
-        const RGB L_seg = medium.uniform() ? homogeneous_segment(ray, seg, stream) : marched_segment(ray, seg, stream);
+        const RGB L_seg = medium.uniform() ? homogeneous_segment(ray, seg, env_share, stream)
+                                           : marched_segment(ray, seg, env_share, stream);
         L += T_view * L_seg;
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) return L;

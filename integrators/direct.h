@@ -16,6 +16,8 @@
 //
 // Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
+#include <vector>
+
 #include "integrators/integrator.h"
 #include "integrators/light_cache/light_transmittance.h"
 
@@ -23,22 +25,27 @@ namespace pivol {
 
 class DirectIntegrator : public Integrator {
 public:
-    // Without environment single scattering (pi-wkb's eq. 20 term carries all its orders),
-    // env_samples is not a parameter.
-    explicit DirectIntegrator(Parameters& params, bool environment_single_scattering = true);
+    // For pi-wkb (environment_samples_parameter false): env_samples is not a parameter but 1, and
+    // the caller says per segment how much of the environment's single scattering to add, as its
+    // eq. 20 term carries all orders of the sky's light where it serves.
+    explicit DirectIntegrator(Parameters& params, bool environment_samples_parameter = true);
     const LightTransmittance& lights() const { return m_lights; }
     std::string name() const override { return "direct"; }
     void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
-    // The same for a ray whose boundary crossings are already traced (pi-wkb reuses them).
-    RGB radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream) const;
+    // The same for a ray whose boundary crossings are already traced (pi-wkb reuses them), with
+    // environment_share[i] the part of the environment's single scattering added along segment
+    // i of the path (empty: all of it everywhere).
+    RGB radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream,
+                       const std::vector<RGB>& environment_share = {}) const;
 
 private:
     // Single scattering gathered along one medium segment, seen from the segment's start.
-    RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
-    RGB marched_segment(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
-    // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and environment.
-    RGB in_scattered(const Vec3& x, int region, const Ray& ray, SampleStream& stream) const;
+    RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share, SampleStream& stream) const;
+    RGB marched_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share, SampleStream& stream) const;
+    // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and env_share of the
+    // environment.
+    RGB in_scattered(const Vec3& x, int region, const Ray& ray, const RGB& env_share, SampleStream& stream) const;
     RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
 
     LightTransmittance m_lights;

@@ -19,7 +19,8 @@ const std::map<std::string, Factory>& factories() {
         {"diffusion", [](Parameters& p) { return std::make_unique<DiffusionIntegrator>(p); }},
         {"direct", [](Parameters& p) { return std::make_unique<DirectIntegrator>(p); }},
         {"mc-raymarch", [](Parameters& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
-        {"pi-wkb", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p); }},
+        {"hybrid", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p, "hybrid"); }},
+        {"pi-wkb", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p, "pi-wkb"); }},
         {"volpath", [](Parameters& p) { return std::make_unique<VolPathIntegrator>(p); }},
     };
     return table;

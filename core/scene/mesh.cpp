@@ -86,6 +86,15 @@ double signed_volume(const TriangleMesh& mesh) {
     return v / 6.0;
 }
 
+double surface_area(const TriangleMesh& mesh) {
+    double a = 0.0;
+    for (const auto& t : mesh.triangles) {
+        const Vec3 &p = mesh.positions[t.x], &q = mesh.positions[t.y], &r = mesh.positions[t.z];
+        a += glm::length(glm::cross(q - p, r - p));
+    }
+    return a / 2.0;
+}
+
 namespace {
 std::string list_edges(const TriangleMesh& mesh, const std::vector<std::pair<unsigned, unsigned>>& edges) {
     std::string s;

@@ -38,6 +38,7 @@ struct MeshTopology {
 MeshTopology analyse_topology(const TriangleMesh& mesh);
 
 double signed_volume(const TriangleMesh& mesh);
+double surface_area(const TriangleMesh& mesh);
 
 // Welds, checks closedness (InputError listing the offending edges) and turns the triangles
 // so their normals face outwards. Degenerate (zero-area) triangles stay in the topology but

@@ -5,6 +5,9 @@
 #include <chrono>
 #include <sstream>
 
+#include "core/scene/shape_measures.h"
+#include "integrators/pi_wkb/ms_regime.h"
+
 namespace pivol {
 
 namespace {
@@ -31,10 +34,22 @@ void read_probe_families(Parameters& p, bool& axes, bool& diagonals, bool& view,
     }
     if (!(axes || diagonals || view || light)) p.fail("probes", "names no probe family");
 }
+
+MsModel read_ms_model(Parameters& p, const std::string& fallback) {
+    const std::string mode =
+        p.choice("ms", {"wkb", "diffusion", "auto"}, fallback,
+                 "multiple scattering in homogeneous media inside shapes: the path integral (wkb), the diffusion "
+                 "BSSRDF (diffusion), or each channel's blend of the two by the medium's regime (auto: "
+                 "docs/physics.md section 8); other media always get wkb");
+    return mode == "wkb" ? MsModel::wkb : mode == "diffusion" ? MsModel::diffusion : MsModel::automatic;
+}
 }  // namespace
 
-PiWkbIntegrator::PiWkbIntegrator(Parameters& p)
-    : m_direct(p, /*environment_single_scattering=*/false),
+PiWkbIntegrator::PiWkbIntegrator(Parameters& p, std::string name)
+    : m_name(std::move(name)),
+      m_direct(p, /*environment_samples_parameter=*/false),
+      m_ms(read_ms_model(p, m_name == "hybrid" ? "auto" : "wkb")),
+      m_bssrdf(p),
       m_nw(p.integer("n_w", 3, 1, 16,
                      "quasi-MPPs per light; their total depths are quantiles (min to max; 1: the median) of the "
                      "straight probes")),
@@ -97,6 +112,7 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
             mp.max_step = 2.0 * feature;
         m_march.push_back(mp);
     }
+    prepare_diffusion(context);
     if (!m_tables.empty())
         log.add("MS tables",
                 std::string("zonal convolution C(cos, l), ") +
@@ -336,14 +352,45 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     return L_msc + L_env * m_scene->environment_radiance();
 }
 
+// Each region's share of diffusion (ms_regime.h), and the profiles of the media that have one.
+void PiWkbIntegrator::prepare_diffusion(const PrepareContext& context) {
+    const Scene& scene = context.scene;
+    m_diffusion_share.assign(scene.regions.size(), RGB(0.0));
+    if (m_ms == MsModel::wkb) return;
+    std::vector<bool> wanted(scene.media.size(), false);
+    for (size_t i = 0; i < scene.regions.size(); ++i) {
+        const MediumRegion& r = scene.regions[i];
+        const Medium& medium = scene.media[r.medium];
+        if (r.shape < 0 || !medium.uniform() || !medium.scatters()) continue;
+        m_diffusion_share[i] = m_ms == MsModel::diffusion ? RGB(1.0)
+                                                          : diffusion_share(medium.unit(), medium.phase().mean_cosine(),
+                                                                            mean_chord_length(scene.shapes[r.shape]));
+        wanted[r.medium] = wanted[r.medium] || !m_diffusion_share[i].is_black();
+    }
+    m_bssrdf.prepare(context, m_direct.lights().shadow_method(), wanted);
+}
+
+// Diffusion serves a segment only where the view ray enters the region's shape: it needs the
+// surface point (a segment may also start at the camera inside, or where a nested region ends).
+RGB PiWkbIntegrator::segment_diffusion_share(const MediumSegment& seg) const {
+    return seg.entry_shape == m_scene->regions[seg.region].shape ? m_diffusion_share[seg.region] : RGB(0.0);
+}
+
 RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
+    thread_local std::vector<RGB> shares;
     m_accel->trace(ray, k_infinity, path);
-    RGB L = m_direct.radiance_along(ray, path, stream);
+    shares.clear();
+    for (const MediumSegment& seg : path.segments) shares.push_back(segment_diffusion_share(seg));
+    RGB L = m_direct.radiance_along(ray, path, stream, shares);
     RGB T_view(1.0);
-    for (const MediumSegment& seg : path.segments) {
+    for (size_t i = 0; i < path.segments.size(); ++i) {
+        const MediumSegment& seg = path.segments[i];
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-        L += T_view * multiple_scattering(ray, seg, stream);
+        const RGB& share = shares[i];
+        if (share.min() < 1.0) L += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream);
+        if (!share.is_black())
+            L += T_view * share * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, seg.region, stream);
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) break;
     }

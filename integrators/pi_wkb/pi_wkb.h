@@ -13,6 +13,13 @@
 //   L_env (eqs. 20-21, docs/physics.md 1.8): uniform sky entering where each path of the first
 //                light's bundle (straight paths along d_v if there is no delta light) leaves
 //                the medium, weighted by w_b.
+//   ms = diffusion | auto (docs/physics.md section 8): in a homogeneous medium inside a shape,
+//                L_msc and L_env are replaced, where the view ray enters the shape, by the
+//                diffusion BSSRDF's multiple scattering (diffusion_bssrdf.h) plus `direct`'s
+//                single scattering of the environment: everywhere (diffusion), or per channel
+//                in the share that the medium's regime gives diffusion (auto, ms_regime.h),
+//                blending the two estimates in between. The `hybrid` integrator is pi-wkb with
+//                ms = auto.
 //   path = B (docs/physics.md 1.4, for experiments): the k-th sample is the end point of its own
 //                quasi-MPP of total depth l_k (rebuilt from the entry: O(N^2) steps), up to
 //                where that end point leaves the medium; there is one such curve per light,
@@ -28,16 +35,21 @@
 #pragma once
 #include <vector>
 
+#include "integrators/diffusion/diffusion_bssrdf.h"
 #include "integrators/direct.h"
 #include "integrators/pi_wkb/mpp.h"
 #include "integrators/pi_wkb/ms_phase.h"
 
 namespace pivol {
 
+// The `ms` parameter: which estimator serves multiple scattering in homogeneous media in shapes.
+enum class MsModel { wkb, diffusion, automatic };
+
 class PiWkbIntegrator : public Integrator {
 public:
-    explicit PiWkbIntegrator(Parameters& params);
-    std::string name() const override { return "pi-wkb"; }
+    // `name`: "pi-wkb" (ms defaults to wkb) or "hybrid" (ms defaults to auto).
+    PiWkbIntegrator(Parameters& params, std::string name);
+    std::string name() const override { return m_name; }
     void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
 
@@ -49,6 +61,8 @@ private:
         double action = 0.0;
     };
     RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    void prepare_diffusion(const PrepareContext& context);
+    RGB segment_diffusion_share(const MediumSegment& seg) const;  // of the segment's multiple scattering
     void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
                     RGB& L_env) const;
     PathResult path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir, double total) const;
@@ -69,7 +83,10 @@ private:
     void path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light, double sigma_s_max,
                      BundleScratch& scratch) const;  // -> scratch.totals
 
+    std::string m_name;
     DirectIntegrator m_direct;
+    MsModel m_ms;
+    DiffusionBssrdf m_bssrdf;
     int m_nw;
     bool m_probe_axes = false, m_probe_diagonals = false, m_probe_view = false, m_probe_light = false;
     bool m_reading_b;
@@ -82,6 +99,7 @@ private:
     const SceneAccel* m_accel = nullptr;
     std::vector<std::unique_ptr<MsAngularTable>> m_tables;  // per medium; null if it does not scatter
     std::vector<MppMarchParams> m_march;                    // per region
+    std::vector<RGB> m_diffusion_share;                     // per region, per channel
 };
 
 }  // namespace pivol

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "apps/object_metrics.h"
 #include "core/image/image_io.h"
 #include "tests/unit/test_scenes.h"
 
@@ -36,4 +37,39 @@ TEST(Metrics, DiffCommandPrintsTheSameNumbers) {
     EXPECT_NEAR(j["mse"].get<double>(), 1.0, 1e-9);
     EXPECT_NEAR(j["rel_mse"].get<double>(), (4 + 1 / 2.25 + 16) / 6.0, 1e-7);
     EXPECT_NEAR(j["mean_bias"][2].get<double>(), -0.5, 1e-9);
+}
+
+namespace {
+// A 64x64 image: a smooth disk of radius 24 (luminance rising to the right) on black.
+std::vector<float> disk_image() {
+    std::vector<float> rgb(64 * 64 * 3, 0.0f);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            if ((x - 32) * (x - 32) + (y - 32) * (y - 32) < 24 * 24)
+                for (int c = 0; c < 3; ++c) rgb[3 * (size_t(y) * 64 + x) + c] = float(1.0 + x / 64.0);
+    return rgb;
+}
+}  // namespace
+
+TEST(ObjectMetrics, CountsIsolatedPixelsAndBlocksOffTheReference) {
+    const std::vector<float> reference = disk_image();
+    const ObjectMetrics same = object_metrics(reference, reference, 64, 64);
+    EXPECT_GT(same.object_pixels, 1700u);   // pi 24^2 = 1810
+    EXPECT_EQ(same.speckle_fraction, 0.0);  // the disk's edge against black is no speckle
+    EXPECT_GT(same.blocks, 10u);
+    EXPECT_EQ(same.blocks_within_10_percent, 1.0);
+
+    std::vector<float> speckled = reference;
+    for (const int x : {20, 30, 40}) speckled[3 * (size_t(32) * 64 + x) + 1] = 0.0f;  // three black pixels
+    speckled[3 * (size_t(32) * 64 + 25)] = 10.0f;                                     // a bright one
+    const ObjectMetrics s = object_metrics(speckled, reference, 64, 64);
+    EXPECT_NEAR(s.speckle_fraction, 4.0 / double(s.object_pixels), 1e-12);
+
+    std::vector<float> brighter = reference;  // one block wholly inside the disk, 20 % too bright
+    for (int y = 24; y < 32; ++y)
+        for (int x = 24; x < 32; ++x)
+            for (int c = 0; c < 3; ++c) brighter[3 * (size_t(y) * 64 + x) + c] *= 1.2f;
+    const ObjectMetrics b = object_metrics(brighter, reference, 64, 64);
+    EXPECT_NEAR(b.blocks_within_10_percent, 1.0 - 1.0 / double(b.blocks), 1e-12);
+    EXPECT_THROW(object_metrics(reference, reference, 32, 64), std::invalid_argument);
 }

@@ -1,0 +1,27 @@
+// How an image of an object agrees with its reference locally, beyond the mean: the speckle
+// (isolated pixels far from their neighbours) and the agreement of 8x8-pixel blocks, over the
+// object's pixels: those where the reference's luminance exceeds 1 % of its 99th percentile.
+// These are the translucent-object targets of BENCHMARKS.md ("at most 0.1 % speckle, 95 % of
+// the blocks within 10 %").
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace pivol {
+
+struct ObjectMetrics {
+    size_t object_pixels = 0;
+    // Of the object's pixels, those whose luminance differs by more than 50 % from the median of
+    // the object pixels of their 3x3 neighbourhood (at least 5 of them).
+    double speckle_fraction = 0.0;
+    // Of the 8x8 blocks that lie wholly in the object, those whose mean is within 10 % of the
+    // reference's block mean in every channel.
+    size_t blocks = 0;
+    double blocks_within_10_percent = 0.0;
+};
+
+// Both images interleaved RGB of width x height; throws std::invalid_argument otherwise.
+ObjectMetrics object_metrics(const std::vector<float>& image, const std::vector<float>& reference, int width,
+                             int height);
+
+}  // namespace pivol

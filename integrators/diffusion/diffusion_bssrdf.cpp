@@ -1,0 +1,110 @@
+// Diffusion BSSRDF integrated over the object's surface by probe rays; see diffusion_bssrdf.h.
+#include "integrators/diffusion/diffusion_bssrdf.h"
+
+#include <chrono>
+
+#include "accel/scene_transmittance.h"
+#include "core/base/sampling.h"
+
+namespace pivol {
+
+namespace {
+constexpr double k_axis_probability[3] = {0.5, 0.25, 0.25};  // the normal, then the two tangents
+}  // namespace
+
+DiffusionBssrdf::DiffusionBssrdf(Parameters& p)
+    : m_probe_samples(p.integer("probe_samples", 1, 1, 1024,
+                                "surface probes per camera sample where the view ray enters a diffusing medium")) {}
+
+void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod shadow_method,
+                              const std::vector<bool>& wanted) {
+    const auto& [scene, accel, log] = context;
+    m_scene = &scene;
+    m_accel = &accel;
+    m_shadow_method = shadow_method;
+    const auto start = std::chrono::steady_clock::now();
+    m_profiles.clear();
+    size_t bytes = 0;
+    int built = 0;
+    for (size_t i = 0; i < scene.media.size(); ++i) {
+        const Medium& m = scene.media[i];
+        // Homogeneous, scattering media only: the profile assumes constant coefficients.
+        if (!m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[i])) {
+            m_profiles.push_back(nullptr);
+            continue;
+        }
+        m_profiles.push_back(std::make_unique<DiffusionProfile>(m.unit(), m.phase()));
+        bytes += m_profiles.back()->memory_bytes();
+        ++built;
+    }
+    if (built > 0)
+        log.add("diffusion", "photon beam diffusion profiles, " + std::to_string(built) + " medium(s)",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
+}
+
+bool DiffusionBssrdf::serves(int region) const {
+    const MediumRegion& r = m_scene->regions[region];
+    return r.shape >= 0 && m_profiles[r.medium] != nullptr;
+}
+
+// (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays.
+RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const {
+    thread_local std::vector<SceneAccel::SurfaceHit> hits;
+    const int shape = m_scene->regions[region].shape;
+    const DiffusionProfile& profile = *m_profiles[m_scene->regions[region].medium];
+    const Frame frame = Frame::from_normal(n_o);
+    const Vec3 axes[3] = {frame.n, frame.s, frame.t};
+    RGB sum;
+    for (int i = 0; i < m_probe_samples; ++i) {
+        const double u_axis = stream.next();
+        const int a = u_axis < 0.5 ? 0 : (u_axis < 0.75 ? 1 : 2);
+        const int channel = std::min(2, int(stream.next() * 3.0));
+        const double r = profile.sample_radius(channel, stream.next()), r_max = profile.max_radius(channel);
+        const double phi = 2.0 * k_pi * stream.next();
+        if (!(r < r_max)) continue;
+        const Vec3 &w = axes[a], &u = axes[(a + 1) % 3], &v = axes[(a + 2) % 3];
+        const double half_length = std::sqrt(r_max * r_max - r * r);
+        const Ray probe{x_o + r * (std::cos(phi) * u + std::sin(phi) * v) + half_length * w, -w};
+        m_accel->shape_hits(probe, 2.0 * half_length, shape, hits);
+        if (hits.empty()) continue;
+        const size_t k = std::min(hits.size() - 1, size_t(stream.next() * hits.size()));
+        const Vec3 x_i = probe.at(hits[k].t), n_i = hits[k].normal;
+        // The density of x_i over the surface: every axis and channel could have chosen it.
+        const Vec3 d = x_i - x_o;
+        double pdf = 0.0;
+        for (int b = 0; b < 3; ++b) {
+            const double r_b = glm::length(d - glm::dot(d, axes[b]) * axes[b]);
+            if (!(r_b > 0.0)) continue;
+            double p_r = 0.0;
+            for (int c = 0; c < 3; ++c) p_r += profile.pdf_radius(c, r_b) / 3.0;
+            pdf += k_axis_probability[b] * p_r / (2.0 * k_pi * r_b) * std::abs(glm::dot(n_i, axes[b]));
+        }
+        pdf /= double(hits.size());
+        if (!(pdf > 0.0)) continue;
+        sum += profile.exitance(glm::length(d)) * irradiance(x_i, n_i, stream) / pdf;
+    }
+    return sum / (k_pi * m_probe_samples);
+}
+
+// Irradiance on the outside of surface point x (outward normal n) from the delta lights and the
+// environment, through whatever lies between.
+RGB DiffusionBssrdf::irradiance(const Vec3& x, const Vec3& n, SampleStream& stream) const {
+    const Vec3 p = x + n * (1e-6 * (max_abs_component(x) + 1e-3));  // off the surface, outwards
+    RGB E;
+    for (const Light& light : m_scene->lights) {
+        const LightArrival a = light.arrival(p);
+        const double cosine = glm::dot(n, a.to_light);
+        if (!(cosine > 0.0) || a.irradiance.is_black()) continue;
+        E += a.irradiance * cosine *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream);
+    }
+    if (m_scene->environment) {
+        // Cosine-weighted direction: the integral of L cos over the hemisphere is pi L.
+        const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));
+        E += k_pi * m_scene->environment->radiance *
+             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_shadow_method, stream);
+    }
+    return E;
+}
+
+}  // namespace pivol

@@ -1,0 +1,53 @@
+// The multiple scattering that leaves a translucent object's surface, by a diffusion BSSRDF
+// (docs/physics.md section 7): what `diffusion` adds to single scattering, and what `pi-wkb`
+// uses instead of its path integral where a medium diffuses (ms = diffusion or auto).
+//
+//   L_msc(x_o) = (1/pi) integral over the object's surface of R(|x_o - x_i|) E(x_i) dA(x_i):
+//                the multiply scattered light leaving the surface point x_o where the view
+//                ray enters a homogeneous medium, from the irradiance E at every surface point
+//                x_i, with R the photon beam diffusion profile (diffusion_profile.h).
+//                Index-matched boundaries: exitance leaves as Lambertian radiance M / pi.
+//
+// The surface integral is estimated with probe rays, as pbrt-v4's BSSRDF sampling (Christensen
+// and King's method; King, Kulla, Conty, Fajardo 2013, "BSSRDF Importance Sampling"): a radius r
+// from one channel's profile, an axis (the normal with probability 1/2, each tangent 1/4), a
+// probe of half-length sqrt(r_max^2 - r^2) along the axis through the point at distance r,
+// one of its crossings with the object's surface chosen uniformly; the density of that point
+// sums all three axes and channels (one-sample MIS). E(x_i) is the delta lights' irradiance
+// through shadow rays (whatever lies between, the object itself included) plus the environment's,
+// by one cosine-sampled direction.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "core/media/transmittance.h"
+#include "integrators/diffusion/diffusion_profile.h"
+#include "integrators/parameters.h"
+#include "integrators/prepare_context.h"
+
+namespace pivol {
+
+class DiffusionBssrdf {
+public:
+    explicit DiffusionBssrdf(Parameters& params);  // declares probe_samples
+
+    // Builds the profiles of the media in `wanted` (by medium index; empty: all) that it can
+    // serve: uniform, scattering media. Shadow rays use `shadow_method`.
+    void prepare(const PrepareContext& context, TransmittanceMethod shadow_method,
+                 const std::vector<bool>& wanted = {});
+    // Whether this region is a diffusing medium inside a shape (so it has a surface to integrate).
+    bool serves(int region) const;
+    // L_msc leaving surface point x_o (outward normal n_o) of `region` towards the camera.
+    RGB radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
+
+private:
+    RGB irradiance(const Vec3& x, const Vec3& n, SampleStream& stream) const;
+
+    int m_probe_samples;
+    TransmittanceMethod m_shadow_method = TransmittanceMethod::quadrature;
+    const Scene* m_scene = nullptr;
+    const SceneAccel* m_accel = nullptr;
+    std::vector<std::unique_ptr<DiffusionProfile>> m_profiles;  // per medium; null: not diffused
+};
+
+}  // namespace pivol
