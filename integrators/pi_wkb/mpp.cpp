@@ -1,6 +1,8 @@
 // Quasi-MPP direction field and marching.
 #include "integrators/pi_wkb/mpp.h"
 
+#include <optional>
+
 namespace pivol {
 
 MppDirection::MppDirection(const Vec3& from, const Vec3& to)
@@ -29,6 +31,24 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
         visit);
 }
 
+namespace {
+// Distances from x below this are within the float precision of the boundary queries.
+double clearance(const Vec3& x) { return 1e-5 * (max_abs_component(x) + 1.0); }
+
+// Where the straight line from the exit point x along d meets the region again, just inside
+// it; none if it never does. A path that leaves a non-convex object (a torus's inner side) and
+// would stop there instead goes on where the light would: stopping made the depth a path
+// reaches, and so the image, jump where the path grazes the surface. Gaps thinner than the
+// clearance count as no gap.
+std::optional<Vec3> reentry(const SceneAccel& accel, int region, const Vec3& x, const Vec3& d, RayPath& path) {
+    const double gap = clearance(x);
+    accel.trace(Ray{x, d}, k_infinity, path);
+    for (const MediumSegment& s : path.segments)
+        if (s.region == region && s.t0 > gap) return x + (s.t0 + std::min(0.5 * (s.t1 - s.t0), gap)) * d;
+    return std::nullopt;
+}
+}  // namespace
+
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
                   const MppDirectionField& direction, double depth_total, double sigma_s_max,
                   const MppMarchParams& params, const std::function<bool(const MppStep&)>& visit) {
@@ -52,11 +72,14 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
         const double rho_half = region_density(scene, region, x_half);
         const Vec3 beta = direction(x_half, (depth + 0.5 * rho_half * ds) * inv_total);
         // Where does this step leave the region? The first interval of the region along the
-        // step that starts at x tells.
+        // step that starts at x tells. One that starts within the clearance counts as starting
+        // at x: the entry point lies a few float ulps inside, and Embree, which intersects in
+        // single precision, may hit the entry surface again just ahead; the march then started
+        // "outside" and the pixel lost its multiple scattering (black speckles on a mesh).
         accel.trace(Ray{x, beta}, ds, path);
         double inside = 0.0;
         for (const MediumSegment& s : path.segments)
-            if (s.region == region && s.t0 <= 1e-12) inside = s.t1;
+            if (s.region == region && s.t0 <= clearance(x)) inside = s.t1;
         const bool leaves = inside < ds;
         ds = std::max(std::min(ds, inside), 0.0);
         if (ds > 0.0) {
@@ -70,8 +93,15 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
         exit.x = x;
         exit.depth = depth;
         if (leaves) {
-            exit.left_region = true;
-            return exit;
+            // Straight on through the gap (nothing scatters there, so the direction, a
+            // function of the depth, does not turn): into the region again where the line meets
+            // it, or out for good.
+            const std::optional<Vec3> back_in = reentry(accel, region, x, beta, path);
+            if (!back_in) {
+                exit.left_region = true;
+                return exit;
+            }
+            x = *back_in;
         }
         // The density at the step's midpoint may differ from rho0 that sized it: land within a
         // relative 1e-6 of the total, or step on with the depth still missing.

@@ -123,7 +123,7 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
 }
 
 // Total density depths of the n_w paths: quantiles, from min to max, of the straight-line
-// depths to the region's boundary along the probes (docs/physics.md 1.9): the axes and body
+// depths inside the region along the probes (docs/physics.md 1.9): the axes and body
 // diagonals of the frame of d_v and w_L (not the world's, so that rotating the whole scene
 // rotates the probes with it and the image does not change), d_v itself and w_L.
 void PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
@@ -146,9 +146,12 @@ void PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region, 
             dirs.push_back(glm::normalize((c & 1 ? e1 : -e1) + (c & 2 ? e2 : -e2) + (c & 4 ? e3 : -e3)));
     for (const Vec3& d : dirs) {
         m_accel->trace(Ray{x_in, d}, k_infinity, probe);
+        // All of the probe's length in the region, not only up to where it first leaves: on a
+        // non-convex boundary the first exit jumps where the probe grazes the surface (the
+        // torus's inner side); the total length inside is continuous in the entry point.
         double depth = 0.0;
         for (const MediumSegment& s : probe.segments)
-            if (s.region == region && s.t0 <= 1e-12) depth = probe_density_depth(region, x_in, d, s.t1);
+            if (s.region == region) depth += probe_density_depth(region, x_in + s.t0 * d, d, s.t1 - s.t0);
         depths.push_back(std::clamp(depth * sigma_s_max, 0.5, m_l_cap) / sigma_s_max);
     }
     std::sort(depths.begin(), depths.end());

@@ -4,6 +4,7 @@
 // and the angular table agrees with its closed form.
 #include <gtest/gtest.h>
 
+#include "core/scene/camera.h"
 #include "core/scene/scene_loader.h"
 #include "integrators/pi_wkb/mpp.h"
 #include "integrators/pi_wkb/ms_phase.h"
@@ -441,4 +442,44 @@ TEST(PiWkb, AFarPointLightRendersAsTheDirectionalLight) {
     const Film point = render_film(prepare_scene(j.dump()));
     for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(image_mean(point, c).mean, image_mean(directional, c).mean, 1e-3 * image_mean(directional, c).mean);
+}
+
+// The skin torus (a closed, non-convex mesh, point light) has no black speckles: every pixel
+// whose own and neighbours' camera rays enter the skin is lit like its neighbours. A view ray
+// that entered a mesh a few float ulps deep had its march start "outside" (Embree hit the entry
+// triangle again), so its multiple scattering was lost: 0.75 % of the torus's pixels were black.
+TEST(PiWkb, NoBlackSpecklesOnAMesh) {
+    const int W = 64, H = 48;
+    auto session = std::make_unique<RenderSession>(
+        load_scene(std::string(PIVOL_SOURCE_DIR) + "/scenes/skin_torus.json",
+                   {"/film/width=" + std::to_string(W), "/film/height=" + std::to_string(H), "/film/spp=1"}, "pi-wkb"));
+    session->prepare();
+    const Film film = render_film(session);
+    const Camera camera(session->scene().camera, W, H);
+    std::vector<bool> inside(size_t(W) * H);
+    RayPath path;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            session->accel().trace(camera.generate_ray((x + 0.5) / W, (y + 0.5) / H), k_infinity, path);
+            inside[size_t(y) * W + x] = !path.segments.empty();
+        }
+    const auto luminance = [&](int x, int y) {
+        const RGB L = film.mean(x, y);
+        return 0.2126 * L.r + 0.7152 * L.g + 0.0722 * L.b;
+    };
+    int interior = 0, speckles = 0;
+    for (int y = 1; y + 1 < H; ++y)
+        for (int x = 1; x + 1 < W; ++x) {
+            std::vector<double> neighbours;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (inside[size_t(y + dy) * W + x + dx] && (dx || dy))
+                        neighbours.push_back(luminance(x + dx, y + dy));
+            if (!inside[size_t(y) * W + x] || neighbours.size() < 8) continue;
+            ++interior;
+            std::nth_element(neighbours.begin(), neighbours.begin() + 4, neighbours.end());
+            if (luminance(x, y) < 1e-3 * neighbours[4]) ++speckles;
+        }
+    EXPECT_GT(interior, 500);
+    EXPECT_EQ(speckles, 0) << "of " << interior << " interior pixels";
 }
