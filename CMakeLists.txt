@@ -66,6 +66,21 @@ list(FILTER PIVOL_APP_SOURCES EXCLUDE REGEX "apps/main\\.cpp$")
 add_library(pivol_app STATIC ${PIVOL_APP_SOURCES})
 target_link_libraries(pivol_app PUBLIC pivol_integrators CLI11::CLI11 PRIVATE OpenImageIO::OpenImageIO)
 
+# MPI (optional, on by default when found): `mpiexec -n N pivol render` renders one image on N
+# processes (apps/mpi/). Without it pivol builds and behaves as before, and refuses to run as
+# several MPI ranks.
+# pivol calls MPI's C API from C++ (the CXX component, without the deprecated C++ bindings).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(PIVOL_MPI "Distributed rendering with MPI (mpiexec -n N pivol render); needs libmpich-dev" ${MPI_CXX_FOUND})
+if(PIVOL_MPI)
+  find_package(MPI COMPONENTS CXX REQUIRED)
+  file(GLOB PIVOL_MPI_SOURCES CONFIGURE_DEPENDS apps/mpi/*.cpp)
+  target_sources(pivol_app PRIVATE ${PIVOL_MPI_SOURCES})
+  target_compile_definitions(pivol_app PRIVATE PIVOL_MPI)
+  target_link_libraries(pivol_app PUBLIC MPI::MPI_CXX)
+endif()
+
 add_executable(pivol apps/main.cpp)
 target_link_libraries(pivol PRIVATE pivol_app)
 

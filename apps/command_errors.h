@@ -3,21 +3,37 @@
 #pragma once
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "core/base/error.h"
 
 namespace pivol {
 
+struct ErrorReport {
+    int exit_code;
+    std::string message;  // the line to print, "pivol: error: ..."
+};
+
+// The report of the exception being handled: call it inside a catch block. Exceptions that
+// are not std::exceptions propagate, as they would without it.
+inline ErrorReport current_error_report(const char* what) {
+    try {
+        throw;
+    } catch (const InputError& e) {
+        return {2, std::string("pivol: error: ") + e.what()};
+    } catch (const std::exception& e) {
+        return {1, std::string("pivol: ") + what + " failed: " + e.what()};
+    }
+}
+
 template <typename Body>
 int run_reporting_errors(const char* what, const Body& body) {
     try {
         return body();
-    } catch (const InputError& e) {
-        std::cerr << "pivol: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "pivol: " << what << " failed: " << e.what() << "\n";
-        return 1;
+    } catch (...) {
+        const ErrorReport report = current_error_report(what);
+        std::cerr << report.message << "\n";
+        return report.exit_code;
     }
 }
 

@@ -7,6 +7,7 @@
 #include "apps/diff_command.h"
 #include "apps/merge_command.h"
 #include "apps/render_command.h"
+#include "apps/render_job.h"
 
 int main(int argc, char** argv) {
     CLI::App app{"pivol " PIVOL_VERSION ": path-integral and Monte Carlo light transport in participating media"};
@@ -28,6 +29,12 @@ int main(int argc, char** argv) {
         return pivol::report_parse_error(app, e);
     }
     if (app.got_subcommand("render")) return pivol::run_render_command(render);
+    // Every rank would do the whole work and write the same files.
+    if (pivol::launched_ranks() > 1) {
+        std::cerr << "pivol: error: only `pivol render` runs as several MPI ranks; run `pivol "
+                  << app.get_subcommands().front()->get_name() << "` as one process\n";
+        return 2;
+    }
     if (app.got_subcommand("compare")) return pivol::run_compare_command(compare);
     if (app.got_subcommand("diff")) return pivol::run_diff_command(diff);
     if (app.got_subcommand("merge")) return pivol::run_merge_command(merge);

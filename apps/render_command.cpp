@@ -12,6 +12,7 @@
 #include "apps/command_line.h"
 #include "apps/film_state.h"
 #include "apps/interrupt.h"
+#include "apps/render_job.h"
 #include "apps/render_outputs.h"
 #include "apps/render_resume.h"
 #include "apps/render_session.h"
@@ -122,8 +123,9 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
 
 // `resumed_spp`: the samples per pixel the film held before this run; the counts and rates
 // are this run's alone.
-void print_statistics(const BuildLog& log, const RenderResult& result, int resumed_spp) {
-    const RenderCounters c = total_counters();
+// `c`: the counters of every process of the job; `job_summary`: how the work was shared.
+void print_statistics(const BuildLog& log, const RenderResult& result, int resumed_spp, const RenderCounters& c,
+                      const std::string& job_summary) {
     std::fprintf(stderr, "Built:\n");
     if (log.records.empty()) std::fprintf(stderr, "  nothing (no BVH, grid or light cache needed)\n");
     for (const BuildRecord& r : log.records)
@@ -146,6 +148,7 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
     if (c.path_cap_hits > 0)
         std::fprintf(stderr, "Warning: %llu paths reached the safety cap of 1e6 vertices and were cut short (biased)\n",
                      (unsigned long long)c.path_cap_hits);
+    if (!job_summary.empty()) std::fprintf(stderr, "%s\n", job_summary.c_str());
 }
 
 // out/cloud.exr at 2 s -> out/cloud_2s.exr
@@ -189,42 +192,60 @@ void write_outputs(const RenderOutputs& out, const Film& film, const ImageMetada
     write_png(out.png, film.width(), film.height(), mean, exposure == "auto" ? auto_exposure(mean) : scene_exposure);
 }
 
-int render(const RenderCommandOptions& o) {
-    RenderSession session(o.scene, collect_overrides(o), o.integrator);
+// In an MPI job every rank loads and prepares the scene, and all go on only if all of them
+// could; rank 0 alone checks the outputs and the image to resume, renders its share and
+// writes; the others render what it hands out.
+int render(const RenderCommandOptions& o, RenderJob& job) {
+    std::optional<RenderSession> loaded;
+    if (int code = job.on_every_rank("render", [&] { loaded.emplace(o.scene, collect_overrides(o), o.integrator); }))
+        return code;
+    RenderSession& session = *loaded;
     const Scene& scene = session.scene();
-    const RenderOutputs out = resolve_render_outputs(scene, {o.output, o.png, o.no_png});
     std::vector<double> snapshots = o.snapshots;
     std::sort(snapshots.begin(), snapshots.end());
     std::optional<SampleRange> samples;
     if (!o.samples.empty()) samples = parse_sample_ranges(o.samples)->front();
-    const RenderOptions ro = render_options(o, scene, snapshots, samples);
-    ResumedFilm start = o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
-                                         : load_resumed_film(o.resume, scene, ro.spp);
-    Film& film = start.film;
-    if (samples && o.resume.empty()) film.start_at_sample(samples->first);
-    prepare_render_outputs(scene, out);  // the last check, as it creates folders
+    RenderOptions ro = render_options(o, scene, snapshots, samples);
+    RenderOutputs out;
+    std::optional<ResumedFilm> start;
+    if (int code = job.on_every_rank("render", [&] {
+            if (!job.is_root()) return;
+            out = resolve_render_outputs(scene, {o.output, o.png, o.no_png});
+            start.emplace(o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
+                                           : load_resumed_film(o.resume, scene, ro.spp));
+            if (samples && o.resume.empty()) start->film.start_at_sample(samples->first);
+            prepare_render_outputs(scene, out);  // the last check, as it creates folders
+        }))
+        return code;
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
     reset_counters();
-    session.prepare();
+    if (int code = job.on_every_rank("render", [&] { session.prepare(); })) return code;
     install_interrupt_handlers();
+    if (!job.is_root()) {
+        job.serve(session, ro);
+        return 0;
+    }
+    Film& film = start->film;
+    ro.run_pass = job.pass_runner(ro, film, interrupt_flag());
     // Snapshots: the film as it stands after the first pass that ends past each moment.
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
         for (; next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]; ++next_snapshot)
             write_film_exr(snapshot_path(out.exr, snapshots[next_snapshot]), film,
-                           session.image_metadata(r, scene.seed, start.earlier_seconds), false);
+                           session.image_metadata(r, scene.seed, start->earlier_seconds), false);
     };
     const RenderResult result =
         session.render(ro, film, snapshots.empty() ? PassCallback() : PassCallback(write_snapshots));
+    const RenderCounters counters = job.counters();
 
-    ImageMetadata meta = session.image_metadata(result, scene.seed, start.earlier_seconds);
+    ImageMetadata meta = session.image_metadata(result, scene.seed, start->earlier_seconds);
     if (samples) meta["pivol:samples"] = sample_ranges_text({*samples});
     if (result.interrupted) return save_interrupted(out, film, meta, result.seconds);
     if (samples) meta["samplesPerPixel"] = int(samples->end - samples->first);
     write_outputs(out, film, meta, o.exposure, scene.film.exposure, samples.has_value());
     if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);
-    if (!o.quiet) print_statistics(session.log(), result, start.spp);
+    if (!o.quiet) print_statistics(session.log(), result, start->spp, counters, job.summary());
     std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());
     return 0;
 }
@@ -232,7 +253,13 @@ int render(const RenderCommandOptions& o) {
 }  // namespace
 
 int run_render_command(const RenderCommandOptions& o) {
-    return run_reporting_errors("render", [&] { return render(o); });
+    std::unique_ptr<RenderJob> job;
+    if (int code = run_reporting_errors("render", [&] {
+            job = make_render_job();
+            return 0;
+        }))
+        return code;
+    return job->exit_code(run_reporting_errors("render", [&] { return render(o, *job); }));
 }
 
 }  // namespace pivol

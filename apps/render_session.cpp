@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "core/base/parallel.h"
 #include "core/scene/scene_loader.h"
 
 namespace pivol {
@@ -56,11 +57,20 @@ ImageMetadata RenderSession::image_metadata(const RenderResult& r, uint64_t seed
             {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
 }
 
+RadianceFn RenderSession::radiance() const {
+    return [this](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); };
+}
+
 RenderResult RenderSession::render(const RenderOptions& options, Film& film, const PassCallback& after_pass) const {
     const Camera camera(m_scene.camera, film.width(), film.height());
-    return render_image(
-        camera, [&](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); }, options, film,
-        after_pass);
+    return render_image(camera, radiance(), options, film, after_pass);
+}
+
+void RenderSession::render_tiles(const RenderOptions& options, Film& film, int first_tile, int end_tile,
+                                 uint32_t target) const {
+    const Camera camera(m_scene.camera, film.width(), film.height());
+    const RadianceFn L = radiance();
+    parallel_for_index(first_tile, end_tile, [&](int tile) { render_tile(camera, L, options, film, tile, target); });
 }
 
 }  // namespace pivol

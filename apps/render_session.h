@@ -24,6 +24,9 @@ public:
 
     void prepare();  // builds what the scene needs, recording each part in log()
     RenderResult render(const RenderOptions& options, Film& film, const PassCallback& after_pass = {}) const;
+    // The tiles [first_tile, end_tile) of `film` to `target` samples on this process's threads:
+    // a unit of work handed out by another process (apps/mpi).
+    void render_tiles(const RenderOptions& options, Film& film, int first_tile, int end_tile, uint32_t target) const;
 
     // The header of every image rendered from this session (render's outputs, snapshots and
     // partial files, compare's references and budget images): enough to reproduce it, with the
@@ -38,6 +41,8 @@ public:
     double prepare_seconds() const { return m_prepare_seconds; }
 
 private:
+    RadianceFn radiance() const;
+
     Scene m_scene;
     std::unique_ptr<Integrator> m_integrator;
     std::unique_ptr<SceneAccel> m_accel;

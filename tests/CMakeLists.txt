@@ -9,6 +9,11 @@ target_compile_definitions(pivol_tests PRIVATE
   PIVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PIVOL_BINARY="$<TARGET_FILE:pivol>")
 add_dependencies(pivol_tests pivol)
+# The MPI tests run mpiexec: only where pivol is built with MPI and a launcher is found.
+if(PIVOL_MPI AND MPIEXEC_EXECUTABLE)
+  target_sources(pivol_tests PRIVATE mpi/cli_mpi_test.cpp)
+  target_compile_definitions(pivol_tests PRIVATE PIVOL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(pivol_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Micro-benchmarks (Google Benchmark); built with the tests, run by `make bench`, never by ctest.

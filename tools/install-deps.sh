@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core clang-format
+  mpich libmpich-dev
 )
 # Targets that need more (make fuzz) name their extra packages here.
 # shellcheck disable=SC2206

@@ -33,16 +33,16 @@ void Film::start_at_sample(uint32_t first) {
 }
 
 void Film::merge(const Film& other) {
-    for (size_t i = 0; i < m_pixels.size(); ++i) {
-        Pixel& p = m_pixels[i];
-        const Pixel& q = other.m_pixels[i];
-        add_exactly(p.sum, p.sum_err, q.sum);
-        p.sum_err += q.sum_err;
-        add_exactly(p.sum_sq, p.sum_sq_err, q.sum_sq);
-        p.sum_sq_err += q.sum_sq_err;
-        p.count += q.count;
-        p.taken = std::max(p.taken, q.taken);
-    }
+    for (size_t i = 0; i < m_pixels.size(); ++i) merge_into(m_pixels[i], other.m_pixels[i]);
+}
+
+void Film::merge_into(Pixel& p, const Pixel& q) {
+    add_exactly(p.sum, p.sum_err, q.sum);
+    p.sum_err += q.sum_err;
+    add_exactly(p.sum_sq, p.sum_sq_err, q.sum_sq);
+    p.sum_sq_err += q.sum_sq_err;
+    p.count += q.count;
+    p.taken = std::max(p.taken, q.taken);
 }
 
 uint32_t Film::min_taken() const {

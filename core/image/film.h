@@ -40,6 +40,9 @@ public:
     // Adds the samples of `other`, a film of the same size holding a disjoint sample range;
     // each pixel then stands at the later of the two next sample indices.
     void merge(const Film& other);
+    // The same for one pixel: adds `samples`, which continue this pixel's from its next sample
+    // index (a tile rendered by another process, apps/mpi).
+    void merge_pixel(int x, int y, const Pixel& samples) { merge_into(m_pixels[index(x, y)], samples); }
     void discard_sample(int x, int y) { ++m_pixels[index(x, y)].taken; }
     int width() const { return m_width; }
     int height() const { return m_height; }
@@ -61,6 +64,7 @@ public:
 
 private:
     size_t index(int x, int y) const { return size_t(y) * m_width + x; }
+    static void merge_into(Pixel& p, const Pixel& q);
     std::vector<float> interleave(RGB (Film::*per_pixel)(int, int) const) const;
     int m_width, m_height;
     std::vector<Pixel> m_pixels;

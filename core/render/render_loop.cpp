@@ -13,39 +13,45 @@
 
 namespace pivol {
 
+TileGrid::TileGrid(int width_, int height_, int size_)
+    : width(width_),
+      height(height_),
+      size(size_),
+      tiles_x((width_ + size_ - 1) / size_),
+      tiles_y((height_ + size_ - 1) / size_) {}
+
+void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film, int tile,
+                 uint32_t target) {
+    const TileGrid grid(film.width(), film.height(), opt.tile_size);
+    const int W = film.width(), H = film.height();
+    RenderCounters& counters = thread_counters();
+    for (int y = grid.y0(tile); y < grid.y1(tile); ++y)
+        for (int x = grid.x0(tile); x < grid.x1(tile); ++x) {
+            const uint64_t pixel = uint64_t(y) * W + x;
+            for (uint32_t s = film.taken(x, y); s < target; ++s) {
+                if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
+                SampleStream stream(opt.seed, pixel, s);
+                const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, s);
+                const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
+                const RGB L = radiance(ray, stream);
+                ++counters.camera_samples;
+                if (!L.is_finite() || L.min() < 0.0) {
+                    ++counters.discarded_samples;
+                    film.discard_sample(x, y);
+                    continue;
+                }
+                film.add_sample(x, y, L);
+            }
+        }
+}
+
 RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film,
                           const PassCallback& after_pass) {
-    const int W = film.width(), H = film.height(), ts = opt.tile_size;
-    const int tiles_x = (W + ts - 1) / ts, tiles_y = (H + ts - 1) / ts;
-    const int n_tiles = tiles_x * tiles_y;
+    const int n_tiles = TileGrid(film.width(), film.height(), opt.tile_size).count();
     RenderResult result;
     result.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-    // Every pixel takes its samples in order up to `target`, from wherever it stands (a resumed
-    // film's pixels may stand at different sample indices).
-    auto render_tile = [&](int tile, uint32_t target) {
-        const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
-        RenderCounters& counters = thread_counters();
-        for (int y = y0; y < std::min(y0 + ts, H); ++y)
-            for (int x = x0; x < std::min(x0 + ts, W); ++x) {
-                const uint64_t pixel = uint64_t(y) * W + x;
-                for (uint32_t s = film.taken(x, y); s < target; ++s) {
-                    if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
-                    SampleStream stream(opt.seed, pixel, s);
-                    const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, s);
-                    const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
-                    const RGB L = radiance(ray, stream);
-                    ++counters.camera_samples;
-                    if (!L.is_finite() || L.min() < 0.0) {
-                        ++counters.discarded_samples;
-                        film.discard_sample(x, y);
-                        continue;
-                    }
-                    film.add_sample(x, y, L);
-                }
-            }
-    };
     int pass_spp = opt.time_budget > 0.0 ? 1 : opt.spp;
     result.spp = int(film.min_taken());
     Progress progress({n_tiles, result.spp, opt.spp, opt.time_budget}, stderr_progress_style(opt.progress));
@@ -55,10 +61,16 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
         progress.begin_pass(result.spp, result.spp + n);
         // Tiles are enumerated by index (not blocked_range2d, whose grain is only an upper
         // bound) so each tile has a fixed identity. The caller limits threads (global_control).
-        parallel_for_index(0, n_tiles, [&](int tile) {
-            render_tile(tile, uint32_t(result.spp + n));
-            progress.tile_done();
-        });
+        const uint32_t target = uint32_t(result.spp + n);
+        auto render_here = [&](int tile) { render_tile(camera, radiance, opt, film, tile, target); };
+        auto tile_done = [&] { progress.tile_done(); };
+        if (opt.run_pass)
+            opt.run_pass({n_tiles, target, render_here, tile_done});
+        else
+            parallel_for_index(0, n_tiles, [&](int tile) {
+                render_here(tile);
+                tile_done();
+            });
         if (opt.stop && opt.stop->load()) {
             progress.finish(result.spp);
             result.interrupted = true;

@@ -8,15 +8,30 @@
 // give the same image, bit for bit, as N samples rendered at once. A film that already holds
 // samples (a resumed render) continues each pixel from its own next sample index, so an
 // interrupted and resumed render equals an uninterrupted one bit for bit.
+// A pass's tiles are rendered on this process's threads, or handed out by `run_pass` (apps/mpi
+// hands them to other processes and merges their pixels into the film).
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <functional>
 
+#include "core/base/function_ref.h"
 #include "core/base/rng.h"
 #include "core/image/film.h"
 #include "core/scene/camera.h"
 
 namespace pivol {
+
+// The tiles of one pass: every pixel of every tile is to reach `target` samples. `render(tile)`
+// renders a tile on this process into the film; `tile_done()` counts a finished tile (thread-safe).
+struct PassTiles {
+    int count;
+    uint32_t target;
+    FunctionRef<void(int)> render;
+    FunctionRef<void()> tile_done;
+};
+// Returns when every tile has reached the target, or early when the stop flag is raised.
+using PassRunner = std::function<void(const PassTiles&)>;
 
 struct RenderOptions {
     int spp = 1;               // samples per pixel, or the cap with a time budget
@@ -25,9 +40,27 @@ struct RenderOptions {
     uint64_t seed = 0;
     bool progress = true;                     // one display for the whole run on stderr (core/render/progress.h)
     const std::atomic<bool>* stop = nullptr;  // raised: finish the current sample and return
+    PassRunner run_pass;                      // empty: every tile on this process's threads
 };
 
 using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
+
+// Square tiles enumerated row by row, so that a tile's index is its identity (progress,
+// resume, distribution); the last row and column are cut to the image.
+struct TileGrid {
+    int width, height, size, tiles_x, tiles_y;
+    TileGrid(int width, int height, int size);
+    int count() const { return tiles_x * tiles_y; }
+    int x0(int tile) const { return (tile % tiles_x) * size; }
+    int y0(int tile) const { return (tile / tiles_x) * size; }
+    int x1(int tile) const { return std::min(x0(tile) + size, width); }
+    int y1(int tile) const { return std::min(y0(tile) + size, height); }
+};
+
+// Every pixel of `tile` takes its samples in order from its own next sample index up to
+// `target`; returns early (the pixel being rendered keeps what it took) when options.stop rises.
+void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film, int tile,
+                 uint32_t target);
 
 struct RenderResult;
 // Called after every pass with the progress so far (e.g. to write snapshots).

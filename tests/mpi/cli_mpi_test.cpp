@@ -1,0 +1,164 @@
+// `mpiexec -n N pivol render`: the image of any number of ranks is the single process's, bit
+// for bit (one pass, progressive passes, a --samples part); an interrupted job keeps its whole
+// state in OUT.partial.exr and resumes under another rank count to the uninterrupted image; a
+// rank that cannot load its scene, or dies, ends the job with nothing written. Registered only
+// where pivol is built with MPI and mpiexec exists (tests/CMakeLists.txt).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "apps/film_state.h"
+#include "core/image/image_io.h"
+#include "tests/unit/cli_harness.h"
+#include "tests/unit/test_scenes.h"
+
+using namespace pivol;
+using namespace pivol::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string k_mpiexec = PIVOL_MPIEXEC;
+
+RunResult run_mpi(int ranks, const std::string& args) {
+    return run_shell(k_mpiexec + " -n " + std::to_string(ranks) + " " + PIVOL_BINARY + " " + args + " 2>&1");
+}
+
+size_t occurrences(const std::string& text, const std::string& word) {
+    size_t n = 0;
+    for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
+    return n;
+}
+
+// The mean and the variance of the mean, pixel for pixel (the headers differ: times, threads).
+void expect_same_image(const std::string& image, const std::string& reference) {
+    EXPECT_EQ(read_exr(image).rgb, read_exr(reference).rgb) << image << " differs from " << reference;
+    EXPECT_EQ(read_exr(image, "variance.").rgb, read_exr(reference, "variance.").rgb) << image;
+}
+
+struct MpiFixture {
+    std::string dir = temp_path("mpi");
+    std::string scene = dir + "/scene.json";
+    // 40x24 in 8-pixel tiles: 15 tiles, enough to be shared by three ranks.
+    std::string size = " -D film/width=40 -D film/height=24 --tile-size 8 --no-png";
+    MpiFixture() {
+        fs::create_directories(dir);
+        write_text(scene, tiny_scene(dir + "/unused.exr", R"(, "integrator":{"type":"volpath"})"));
+    }
+    std::string out(const std::string& name) const { return dir + "/" + name + ".exr"; }
+    std::string single(const std::string& name, const std::string& args) const {
+        const RunResult r = run_pivol("render " + scene + size + " -q -o " + out(name) + " " + args);
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        return out(name);
+    }
+};
+
+}  // namespace
+
+TEST(CliMpi, AnyNumberOfRanksRendersTheSingleProcessImageBitForBit) {
+    const MpiFixture f;
+    const std::string whole = f.single("whole", "--spp 7");
+    for (int ranks : {2, 3}) {
+        const std::string name = "ranks" + std::to_string(ranks);
+        const RunResult r = run_mpi(ranks, "render " + f.scene + f.size + " --spp 7 -o " + f.out(name));
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        expect_same_image(f.out(name), whole);
+        // Rank 0 alone prints and writes; its statistics say how the work was shared.
+        EXPECT_EQ(occurrences(r.output, "wrote "), 1u) << r.output;
+        EXPECT_EQ(occurrences(r.output, "Render: "), 1u) << r.output;
+        EXPECT_NE(r.output.find("MPI: " + std::to_string(ranks) + " ranks"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(" 6720 samples taken"), std::string::npos) << "40x24x7 over all ranks\n" << r.output;
+    }
+    // Progressive passes (1, 1, 2, 3 spp), each handed out anew from every pixel's next index.
+    ASSERT_EQ(
+        run_mpi(3, "render " + f.scene + f.size + " -q --time-budget 1000 --spp 7 -o " + f.out("passes")).exit_code, 0);
+    expect_same_image(f.out("passes"), whole);
+    // A --samples part rendered by 2 ranks merges with one rendered alone into the whole image.
+    ASSERT_EQ(run_mpi(2, "render " + f.scene + f.size + " -q --samples 3:7 -o " + f.out("part2")).exit_code, 0);
+    const std::string part1 = f.single("part1", "--samples 0:3");
+    ASSERT_EQ(run_pivol("merge " + part1 + " " + f.out("part2") + " -o " + f.out("merged")).exit_code, 0);
+    expect_same_image(f.out("merged"), whole);
+}
+
+TEST(CliMpi, TheVdbCloudRendersAlikeOnThreeRanksOfOneThread) {
+    const std::string dir = temp_path("mpi_cloud"), scene = std::string(PIVOL_SOURCE_DIR) + "/scenes/cloud_vdb.json";
+    fs::create_directories(dir);
+    const std::string args = "render " + scene + " --width 48 --height 36 --spp 2 --no-png -q -o ";
+    ASSERT_EQ(run_pivol(args + dir + "/one.exr").exit_code, 0);
+    const RunResult r = run_mpi(3, args + dir + "/three.exr --threads 1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_same_image(dir + "/three.exr", dir + "/one.exr");
+}
+
+// mpiexec hands a SIGINT it gets to every rank. Its own exit status then is MPICH's: hydra
+// 4.0.2 returns 0 or 130 at random, even for a ten-line C program whose ranks all exit with 130,
+// so the exit code is checked where the signal reaches a rank directly.
+TEST(CliMpi, AnInterruptedJobResumesOnAnotherRankCountToTheUninterruptedImage) {
+    const MpiFixture f;
+    const std::string exr = f.out("interrupted"), partial = f.dir + "/interrupted.partial.exr";
+    write_text(exr, "precious");
+    const std::string render = "render " + f.scene + f.size + " -o " + exr;
+    auto job = [&](int ranks) {
+        return k_mpiexec + " -n " + std::to_string(ranks) + " " + PIVOL_BINARY + " " + render +
+               " --time-budget 1000 -q";
+    };
+    const RunResult first = run_shell("timeout -s INT 3 " + job(2) + " 2>&1");
+    EXPECT_LT(first.seconds, 3.0 + 2.0);
+    EXPECT_NE(first.output.find("interrupted after"), std::string::npos) << first.output;
+    EXPECT_EQ(read_text(exr), "precious");
+    const StoredFilm held = read_film_state(partial);
+    EXPECT_GT(held.film.min_taken(), 0u);
+
+    // Resumed on 3 ranks and interrupted again by a signal to rank 2 alone: it sends what it has,
+    // rank 0 stops the others, keeps what they had done of their units too, and every rank exits
+    // with 130 (so mpiexec does).
+    const std::string rank2 =
+        "for p in $(pgrep -P $(pgrep -P $job)); do tr '\\0' '\\n' < /proc/$p/environ | "
+        "grep -qx PMI_RANK=2 && kill -INT $p; done";
+    const RunResult second = run_shell(job(3) + " --resume " + partial + " > " + f.dir + "/second.log 2>&1 & job=$!; " +
+                                       "sleep 3; " + rank2 + "; wait $job");
+    ASSERT_EQ(second.exit_code, 130) << read_text(f.dir + "/second.log");
+    EXPECT_NE(read_text(f.dir + "/second.log").find("interrupted after"), std::string::npos);
+    const StoredFilm more = read_film_state(partial);
+    EXPECT_GT(more.film.min_taken(), held.film.min_taken());
+    const std::string target = std::to_string(more.film.max_taken() + 8);
+
+    const RunResult resumed = run_mpi(3, render + " --spp " + target + " --resume " + partial + " -q");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    expect_same_image(exr, f.single("uninterrupted", "--spp " + target));
+    EXPECT_FALSE(fs::exists(partial)) << "the partial image was left behind";
+}
+
+TEST(CliMpi, ASceneThatARankCannotLoadEndsTheJobWithNothingWritten) {
+    const MpiFixture f;
+    const std::string exr = f.out("precious"), bad = f.dir + "/bad.json";
+    write_text(exr, "precious");
+    write_text(bad, tiny_scene(exr, R"(, "integrator":{"type":"volpth"})"));
+    // Every rank fails alike: one message, not one per rank.
+    const RunResult all = run_mpi(2, "render " + bad + " -o " + exr);
+    EXPECT_EQ(all.exit_code, 2) << all.output;
+    EXPECT_EQ(occurrences(all.output, "volpth"), 1u) << all.output;
+    // Only rank 1 fails (MPMD: another scene for it): rank 0 names it and the problem.
+    const RunResult one = run_shell(k_mpiexec + " -n 1 " + PIVOL_BINARY + " render " + f.scene + " -o " + exr +
+                                    " : -n 1 " + PIVOL_BINARY + " render " + bad + " -o " + exr + " 2>&1");
+    EXPECT_EQ(one.exit_code, 2) << one.output;
+    EXPECT_NE(one.output.find("on rank 1 of 2: error: " + bad), std::string::npos) << one.output;
+    EXPECT_EQ(read_text(exr), "precious");
+    EXPECT_FALSE(fs::exists(f.dir + "/precious.partial.exr"));
+}
+
+TEST(CliMpi, ARankThatDiesMidRenderEndsTheJobWithNothingWritten) {
+    const MpiFixture f;
+    const std::string exr = f.out("precious"), pid = f.dir + "/rank1.pid";
+    write_text(exr, "precious");
+    const std::string render =
+        std::string(PIVOL_BINARY) + " render " + f.scene + f.size + " --spp 10000000 -q -o " + exr;
+    // Rank 1 records its process id, then becomes pivol; 3 s later it is killed.
+    const RunResult r = run_shell("(" + k_mpiexec + " -n 1 " + render + " : -n 1 sh -c 'echo $$ > " + pid + "; exec " +
+                                  render + "' > /dev/null 2>&1 & job=$!; sleep 3; kill -9 $(cat " + pid +
+                                  "); timeout 30 tail --pid=$job -f /dev/null || kill -INT $job; wait $job)");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_LT(r.seconds, 3.0 + 10.0);
+    EXPECT_EQ(read_text(exr), "precious");
+    EXPECT_FALSE(fs::exists(f.dir + "/precious.partial.exr"));
+}
