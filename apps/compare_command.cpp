@@ -12,12 +12,12 @@
 #include <iostream>
 #include <optional>
 
-#include "apps/command_errors.h"
 #include "apps/command_line.h"
 #include "apps/compare_report.h"
 #include "apps/comparison_strip.h"
 #include "apps/film_state.h"
 #include "apps/interrupt.h"
+#include "apps/render_job.h"
 #include "apps/render_session.h"
 #include "core/image/image_io.h"
 #include "core/scene/scene_loader.h"
@@ -86,27 +86,50 @@ struct Reference {
 // (no reference is cached, no report replaces an earlier one).
 struct CompareInterrupted {};
 
-// A volpath render for `budget` seconds, cached as reference_<hash>_<budget>.exr.
-Reference auto_reference(const CompareCommandOptions& o, const Scene& scene, const std::string& folder, double budget) {
+// A failure that an MPI job's rank 0 has reported already (RenderJob::on_every_rank).
+struct CompareFailed {
+    int exit_code;
+};
+
+double reference_budget(const CompareCommandOptions& o) {
+    return o.reference_budget > 0.0 ? o.reference_budget : 16.0 * o.budgets.back();
+}
+
+// The reference is the one render of compare that an MPI job shares: every rank renders part
+// of it, rank 0 writes it to `path`. The integrators compared run on rank 0 alone, at equal time.
+void render_reference(const CompareCommandOptions& o, RenderSession& session, double budget, RenderJob& job,
+                      const std::string& path) {
+    if (job.is_root() && !o.quiet)
+        std::fprintf(stderr, "compare: rendering the reference (volpath, %g s) ...\n", budget);
+    if (int code = job.on_every_rank("compare", [&] { session.prepare(); })) throw CompareFailed{code};
+    RenderOptions ro;
+    ro.spp = k_max_spp;
+    ro.time_budget = budget;
+    ro.seed = session.scene().seed + 1;  // independent of the compared volpath's samples
+    ro.progress = !o.quiet;
+    ro.stop = &interrupt_flag();
+    if (!job.is_root()) return job.serve(session, ro);
+    Film film(session.scene().film.width, session.scene().film.height);
+    ro.run_pass = job.pass_runner(ro, film, interrupt_flag());
+    const RenderResult r = session.render(ro, film);
+    job.counters();
+    if (!o.quiet && !job.summary().empty()) std::fprintf(stderr, "compare: reference: %s\n", job.summary().c_str());
+    if (r.interrupted) throw CompareInterrupted{};
+    write_film_exr(path, film, session.image_metadata(r, ro.seed), false);
+}
+
+// A volpath render for `budget` seconds, cached as reference_<hash>_<budget>.exr. In an MPI
+// job every rank calls it, and only rank 0 gets the reference back.
+Reference auto_reference(const CompareCommandOptions& o, const Scene& scene, const std::string& folder, double budget,
+                         RenderJob& job) {
     RenderSession session(with_integrator(scene, "volpath"));
     const std::string name = "reference_" + session.scene().content_hash + "_" + budget_name(budget) + ".exr";
     const std::string path = folder + "/" + name;
-    if (!fs::exists(path)) {
-        if (!o.quiet) std::fprintf(stderr, "compare: rendering the reference (volpath, %g s) ...\n", budget);
-        session.prepare();
-        Film film(session.scene().film.width, session.scene().film.height);
-        RenderOptions ro;
-        ro.spp = k_max_spp;
-        ro.time_budget = budget;
-        ro.seed = session.scene().seed + 1;  // independent of the compared volpath's samples
-        ro.progress = !o.quiet;
-        ro.stop = &interrupt_flag();
-        const RenderResult r = session.render(ro, film);
-        if (r.interrupted) throw CompareInterrupted{};
-        write_film_exr(path, film, session.image_metadata(r, ro.seed), false);
-    } else if (!o.quiet) {
+    if (job.agree_on(!fs::exists(path)))
+        render_reference(o, session, budget, job, path);
+    else if (!o.quiet && job.is_root())
         std::fprintf(stderr, "compare: reusing the cached reference %s\n", path.c_str());
-    }
+    if (!job.is_root()) return {};
     Reference ref{read_exr(path), {name, "", RGB(0.0), std::nullopt}};
     char desc[160];
     std::snprintf(desc, sizeof desc, "volpath, %d spp in %.0f s (seed + 1, so independent of the volpath compared)",
@@ -116,11 +139,11 @@ Reference auto_reference(const CompareCommandOptions& o, const Scene& scene, con
     return ref;
 }
 
-Reference load_reference(const CompareCommandOptions& o, const Scene& scene, const std::string& folder) {
-    const double budget = o.reference_budget > 0.0 ? o.reference_budget : 16.0 * o.budgets.back();
+Reference load_reference(const CompareCommandOptions& o, const Scene& scene, const std::string& folder,
+                         RenderJob& job) {
     Reference ref;
     if (o.reference == "auto") {
-        ref = auto_reference(o, scene, folder, budget);
+        ref = auto_reference(o, scene, folder, reference_budget(o), job);
     } else {
         if (!fs::is_regular_file(o.reference)) throw InputError(o.reference, "", "the reference image does not exist");
         try {
@@ -180,39 +203,51 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     return rows;
 }
 
-void write_comparison(const CompareCommandOptions& opt, const Scene& scene, const std::string& folder);
+void write_comparison(const CompareCommandOptions& opt, const Scene& scene, const std::string& folder, RenderJob& job);
 
-int compare(const CompareCommandOptions& o) {
+// In an MPI job every rank loads the scene, and all go on only if all could; the other ranks
+// then help with the reference and are done.
+int compare(const CompareCommandOptions& o, RenderJob& job) {
     CompareCommandOptions opt = o;
     std::sort(opt.budgets.begin(), opt.budgets.end());
-    if (opt.budgets.empty()) throw InputError(o.scene, "", "--budgets is empty");
     const std::string folder = opt.out.empty() ? "out/compare/" + fs::path(o.scene).stem().string() : opt.out;
-    std::error_code ec;
-    fs::create_directories(folder, ec);
-    if (ec || !fs::is_directory(folder))
-        throw InputError(folder, "", "cannot create the output folder: " + ec.message());
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
-    // Loaded once: every integrator's session (and each one's check, here, before any render)
-    // starts from this scene without reading its files again.
-    const Scene scene = load_scene(o.scene, overrides_of(opt));
-    for (const std::string& name : opt.integrators) RenderSession check(with_integrator(scene, name));
+    std::optional<Scene> scene;
+    if (int code = job.on_every_rank("compare", [&] {
+            if (opt.budgets.empty()) throw InputError(o.scene, "", "--budgets is empty");
+            std::error_code ec;
+            if (job.is_root()) fs::create_directories(folder, ec);
+            if (job.is_root() && (ec || !fs::is_directory(folder)))
+                throw InputError(folder, "", "cannot create the output folder: " + ec.message());
+            // Loaded once: every integrator's session (and each one's check, here, before any
+            // render) starts from this scene without reading its files again.
+            scene.emplace(load_scene(o.scene, overrides_of(opt)));
+            for (const std::string& name : opt.integrators) RenderSession check(with_integrator(*scene, name));
+        }))
+        return code;
 
     install_interrupt_handlers();
     try {
-        write_comparison(opt, scene, folder);
+        if (!job.is_root()) {
+            if (opt.reference == "auto") auto_reference(opt, *scene, folder, reference_budget(opt), job);
+            return 0;
+        }
+        write_comparison(opt, *scene, folder, job);
     } catch (const CompareInterrupted&) {
         std::fprintf(stderr, "compare: interrupted; the images finished so far are in %s, no report was written\n",
                      folder.c_str());
         return 130;
+    } catch (const CompareFailed& failed) {
+        return failed.exit_code;
     }
     return 0;
 }
 
 // Renders the reference and every integrator, then writes the strip, the tables, the plot
 // and the report.
-void write_comparison(const CompareCommandOptions& opt, const Scene& scene, const std::string& folder) {
-    const Reference ref = load_reference(opt, scene, folder);
+void write_comparison(const CompareCommandOptions& opt, const Scene& scene, const std::string& folder, RenderJob& job) {
+    const Reference ref = load_reference(opt, scene, folder, job);
     Comparison c;
     c.scene_file = opt.scene;
     c.scene_hash = with_integrator(scene, "volpath").content_hash;
@@ -256,7 +291,7 @@ void write_comparison(const CompareCommandOptions& opt, const Scene& scene, cons
 }  // namespace
 
 int run_compare_command(const CompareCommandOptions& o) {
-    return run_reporting_errors("compare", [&] { return compare(o); });
+    return run_as_job("compare", [&](RenderJob& job) { return compare(o, job); });
 }
 
 }  // namespace pivol

@@ -29,13 +29,13 @@ int main(int argc, char** argv) {
         return pivol::report_parse_error(app, e);
     }
     if (app.got_subcommand("render")) return pivol::run_render_command(render);
+    if (app.got_subcommand("compare")) return pivol::run_compare_command(compare);
     // Every rank would do the whole work and write the same files.
     if (pivol::launched_ranks() > 1) {
-        std::cerr << "pivol: error: only `pivol render` runs as several MPI ranks; run `pivol "
+        std::cerr << "pivol: error: only `pivol render` and `pivol compare` run as several MPI ranks; run `pivol "
                   << app.get_subcommands().front()->get_name() << "` as one process\n";
         return 2;
     }
-    if (app.got_subcommand("compare")) return pivol::run_compare_command(compare);
     if (app.got_subcommand("diff")) return pivol::run_diff_command(diff);
     if (app.got_subcommand("merge")) return pivol::run_merge_command(merge);
     return 2;

@@ -8,7 +8,6 @@
 #include <filesystem>
 
 #include "accel/scene_accel.h"
-#include "apps/command_errors.h"
 #include "apps/command_line.h"
 #include "apps/film_state.h"
 #include "apps/interrupt.h"
@@ -253,13 +252,7 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
 }  // namespace
 
 int run_render_command(const RenderCommandOptions& o) {
-    std::unique_ptr<RenderJob> job;
-    if (int code = run_reporting_errors("render", [&] {
-            job = make_render_job();
-            return 0;
-        }))
-        return code;
-    return job->exit_code(run_reporting_errors("render", [&] { return render(o, *job); }));
+    return run_as_job("render", [&](RenderJob& job) { return render(o, job); });
 }
 
 }  // namespace pivol

@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 
+#include "apps/command_errors.h"
 #include "core/base/error.h"
 #ifdef PIVOL_MPI
 #include "apps/mpi/mpi_render_job.h"
@@ -27,6 +28,16 @@ std::unique_ptr<RenderJob> make_render_job() {
                          " processes by an MPI launcher, but this pivol was built without MPI (install "
                          "libmpich-dev and rebuild, or run it as one process)");
 #endif
+}
+
+int run_as_job(const char* what, FunctionRef<int(RenderJob&)> command) {
+    std::unique_ptr<RenderJob> job;
+    if (int code = run_reporting_errors(what, [&] {
+            job = make_render_job();
+            return 0;
+        }))
+        return code;
+    return job->exit_code(run_reporting_errors(what, [&] { return command(*job); }));
 }
 
 }  // namespace pivol

@@ -35,7 +35,10 @@ public:
     virtual RenderCounters counters() { return total_counters(); }
     // Rank 0: a line for the statistics on how the work was shared ("" alone).
     virtual std::string summary() const { return ""; }
-    // The exit code this process returns, given its own: rank 0's, on every rank.
+    // Rank 0's `value`, on every rank: a decision only rank 0 can take (is the reference cached?).
+    virtual bool agree_on(bool value) { return value; }
+    // Called once the command is over on this process, with its exit code, which it returns.
+    // Rank 0 first ends the other ranks' serving, if a failure left them at it.
     virtual int exit_code(int code) { return code; }
 };
 
@@ -47,5 +50,9 @@ int launched_ranks();
 // This process alone, or the MPI job it is a rank of when mpiexec (or srun) started several.
 // Throws InputError when several were started and this pivol was built without MPI.
 std::unique_ptr<RenderJob> make_render_job();
+
+// A subcommand run as this process's job: its exit code, with errors reported as
+// run_reporting_errors does (under `what`).
+int run_as_job(const char* what, FunctionRef<int(RenderJob&)> command);
 
 }  // namespace pivol

@@ -50,9 +50,15 @@ public:
         return *m_counters;
     }
     std::string summary() const override;
+    bool agree_on(bool value) override {
+        int v = value;
+        MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
+        return v != 0;
+    }
+    // No collective here: mpiexec returns the failing status of any rank (rank 0's), and a rank
+    // waiting in MPI_Finalize sleeps, where one waiting in MPICH's MPI_Bcast spins on a core.
     int exit_code(int code) override {
         end_render();
-        MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
         return code;
     }
 

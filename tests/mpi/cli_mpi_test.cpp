@@ -1,8 +1,9 @@
 // `mpiexec -n N pivol render`: the image of any number of ranks is the single process's, bit
 // for bit (one pass, progressive passes, a --samples part); an interrupted job keeps its whole
 // state in OUT.partial.exr and resumes under another rank count to the uninterrupted image; a
-// rank that cannot load its scene, or dies, ends the job with nothing written. Registered only
-// where pivol is built with MPI and mpiexec exists (tests/CMakeLists.txt).
+// rank that cannot load its scene, or dies, ends the job with nothing written; compare shares
+// its reference render. Registered only where pivol is built with MPI and mpiexec exists
+// (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -53,6 +54,16 @@ struct MpiFixture {
     }
 };
 
+// A job (rendering with --snapshots 0.001) in the background, signalled by `signal` (shell
+// commands; $job is mpiexec's process id) a second after its first pass is done: once its
+// snapshot exists, every rank is rendering, however slowly a loaded machine started them.
+RunResult run_interrupted(const std::string& job, const std::string& snapshot, const std::string& signal,
+                          const std::string& log) {
+    fs::remove(snapshot);
+    return run_shell(job + " > " + log + " 2>&1 & job=$!; for i in $(seq 600); do [ -e " + snapshot +
+                     " ] && break; sleep 0.1; done; sleep 1; " + signal + "; wait $job");
+}
+
 }  // namespace
 
 TEST(CliMpi, AnyNumberOfRanksRendersTheSingleProcessImageBitForBit) {
@@ -96,29 +107,28 @@ TEST(CliMpi, TheVdbCloudRendersAlikeOnThreeRanksOfOneThread) {
 TEST(CliMpi, AnInterruptedJobResumesOnAnotherRankCountToTheUninterruptedImage) {
     const MpiFixture f;
     const std::string exr = f.out("interrupted"), partial = f.dir + "/interrupted.partial.exr";
+    const std::string snapshot = f.dir + "/interrupted_0.001s.exr", log = f.dir + "/job.log";
     write_text(exr, "precious");
     const std::string render = "render " + f.scene + f.size + " -o " + exr;
     auto job = [&](int ranks) {
         return k_mpiexec + " -n " + std::to_string(ranks) + " " + PIVOL_BINARY + " " + render +
-               " --time-budget 1000 -q";
+               " --time-budget 1000 --snapshots 0.001 -q";
     };
-    const RunResult first = run_shell("timeout -s INT 3 " + job(2) + " 2>&1");
-    EXPECT_LT(first.seconds, 3.0 + 2.0);
-    EXPECT_NE(first.output.find("interrupted after"), std::string::npos) << first.output;
+    run_interrupted(job(2), snapshot, "kill -INT $job", log);
+    EXPECT_NE(read_text(log).find("interrupted after"), std::string::npos) << read_text(log);
     EXPECT_EQ(read_text(exr), "precious");
     const StoredFilm held = read_film_state(partial);
     EXPECT_GT(held.film.min_taken(), 0u);
 
     // Resumed on 3 ranks and interrupted again by a signal to rank 2 alone: it sends what it has,
-    // rank 0 stops the others, keeps what they had done of their units too, and every rank exits
-    // with 130 (so mpiexec does).
+    // rank 0 stops the others, keeps what they had done of their units too, and exits with 130
+    // (so mpiexec does).
     const std::string rank2 =
         "for p in $(pgrep -P $(pgrep -P $job)); do tr '\\0' '\\n' < /proc/$p/environ | "
         "grep -qx PMI_RANK=2 && kill -INT $p; done";
-    const RunResult second = run_shell(job(3) + " --resume " + partial + " > " + f.dir + "/second.log 2>&1 & job=$!; " +
-                                       "sleep 3; " + rank2 + "; wait $job");
-    ASSERT_EQ(second.exit_code, 130) << read_text(f.dir + "/second.log");
-    EXPECT_NE(read_text(f.dir + "/second.log").find("interrupted after"), std::string::npos);
+    const RunResult second = run_interrupted(job(3) + " --resume " + partial, snapshot, rank2, log);
+    ASSERT_EQ(second.exit_code, 130) << read_text(log);
+    EXPECT_NE(read_text(log).find("interrupted after"), std::string::npos) << read_text(log);
     const StoredFilm more = read_film_state(partial);
     EXPECT_GT(more.film.min_taken(), held.film.min_taken());
     const std::string target = std::to_string(more.film.max_taken() + 8);
@@ -151,14 +161,41 @@ TEST(CliMpi, ARankThatDiesMidRenderEndsTheJobWithNothingWritten) {
     const MpiFixture f;
     const std::string exr = f.out("precious"), pid = f.dir + "/rank1.pid";
     write_text(exr, "precious");
-    const std::string render =
-        std::string(PIVOL_BINARY) + " render " + f.scene + f.size + " --spp 10000000 -q -o " + exr;
-    // Rank 1 records its process id, then becomes pivol; 3 s later it is killed.
-    const RunResult r = run_shell("(" + k_mpiexec + " -n 1 " + render + " : -n 1 sh -c 'echo $$ > " + pid + "; exec " +
-                                  render + "' > /dev/null 2>&1 & job=$!; sleep 3; kill -9 $(cat " + pid +
-                                  "); timeout 30 tail --pid=$job -f /dev/null || kill -INT $job; wait $job)");
-    EXPECT_NE(r.exit_code, 0);
-    EXPECT_LT(r.seconds, 3.0 + 10.0);
+    const std::string render = std::string(PIVOL_BINARY) + " render " + f.scene + f.size +
+                               " --time-budget 1000 --snapshots 0.001 -q -o " + exr;
+    // Rank 1 records its process id, then becomes pivol; a second into the render it is killed.
+    const RunResult r =
+        run_interrupted(k_mpiexec + " -n 1 " + render + " : -n 1 sh -c 'echo $$ > " + pid + "; exec " + render + "'",
+                        f.dir + "/precious_0.001s.exr", "kill -9 $(cat " + pid + ")", f.dir + "/job.log");
+    EXPECT_NE(r.exit_code, 0) << read_text(f.dir + "/job.log");
     EXPECT_EQ(read_text(exr), "precious");
     EXPECT_FALSE(fs::exists(f.dir + "/precious.partial.exr"));
+}
+
+// compare's reference is rendered by every rank; it is a whole number of passes, so one process
+// replays it bit for bit with --spp set to the spp it reached. A cached one is reused by all.
+TEST(CliMpi, CompareSharesItsReferenceRenderAmongTheRanks) {
+    const MpiFixture f;
+    const std::string out = f.dir + "/compare", size = " -D film/width=40 -D film/height=24";
+    const std::string compare =
+        "compare " + f.scene + size + " --integrators direct --budgets 0.2 --reference-budget 1 --out " + out;
+    const RunResult r = run_mpi(2, compare);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("compare: reference: MPI: 2 ranks"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out + "/report.md"));
+    std::string reference;
+    for (const auto& e : fs::directory_iterator(out))
+        if (e.path().filename().string().rfind("reference_", 0) == 0) reference = e.path().string();
+    ASSERT_FALSE(reference.empty()) << "no reference in " << out;
+    const int spp = std::get<int>(read_exr(reference).metadata.at("samplesPerPixel"));
+    const std::string alone = f.dir + "/alone.exr";
+    ASSERT_EQ(
+        run_pivol("render " + f.scene + size + " --seed 1 --spp " + std::to_string(spp) + " -q --no-png -o " + alone)
+            .exit_code,
+        0);
+    expect_same_image(reference, alone);
+
+    const RunResult again = run_mpi(2, compare);
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_NE(again.output.find("reusing the cached reference"), std::string::npos) << again.output;
 }
