@@ -86,6 +86,7 @@ bench: build
 	@tools/bench_volpath.py
 	@tools/bench_pi_wkb.py
 	@tools/pi_wkb_regimes.py
+	@tools/bench_mpi.py
 
 clean:
 	rm -rf $(BUILD_DIR) out
