@@ -84,8 +84,11 @@ TEST(CliMpi, AnyNumberOfRanksRendersTheSingleProcessImageBitForBit) {
     ASSERT_EQ(
         run_mpi(3, "render " + f.scene + f.size + " -q --time-budget 1000 --spp 7 -o " + f.out("passes")).exit_code, 0);
     expect_same_image(f.out("passes"), whole);
-    // A --samples part rendered by 2 ranks merges with one rendered alone into the whole image.
+    // A --samples part rendered by 2 ranks holds the very state a single process's does (every
+    // sum, error term and count: the images above, floats, would not show a lost error term),
+    // and merges with a part rendered alone into the whole image.
     ASSERT_EQ(run_mpi(2, "render " + f.scene + f.size + " -q --samples 3:7 -o " + f.out("part2")).exit_code, 0);
+    EXPECT_TRUE(read_film_state(f.out("part2")).film == read_film_state(f.single("alone2", "--samples 3:7")).film);
     const std::string part1 = f.single("part1", "--samples 0:3");
     ASSERT_EQ(run_pivol("merge " + part1 + " " + f.out("part2") + " -o " + f.out("merged")).exit_code, 0);
     expect_same_image(f.out("merged"), whole);
