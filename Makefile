@@ -24,6 +24,12 @@ demo: build
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# Both sanitizer targets, build (its test discovery runs the tests) and run, go with
+# UCX_MEM_EVENTS=no: MPICH's UCX hooks madvise and mmap as it is loaded, which crashes
+# ThreadSanitizer's interceptors when a thread exits (in every process, MPI or not); pivol needs
+# none of those hooks (they serve RDMA registration caches).
+check-sanitize check-thread: export UCX_MEM_EVENTS = no
+
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (a separate build folder,
 # RelWithDebInfo); about 10 minutes on 2 cores, so not part of `make test`.
 check-sanitize: deps
