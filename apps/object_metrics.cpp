@@ -5,14 +5,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/base/color.h"
+
 namespace pivol {
 
 namespace {
 
 std::vector<double> luminances(const std::vector<float>& rgb) {
     std::vector<double> y(rgb.size() / 3);
-    for (size_t i = 0; i < y.size(); ++i)
-        y[i] = 0.2126 * rgb[3 * i] + 0.7152 * rgb[3 * i + 1] + 0.0722 * rgb[3 * i + 2];
+    for (size_t i = 0; i < y.size(); ++i) y[i] = RGB(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]).luminance();
     return y;
 }
 

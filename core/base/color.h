@@ -43,6 +43,7 @@ struct RGB {
 
     double max() const { return std::max({r, g, b}); }
     double min() const { return std::min({r, g, b}); }
+    double luminance() const { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }  // Rec. 709 primaries
     double mean() const { return (r + g + b) / 3.0; }
     bool is_black() const { return r == 0 && g == 0 && b == 0; }
     bool is_finite() const { return std::isfinite(r) && std::isfinite(g) && std::isfinite(b); }

@@ -42,9 +42,9 @@ void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
 
-bool DiffusionBssrdf::serves(int region) const {
-    const MediumRegion& r = m_scene->regions[region];
-    return r.shape >= 0 && m_profiles[r.medium] != nullptr;
+bool DiffusionBssrdf::serves(const MediumSegment& seg) const {
+    const MediumRegion& r = m_scene->regions[seg.region];
+    return r.shape >= 0 && seg.entry_shape == r.shape && m_profiles[r.medium] != nullptr;
 }
 
 // (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays.

@@ -35,8 +35,10 @@ public:
     // serve: uniform, scattering media. Shadow rays use `shadow_method`.
     void prepare(const PrepareContext& context, TransmittanceMethod shadow_method,
                  const std::vector<bool>& wanted = {});
-    // Whether this region is a diffusing medium inside a shape (so it has a surface to integrate).
-    bool serves(int region) const;
+    // Whether this segment starts where the view ray enters a diffusing medium through its own
+    // shape: the surface point diffusion needs (a segment may also start at the camera inside,
+    // or where a nested region ends).
+    bool serves(const MediumSegment& seg) const;
     // L_msc leaving surface point x_o (outward normal n_o) of `region` towards the camera.
     RGB radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
 

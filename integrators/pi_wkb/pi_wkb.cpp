@@ -373,10 +373,10 @@ void PiWkbIntegrator::prepare_diffusion(const PrepareContext& context) {
     m_bssrdf.prepare(context, m_direct.lights().shadow_method(), wanted);
 }
 
-// Diffusion serves a segment only where the view ray enters the region's shape: it needs the
-// surface point (a segment may also start at the camera inside, or where a nested region ends).
+// The region's share where diffusion can serve the segment (DiffusionBssrdf::serves), else none.
 RGB PiWkbIntegrator::segment_diffusion_share(const MediumSegment& seg) const {
-    return seg.entry_shape == m_scene->regions[seg.region].shape ? m_diffusion_share[seg.region] : RGB(0.0);
+    const RGB& share = m_diffusion_share[seg.region];
+    return !share.is_black() && m_bssrdf.serves(seg) ? share : RGB(0.0);
 }
 
 RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {

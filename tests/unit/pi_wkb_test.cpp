@@ -463,10 +463,7 @@ TEST(PiWkb, NoBlackSpecklesOnAMesh) {
             session->accel().trace(camera.generate_ray((x + 0.5) / W, (y + 0.5) / H), k_infinity, path);
             inside[size_t(y) * W + x] = !path.segments.empty();
         }
-    const auto luminance = [&](int x, int y) {
-        const RGB L = film.mean(x, y);
-        return 0.2126 * L.r + 0.7152 * L.g + 0.0722 * L.b;
-    };
+    const auto luminance = [&](int x, int y) { return film.mean(x, y).luminance(); };
     int interior = 0, speckles = 0;
     for (int y = 1; y + 1 < H; ++y)
         for (int x = 1; x + 1 < W; ++x) {
