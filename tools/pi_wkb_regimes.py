@@ -3,8 +3,9 @@
 scaled from radius 0.03 mm (sigma_s r = 0.2 on red: a few scattering events) to 10 mm (the
 reference scene: sigma_s' r = 7, diffusive), lit from the camera's side (the reference scene's
 light: light must turn by 125 degrees towards the viewer) and from behind (transmission: 35
-degrees). For each configuration every estimator (pi-wkb's readings A and B, diffusion, and
-hybrid, which is pi-wkb with ms = auto) is measured against volpath; volpath is run twice with different seeds for half
+degrees). For each configuration every estimator (pi-wkb's readings A and B, diffusion and
+hybrid, which is pi-wkb with ms = auto, each with the grid solve and the beam profile) is
+measured against volpath; volpath is run twice with different seeds for half
 the budget each, and the reference is their average, so the table states how far the
 reference's own mean is known.
 
@@ -51,7 +52,9 @@ ESTIMATORS = {
     "pi-wkb A": ("pi-wkb", []),
     "pi-wkb B": ("pi-wkb", ["integrator/path=B"]),
     "diffusion": ("diffusion", []),
+    "diffusion beam": ("diffusion", ["integrator/diffusion_model=beam"]),
     "hybrid": ("hybrid", []),
+    "hybrid beam": ("hybrid", ["integrator/diffusion_model=beam"]),
 }
 
 

@@ -18,7 +18,8 @@ RGB DiffusionIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     RGB L = m_direct.radiance_along(ray, path, stream);
     RGB T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
-        if (m_bssrdf.serves(seg)) L += T_view * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, seg.region, stream);
+        if (m_bssrdf.serves(seg))
+            L += T_view * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
         T_view *= exp_neg(optical_depth(m_scene->media[m_scene->regions[seg.region].medium], ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) break;
     }

@@ -13,8 +13,17 @@ constexpr double k_axis_probability[3] = {0.5, 0.25, 0.25};  // the normal, then
 }  // namespace
 
 DiffusionBssrdf::DiffusionBssrdf(Parameters& p)
-    : m_probe_samples(p.integer("probe_samples", 1, 1, 1024,
-                                "surface probes per camera sample where the view ray enters a diffusing medium")) {}
+    : m_grid_model(p.choice("diffusion_model", {"beam", "grid"}, "grid",
+                            "beam: the photon beam diffusion BSSRDF of a half-space; grid: a diffusion solve over "
+                            "the object's volume") == "grid"),
+      m_probe_samples(p.integer("probe_samples", 1, 1, 1024,
+                                "beam model: surface probes per camera sample where the view ray enters a diffusing "
+                                "medium")) {
+    m_grid_settings.resolution =
+        p.integer("grid_resolution", m_grid_settings.resolution, 0, 512,
+                  "grid model: cells along the longest side of each diffusing object's bounding box; 0: cells of "
+                  "0.3 transport mean free paths, at most 4 million");
+}
 
 void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod shadow_method,
                               const std::vector<bool>& wanted) {
@@ -22,8 +31,13 @@ void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod
     m_scene = &scene;
     m_accel = &accel;
     m_shadow_method = shadow_method;
-    const auto start = std::chrono::steady_clock::now();
     m_profiles.clear();
+    m_grids.clear();
+    if (m_grid_model) {
+        prepare_grids(context, wanted);
+        return;
+    }
+    const auto start = std::chrono::steady_clock::now();
     size_t bytes = 0;
     int built = 0;
     for (size_t i = 0; i < scene.media.size(); ++i) {
@@ -42,13 +56,39 @@ void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
 
+// One solve per region that a wanted, uniform, scattering medium fills inside its own shape.
+void DiffusionBssrdf::prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted) {
+    const auto& [scene, accel, log] = context;
+    m_grids.resize(scene.regions.size());
+    for (size_t i = 0; i < scene.regions.size(); ++i) {
+        const MediumRegion& r = scene.regions[i];
+        const Medium& m = scene.media[r.medium];
+        if (r.shape < 0 || !m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[r.medium])) continue;
+        const auto start = std::chrono::steady_clock::now();
+        m_grids[i] = std::make_unique<GridDiffusion>(scene, accel, int(i), m_grid_settings);
+        const GridDiffusion& grid = *m_grids[i];
+        log.add("diffusion",
+                "grid solve for shape '" + scene.shapes[r.shape].name + "': " + std::to_string(grid.unknowns()) +
+                    " cells of " + std::to_string(grid.cell_size()) + ", " + std::to_string(grid.iterations()) +
+                    " CG iterations",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), grid.memory_bytes());
+    }
+}
+
 bool DiffusionBssrdf::serves(const MediumSegment& seg) const {
     const MediumRegion& r = m_scene->regions[seg.region];
-    return r.shape >= 0 && seg.entry_shape == r.shape && m_profiles[r.medium] != nullptr;
+    if (r.shape < 0 || seg.entry_shape != r.shape) return false;
+    return m_grid_model ? m_grids[seg.region] != nullptr : m_profiles[r.medium] != nullptr;
+}
+
+RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,
+                              SampleStream& stream) const {
+    return m_grid_model ? m_grids[region]->radiance(x_o, std::abs(glm::dot(n_o, w_o)))
+                        : beam_radiance(x_o, n_o, region, stream);
 }
 
 // (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays.
-RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const {
+RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const {
     thread_local std::vector<SceneAccel::SurfaceHit> hits;
     const int shape = m_scene->regions[region].shape;
     const DiffusionProfile& profile = *m_profiles[m_scene->regions[region].medium];

@@ -1,7 +1,13 @@
-// The multiple scattering that leaves a translucent object's surface, by a diffusion BSSRDF
-// (docs/physics.md section 7): what `diffusion` adds to single scattering, and what `pi-wkb`
-// uses instead of its path integral where a medium diffuses (ms = diffusion or auto).
+// The multiple scattering that leaves a translucent object's surface, by diffusion (docs/physics.md
+// section 7): what `diffusion` adds to single scattering, and what `pi-wkb` uses instead of its
+// path integral where a medium diffuses (ms = diffusion or auto). Two models (parameter
+// diffusion_model):
 //
+//   beam (default): the photon beam diffusion BSSRDF of a half-space, below;
+//   grid:           a diffusion solve over the object's whole volume (grid_diffusion.h), for
+//                   finite, thin and non-convex objects and oblique light.
+//
+// The beam model:
 //   L_msc(x_o) = (1/pi) integral over the object's surface of R(|x_o - x_i|) E(x_i) dA(x_i):
 //                the multiply scattered light leaving the surface point x_o where the view
 //                ray enters a homogeneous medium, from the irradiance E at every surface point
@@ -22,6 +28,7 @@
 
 #include "core/media/transmittance.h"
 #include "integrators/diffusion/diffusion_profile.h"
+#include "integrators/diffusion/grid_diffusion.h"
 #include "integrators/parameters.h"
 #include "integrators/prepare_context.h"
 
@@ -29,27 +36,32 @@ namespace pivol {
 
 class DiffusionBssrdf {
 public:
-    explicit DiffusionBssrdf(Parameters& params);  // declares probe_samples
+    explicit DiffusionBssrdf(Parameters& params);  // declares diffusion_model, probe_samples, grid_resolution
 
-    // Builds the profiles of the media in `wanted` (by medium index; empty: all) that it can
-    // serve: uniform, scattering media. Shadow rays use `shadow_method`.
+    // Builds the profiles (or grids) of the media in `wanted` (by medium index; empty: all) that
+    // it can serve: uniform, scattering media. Shadow rays use `shadow_method`.
     void prepare(const PrepareContext& context, TransmittanceMethod shadow_method,
                  const std::vector<bool>& wanted = {});
     // Whether this segment starts where the view ray enters a diffusing medium through its own
     // shape: the surface point diffusion needs (a segment may also start at the camera inside,
     // or where a nested region ends).
     bool serves(const MediumSegment& seg) const;
-    // L_msc leaving surface point x_o (outward normal n_o) of `region` towards the camera.
-    RGB radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
+    // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o.
+    RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;
 
 private:
     RGB irradiance(const Vec3& x, const Vec3& n, SampleStream& stream) const;
+    RGB beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
+    void prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted);
 
+    bool m_grid_model;
     int m_probe_samples;
+    GridDiffusionSettings m_grid_settings;
     TransmittanceMethod m_shadow_method = TransmittanceMethod::quadrature;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
-    std::vector<std::unique_ptr<DiffusionProfile>> m_profiles;  // per medium; null: not diffused
+    std::vector<std::unique_ptr<DiffusionProfile>> m_profiles;  // beam model: per medium; null: not diffused
+    std::vector<std::unique_ptr<GridDiffusion>> m_grids;        // grid model: per region; null: not diffused
 };
 
 }  // namespace pivol

@@ -64,6 +64,24 @@ double single_scattering_reflectance(double albedo, const PhaseFunction& phase) 
     return albedo * sum * 2.0 * k_pi / n;
 }
 
+double diffuse_single_scattering_reflectance(double albedo, const PhaseFunction& phase) {
+    constexpr int n = 64;  // midpoint rule in mu0, mu and the azimuth
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const double mu0 = (i + 0.5) / n;
+        const Vec3 in(std::sqrt(1.0 - mu0 * mu0), 0.0, -mu0);
+        for (int j = 0; j < n; ++j) {
+            const double mu = (j + 0.5) / n, sin_theta = std::sqrt(1.0 - mu * mu);
+            for (int k = 0; k < n; ++k) {
+                const double phi = 2.0 * k_pi * (k + 0.5) / n;
+                const Vec3 out(sin_theta * std::cos(phi), sin_theta * std::sin(phi), mu);
+                sum += 2.0 * mu0 * phase.eval(in, out) * mu / (mu + mu0);
+            }
+        }
+    }
+    return albedo * sum * 2.0 * k_pi / (double(n) * n * n);
+}
+
 DiffusionProfile::DiffusionProfile(const Coefficients& sigma, const PhaseFunction& phase) {
     const double g = phase.mean_cosine();
     for (int c = 0; c < 3; ++c) {

@@ -50,6 +50,10 @@ double classical_dipole_total_reflectance(double reduced_albedo);
 // function at normal incidence: the integral over the hemisphere of a P mu / (1 + mu) (the
 // closed-form slab of docs/physics.md 4.5 with tau -> infinity).
 double single_scattering_reflectance(double albedo, const PhaseFunction& phase);
+// The same under uniform (diffuse) incidence: the integral over incoming cosines mu0 (weighted
+// 2 mu0) and outgoing directions of a P mu / (mu + mu0). Larger than at normal incidence, as
+// light entering obliquely scatters nearer the surface.
+double diffuse_single_scattering_reflectance(double albedo, const PhaseFunction& phase);
 
 class DiffusionProfile {
 public:

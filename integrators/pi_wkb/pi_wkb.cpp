@@ -393,7 +393,7 @@ RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
         const RGB& share = shares[i];
         if (share.min() < 1.0) L += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream);
         if (!share.is_black())
-            L += T_view * share * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, seg.region, stream);
+            L += T_view * share * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) break;
     }

@@ -109,7 +109,8 @@ TEST(Diffusion, RadiusSamplerMatchesItsDensity) {
 }
 
 namespace {
-nlohmann::json sphere_scene(double albedo, const std::string& integrator, bool environment_only) {
+nlohmann::json sphere_scene(double albedo, const std::string& integrator, bool environment_only,
+                            const std::string& model = "grid") {
     nlohmann::json j = {{"version", 1},
                         {"camera", {{"eye", {0, 0, 6}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
                         {"film", {{"width", 16}, {"height", 16}, {"spp", 16}, {"output", "d.exr"}}},
@@ -122,6 +123,7 @@ nlohmann::json sphere_scene(double albedo, const std::string& integrator, bool e
                            {"g", 0.5}}}},
                         {"shapes", {{{"type", "sphere"}, {"radius", 1.0}, {"interior", "m"}}}},
                         {"integrator", {{"type", integrator}}}};
+    if (integrator == "diffusion") j["integrator"]["diffusion_model"] = model;
     if (environment_only)
         j["lights"] = {{{"type", "environment"}, {"radiance", 1.0}}};
     else
@@ -131,17 +133,23 @@ nlohmann::json sphere_scene(double albedo, const std::string& integrator, bool e
 }  // namespace
 
 TEST(Diffusion, AlbedoZeroIsDirectExactly) {
-    const Film d = test::render_film(test::prepare_scene(sphere_scene(0.0, "diffusion", false).dump()));
     const Film direct = test::render_film(test::prepare_scene(sphere_scene(0.0, "direct", false).dump()));
-    EXPECT_EQ(d.mean_rgb(), direct.mean_rgb());
+    for (const std::string model : {"grid", "beam"}) {
+        const Film d = test::render_film(test::prepare_scene(sphere_scene(0.0, "diffusion", false, model).dump()));
+        EXPECT_EQ(d.mean_rgb(), direct.mean_rgb()) << model;
+    }
 }
 
 // A white (albedo 1) sphere in a uniform sky sends out at most what comes in: every pixel at
 // most the sky's radiance, to the noise of 16 samples; and diffusion brightens it over `direct`.
+// Both models; the grid's without its energy cap would be 1.6 % over (measured).
 TEST(Diffusion, WhiteFurnaceNeverGainsEnergy) {
-    const Film d = test::render_film(test::prepare_scene(sphere_scene(1.0, "diffusion", true).dump()));
     const Film direct = test::render_film(test::prepare_scene(sphere_scene(1.0, "direct", true).dump()));
-    const test::Estimate mean = test::image_mean(d, 1), mean_direct = test::image_mean(direct, 1);
-    EXPECT_LT(mean.mean, 1.0 + 4.0 * mean.standard_error);
-    EXPECT_GT(mean.mean, mean_direct.mean + 4.0 * mean.standard_error);
+    const test::Estimate mean_direct = test::image_mean(direct, 1);
+    for (const std::string model : {"grid", "beam"}) {
+        const Film d = test::render_film(test::prepare_scene(sphere_scene(1.0, "diffusion", true, model).dump()));
+        const test::Estimate mean = test::image_mean(d, 1);
+        EXPECT_LT(mean.mean, 1.0 + 4.0 * mean.standard_error) << model;
+        EXPECT_GT(mean.mean, mean_direct.mean + 4.0 * mean.standard_error) << model;
+    }
 }

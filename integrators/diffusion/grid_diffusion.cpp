@@ -1,0 +1,307 @@
+// A diffusion solve over one translucent object; see grid_diffusion.h.
+#include "integrators/diffusion/grid_diffusion.h"
+
+#include <algorithm>
+
+#include "core/base/parallel.h"
+#include "core/base/sampling.h"
+#include "core/media/transmittance.h"
+#include "integrators/diffusion/diffusion_profile.h"
+
+namespace pivol {
+
+namespace {
+
+constexpr int k_environment_directions = 2;  // per source point; n^3 points per cell stratify them further
+constexpr int k_max_iterations = 20000;
+constexpr int k_cells_per_task = 256;
+constexpr double k_smallest_cosine = 0.05;  // bounds s0 where a line grazes the surface
+constexpr double k_sample_radius = 2.5;     // of the surface-sample kernel, in cell sizes
+// The automatic cell size (automatic_cell_size): fine enough to resolve the source's e^{-sigma'_t z} near
+// the lit surface (the slab test's error is 1-3 % at 0.2-0.4 mean free paths), bounded in memory
+// (about 150 bytes per inside cell for the system and the solve).
+constexpr double k_cell_mfp = 0.3;
+constexpr double k_min_cells = 64, k_max_cells = 512, k_max_lattice_cells = 4.0e6;
+
+// The cell size: `resolution` cells along the longest side, or (0) k_cell_mfp transport mean free
+// paths of the densest channel, between k_min_cells and k_max_cells along the longest side and
+// within k_max_lattice_cells in all.
+double automatic_cell_size(const Vec3& extent, int resolution, double sigma_t_reduced_max) {
+    const double longest = std::max({extent.x, extent.y, extent.z});
+    if (resolution > 0) return longest / resolution;
+    double h = std::clamp(k_cell_mfp / sigma_t_reduced_max, longest / k_max_cells, longest / k_min_cells);
+    const double volume = (extent.x + 2.0 * h) * (extent.y + 2.0 * h) * (extent.z + 2.0 * h);
+    return std::max(h, std::cbrt(volume / k_max_lattice_cells));
+}
+
+// A lattice of cells of side h over the bounds, with one outside cell beyond every face (every
+// inside cell's surface faces then have an outside cell behind them).
+CellLattice lattice_over(const Bounds3& bounds, double h) {
+    const Vec3 extent = bounds.extent();
+    CellLattice lattice;
+    lattice.h = h;
+    for (int a = 0; a < 3; ++a) lattice.n[a] = int(std::ceil(extent[a] / lattice.h)) + 2;
+    lattice.origin = bounds.center() - 0.5 * lattice.h * Vec3(lattice.n[0], lattice.n[1], lattice.n[2]);
+    return lattice;
+}
+
+// Transmittance of the light reaching the origin: the region's own medium by its reduced
+// coefficient, every other medium by its own, opaque surfaces block. `inside` says whether the
+// origin lies in the region.
+RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int region, const RGB& sigma_t_reduced,
+                          const Ray& ray, double t_max, bool& inside) {
+    thread_local RayPath path;
+    accel.trace(ray, t_max, path);
+    inside = !path.segments.empty() && path.segments.front().region == region && path.segments.front().t0 == 0.0;
+    if (!inside || path.surface_t < t_max) return RGB(0.0);
+    RGB tau;
+    for (const MediumSegment& seg : path.segments)
+        tau += seg.region == region ? sigma_t_reduced * (seg.t1 - seg.t0)
+                                    : optical_depth(scene.media[scene.regions[seg.region].medium], ray, seg.t0, seg.t1);
+    return exp_neg(tau);
+}
+
+}  // namespace
+
+double grosjean_coefficient(double sigma_a, double sigma_s_reduced) {
+    const double sigma_t_reduced = sigma_a + sigma_s_reduced;
+    return (2.0 * sigma_a + sigma_s_reduced) / (3.0 * sigma_t_reduced * sigma_t_reduced);
+}
+
+double half_space_reflectance(double sigma_a, double sigma_s_reduced) {
+    // Where sigma_tr = sigma'_t (sigma'_s = sigma_a) C and B diverge with finite sum: step aside.
+    if (std::abs(sigma_s_reduced - sigma_a) < 1e-6 * sigma_a) sigma_a *= 1.0 + 1e-5;
+    const double sigma_t = sigma_a + sigma_s_reduced, D = grosjean_coefficient(sigma_a, sigma_s_reduced);
+    const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * D;
+    const double C = sigma_s_reduced / sigma_t * sigma_s_reduced / (sigma_a - D * sigma_t * sigma_t);
+    const double B = -C * (1.0 + z_b * sigma_t) / (1.0 + z_b * sigma_tr);
+    return 0.5 * (C + B);
+}
+
+GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int region,
+                             const GridDiffusionSettings& settings) {
+    const MediumRegion& r = scene.regions[region];
+    const Medium& medium = scene.media[r.medium];
+    const Coefficients& sigma = medium.unit();
+    const RGB sigma_s_reduced = sigma.sigma_s * (1.0 - medium.phase().mean_cosine());
+    m_sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
+    for (int c = 0; c < 3; ++c) {
+        m_D[c] = grosjean_coefficient(sigma.sigma_a[c], sigma_s_reduced[c]);  // as the beam profile's
+        const double albedo = sigma.sigma_s[c] / sigma.sigma_t()[c];
+        const double returned = 1.0 - diffuse_single_scattering_reflectance(albedo, medium.phase());
+        const double diffused = half_space_reflectance(sigma.sigma_a[c], sigma_s_reduced[c]);
+        m_source_strength[c] = sigma_s_reduced[c] * sigma_s_reduced[c] / m_sigma_t_reduced[c] *
+                               (diffused > returned ? returned / diffused : 1.0);
+    }
+
+    m_cells.lattice =
+        lattice_over(r.bounds, automatic_cell_size(r.bounds.extent(), settings.resolution, m_sigma_t_reduced.max()));
+    find_crossings(accel, r.shape);
+    m_cells = make_diffusion_cells(m_cells.lattice, inside_cells(),
+                                   [&](int i, int j, int k, int face) { return surface_crossing(i, j, k, face); });
+    const DiffusionSolution solution =
+        solve_diffusion(m_cells, m_D, sigma.sigma_a, sources(scene, accel, region, settings.source_samples),
+                        settings.tolerance, k_max_iterations);
+    m_iterations = solution.iterations;
+    place_surface_samples(solution.fluence);
+}
+
+size_t GridDiffusion::line_index(int axis, int i, int j, int k) const {
+    const auto& n = m_cells.lattice.n;
+    if (axis == 0) return size_t(k) * n[1] + j;
+    if (axis == 1) return size_t(k) * n[0] + i;
+    return size_t(j) * n[0] + i;
+}
+
+// One ray along every line of cell centres, per axis, through the whole lattice.
+void GridDiffusion::find_crossings(const SceneAccel& accel, int shape) {
+    const CellLattice& lattice = m_cells.lattice;
+    for (int a = 0; a < 3; ++a) {
+        const int u = (a + 1) % 3, v = (a + 2) % 3;
+        AxisLines& lines = m_lines[a];
+        lines.assign(size_t(lattice.n[u]) * lattice.n[v], {});
+        parallel_for_index(0, lattice.n[v], [&](int jv) {
+            thread_local std::vector<SceneAccel::SurfaceHit> hits;
+            for (int ju = 0; ju < lattice.n[u]; ++ju) {
+                std::array<int, 3> cell{0, 0, 0};
+                cell[u] = ju;
+                cell[v] = jv;
+                Vec3 origin = lattice.center(cell[0], cell[1], cell[2]);
+                origin[a] = lattice.origin[a];
+                Vec3 dir(0.0);
+                dir[a] = 1.0;
+                accel.shape_hits(Ray{origin, dir}, lattice.n[a] * lattice.h, shape, hits);
+                std::vector<Crossing>& line = lines[line_index(a, cell[0], cell[1], cell[2])];
+                for (const SceneAccel::SurfaceHit& hit : hits)
+                    line.push_back({lattice.origin[a] + hit.t, hit.normal[a] < 0.0,
+                                    std::max(std::abs(hit.normal[a]), k_smallest_cosine)});
+                std::sort(line.begin(), line.end(),
+                          [](const Crossing& p, const Crossing& q) { return p.coordinate < q.coordinate; });
+            }
+        });
+    }
+}
+
+// A cell is inside where the last crossing before its centre, along its x line, enters.
+std::vector<char> GridDiffusion::inside_cells() const {
+    const CellLattice& lattice = m_cells.lattice;
+    std::vector<char> inside(lattice.count(), 0);
+    for (int k = 0; k < lattice.n[2]; ++k)
+        for (int j = 0; j < lattice.n[1]; ++j) {
+            const std::vector<Crossing>& line = m_lines[0][line_index(0, 0, j, k)];
+            size_t next = 0;
+            bool state = false;
+            for (int i = 0; i < lattice.n[0]; ++i) {
+                const double x = lattice.center(i, j, k).x;
+                for (; next < line.size() && line[next].coordinate < x; ++next) state = line[next].entering;
+                inside[lattice.index(i, j, k)] = state;
+            }
+        }
+    return inside;
+}
+
+// Along the face's axis, the nearest crossing on that side of the cell's centre, at most h away
+// (a line that grazes the surface may disagree with the x lines about a neighbour: then the
+// surface is taken at the face's far side, facing the axis).
+SurfaceCrossing GridDiffusion::surface_crossing(int i, int j, int k, int face) const {
+    const CellLattice& lattice = m_cells.lattice;
+    const int a = face_axis(face);
+    const std::vector<Crossing>& line = m_lines[a][line_index(a, i, j, k)];
+    const double c = lattice.center(i, j, k)[a];
+    SurfaceCrossing nearest{lattice.h, 1.0};
+    for (const Crossing& x : line) {
+        const double along = (x.coordinate - c) * face_sign(face);
+        if (along > 0.0 && along < nearest.distance) nearest = {along, x.cosine};
+    }
+    nearest.distance = std::max(nearest.distance, 1e-3 * lattice.h);
+    return nearest;
+}
+
+std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& accel, int region, int samples) const {
+    const CellLattice& lattice = m_cells.lattice;
+    std::vector<RGB> Q(m_cells.unknowns());
+    const int tasks = int((Q.size() + k_cells_per_task - 1) / k_cells_per_task);
+    parallel_for_index(0, tasks, [&](int task) {
+        const size_t end = std::min(Q.size(), size_t(task + 1) * k_cells_per_task);
+        for (size_t u = size_t(task) * k_cells_per_task; u < end; ++u) {
+            const auto [i, j, k] = m_cells.cell_of_unknown[u];
+            SampleStream stream(mix64(scene.seed) ^ mix64(uint64_t(region) << 40 ^ u));
+            RGB sum;
+            int inside_points = 0;
+            for (int s = 0; s < samples * samples * samples; ++s) {
+                const Vec3 stratum(s % samples, (s / samples) % samples, s / (samples * samples));
+                const Vec3 jitter(stream.next(), stream.next(), stream.next());
+                const Vec3 p = lattice.origin + lattice.h * (Vec3(i, j, k) + (stratum + jitter) / double(samples));
+                bool inside = false;
+                const RGB E = source_at(scene, accel, region, p, stream, inside);
+                if (!inside) continue;
+                sum += E;
+                ++inside_points;
+            }
+            Q[u] = inside_points > 0 ? m_source_strength * sum / double(inside_points) : RGB(0.0);
+        }
+    });
+    return Q;
+}
+
+// The unscattered fluence E_ri at p from the delta lights and the environment.
+RGB GridDiffusion::source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p,
+                             SampleStream& stream, bool& inside) const {
+    RGB E;
+    bool known = false;
+    for (const Light& light : scene.lights) {
+        const LightArrival a = light.arrival(p);
+        if (a.distance == 0.0) continue;
+        E += a.irradiance *
+             reduced_transmittance(scene, accel, region, m_sigma_t_reduced, Ray{p, a.to_light}, a.distance, inside);
+        if (!inside) return RGB(0.0);
+        known = true;
+    }
+    if (scene.environment) {
+        for (int d = 0; d < k_environment_directions; ++d) {
+            const Vec3 w = sample_uniform_sphere(stream.next2());
+            E += scene.environment->radiance *
+                 reduced_transmittance(scene, accel, region, m_sigma_t_reduced, Ray{p, w}, k_infinity, inside) /
+                 (uniform_sphere_pdf() * k_environment_directions);
+            if (!inside) return RGB(0.0);
+            known = true;
+        }
+    }
+    inside = inside && known;
+    return E;
+}
+
+// One sample per surface face: where the face's axis line crosses the surface, the linear
+// continuation phi_i (1 - delta / s0) of its cell's fluence, which the Robin condition makes
+// vanish at s0.
+void GridDiffusion::place_surface_samples(const std::vector<RGB>& fluence) {
+    const CellLattice& lattice = m_cells.lattice;
+    m_first_sample.assign(lattice.count() + 1, 0);
+    for (size_t u = 0; u < m_cells.unknowns(); ++u) {
+        const auto [i, j, k] = m_cells.cell_of_unknown[u];
+        for (const int v : m_cells.neighbours[u]) m_first_sample[lattice.index(i, j, k) + 1] += v < 0;
+    }
+    for (size_t c = 0; c < lattice.count(); ++c) m_first_sample[c + 1] += m_first_sample[c];
+    m_samples.resize(m_first_sample.back());
+    for (size_t u = 0; u < m_cells.unknowns(); ++u) {
+        const auto [i, j, k] = m_cells.cell_of_unknown[u];
+        uint32_t next = m_first_sample[lattice.index(i, j, k)];
+        for (int f = 0; f < k_cell_faces; ++f) {
+            if (m_cells.neighbours[u][f] >= 0) continue;
+            const SurfaceCrossing& crossing = m_cells.surface[u][f];
+            SurfaceSample& sample = m_samples[next++];
+            sample.position = lattice.center(i, j, k);
+            sample.position[face_axis(f)] += face_sign(f) * crossing.distance;
+            for (int c = 0; c < 3; ++c)
+                sample.fluence[c] = float(fluence[u][c] * (1.0 - crossing.distance / crossing.zero_at(2.0 * m_D[c])));
+        }
+    }
+}
+
+// phi at x_o: the surface samples within k_sample_radius cell sizes, weighted by a smooth
+// compact kernel (1 - d^2/R^2)^2, so the value changes continuously as x_o moves; trilinear
+// interpolation of the cells would show the staircase of cells on a curved surface.
+RGB GridDiffusion::radiance(const Vec3& x_o, double mu) const {
+    const CellLattice& lattice = m_cells.lattice;
+    const double radius = k_sample_radius * lattice.h, r2_max = radius * radius;
+    const Vec3 q = glm::floor((x_o - lattice.origin) / lattice.h);
+    // A sample lies between its cell's centre and the next: cells beyond R + h cannot hold one.
+    const int reach = int(std::ceil(k_sample_radius + 1.0));
+    RGB sum, nearest;
+    double weight = 0.0, nearest_d2 = k_infinity;
+    for (int dk = -reach; dk <= reach; ++dk)
+        for (int dj = -reach; dj <= reach; ++dj)
+            for (int di = -reach; di <= reach; ++di) {
+                const std::array<int, 3> cell{int(q.x) + di, int(q.y) + dj, int(q.z) + dk};
+                if (cell[0] < 0 || cell[1] < 0 || cell[2] < 0 || cell[0] >= lattice.n[0] || cell[1] >= lattice.n[1] ||
+                    cell[2] >= lattice.n[2])
+                    continue;
+                const size_t c = lattice.index(cell[0], cell[1], cell[2]);
+                for (uint32_t s = m_first_sample[c]; s < m_first_sample[c + 1]; ++s) {
+                    const SurfaceSample& sample = m_samples[s];
+                    const Vec3 d = sample.position - x_o;
+                    const double d2 = glm::dot(d, d);
+                    const RGB phi(sample.fluence[0], sample.fluence[1], sample.fluence[2]);
+                    if (d2 < nearest_d2) {
+                        nearest_d2 = d2;
+                        nearest = phi;
+                    }
+                    if (d2 >= r2_max) continue;
+                    const double w = (1.0 - d2 / r2_max) * (1.0 - d2 / r2_max);
+                    sum += w * phi;
+                    weight += w;
+                }
+            }
+    const RGB phi = weight > 0.0 ? sum / weight : nearest;
+    return RGB(std::max(phi.r, 0.0), std::max(phi.g, 0.0), std::max(phi.b, 0.0)) * (k_inv_4pi * (1.0 + 1.5 * mu));
+}
+
+size_t GridDiffusion::memory_bytes() const {
+    size_t bytes =
+        m_cells.memory_bytes() + m_first_sample.size() * sizeof(uint32_t) + m_samples.size() * sizeof(SurfaceSample);
+    for (const AxisLines& lines : m_lines)
+        for (const std::vector<Crossing>& line : lines) bytes += sizeof(line) + line.size() * sizeof(Crossing);
+    return bytes;
+}
+
+}  // namespace pivol

@@ -1,0 +1,101 @@
+// The multiple scattering leaving a homogeneous translucent object, from a diffusion solve
+// over its whole volume (diffusion_solver.h) rather than a half-space profile: light that
+// crosses a finite object, turns round a non-convex one or enters obliquely goes where the
+// object's real shape takes it (docs/physics.md section 7.2).
+//
+//   Source:   Q(x) = alpha' sigma'_s E_ri(x), E_ri the light reaching x unscattered, attenuated
+//             inside the object by the reduced coefficient sigma'_t = sigma_a + (1 - g) sigma_s
+//             (the similarity relation: the forward part of the phase function counts as
+//             unscattered), and by whatever lies outside as shadow rays see it. sigma'_s E_ri is
+//             the first scattering's source (Stam 1995, eq. 12); the further alpha' makes it the
+//             source of orders >= 2, as photon beam diffusion's multiple-scattering term does
+//             (Habel et al. 2013, Sec. 4): the integrator adds single scattering exactly.
+//             Energy cap, as the beam profile's: at albedo near 1 diffusion returns all the light
+//             from a half-space, single scattering included, so with single scattering added
+//             exactly it would gain energy. Q is scaled per channel so that the half-space's
+//             diffusion reflectance at normal incidence, in closed form (half_space_reflectance),
+//             never exceeds 1 - R_ss, what single scattering does not already send back. R_ss is
+//             that of uniform incidence (under a sky single scattering returns more than under
+//             a light along the normal, and the diffused part, at albedo 1, is all the rest at
+//             any incidence): the white furnace holds.
+//   Solve:    D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) (Grosjean, as the beam profile), the
+//             extrapolated boundary at 2D, on a lattice of cubic cells over the object (by
+//             default 0.3 transport mean free paths of the densest channel, at most 4 million
+//             cells); a cell counts as inside if its centre is.
+//   Radiance: the diffusion (P1) radiance L(w) = phi/(4 pi) + (3/(4 pi)) J . w with the flux
+//             J = -D grad phi (Stam 1995, eq. 8; Ishimaru 1978, Sec. 9-2). At an index-matched
+//             surface the Robin condition gives J . n = phi/2, so what leaves at cosine mu to
+//             the normal is L = (phi/(4 pi)) (1 + 3 mu / 2), whose exitance J+ is phi/2; a
+//             Lambertian phi/(2 pi) would be 25 % too dark seen along the normal and twice too
+//             bright at grazing angles. The tangential flux is left out: it sends no net light
+//             out. phi at the surface point comes from the solve's own surface values (one
+//             per surface face, by the Robin condition) near it, by a smooth kernel.
+//
+// Built once per region in prepare(); radiance() is then a lookup, free of noise.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "accel/scene_accel.h"
+#include "integrators/diffusion/diffusion_solver.h"
+
+namespace pivol {
+
+struct GridDiffusionSettings {
+    int resolution = 0;       // cells along the region's longest side; 0: from the medium (grid_diffusion.cpp)
+    int source_samples = 2;   // per axis and cell: the source is the mean of n^3 stratified points
+    double tolerance = 1e-4;  // relative residual of the solve
+};
+
+// The solve's exitance J+ = phi(0)/2 of a semi-infinite medium lit along its normal by unit
+// irradiance, in closed form: with Q(z) = alpha' sigma'_s e^{-sigma'_t z},
+// phi(z) = C e^{-sigma'_t z} + B e^{-sigma_tr z}, C = alpha' sigma'_s / (sigma_a - D sigma'_t^2),
+// B = -C (1 + 2D sigma'_t) / (1 + 2D sigma_tr), sigma_tr = sqrt(sigma_a / D).
+double half_space_reflectance(double sigma_a, double sigma_s_reduced);
+
+class GridDiffusion {
+public:
+    GridDiffusion(const Scene& scene, const SceneAccel& accel, int region, const GridDiffusionSettings& settings);
+
+    // L_msc leaving the object's surface point x_o at cosine mu to its normal.
+    RGB radiance(const Vec3& x_o, double mu) const;
+
+    size_t unknowns() const { return m_cells.unknowns(); }
+    int iterations() const { return m_iterations; }
+    double cell_size() const { return m_cells.lattice.h; }
+    size_t memory_bytes() const;
+
+private:
+    // Where each line of cell centres along an axis crosses the surface, with the direction of
+    // each crossing; inside-ness and the distances to the surface come from them.
+    struct Crossing {
+        double coordinate;
+        bool entering;
+        double cosine;  // |n_a| of the surface's normal there
+    };
+    using AxisLines = std::vector<std::vector<Crossing>>;
+
+    void find_crossings(const SceneAccel& accel, int shape);
+    size_t line_index(int axis, int i, int j, int k) const;
+    std::vector<char> inside_cells() const;
+    SurfaceCrossing surface_crossing(int i, int j, int k, int face) const;
+    std::vector<RGB> sources(const Scene& scene, const SceneAccel& accel, int region, int samples) const;
+    RGB source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p, SampleStream& stream,
+                  bool& inside) const;
+    void place_surface_samples(const std::vector<RGB>& fluence);
+
+    RGB m_D, m_sigma_t_reduced, m_source_strength;
+    std::array<AxisLines, 3> m_lines;
+    DiffusionCells m_cells;
+    int m_iterations = 0;
+    // phi on the surface, one sample per surface face, grouped by the cell they belong to:
+    // cell c's are m_samples[m_first_sample[c] .. m_first_sample[c + 1]).
+    struct SurfaceSample {
+        Vec3 position;
+        std::array<float, 3> fluence;
+    };
+    std::vector<uint32_t> m_first_sample;
+    std::vector<SurfaceSample> m_samples;
+};
+
+}  // namespace pivol

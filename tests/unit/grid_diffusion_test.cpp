@@ -1,0 +1,107 @@
+// The grid diffusion solve against known answers: the fluence of a point source in an infinite
+// homogeneous medium (converging under refinement), energy balance (what the sources put in
+// leaves through the surface or is absorbed), and the exitance of a thick slab lit along its
+// normal against the closed-form solution of the same equation in one dimension.
+#include "integrators/diffusion/grid_diffusion.h"
+
+#include <gtest/gtest.h>
+
+#include "integrators/diffusion/diffusion_solver.h"
+#include "tests/unit/render_harness.h"
+
+using namespace pivol;
+
+namespace {
+
+// A cube of (2m + 1)^3 inside cells centred on the origin, cell size h, in a lattice with one
+// outside layer; the surface lies on the cube's faces.
+DiffusionCells cube_cells(int m, double h) {
+    CellLattice lattice;
+    lattice.h = h;
+    const int n = 2 * m + 3;
+    lattice.n = {n, n, n};
+    lattice.origin = Vec3(-0.5 * n * h);
+    std::vector<char> inside(lattice.count(), 0);
+    for (int k = 1; k < n - 1; ++k)
+        for (int j = 1; j < n - 1; ++j)
+            for (int i = 1; i < n - 1; ++i) inside[lattice.index(i, j, k)] = 1;
+    return make_diffusion_cells(lattice, inside, [&](int, int, int, int) { return SurfaceCrossing{0.5 * h, 1.0}; });
+}
+
+// The fluence at distance r from a point source of unit power: e^{-sigma_tr r} / (4 pi D r).
+double point_source_fluence(double D, double sigma_a, double r) {
+    return std::exp(-std::sqrt(sigma_a / D) * r) / (4.0 * k_pi * D * r);
+}
+
+// Relative error of the grid's fluence at distance r along +x from a unit point source in the
+// centre cell (D = 1/3, sigma_a = 1: sigma_tr = 3, the cube's faces 9 diffusion lengths away).
+double point_source_error(double h, double r) {
+    const int m = int(std::lround(3.0 / h));
+    const DiffusionCells cells = cube_cells(m, h);
+    std::vector<RGB> Q(cells.unknowns());
+    const int centre = cells.unknown_of_cell[cells.lattice.index(m + 1, m + 1, m + 1)];
+    Q[centre] = RGB(1.0 / (h * h * h));
+    const DiffusionSolution s = solve_diffusion(cells, RGB(1.0 / 3.0), RGB(1.0), Q, 1e-9, 10000);
+    const int at = cells.unknown_of_cell[cells.lattice.index(m + 1 + int(std::lround(r / h)), m + 1, m + 1)];
+    const double expected = point_source_fluence(1.0 / 3.0, 1.0, r);
+    return std::abs(s.fluence[at].g - expected) / expected;
+}
+
+}  // namespace
+
+TEST(GridDiffusion, PointSourceFluenceConvergesUnderRefinement) {
+    for (const double r : {0.5, 1.0}) {
+        const double coarse = point_source_error(0.25, r), medium = point_source_error(0.125, r),
+                     fine = point_source_error(0.0625, r);
+        EXPECT_LT(medium, coarse) << r;
+        EXPECT_LT(fine, medium) << r;
+        EXPECT_LT(fine, 0.02) << r;
+    }
+}
+
+TEST(GridDiffusion, SourcePowerLeavesOrIsAbsorbed) {
+    const double h = 0.1;
+    const DiffusionCells cells = cube_cells(10, h);
+    std::vector<RGB> Q(cells.unknowns());
+    for (size_t u = 0; u < Q.size(); ++u) Q[u] = RGB(1.0 + double(u % 7), 2.0, double(u % 3));
+    const RGB D(0.3, 0.05, 1.0), sigma_a(0.0, 0.5, 2.0);
+    const DiffusionSolution s = solve_diffusion(cells, D, sigma_a, Q, 1e-12, 10000);
+    RGB power, absorbed;
+    for (size_t u = 0; u < Q.size(); ++u) {
+        power += Q[u] * (h * h * h);
+        absorbed += sigma_a * s.fluence[u] * (h * h * h);
+    }
+    const RGB out = surface_outflow(cells, D, s.fluence);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR((out[c] + absorbed[c]) / power[c], 1.0, 1e-8) << c;
+}
+
+// A slab of skin-like coefficients, 15 diffusion lengths wide and 8 thick, lit by a directional
+// light along its normal. Far from its edges the solve is the half-space's: with
+// Q(z) = alpha' sigma'_s E e^{-sigma'_t z}, phi(z) = C e^{-sigma'_t z} + B e^{-sigma_tr z},
+// C = alpha' sigma'_s E / (sigma_a - D sigma'_t^2), B = -C (1 + z_b sigma'_t) / (1 + z_b sigma_tr),
+// z_b = 2D, and the radiance leaving along the normal is (phi(0) / (4 pi)) (1 + 3/2).
+TEST(GridDiffusion, LitSlabMatchesTheOneDimensionalSolution) {
+    const double sigma_a = 0.5, sigma_s = 5.0, g = 0.8;  // sigma'_t = 1.5, alpha' = 0.67, 1/sigma_tr = 0.77
+    const auto session = test::prepare_scene(R"({
+      "version": 1,
+      "camera": {"type": "pinhole", "eye": [0, 0, 10], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
+      "film": {"width": 1, "height": 1, "spp": 1},
+      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
+                 "phase": "henyey_greenstein", "g": 0.8}],
+      "shapes": [{"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"}],
+      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
+      "integrator": {"type": "direct"}
+    })");
+    const double s_reduced = sigma_s * (1.0 - g), t_reduced = sigma_a + s_reduced, albedo = s_reduced / t_reduced;
+    const double D = (2.0 * sigma_a + s_reduced) / (3.0 * t_reduced * t_reduced);
+    const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * D;
+    const double C = albedo * s_reduced / (sigma_a - D * t_reduced * t_reduced);
+    const double B = -C * (1.0 + z_b * t_reduced) / (1.0 + z_b * sigma_tr);
+    const double expected = (C + B) * 2.5 / (4.0 * k_pi);
+    for (const int resolution : {48, 96}) {
+        GridDiffusionSettings settings;
+        settings.resolution = resolution;  // h = 0.25, 0.125: sigma'_t h = 0.38, 0.19
+        const GridDiffusion grid(session->scene(), session->accel(), 0, settings);
+        EXPECT_NEAR(grid.radiance(Vec3(0.0), 1.0).g / expected, 1.0, 0.03) << resolution;
+    }
+}
