@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/base/sampling.h"
+#include "integrators/environment_lighting.h"
 
 namespace pivol {
 
@@ -14,7 +15,9 @@ DirectIntegrator::DirectIntegrator(Parameters& p, bool environment_samples_param
       m_step(p.number("step", 0.0, 0.0, k_infinity, "ray-march step in other (grid) media, scene units; 0: one voxel")),
       m_env_samples(
           environment_samples_parameter
-              ? p.integer("env_samples", 1, 0, 4096, "phase-sampled environment directions per scattering sample")
+              ? p.integer("env_samples", 1, 0, 4096,
+                          "environment estimates per scattering sample, each one direction from the environment's "
+                          "distribution and one from the phase function (MIS)")
               : 1) {}
 
 void DirectIntegrator::prepare(const PrepareContext& context) {
@@ -30,15 +33,11 @@ RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, co
     const Vec3 w_out = -ray.dir;  // towards the camera
     RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
     if (m_scene->environment && m_env_samples > 0 && !env_share.is_black()) {
+        const PhaseLobe lobe(medium.phase(), ray.dir);
         RGB env;
-        for (int i = 0; i < m_env_samples; ++i) {
-            // Incident propagation direction sampled from the phase function around w_out
-            // (symmetric), so phase/pdf = 1; look back along it for the environment.
-            const PhaseSample ps = medium.phase().sample(w_out, stream);
-            env +=
-                scene_transmittance(*m_scene, *m_accel, Ray{x, -ps.dir}, k_infinity, m_lights.shadow_method(), stream);
-        }
-        L += env_share * m_scene->environment->radiance * env / double(m_env_samples);
+        for (int i = 0; i < m_env_samples; ++i)
+            env += environment_through_lobe(*m_scene, *m_accel, x, lobe, m_lights.shadow_method(), stream);
+        L += env_share * env / double(m_env_samples);
     }
     return L;
 }
@@ -105,12 +104,9 @@ RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, Samp
     const RGB albedo = m_scene->shapes[path.surface_shape].material->reflectance;
     const Vec3 n = path.surface_normal, p = path.surface_point(ray);
     RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream);
-    if (m_scene->environment) {
-        // Cosine-weighted direction: (albedo/pi) cos / pdf = albedo.
-        const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));
-        L += m_scene->environment->radiance *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_lights.shadow_method(), stream);
-    }
+    // (albedo / pi) cos integrated against the environment: albedo times its cosine-lobe average.
+    if (m_scene->environment)
+        L += environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_lights.shadow_method(), stream);
     return albedo * L;
 }
 
@@ -135,7 +131,7 @@ RGB DirectIntegrator::radiance_along(const Ray& ray, const RayPath& path, Sample
         if (T_view.max() < 1e-300) return L;
     }
     if (path.surface_shape >= 0) return L + T_view * surface_radiance(ray, path, stream);
-    return L + T_view * m_scene->environment_radiance();  // eq. 15: background seen through the media
+    return L + T_view * m_scene->environment_radiance(ray.dir);  // eq. 15: background seen through the media
 }
 
 }  // namespace pivol

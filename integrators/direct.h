@@ -3,7 +3,8 @@
 //   L = L_un + L_ssc                                   (Premoze et al. 2003, eqs. 15-17)
 //   L_un  = L_bg(d_v) exp(-tau(x_in -> x_out))         eq. 15: background through the media
 //   L_ssc = int T_v(s) sigma_s(x_s) sum_i P(-w_i, -d_v) E_i T_i(x_s) ds    eqs. 16-17
-//           + the environment's single scattering, by phase-sampled directions.
+//           + the environment's single scattering, by multiple importance sampling of the
+//             environment and the phase function (environment_lighting.h).
 //
 // Homogeneous media: per segment, stratified distance samples drawn from the mixture of the
 // three channels' truncated exponentials (one-sample balance heuristic), unbiased.

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/base/sampling.h"
+#include "integrators/environment_lighting.h"
 
 namespace pivol {
 
@@ -34,11 +35,10 @@ RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int
     const Vec3 w_out = -dir;
     RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
     if (depth_left <= 0) {
-        // No recursion left: the environment still arrives unscattered (one direction).
+        // No recursion left: the environment still arrives unscattered (one MIS estimate).
         if (!m_scene->environment) return L;
-        const PhaseSample ps = phase.sample(dir, stream);
-        return L + m_scene->environment->radiance * scene_transmittance(*m_scene, *m_accel, Ray{x, ps.dir}, k_infinity,
-                                                                        m_lights.shadow_method(), stream);
+        return L +
+               environment_through_lobe(*m_scene, *m_accel, x, PhaseLobe(phase, dir), m_lights.shadow_method(), stream);
     }
     RGB sum;
     for (int j = 0; j < m_directions; ++j) {
@@ -81,7 +81,7 @@ RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& st
         return L + T_view * m_scene->shapes[path.surface_shape].material->reflectance *
                        diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
                                               m_lights.shadow_method(), stream);
-    return L + T_view * m_scene->environment_radiance();
+    return L + T_view * m_scene->environment_radiance(ray.dir);
 }
 
 }  // namespace pivol

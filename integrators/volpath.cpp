@@ -4,15 +4,13 @@
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
 #include "core/media/tracking.h"
+#include "integrators/environment_lighting.h"
 #include "integrators/light_cache/light_transmittance.h"
 
 namespace pivol {
 
 namespace {
 constexpr int k_vertex_cap = 1000000;
-
-// Balance heuristic between two one-sample techniques.
-double balance(double pdf_a, double pdf_b) { return pdf_a / (pdf_a + pdf_b); }
 }  // namespace
 
 struct VolPathIntegrator::Collision {
@@ -96,15 +94,9 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
                                           TransmittanceMethod::ratio_tracking, stream);
         L += a.irradiance * phase.eval(-a.to_light, w_out) * T;
     }
-    if (m_scene->environment) {
-        // Light sampling half of the environment MIS: a uniform direction to look along.
-        const Vec3 v = sample_uniform_sphere(stream.next2());
-        const double p_phase = phase.eval(-v, w_out);
-        const RGB T =
-            scene_transmittance(*m_scene, *m_accel, Ray{x, v}, k_infinity, TransmittanceMethod::ratio_tracking, stream);
-        L += m_scene->environment->radiance * T *
-             (p_phase * balance(uniform_sphere_pdf(), p_phase) / uniform_sphere_pdf());
-    }
+    if (m_scene->environment)  // the environment-sampling half; the phase-sampled half is the path's next ray
+        L += environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(phase, -w_out),
+                                      TransmittanceMethod::ratio_tracking, stream);
     return L;
 }
 
@@ -117,7 +109,7 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
     PathWeights w{RGB(1.0), RGB(1.0), std::min(2, int(stream.next() * 3.0))};
     auto throughput = [&w] { return w.beta / w.ratio.mean(); };
     Ray ray = camera_ray;
-    double env_phase_pdf = 0.0;  // > 0: the ray was phase-sampled, so escaping is MIS-weighted
+    double lobe_pdf = 0.0;  // > 0: the ray was sampled from a lobe, so escaping is MIS-weighted
     for (int vertices = 0;;) {
         m_accel->trace(ray, k_infinity, path);
         Collision c{};
@@ -125,8 +117,8 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
         if (w.beta.is_black()) break;
         if (!scattered && path.surface_shape < 0) {  // left the scene
             if (m_scene->environment) {
-                const double mis = env_phase_pdf > 0.0 ? balance(env_phase_pdf, uniform_sphere_pdf()) : 1.0;
-                L += throughput() * m_scene->environment->radiance * mis;
+                const double mis = lobe_pdf > 0.0 ? lobe_sampled_weight(*m_scene, ray.dir, lobe_pdf) : 1.0;
+                L += throughput() * m_scene->environment->radiance(ray.dir) * mis;
             }
             break;
         }
@@ -142,14 +134,19 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             // adjoint direction; phase/pdf = 1).
             const PhaseSample ps = m_scene->media[m_scene->regions[c.region].medium].phase().sample(ray.dir, stream);
             ray = Ray{x, ps.dir};
-            env_phase_pdf = ps.value;
-        } else {  // an opaque diffuse surface
+            lobe_pdf = ps.value;
+        } else {  // an opaque diffuse surface: its cosine lobe takes the phase function's place
             const Vec3 n = path.surface_normal, p = path.surface_point(ray);
             w.beta *= m_scene->shapes[path.surface_shape].material->reflectance;
             L += throughput() *
                  diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream);
-            ray = Ray{p, Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()))};
-            env_phase_pdf = 0.0;  // no environment light sampling at surfaces: weight 1 on escape
+            const CosineLobe lobe(n);
+            if (m_scene->environment)
+                L += throughput() *
+                     environment_sampled_half(*m_scene, *m_accel, p, lobe, TransmittanceMethod::ratio_tracking, stream);
+            const LobeSample next = lobe.sample(stream);  // albedo cos/pi over pdf: the albedo, already in beta
+            ray = Ray{p, next.dir};
+            lobe_pdf = next.pdf;
         }
         if (vertices >= m_rr_depth) {
             const double q = std::max(0.0, 1.0 - throughput().max());

@@ -11,8 +11,9 @@
 //   for all channels, real or null events chosen with the hero's probabilities. Absorption is
 //   folded into the weights (no absorption event), so paths end by Russian roulette only.
 // - Next-event estimation to every delta light at every scattering vertex, shadow rays by
-//   ratio tracking; the uniform environment by light sampling (uniform sphere) and phase
-//   sampling combined with the balance heuristic.
+//   ratio tracking; the environment by its own importance sampling (environment.h) and phase
+//   sampling combined with the balance heuristic (environment_lighting.h), at diffuse surfaces
+//   with the cosine lobe in the phase function's place.
 // - Russian roulette on the throughput only; index-matched boundaries change the medium and
 //   nothing else (they are not vertices and never counted).
 //

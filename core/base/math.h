@@ -10,6 +10,7 @@ namespace pivol {
 
 using Vec3 = glm::dvec3;
 using Vec2 = glm::dvec2;
+using Mat3 = glm::dmat3;
 using Mat4 = glm::dmat4;
 
 inline constexpr double k_pi = 3.14159265358979323846;

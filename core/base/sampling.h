@@ -14,6 +14,9 @@ inline Vec3 sample_uniform_sphere(const Vec2& u) {
 }
 inline constexpr double uniform_sphere_pdf() { return k_inv_4pi; }
 
+// Balance heuristic weight of technique a against b, one sample each (Veach 1997, eq. 9.11).
+inline double balance_heuristic(double pdf_a, double pdf_b) { return pdf_a / (pdf_a + pdf_b); }
+
 // Cosine-weighted hemisphere around +z (Malley's method); pdf = cos(theta)/pi.
 inline Vec3 sample_cosine_hemisphere(const Vec2& u) {
     const double r = std::sqrt(u.x);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "core/base/atomic_file.h"
+#include "core/base/memory_budget.h"
 
 namespace pivol {
 
@@ -150,6 +151,29 @@ ImageRGB read_exr(const std::string& path, const std::string& layer) {
         else if (p.type() == TypeDesc::FLOAT)
             img.metadata[p.name().string()] = p.get_float();
     }
+    in->close();
+    return img;
+}
+
+ImageTexels read_image_texels(const std::string& path) {
+    auto in = ImageInput::open(path);
+    if (!in) throw std::runtime_error(OIIO::geterror());
+    const ImageSpec& spec = in->spec();
+    ImageTexels img;
+    img.width = spec.width;
+    img.height = spec.height;
+    img.channels = spec.nchannels;
+    img.channel_names = spec.channelnames;
+    img.stored_type = spec.format.c_str();
+    img.stored_as_float = spec.format.is_floating_point();
+    // A damaged header may claim any size: refuse what does not fit before allocating it.
+    const uint64_t count = uint64_t(spec.width) * uint64_t(spec.height) * uint64_t(spec.nchannels);
+    if (const auto why = memory_shortfall(count * sizeof(float)))
+        throw std::runtime_error("the image of " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                                 " texels " + *why);
+    img.values.resize(count);
+    if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, img.values.data()))
+        throw std::runtime_error(in->geterror());
     in->close();
     return img;
 }

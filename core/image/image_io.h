@@ -50,6 +50,17 @@ struct ImageRGB {
 // Reads R,G,B (looked up by name, after the prefix `layer`, e.g. "variance.") and the
 // string/int/float header attributes.
 ImageRGB read_exr(const std::string& path, const std::string& layer = "");
+// Every channel of an image as stored (any format OpenImageIO reads), converted to float:
+// for inputs such as environment maps, which the caller validates.
+struct ImageTexels {
+    int width = 0, height = 0, channels = 0;
+    std::vector<std::string> channel_names;
+    std::string stored_type;      // of the pixels in the file: "float", "half", "uint8", ...
+    bool stored_as_float = true;  // false for an integer image
+    std::vector<float> values;    // interleaved, width*height*channels
+};
+// Throws std::runtime_error when the file cannot be read.
+ImageTexels read_image_texels(const std::string& path);
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 bool has_exr_channel(const std::string& path, const std::string& name);

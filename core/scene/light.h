@@ -1,6 +1,6 @@
-// Lights. Directional: irradiance E measured perpendicular to `to_light` (docs/reference-scenes.md);
-// point: radiant intensity I, irradiance I/r^2; environment: uniform radiance, seen by every
-// ray that leaves the scene.
+// Delta lights. Directional: irradiance E measured perpendicular to `to_light`
+// (docs/reference-scenes.md); point: radiant intensity I, irradiance I/r^2. The environment,
+// seen by every ray that leaves the scene, is environment.h.
 #pragma once
 #include <variant>
 
@@ -40,10 +40,6 @@ struct Light {
         if (!(r > 0.0)) return {Vec3(0, 0, 1), 0.0, RGB(0.0)};  // at the light itself: undefined, no contribution
         return {delta / r, r, pl.intensity / r2};
     }
-};
-
-struct EnvironmentLight {
-    RGB radiance;
 };
 
 }  // namespace pivol

@@ -1,5 +1,6 @@
 // The scene as the renderer sees it, after parsing and validation (scene_loader.h).
 #pragma once
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -7,6 +8,7 @@
 #include "core/base/json_reader.h"
 #include "core/media/medium.h"
 #include "core/scene/camera.h"
+#include "core/scene/environment.h"
 #include "core/scene/light.h"
 #include "core/scene/mesh.h"
 
@@ -67,11 +69,12 @@ struct Scene {
     std::vector<Shape> shapes;
     std::vector<MediumRegion> regions;
     std::vector<Light> lights;
-    std::optional<EnvironmentLight> environment;
+    std::shared_ptr<const Environment> environment;  // none: black; shared by copies of the scene
     IntegratorSettings integrator;
     uint64_t seed = 0;
 
-    RGB environment_radiance() const { return environment ? environment->radiance : RGB(0.0); }
+    // What a ray looking along `dir` sees once it has left the scene.
+    RGB environment_radiance(const Vec3& dir) const { return environment ? environment->radiance(dir) : RGB(0.0); }
 };
 
 }  // namespace pivol

@@ -150,16 +150,21 @@ private:
         for (int a = 0; a < 3; ++a)
             if (!(scale[a] > 0.0)) r.fail("scale", "scale factors must be positive");
         m = glm::translate(m, t);
-        if (r.has("rotate")) {
-            const Json& rot = r.raw("rotate");
-            if (!rot.is_array() || rot.size() != 4 ||
-                !std::all_of(rot.begin(), rot.end(), [](const Json& v) { return v.is_number(); }))
-                r.fail("rotate", "expected [axis_x, axis_y, axis_z, degrees]");
-            const Vec3 axis(rot[0].get<double>(), rot[1].get<double>(), rot[2].get<double>());
-            if (!(glm::length(axis) > 0.0)) r.fail("rotate", "the rotation axis is zero");
-            m = glm::rotate(m, rot[3].get<double>() * k_pi / 180.0, glm::normalize(axis));
-        }
+        if (r.has("rotate")) m = m * Mat4(parse_rotation(r, "rotate"));
         return glm::scale(m, scale);
+    }
+
+    // [axis_x, axis_y, axis_z, degrees]: a right-handed rotation about the axis (any length).
+    Mat3 parse_rotation(JsonReader& r, const std::string& key) {
+        const Json& rot = r.raw(key);
+        if (!rot.is_array() || rot.size() != 4 ||
+            !std::all_of(rot.begin(), rot.end(), [](const Json& v) { return v.is_number(); }))
+            r.fail(key, "expected [axis_x, axis_y, axis_z, degrees]");
+        const Vec3 axis(rot[0].get<double>(), rot[1].get<double>(), rot[2].get<double>());
+        const double degrees = rot[3].get<double>();
+        if (!is_finite(axis) || !std::isfinite(degrees)) r.fail(key, "the rotation's numbers must be finite");
+        if (!(glm::length(axis) > 0.0)) r.fail(key, "the rotation axis is zero");
+        return Mat3(glm::rotate(Mat4(1.0), degrees * k_pi / 180.0, glm::normalize(axis)));
     }
 
     Medium parse_medium(JsonReader& r, const std::vector<Medium>& earlier) {
@@ -282,9 +287,25 @@ private:
             s.lights.push_back({PointLight{r.vec3("position"), r.rgb("intensity")}});
         } else {
             if (s.environment) r.fail("type", "only one environment light is allowed");
-            s.environment = EnvironmentLight{r.rgb("radiance")};
+            s.environment = parse_environment(r);
         }
         r.finish();
+    }
+
+    // A uniform `radiance`, or a map `file` with its `scale` and `rotation` (environment.h).
+    std::shared_ptr<const Environment> parse_environment(JsonReader& r) {
+        if (!r.has("file")) {
+            for (const char* key : {"scale", "rotation"})
+                if (r.has(key))
+                    r.fail(key, "applies to a map (\"file\"); a uniform sky is given by \"radiance\" alone");
+            return std::make_shared<Environment>(r.rgb("radiance"));
+        }
+        if (r.has("radiance")) r.fail("radiance", "give either a uniform \"radiance\" or a map \"file\", not both");
+        const std::string file = r.string("file");
+        const double scale = r.positive("scale", 1.0);
+        const Mat3 rotation = r.has("rotation") ? parse_rotation(r, "rotation") : Mat3(1.0);
+        return std::make_shared<Environment>(load_environment_map(resolve(file), scale, m_file, r.pointer("file")),
+                                             rotation);
     }
 
     void build_regions(Scene& s) {

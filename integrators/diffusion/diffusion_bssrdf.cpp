@@ -5,6 +5,7 @@
 
 #include "accel/scene_transmittance.h"
 #include "core/base/sampling.h"
+#include "integrators/environment_lighting.h"
 
 namespace pivol {
 
@@ -98,12 +99,9 @@ RGB DiffusionBssrdf::irradiance(const Vec3& x, const Vec3& n, SampleStream& stre
         E += a.irradiance * cosine *
              scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream);
     }
-    if (m_scene->environment) {
-        // Cosine-weighted direction: the integral of L cos over the hemisphere is pi L.
-        const Vec3 wi = Frame::from_normal(n).to_world(sample_cosine_hemisphere(stream.next2()));
-        E += k_pi * m_scene->environment->radiance *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, wi}, k_infinity, m_shadow_method, stream);
-    }
+    // E = int L T cos dw = pi times the average of L T over the cosine lobe cos / pi.
+    if (m_scene->environment)
+        E += k_pi * environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_shadow_method, stream);
     return E;
 }
 

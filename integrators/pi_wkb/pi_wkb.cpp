@@ -91,6 +91,8 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
     m_direct.prepare(context);
     const auto start = std::chrono::steady_clock::now();
     m_tables.clear();
+    m_sky.clear();
+    m_sky.resize(scene.media.size());
     size_t bytes = 0;
     for (size_t i = 0; i < scene.media.size(); ++i) {
         if (!scene.media[i].scatters()) {  // no multiple scattering where nothing scatters
@@ -99,6 +101,8 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
         }
         m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
         bytes += m_tables.back()->memory_bytes();
+        if (scene.environment)
+            m_sky[i] = std::make_unique<SkyBoundaryTerm>(*scene.environment, scene.media[i].phase(), m_phase_mode);
     }
     m_march.clear();
     for (const MediumRegion& r : scene.regions) {
@@ -297,7 +301,7 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, i
 // One bundle of paths turning from d_v towards `to_light` (light < 0: straight along d_v, for
 // the sky only), weighted by W_i and added to L_msc and to the sky's weight L_env.
 void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky,
-                                 RGB& L_msc, RGB& L_env) const {
+                                 RGB& L_msc, std::vector<SkyExit>& sky) const {
     const Vec3 d_v = ctx.ray.dir;
     const MppDirection fixed(d_v, to_light);
     const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind)
@@ -309,7 +313,7 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
     if (m_reading_b) {
         const PathResult r = path_b(ctx, light, dir);
         L_msc += r.msc;
-        if (collect_sky && r.exit.left_region) L_env += ctx.w(r.exit.depth);
+        if (collect_sky && r.exit.left_region) sky.push_back({ctx.w(r.exit.depth), ctx.unit.sigma_s * r.exit.depth});
         return;
     }
     thread_local BundleScratch scratch;
@@ -325,7 +329,8 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
     const std::vector<double>& W = scratch.weights;
     for (size_t i = 0; i < W.size(); ++i) {
         L_msc += W[i] * paths[i].msc;
-        if (collect_sky && paths[i].exit.left_region) L_env += W[i] * ctx.w(paths[i].exit.depth);
+        if (collect_sky && paths[i].exit.left_region)
+            sky.push_back({W[i] * ctx.w(paths[i].exit.depth), ctx.unit.sigma_s * paths[i].exit.depth});
     }
 }
 
@@ -344,15 +349,18 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
                              m_alpha > 0.0 ? m_alpha : 0.25 / (1.0 - medium.phase().mean_cosine()),
                              (unit.sigma_a.r + unit.sigma_a.g + unit.sigma_a.b) / 3.0,
                              stream};
-    RGB L_msc, L_env;
-    const bool sky = m_scene->environment.has_value();
+    RGB L_msc;
+    thread_local std::vector<SkyExit> exits;
+    exits.clear();
+    const bool sky = m_scene->environment != nullptr;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
         const LightArrival a = m_scene->lights[l].arrival(ctx.x_in);
         if (a.distance == 0.0) continue;
-        add_bundle(ctx, int(l), a.to_light, sky && l == 0, L_msc, L_env);
+        add_bundle(ctx, int(l), a.to_light, sky && l == 0, L_msc, exits);
     }
-    if (sky && m_scene->lights.empty()) add_bundle(ctx, -1, ray.dir, true, L_msc, L_env);
-    return L_msc + L_env * m_scene->environment_radiance();
+    if (sky && m_scene->lights.empty()) add_bundle(ctx, -1, ray.dir, true, L_msc, exits);
+    if (!sky) return L_msc;
+    return L_msc + m_sky[m_scene->regions[seg.region].medium]->radiance(ray.dir, exits, stream);
 }
 
 // Each region's share of diffusion (ms_regime.h), and the profiles of the media that have one.

@@ -10,9 +10,11 @@
 //                W_i = 1/n_w (or normalised exp(-A_i)); along each, ds b(x) E T_L(x) w C(w_L . d_v; l) with
 //                w = exp(-tau_a)(1 - e^{-l}) (never exp(+l)) and C the zonal convolution of
 //                P_MS (exact Poisson-HG mixture, or eq. 12) with the phase function (ms_phase.h);
-//   L_env (eqs. 20-21, docs/physics.md 1.8): uniform sky entering where each path of the first
+//   L_env (eqs. 20-21, docs/physics.md 1.8): the sky entering where each path of the first
 //                light's bundle (straight paths along d_v if there is no delta light) leaves
-//                the medium, weighted by w_b.
+//                the medium, weighted by w_b and integrated against P_MS(l_b) around d_v
+//                (sky_boundary.h: closed form for a constant sky, one MIS pair of directions
+//                per camera sample for a map).
 //   ms = diffusion | auto (docs/physics.md section 8): in a homogeneous medium inside a shape,
 //                L_msc and L_env are replaced, where the view ray enters the shape, by the
 //                diffusion BSSRDF's multiple scattering (diffusion_bssrdf.h) plus `direct`'s
@@ -24,11 +26,11 @@
 //                quasi-MPP of total depth l_k (rebuilt from the entry: O(N^2) steps), up to
 //                where that end point leaves the medium; there is one such curve per light,
 //                so n_w and the probes do not apply.
-// Deterministic per camera ray: spp only antialiases (and averages the direct part's
-// samples). Chromatic media with sigma = sigma0 * density build each path once and carry
-// l and tau per channel. A point light's direction is taken from each step's position, both
-// as the end direction of the path's turn and in C. Biased by construction (an
-// approximation); measured against volpath in the README.
+// Deterministic per camera ray under a constant sky: spp only antialiases (and averages the
+// direct part's samples and a map's sky samples). Chromatic media with sigma = sigma0 * density build each path once
+// and carry l and tau per channel. A point light's direction is taken from each step's position, both as the end
+// direction of the path's turn and in C. Biased by construction (an approximation); measured against volpath in the
+// README.
 //
 // Parameters (all of `direct`'s but env_samples, then its own): docs/integrators.md, written from
 // the declarations in the constructor.
@@ -39,6 +41,7 @@
 #include "integrators/direct.h"
 #include "integrators/pi_wkb/mpp.h"
 #include "integrators/pi_wkb/ms_phase.h"
+#include "integrators/pi_wkb/sky_boundary.h"
 
 namespace pivol {
 
@@ -63,8 +66,9 @@ private:
     RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
     void prepare_diffusion(const PrepareContext& context);
     RGB segment_diffusion_share(const MediumSegment& seg) const;  // of the segment's multiple scattering
+    // Adds the bundle's multiple scattering to L_msc and, with collect_sky, its exits to `sky`.
     void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
-                    RGB& L_env) const;
+                    std::vector<SkyExit>& sky) const;
     PathResult path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir, double total) const;
     PathResult path_b(const SegmentContext& ctx, int light, const MppDirectionField& dir) const;
     RGB source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth, const RGB& w,
@@ -98,6 +102,7 @@ private:
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
     std::vector<std::unique_ptr<MsAngularTable>> m_tables;  // per medium; null if it does not scatter
+    std::vector<std::unique_ptr<SkyBoundaryTerm>> m_sky;    // the same
     std::vector<MppMarchParams> m_march;                    // per region
     std::vector<RGB> m_diffusion_share;                     // per region, per channel
 };

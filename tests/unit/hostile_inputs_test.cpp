@@ -78,6 +78,19 @@ Invocation prepare(const Json& c, const fs::path& dir) {
                                                 mesh + R"(","interior":"m"}])"));
         return {scene + extra, mesh, exr};
     }
+    if (kind == "envmap") {  // an environment map made by oiiotool, or shipped bytes damaged
+        const std::string map = c.value("map", std::string("damaged.exr"));
+        if (c.contains("oiiotool"))
+            EXPECT_EQ(test::run_shell("oiiotool " + c["oiiotool"].get<std::string>() + " -o " + (dir / map).string())
+                          .exit_code,
+                      0);
+        else if (c.contains("from"))
+            write(map, damaged_bytes(c));
+        write("scene.json", R"({"version":1, "camera":{"eye":[0,0,4],"look_at":[0,0,0]},
+            "film":{"width":12,"height":8,"spp":1,"output":")" +
+                                exr + R"("}, "lights":[{"type":"environment","file":")" + map + R"("}]})");
+        return {scene + extra, map, exr};
+    }
     if (kind == "scene") {
         write("scene.json", c.value("tiny_scene", false) ? test::tiny_scene(exr, c.value("scene_extra", std::string()))
                                                          : damaged_bytes(c));

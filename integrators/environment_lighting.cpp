@@ -1,0 +1,40 @@
+// Environment lighting by multiple importance sampling; see environment_lighting.h.
+#include "integrators/environment_lighting.h"
+
+#include "core/base/sampling.h"
+
+namespace pivol {
+
+LobeSample PhaseLobe::sample(SampleStream& stream) const {
+    const PhaseSample ps = m_phase.sample(m_ray_dir, stream);  // value = pdf for every phase function
+    return {ps.dir, ps.value};
+}
+
+LobeSample CosineLobe::sample(SampleStream& stream) const {
+    const Vec3 local = sample_cosine_hemisphere(stream.next2());
+    return {Frame::from_normal(m_n).to_world(local), local.z * k_inv_pi};
+}
+
+RGB environment_sampled_half(const Scene& scene, const SceneAccel& accel, const Vec3& x, const DirectionLobe& lobe,
+                             TransmittanceMethod method, SampleStream& stream) {
+    const EnvironmentSample s = scene.environment->sample(stream.next2());
+    const double p = lobe.pdf(s.dir);
+    // No shadow ray where the estimate is zero anyway (a black texel, or outside the lobe).
+    if (!(s.pdf > 0.0) || !(p > 0.0) || s.radiance.is_black()) return RGB(0.0);
+    const RGB T = scene_transmittance(scene, accel, Ray{x, s.dir}, k_infinity, method, stream);
+    return s.radiance * T * (p * balance_heuristic(s.pdf, p) / s.pdf);
+}
+
+RGB environment_through_lobe(const Scene& scene, const SceneAccel& accel, const Vec3& x, const DirectionLobe& lobe,
+                             TransmittanceMethod method, SampleStream& stream) {
+    RGB L = environment_sampled_half(scene, accel, x, lobe, method, stream);
+    // The lobe-sampling half: lobe / pdf = 1.
+    const LobeSample s = lobe.sample(stream);
+    if (!(s.pdf > 0.0)) return L;
+    const RGB L_env = scene.environment->radiance(s.dir);
+    if (L_env.is_black()) return L;
+    const RGB T = scene_transmittance(scene, accel, Ray{x, s.dir}, k_infinity, method, stream);
+    return L + L_env * T * lobe_sampled_weight(scene, s.dir, s.pdf);
+}
+
+}  // namespace pivol
