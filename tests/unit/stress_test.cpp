@@ -42,7 +42,13 @@ void expect_physical_bound(const std::string& scene, const std::string& integrat
         } else if (scene == "albedo_0") {
             ASSERT_LE(rgb[i], s + 1e-6) << integrator;
         } else if (scene == "furnace_albedo_1" && integrator != "volpath" && integrator != "diffusion") {
-            ASSERT_LE(rgb[i], s * (1.0 + 1e-4)) << integrator;
+            // The environment's MIS estimate (environment_lighting.h) is not bounded by the sky
+            // sample by sample, as phase sampling alone was (each half is at most L): the bound
+            // holds up to the pixel's noise (zero for pi-wkb's closed-form sky).
+            const int pixel = int(i / 3);
+            const double sigma =
+                std::sqrt(film.variance_of_mean(pixel % film.width(), pixel / film.width())[int(i % 3)]);
+            ASSERT_LE(rgb[i], s * (1.0 + 1e-4) + 4.5 * sigma) << integrator;
         }
         mean += rgb[i] / s;
     }
