@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages pivol needs to build and test, if any are missing.
+# Installs the Debian 12 packages pivol needs to build and test, if any are missing (the two
+# Python packages serve tools/make_sky.py).
 # As root it runs apt-get itself; otherwise it prints the one command to run and fails.
 set -euo pipefail
 packages=(
@@ -10,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core clang-format
   mpich libmpich-dev
+  python3-numpy python3-openimageio
 )
 # Targets that need more (make fuzz) name their extra packages here.
 # shellcheck disable=SC2206

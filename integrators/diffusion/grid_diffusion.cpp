@@ -4,7 +4,6 @@
 #include <algorithm>
 
 #include "core/base/parallel.h"
-#include "core/base/sampling.h"
 #include "core/media/transmittance.h"
 #include "integrators/diffusion/diffusion_profile.h"
 
@@ -218,11 +217,12 @@ RGB GridDiffusion::source_at(const Scene& scene, const SceneAccel& accel, int re
         known = true;
     }
     if (scene.environment) {
-        for (int d = 0; d < k_environment_directions; ++d) {
-            const Vec3 w = sample_uniform_sphere(stream.next2());
-            E += scene.environment->radiance *
-                 reduced_transmittance(scene, accel, region, m_sigma_t_reduced, Ray{p, w}, k_infinity, inside) /
-                 (uniform_sphere_pdf() * k_environment_directions);
+        for (int d = 0; d < k_environment_directions; ++d) {  // importance-sampled by the environment
+            const EnvironmentSample w = scene.environment->sample(stream.next2());
+            if (!(w.pdf > 0.0)) continue;
+            E += w.radiance *
+                 reduced_transmittance(scene, accel, region, m_sigma_t_reduced, Ray{p, w.dir}, k_infinity, inside) /
+                 (w.pdf * k_environment_directions);
             if (!inside) return RGB(0.0);
             known = true;
         }
