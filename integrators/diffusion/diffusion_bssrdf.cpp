@@ -65,11 +65,12 @@ void DiffusionBssrdf::prepare_grids(const PrepareContext& context, const std::ve
         const MediumRegion& r = scene.regions[i];
         const Medium& m = scene.media[r.medium];
         if (r.shape < 0 || !m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[r.medium])) continue;
+        if (!(max_abs_component(r.bounds.extent()) > 0.0)) continue;  // no volume to solve over
         const auto start = std::chrono::steady_clock::now();
         m_grids[i] = std::make_unique<GridDiffusion>(scene, accel, int(i), m_grid_settings);
         const GridDiffusion& grid = *m_grids[i];
         log.add("diffusion",
-                "grid solve for shape '" + scene.shapes[r.shape].name + "': " + std::to_string(grid.unknowns()) +
+                "grid solve for shape " + scene.shape_label(r.shape) + ": " + std::to_string(grid.unknowns()) +
                     " cells of " + std::to_string(grid.cell_size()) + ", " + std::to_string(grid.iterations()) +
                     " CG iterations",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), grid.memory_bytes());

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "core/base/memory_budget.h"
 #include "core/base/parallel.h"
 #include "core/media/transmittance.h"
 #include "integrators/diffusion/diffusion_profile.h"
@@ -21,6 +22,11 @@ constexpr double k_sample_radius = 2.5;     // of the surface-sample kernel, in 
 // (about 150 bytes per inside cell for the system and the solve).
 constexpr double k_cell_mfp = 0.3;
 constexpr double k_min_cells = 64, k_max_cells = 512, k_max_lattice_cells = 4.0e6;
+// Memory checked before the system is built: the lattice's index and sample tables, and per
+// inside cell the system (DiffusionCells) with the solve's six vectors and the source.
+constexpr size_t k_bytes_per_lattice_cell = 2 * sizeof(uint32_t) + 1;
+constexpr size_t k_bytes_per_inside_cell =
+    sizeof(std::array<int, 3>) + sizeof(std::array<int, 6>) + sizeof(std::array<SurfaceCrossing, 6>) + 7 * sizeof(RGB);
 
 // The cell size: `resolution` cells along the longest side, or (0) k_cell_mfp transport mean free
 // paths of the densest channel, between k_min_cells and k_max_cells along the longest side and
@@ -95,8 +101,17 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
 
     m_cells.lattice =
         lattice_over(r.bounds, automatic_cell_size(r.bounds.extent(), settings.resolution, m_sigma_t_reduced.max()));
+    // Checked twice: the lattice's tables before the cells are classified, the system after.
+    const std::string what =
+        scene.file + ": /integrator/grid_resolution: the diffusion grid of shape " + scene.shape_label(r.shape) + " (";
+    const size_t lattice_bytes = m_cells.lattice.count() * k_bytes_per_lattice_cell;
+    check_memory(what + std::to_string(m_cells.lattice.count()) + " cells)", lattice_bytes);
     find_crossings(accel, r.shape);
-    m_cells = make_diffusion_cells(m_cells.lattice, inside_cells(),
+    const std::vector<char> inside = inside_cells();
+    const size_t inside_count = size_t(std::count(inside.begin(), inside.end(), char(1)));
+    check_memory(what + std::to_string(inside_count) + " cells inside)",
+                 lattice_bytes + inside_count * k_bytes_per_inside_cell);
+    m_cells = make_diffusion_cells(m_cells.lattice, inside,
                                    [&](int i, int j, int k, int face) { return surface_crossing(i, j, k, face); });
     const DiffusionSolution solution =
         solve_diffusion(m_cells, m_D, sigma.sigma_a, sources(scene, accel, region, settings.source_samples),

@@ -89,18 +89,27 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
     m_scene = &scene;
     m_accel = &accel;
     m_direct.prepare(context);
+    prepare_path_integral(context);
+    prepare_diffusion(context);
+}
+
+// The angular tables (and sky terms) of every medium that scatters. Built even where diffusion
+// serves a region: a segment that starts inside it (the camera in the medium, a nested region's
+// end) has no surface to diffuse from and takes the path integral; they are small (160 KiB).
+void PiWkbIntegrator::prepare_path_integral(const PrepareContext& context) {
+    const auto& [scene, accel, log] = context;
     const auto start = std::chrono::steady_clock::now();
     m_tables.clear();
     m_sky.clear();
+    m_tables.resize(scene.media.size());
     m_sky.resize(scene.media.size());
     size_t bytes = 0;
+    int built = 0;
     for (size_t i = 0; i < scene.media.size(); ++i) {
-        if (!scene.media[i].scatters()) {  // no multiple scattering where nothing scatters
-            m_tables.push_back(nullptr);
-            continue;
-        }
-        m_tables.push_back(std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular));
-        bytes += m_tables.back()->memory_bytes();
+        if (!scene.media[i].scatters()) continue;  // no multiple scattering where nothing scatters
+        m_tables[i] = std::make_unique<MsAngularTable>(scene.media[i].phase(), m_phase_mode, m_angular);
+        bytes += m_tables[i]->memory_bytes();
+        ++built;
         if (scene.environment)
             m_sky[i] = std::make_unique<SkyBoundaryTerm>(*scene.environment, scene.media[i].phase(), m_phase_mode);
     }
@@ -116,13 +125,12 @@ void PiWkbIntegrator::prepare(const PrepareContext& context) {
             mp.max_step = 2.0 * feature;
         m_march.push_back(mp);
     }
-    prepare_diffusion(context);
-    if (!m_tables.empty())
+    if (built > 0)
         log.add("MS tables",
                 std::string("zonal convolution C(cos, l), ") +
                     (m_phase_mode == MsPhaseMode::exact && m_angular == MsAngularMode::table ? "closed form"
                                                                                              : "directions") +
-                    ", " + std::to_string(m_tables.size()) + " medium(s)",
+                    ", " + std::to_string(built) + " medium(s)",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
 

@@ -65,6 +65,7 @@ private:
     };
     RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
     void prepare_diffusion(const PrepareContext& context);
+    void prepare_path_integral(const PrepareContext& context);
     RGB segment_diffusion_share(const MediumSegment& seg) const;  // of the segment's multiple scattering
     // Adds the bundle's multiple scattering to L_msc and, with collect_sky, its exits to `sky`.
     void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
