@@ -200,12 +200,17 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
         for (size_t u = size_t(task) * k_cells_per_task; u < end; ++u) {
             const auto [i, j, k] = m_cells.cell_of_unknown[u];
             SampleStream stream(mix64(scene.seed) ^ mix64(uint64_t(region) << 40 ^ u));
+            // Cells at the surface take n^3 stratified points (the source falls off fastest
+            // there, and only the points inside count); cells within, whose source varies by
+            // e^{-sigma'_t h} ~ e^{-0.3} across them, their centre (bias (sigma'_t h)^2 / 24).
+            const bool at_surface = std::count(m_cells.neighbours[u].begin(), m_cells.neighbours[u].end(), -1) > 0;
+            const int n = at_surface ? samples : 1;
             RGB sum;
             int inside_points = 0;
-            for (int s = 0; s < samples * samples * samples; ++s) {
-                const Vec3 stratum(s % samples, (s / samples) % samples, s / (samples * samples));
-                const Vec3 jitter(stream.next(), stream.next(), stream.next());
-                const Vec3 p = lattice.origin + lattice.h * (Vec3(i, j, k) + (stratum + jitter) / double(samples));
+            for (int s = 0; s < n * n * n; ++s) {
+                const Vec3 stratum(s % n, (s / n) % n, s / (n * n));
+                const Vec3 jitter = at_surface ? Vec3(stream.next(), stream.next(), stream.next()) : Vec3(0.5);
+                const Vec3 p = lattice.origin + lattice.h * (Vec3(i, j, k) + (stratum + jitter) / double(n));
                 bool inside = false;
                 const RGB E = source_at(scene, accel, region, p, stream, inside);
                 if (!inside) continue;

@@ -43,7 +43,7 @@ namespace pivol {
 
 struct GridDiffusionSettings {
     int resolution = 0;       // cells along the region's longest side; 0: from the medium (grid_diffusion.cpp)
-    int source_samples = 2;   // per axis and cell: the source is the mean of n^3 stratified points
+    int source_samples = 2;   // per axis in cells at the surface: their source is the mean of n^3 points
     double tolerance = 1e-4;  // relative residual of the solve
 };
 
