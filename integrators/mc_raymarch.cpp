@@ -78,7 +78,7 @@ RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& st
         T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
     }
     if (path.surface_shape >= 0)  // diffuse surfaces: direct lighting only, no recursion
-        return L + T_view * m_scene->shapes[path.surface_shape].material->reflectance *
+        return L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance *
                        diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
                                               m_lights.shadow_method(), stream);
     return L + T_view * m_scene->environment_radiance(ray.dir);

@@ -110,17 +110,18 @@ std::string list_edges(const TriangleMesh& mesh, const std::vector<std::pair<uns
 }  // namespace
 
 void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer,
-                             const std::string& mesh_name) {
+                             const std::string& mesh_name, const std::string& role) {
     weld_vertices(mesh);
     const MeshTopology topo = analyse_topology(mesh);
     if (!topo.open_edges.empty())
         throw InputError(scene_file, pointer,
-                         mesh_name + " bounds a medium but is not closed: " + std::to_string(topo.open_edges.size()) +
-                             " open edges, e.g. " + list_edges(mesh, topo.open_edges));
+                         mesh_name + " bounds " + role +
+                             " but is not closed: " + std::to_string(topo.open_edges.size()) + " open edges, e.g. " +
+                             list_edges(mesh, topo.open_edges));
     if (!topo.non_manifold_edges.empty())
         throw InputError(
             scene_file, pointer,
-            mesh_name + " bounds a medium but is not manifold: " + std::to_string(topo.non_manifold_edges.size()) +
+            mesh_name + " bounds " + role + " but is not manifold: " + std::to_string(topo.non_manifold_edges.size()) +
                 " edges shared by more than two triangles, e.g. " + list_edges(mesh, topo.non_manifold_edges));
     if (!topo.misoriented_edges.empty())
         throw InputError(scene_file, pointer,

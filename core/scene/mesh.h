@@ -42,9 +42,10 @@ double surface_area(const TriangleMesh& mesh);
 
 // Welds, checks closedness (InputError listing the offending edges) and turns the triangles
 // so their normals face outwards. Degenerate (zero-area) triangles stay in the topology but
-// can never be hit. `mesh_name` ("mesh \"torus.obj\"") starts the messages.
+// can never be hit. `mesh_name` ("mesh \"torus.obj\"") starts the messages, `role` says what
+// needs the mesh closed ("a medium", "a dielectric").
 void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, const std::string& pointer,
-                             const std::string& mesh_name);
+                             const std::string& mesh_name, const std::string& role = "a medium");
 
 TriangleMesh make_box_mesh(const Vec3& lo, const Vec3& hi);
 

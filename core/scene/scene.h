@@ -3,6 +3,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/base/json_reader.h"
@@ -14,9 +15,20 @@
 
 namespace pivol {
 
+// An opaque Lambertian surface.
 struct DiffuseMaterial {
     RGB reflectance;
 };
+
+// A smooth refractive interface (core/scene/dielectric.h); ior is the inside's index of
+// refraction over the outside's.
+struct DielectricMaterial {
+    double ior;
+};
+
+// What a shape's boundary does to light: nothing (index-matched), stop it (opaque) or reflect
+// and refract it (dielectric).
+enum class BoundaryKind { index_matched, opaque, dielectric };
 
 enum class ShapeType { mesh, sphere, box };
 
@@ -26,9 +38,17 @@ struct Shape {
     TriangleMesh mesh;  // mesh and box shapes
     Vec3 center{0.0};   // sphere
     double radius = 1.0;
-    int interior_medium = -1;                 // index into Scene::media, or -1
-    std::optional<DiffuseMaterial> material;  // none: an index-matched, invisible boundary
+    int interior_medium = -1;                                                    // index into Scene::media, or -1
+    std::variant<std::monostate, DiffuseMaterial, DielectricMaterial> material;  // monostate: index-matched
     Bounds3 bounds;
+
+    BoundaryKind boundary() const {
+        return std::holds_alternative<DiffuseMaterial>(material)      ? BoundaryKind::opaque
+               : std::holds_alternative<DielectricMaterial>(material) ? BoundaryKind::dielectric
+                                                                      : BoundaryKind::index_matched;
+    }
+    const DiffuseMaterial& diffuse() const { return std::get<DiffuseMaterial>(material); }
+    const DielectricMaterial& dielectric() const { return std::get<DielectricMaterial>(material); }
 };
 
 // A volume of space filled by one medium: the inside of a shape, or, for a grid medium that
@@ -75,6 +95,12 @@ struct Scene {
 
     // What a ray looking along `dir` sees once it has left the scene.
     RGB environment_radiance(const Vec3& dir) const { return environment ? environment->radiance(dir) : RGB(0.0); }
+    // The first shape with a dielectric boundary, or -1.
+    int first_dielectric_shape() const {
+        for (size_t i = 0; i < shapes.size(); ++i)
+            if (shapes[i].boundary() == BoundaryKind::dielectric) return int(i);
+        return -1;
+    }
 };
 
 }  // namespace pivol

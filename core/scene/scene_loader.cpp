@@ -66,6 +66,7 @@ private:
         }
         for (JsonReader& m : m_root.array_of_objects("media")) s.media.push_back(parse_medium(m, s.media));
         for (JsonReader& sh : m_root.array_of_objects("shapes")) s.shapes.push_back(parse_shape(sh, s.media));
+        check_dielectrics_apart(s);
         for (JsonReader& l : m_root.array_of_objects("lights")) parse_light(l, s);
         s.integrator = parse_integrator_settings(m_root);
         m_root.finish();
@@ -229,23 +230,54 @@ private:
         r.fail(key, "no medium named \"" + name + "\"; media defined: " + (names.empty() ? "none" : names));
     }
 
+    // A diffuse (opaque) or dielectric surface. A dielectric of ior 1 is no interface at all:
+    // it is kept as an index-matched boundary, so that it renders exactly as one.
+    std::variant<std::monostate, DiffuseMaterial, DielectricMaterial> parse_material(JsonReader& shape,
+                                                                                     bool has_interior) {
+        JsonReader m = shape.object("material");
+        const std::string type = m.choice("type", {"diffuse", "dielectric"});
+        if (type == "dielectric") {
+            const double ior = m.positive("ior");  // finite: every number read is
+            m.finish();
+            if (ior == 1.0) return std::monostate{};
+            return DielectricMaterial{ior};
+        }
+        const RGB reflectance = m.rgb("reflectance", RGB(0.5));
+        for (int c = 0; c < 3; ++c)
+            if (reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
+        m.finish();
+        if (has_interior)
+            shape.fail("material",
+                       "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
+                       "boundary index-matched");
+        return DiffuseMaterial{reflectance};
+    }
+
+    // Dielectrics may not nest or overlap: the ior at a crossing would then depend on the
+    // stack of dielectrics around it, which volpath does not track. Boxes that overlap are
+    // refused, a conservative test (two disjoint shapes may have overlapping boxes).
+    void check_dielectrics_apart(const Scene& s) {
+        for (size_t i = 0; i < s.shapes.size(); ++i)
+            for (size_t j = 0; j < i; ++j) {
+                if (s.shapes[i].boundary() != BoundaryKind::dielectric ||
+                    s.shapes[j].boundary() != BoundaryKind::dielectric)
+                    continue;
+                const Bounds3& a = s.shapes[i].bounds;
+                const Bounds3& b = s.shapes[j].bounds;
+                if (!(glm::all(glm::lessThan(a.lo, b.hi)) && glm::all(glm::lessThan(b.lo, a.hi)))) continue;
+                const std::string message = "dielectric shape " + std::to_string(i) +
+                                            "'s bounding box overlaps dielectric shape " + std::to_string(j) +
+                                            "'s; nested or intersecting dielectrics are not supported";
+                throw InputError(m_file, "/shapes/" + std::to_string(i) + "/material", message);
+            }
+    }
+
     Shape parse_shape(JsonReader& r, const std::vector<Medium>& media) {
         Shape s;
         s.name = r.string("name", std::string());
         const std::string type = r.choice("type", {"sphere", "mesh", "box"});
         if (r.has("interior")) s.interior_medium = find_medium(r, "interior", media);
-        if (r.has("material")) {
-            JsonReader m = r.object("material");
-            m.choice("type", {"diffuse"});
-            s.material = DiffuseMaterial{m.rgb("reflectance", RGB(0.5))};
-            for (int c = 0; c < 3; ++c)
-                if (s.material->reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
-            m.finish();
-            if (s.interior_medium >= 0)
-                r.fail("material",
-                       "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
-                       "boundary index-matched");
-        }
+        if (r.has("material")) s.material = parse_material(r, s.interior_medium >= 0);
         if (type == "sphere") {
             s.type = ShapeType::sphere;
             s.center = r.vec3("center", Vec3(0.0));
@@ -266,14 +298,17 @@ private:
                 t.finish();
                 for (Vec3& p : s.mesh.positions) p = transform_point(xf, p);
             }
-            if (s.interior_medium >= 0)
+            // A medium's or a dielectric's inside must be closed, and its normals face outwards
+            // so that a crossing tells entering from leaving.
+            if (s.interior_medium >= 0 || s.boundary() == BoundaryKind::dielectric)
                 prepare_medium_boundary(s.mesh, m_file, r.pointer("file"),
-                                        s.type == ShapeType::mesh ? "mesh \"" + r.string("file") + "\"" : "the box");
+                                        s.type == ShapeType::mesh ? "mesh \"" + r.string("file") + "\"" : "the box",
+                                        s.interior_medium >= 0 ? "a medium" : "a dielectric");
         }
         if (s.type != ShapeType::sphere) {
             for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);
         }
-        if (s.interior_medium < 0 && !s.material)
+        if (s.interior_medium < 0 && s.boundary() == BoundaryKind::index_matched && !r.has("material"))
             r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
         r.finish();
         return s;

@@ -145,6 +145,29 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         {"opaque boundary",
          {"/shapes/0/material={\"type\":\"diffuse\"}"},
          "/shapes/0/material: an opaque (diffuse) surface cannot bound"},
+        {"zero ior",
+         {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":0}"},
+         "/shapes/0/material/ior: expected a positive number"},
+        {"negative ior",
+         {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":-1.5}"},
+         "/shapes/0/material/ior: expected a positive number"},
+        // 1e999 is no JSON number (nor are NaN and infinity); a finite ior is all that gets through.
+        {"infinite ior",
+         {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1.5}", "/shapes/0/material/ior=1e999"},
+         "/shapes/0/material/ior: expected a number, got \"1e999\""},
+        {"missing ior", {"/shapes/0/material={\"type\":\"dielectric\"}"}, "/shapes/0/material/ior: required"},
+        {"dielectric with reflectance",
+         {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1.5,\"reflectance\":1}"},
+         "/shapes/0/material/reflectance: "},
+        {"open dielectric mesh",
+         {"/shapes/0={\"type\":\"mesh\",\"file\":\"" PIVOL_SOURCE_DIR
+          "/scenes/tests/open_box.obj\",\"material\":{\"type\":\"dielectric\",\"ior\":1.5}}"},
+         "/scenes/tests/open_box.obj\" bounds a dielectric but is not closed: 4 open edges"},
+        {"nested dielectrics",
+         {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1.3}",
+          "/shapes/1={\"type\":\"sphere\",\"radius\":0.5,\"material\":{\"type\":\"dielectric\",\"ior\":1.5}}"},
+         "/shapes/1/material: dielectric shape 1's bounding box overlaps dielectric shape 0's; nested or "
+         "intersecting dielectrics are not supported"},
         {"override without parent", {"/nothing/here=1"}, "/nothing/here: override target's parent does not exist"},
         {"override without =", {"film/spp"}, "is not of the form path=value"},
         {"bad version", {"/version=2"}, "/version: value 2 is out of range [1, 1]"},
@@ -158,6 +181,24 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         EXPECT_NE(msg.find(c.expected), std::string::npos) << c.name << ": got \"" << msg << "\"";
         EXPECT_EQ(msg.rfind("test.json: ", 0), 0u) << c.name << ": " << msg;
     }
+}
+
+TEST(SceneJson, ParsesDielectricMaterials) {
+    const Scene glass = parse_scene(k_base, "test.json", {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1.35}"});
+    ASSERT_EQ(glass.shapes[0].boundary(), BoundaryKind::dielectric);
+    EXPECT_EQ(glass.shapes[0].dielectric().ior, 1.35);
+    EXPECT_EQ(glass.first_dielectric_shape(), 0);
+    EXPECT_EQ(glass.regions.size(), 1u);  // the medium inside stays
+    // Index 1 is no interface: kept as an index-matched boundary, with or without interior.
+    const Scene matched = parse_scene(k_base, "test.json", {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1}"});
+    EXPECT_EQ(matched.shapes[0].boundary(), BoundaryKind::index_matched);
+    EXPECT_EQ(matched.first_dielectric_shape(), -1);
+    const Scene empty = parse_scene(k_base, "test.json",
+                                    {"/shapes/0/interior=\"m\"",
+                                     "/shapes/1={\"type\":\"sphere\",\"center\":[3,0,0],"
+                                     "\"radius\":1,\"material\":{\"type\":\"dielectric\",\"ior\":1.5}}"});
+    EXPECT_EQ(empty.shapes[1].boundary(), BoundaryKind::dielectric);
+    EXPECT_EQ(empty.regions.size(), 1u);  // glass without interior adds no region
 }
 
 TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {
