@@ -268,6 +268,8 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     stack.clear();
     size_t kept = 0;
     for (const Crossing& c : crossings) {
+        const bool inert = c.region < 0 && m_scene.shapes[c.shape].boundary() == BoundaryKind::index_matched;
+        if (inert) continue;  // a shape of ior 1 without interior: no boundary at all
         if (c.region >= 0) {
             signed char& s = last_state[c.region];
             // The first exit belongs to the innermost region: it goes to the top (back).
@@ -293,10 +295,11 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
         emit(c.t);
         t_prev = c.t;
         start = &c;
-        if (c.region < 0) {  // opaque surface: the ray ends here
+        if (c.shape >= 0 && m_scene.shapes[c.shape].boundary() != BoundaryKind::index_matched) {
             out.surface_t = c.t;
             out.surface_shape = c.shape;
             out.surface_normal = glm::dot(c.normal, ray.dir) < 0.0 ? c.normal : -c.normal;
+            out.surface_from_outside = c.entering;
             return;
         }
         if (c.entering)

@@ -1,7 +1,8 @@
 // Ray queries against the scene's boundaries: one Embree scene holds every mesh, box and
 // sphere (spheres as exact user geometry); grid media that no shape bounds add their own
 // box analytically. trace() turns the crossings along a ray into the intervals spent inside
-// each medium (innermost medium wins where regions nest) and the first opaque surface.
+// each medium (innermost medium wins where regions nest) up to the first surface that is not
+// index-matched (opaque or dielectric).
 #pragma once
 #include <memory>
 #include <vector>
@@ -19,23 +20,32 @@ struct MediumSegment {
     Vec3 entry_normal{0.0};
 };
 
+// What a ray meets up to its first surface that is not index-matched: an opaque one, where it
+// ends, or a dielectric, where it reflects or refracts (the media beyond are then the next
+// ray's business).
 struct RayPath {
     std::vector<MediumSegment> segments;  // ordered, disjoint
-    double surface_t = k_infinity;        // first opaque surface, if any
+    double surface_t = k_infinity;        // first opaque or dielectric surface, if any
     int surface_shape = -1;
-    Vec3 surface_normal{0.0};  // unit, facing the ray's origin side
+    Vec3 surface_normal{0.0};           // unit, facing the ray's origin side
+    bool surface_from_outside = false;  // the ray meets the surface from the shape's outside
 
     // The surface hit, moved off the surface towards the ray's side so that rays leaving it
     // do not hit it again.
-    Vec3 surface_point(const Ray& ray) const {
-        const double offset = 1e-6 * (max_abs_component(ray.origin) + surface_t + 1e-3);
-        return ray.at(surface_t) + surface_normal * offset;
-    }
+    Vec3 surface_point(const Ray& ray) const { return off_surface(ray, 1.0); }
+    // The same moved to the far side, where a refracted ray starts (in the media beyond).
+    Vec3 surface_point_beyond(const Ray& ray) const { return off_surface(ray, -1.0); }
 
     void clear() {
         segments.clear();
         surface_t = k_infinity;
         surface_shape = -1;
+    }
+
+private:
+    Vec3 off_surface(const Ray& ray, double side) const {
+        const double offset = 1e-6 * (max_abs_component(ray.origin) + surface_t + 1e-3);
+        return ray.at(surface_t) + surface_normal * (side * offset);
     }
 };
 
@@ -50,7 +60,8 @@ public:
     SceneAccel(const SceneAccel&) = delete;
     SceneAccel& operator=(const SceneAccel&) = delete;
 
-    // Media intervals along the ray for t in (0, t_max), cut at the first opaque surface.
+    // Media intervals along the ray for t in (0, t_max), cut at the first opaque or dielectric
+    // surface (a shadow ray that meets a dielectric is blocked: scene_transmittance).
     // The media containing the origin are found from the crossings themselves (a region whose
     // first crossing along the ray is an exit contains the origin), so cameras and shadow-ray
     // origins inside media need no special case.
@@ -71,7 +82,7 @@ public:
 private:
     struct Crossing {
         double t;
-        int region;  // -1: opaque surface
+        int region;  // -1: none (an opaque surface, or a dielectric without interior)
         int shape;
         bool entering;
         Vec3 normal;

@@ -16,6 +16,13 @@
 //   with the cosine lobe in the phase function's place.
 // - Russian roulette on the throughput only; index-matched boundaries change the medium and
 //   nothing else (they are not vertices and never counted).
+// - Dielectric boundaries (core/scene/dielectric.h) reflect or refract by the unpolarised
+//   Fresnel probability: specular vertices, counted like others, with no light-sampling half.
+//   Shadow rays that meet one are blocked, so delta lights reach the inside of a dielectric
+//   only through manifold next-event estimation (Hanika et al. 2015), not implemented: such
+//   insides are lit by the environment alone, reached by phase sampling through the interface.
+//   Dielectrics do not nest (the loader refuses it), so the outside of each has index 1.
+// - The only integrator that handles dielectrics (handles_dielectrics()).
 //
 // Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
@@ -29,6 +36,7 @@ public:
     std::string name() const override { return "volpath"; }
     void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    bool handles_dielectrics() const override { return true; }
 
 private:
     struct Collision;
@@ -43,6 +51,9 @@ private:
     bool sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,
                           Collision& out) const;
     RGB next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
+    // The ray leaving the dielectric surface that `path` ends on: reflected or refracted by
+    // the Fresnel probability; the media beyond are found by the next trace from its origin.
+    Ray cross_dielectric(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream) const;
 
     int m_max_depth;
     int m_rr_depth;
