@@ -90,6 +90,15 @@ TEST(DielectricRender, ClearGlassConservesTheSky) {
     expect_every_pixel(render_film(prepare_scene(sphere_scene(dielectric(1.5), false).dump())), 1.0, 6.0);
 }
 
+TEST(DielectricRender, InsideGlassTheSkyIsBrighterByTheIndexSquared) {
+    // Radiance over n^2 is invariant along a lossless path (Veach 1997, sec. 5.2): inside glass
+    // under a uniform sky of 1 every direction sees n^2, through the surface or after total
+    // internal reflections.
+    Json j = sphere_scene(dielectric(1.5), false);
+    j["camera"] = {{"eye", {0.2, 0.1, 0}}, {"look_at", {0, 0, -1}}, {"fov_y", 120}};
+    expect_every_pixel(render_film(prepare_scene(j.dump())), 1.5 * 1.5, 6.0);
+}
+
 TEST(DielectricRender, WhiteFurnaceThroughARefractingSphere) {
     expect_every_pixel(render_film(prepare_scene(sphere_scene(dielectric(1.35), true).dump())), 1.0, 6.0);
 }
