@@ -21,11 +21,16 @@ DipoleSurfaceField dipole_surface_field(double r, double z_real, double z_virtua
                                                               z_virtual * (1.0 + sigma_tr * dv) * ev / (dv * dv * dv))};
 }
 
+double grosjean_coefficient(double sigma_a, double sigma_s_reduced) {
+    const double sigma_t_reduced = sigma_a + sigma_s_reduced;
+    return (2.0 * sigma_a + sigma_s_reduced) / (3.0 * sigma_t_reduced * sigma_t_reduced);
+}
+
 double beam_diffusion_exitance(double sigma_a, double sigma_s, double g, double r) {
     const double sigma_s_reduced = sigma_s * (1.0 - g), sigma_t_reduced = sigma_a + sigma_s_reduced;
     if (!(sigma_t_reduced > 0.0)) return 0.0;
     const double albedo_reduced = sigma_s_reduced / sigma_t_reduced;
-    const double D = (2.0 * sigma_a + sigma_s_reduced) / (3.0 * sigma_t_reduced * sigma_t_reduced);  // Grosjean
+    const double D = grosjean_coefficient(sigma_a, sigma_s_reduced);
     const double sigma_tr = std::sqrt(sigma_a / D);
     const double z_extrapolated = 2.0 * D;  // A = 1
     double sum = 0.0;

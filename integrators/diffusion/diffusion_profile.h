@@ -36,6 +36,10 @@ struct DipoleSurfaceField {
 };
 DipoleSurfaceField dipole_surface_field(double r, double z_real, double z_virtual, double D, double sigma_tr);
 
+// Grosjean's diffusion coefficient D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2), which both
+// diffusion models use instead of the classical 1 / (3 sigma'_t).
+double grosjean_coefficient(double sigma_a, double sigma_s_reduced);
+
 // R(r) of one channel by photon beam diffusion, per unit area and unit entering power.
 double beam_diffusion_exitance(double sigma_a, double sigma_s, double g, double r);
 

@@ -68,11 +68,6 @@ RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int regio
 
 }  // namespace
 
-double grosjean_coefficient(double sigma_a, double sigma_s_reduced) {
-    const double sigma_t_reduced = sigma_a + sigma_s_reduced;
-    return (2.0 * sigma_a + sigma_s_reduced) / (3.0 * sigma_t_reduced * sigma_t_reduced);
-}
-
 double half_space_reflectance(double sigma_a, double sigma_s_reduced) {
     // Where sigma_tr = sigma'_t (sigma'_s = sigma_a) C and B diverge with finite sum: step aside.
     if (std::abs(sigma_s_reduced - sigma_a) < 1e-6 * sigma_a) sigma_a *= 1.0 + 1e-5;
@@ -90,10 +85,12 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
     const Coefficients& sigma = medium.unit();
     const RGB sigma_s_reduced = sigma.sigma_s * (1.0 - medium.phase().mean_cosine());
     m_sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
+    // Single scattering's reflectance is linear in the albedo: integrated once, for albedo 1.
+    const double white_single_scattering = diffuse_single_scattering_reflectance(1.0, medium.phase());
     for (int c = 0; c < 3; ++c) {
-        m_D[c] = grosjean_coefficient(sigma.sigma_a[c], sigma_s_reduced[c]);  // as the beam profile's
+        m_D[c] = grosjean_coefficient(sigma.sigma_a[c], sigma_s_reduced[c]);
         const double albedo = sigma.sigma_s[c] / sigma.sigma_t()[c];
-        const double returned = 1.0 - diffuse_single_scattering_reflectance(albedo, medium.phase());
+        const double returned = 1.0 - albedo * white_single_scattering;
         const double diffused = half_space_reflectance(sigma.sigma_a[c], sigma_s_reduced[c]);
         m_source_strength[c] = sigma_s_reduced[c] * sigma_s_reduced[c] / m_sigma_t_reduced[c] *
                                (diffused > returned ? returned / diffused : 1.0);
