@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "accel/surface_distance.h"
 #include "core/base/stats.h"
 
 namespace pivol {
@@ -229,6 +230,69 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
     }
     // Too many crossings (a pathological mesh): report what we have; the caller marks it.
     out.push_back({k_infinity, -2, -1, false, Vec3(0.0)});
+}
+
+namespace {
+// The nearest surface distance found so far by a point query, in world units.
+struct ClearanceSearch {
+    const Scene* scene;
+    const std::vector<int>* shape_of_geometry;
+    const std::vector<int>* region_of_shape;
+    Vec3 p;             // world
+    double local_size;  // max |coordinate| of p in Embree's frame
+    double nearest;
+    // The search radius for a nearest distance d: d plus what Embree's float coordinates (of
+    // points within d of p) may be off by, so that no primitive nearer than d is culled.
+    float radius(double d) const { return float(d + 1e-5 * (local_size + d)); }
+};
+
+bool clearance_candidate(RTCPointQueryFunctionArguments* args) {
+    auto* search = static_cast<ClearanceSearch*>(args->userPtr);
+    const int shape = (*search->shape_of_geometry)[args->geomID];
+    const Shape& sh = search->scene->shapes[shape];
+    // A shape of index 1 without interior is no boundary at all (SceneAccel::trace ignores it).
+    if ((*search->region_of_shape)[shape] < 0 && sh.boundary() == BoundaryKind::index_matched) return false;
+    double d;
+    if (sh.type == ShapeType::sphere) {
+        d = distance_to_sphere_surface(search->p, sh.center, sh.radius);
+    } else {
+        const glm::uvec3 tri = sh.mesh.triangles[args->primID];
+        d = distance_to_triangle(search->p, sh.mesh.positions[tri.x], sh.mesh.positions[tri.y],
+                                 sh.mesh.positions[tri.z]);
+    }
+    if (!(d < search->nearest)) return false;
+    search->nearest = d;
+    args->query->radius = search->radius(d);
+    return true;
+}
+}  // namespace
+
+double SceneAccel::clearance(const Vec3& p, double cap) const {
+    double nearest = cap;
+    for (int r : m_standalone_regions) {
+        const std::optional<Bounds3> box = m_scene.media[m_scene.regions[r].medium].density().own_bounds();
+        if (!box) continue;
+        // The world box holds the (possibly rotated) grid box: from outside it is a lower bound.
+        const bool inside = glm::all(glm::greaterThanEqual(p, box->lo)) && glm::all(glm::lessThanEqual(p, box->hi));
+        nearest = std::min(nearest, inside ? 0.0 : distance_to_box_surface(p, *box));
+    }
+    if (!m_embree || !(nearest > 0.0)) return nearest;
+    const Vec3 local = p - m_embree->offset;
+    ClearanceSearch search{&m_scene, &m_embree->shape_of_geometry, &m_region_of_shape,
+                           p,        max_abs_component(local),     nearest};
+    RTCPointQuery query;
+    query.x = float(local.x);
+    query.y = float(local.y);
+    query.z = float(local.z);
+    query.time = 0.0f;
+    query.radius = std::isfinite(nearest) ? search.radius(nearest) : std::numeric_limits<float>::infinity();
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(m_embree->scene, &query, &context, clearance_candidate, &search);
+    ++thread_counters().point_queries;
+    if (!std::isfinite(search.nearest)) return search.nearest;  // no surface at all
+    // Rays meet Embree's float copy of the surfaces, which may be nearer by as much.
+    return std::max(0.0, 2.0 * search.nearest - double(search.radius(search.nearest)));
 }
 
 void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const {

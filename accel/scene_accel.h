@@ -75,6 +75,12 @@ public:
     // edge reported twice counts once): the surface probes of the diffusion integrator.
     void shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const;
 
+    // The distance from p to the nearest boundary of any shape, or to the box of a medium that
+    // bounds itself (a grid without a shape; 0 inside such a box): no ray from p crosses a
+    // boundary before it, so a path may move that far from p without tracing (volpath's walks
+    // in dense media). At most `cap`.
+    double clearance(const Vec3& p, double cap) const;
+
     bool has_bvh() const { return m_embree != nullptr; }
     double build_seconds() const { return m_build_seconds; }
     size_t triangle_count() const { return m_triangles; }

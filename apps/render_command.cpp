@@ -134,10 +134,10 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
     if (resumed_spp > 0) std::snprintf(resumed, sizeof resumed, " (%d of them resumed)", resumed_spp);
     std::fprintf(stderr,
                  "Render: %.3f s wall, %d spp%s in %d pass(es), %d threads, %llu samples taken, %.3g samples/s, "
-                 "%llu rays, %llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
+                 "%llu rays, %llu point queries, %llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
                  result.seconds, result.spp, resumed, result.passes, result.threads,
                  (unsigned long long)c.camera_samples, double(c.camera_samples) / std::max(result.seconds, 1e-9),
-                 (unsigned long long)c.rays, (unsigned long long)c.medium_lookups,
+                 (unsigned long long)c.rays, (unsigned long long)c.point_queries, (unsigned long long)c.medium_lookups,
                  (unsigned long long)c.discarded_samples);
     if (c.truncated_rays > 0)
         std::fprintf(stderr,

@@ -12,6 +12,16 @@ namespace pivol {
 
 namespace {
 constexpr int k_vertex_cap = 1000000;
+// Where a bound on a shadow ray's transmittance falls below this, next-event estimation is
+// played by Russian roulette with survival probability bound / k_shadow_threshold: a surviving
+// contribution is at most this fraction of the light's unattenuated one, so the noise added is
+// small, while most shadow rays from deep inside a dense medium are never traced.
+constexpr double k_shadow_threshold = 0.01;
+
+// The probability of tracing a shadow ray that first crosses `depth` of a homogeneous medium.
+double shadow_survival(const RGB& sigma_t, double depth) {
+    return std::min(1.0, std::exp(-sigma_t.min() * depth) / k_shadow_threshold);  // the largest transmittance
+}
 }  // namespace
 
 struct VolPathIntegrator::Collision {
@@ -25,22 +35,24 @@ VolPathIntegrator::VolPathIntegrator(Parameters& p)
                     "scattering (or surface) vertices allowed; -1 is unlimited; 1 gives single scattering plus the "
                     "unscattered light")),
       m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap,
-                           "vertices before Russian roulette (on the throughput) may end a path")) {}
+                           "vertices before Russian roulette (on the throughput) may end a path")),
+      m_clear_balls(p.choice("clear_balls", {"on", "off"}, "on",
+                             "on: inside homogeneous media, free flights that stay within the distance to the "
+                             "nearest surface trace no ray, and shadow rays that must cross much of the medium are "
+                             "played by Russian roulette (the same estimate, less work); off: every flight and "
+                             "shadow ray is traced") == "on") {}
 
 void VolPathIntegrator::prepare(const PrepareContext& context) {
     m_scene = &context.scene;
     m_accel = &context.accel;
 }
 
-bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,
-                                         Collision& out) const {
+bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, double t_from, PathWeights& w,
+                                         SampleStream& stream, Collision& out) const {
     const int h = w.hero;
-    // Records a sampled event whose per-channel density is pdf and value f (both RGB).
-    auto record = [&](const RGB& f, const RGB& pdf) {
-        w.beta *= f / pdf[h];
-        w.ratio *= pdf / pdf[h];
-    };
+    auto record = [&w](const RGB& f, const RGB& pdf) { w.record(f, pdf); };
     for (const MediumSegment& seg : path.segments) {
+        if (seg.t1 <= t_from) continue;
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
         const Coefficients& unit = medium.unit();
         const RGB unit_sigma_t = unit.sigma_t();
@@ -52,7 +64,7 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, Pa
             return false;
         };
         medium.density().for_each_majorant(
-            ray, seg.t0, seg.t1, [&](const MajorantSegment& maj, DensityAlongRay density) {
+            ray, std::max(seg.t0, t_from), seg.t1, [&](const MajorantSegment& maj, DensityAlongRay density) {
                 if (maj.tight) {
                     // The majorant is the extinction itself: the hero's exponential free flight,
                     // no null collisions, absorption folded into f.
@@ -85,20 +97,58 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, Pa
     return false;
 }
 
-RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const {
-    const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
+bool VolPathIntegrator::flight_in_ball(const Medium& medium, double clear, PathWeights& w, SampleStream& stream,
+                                       double& t) const {
+    const RGB sigma_t = medium.unit().sigma_t();
+    t = -std::log1p(-stream.next()) / sigma_t[w.hero];
+    if (t < clear) {
+        const RGB T = exp_neg(sigma_t * t);
+        w.record(medium.unit().sigma_s * T, sigma_t * T);
+        return true;
+    }
+    const RGB T = exp_neg(sigma_t * clear);
+    w.record(T, T);
+    return false;
+}
+
+RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, double clear,
+                                  SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
+    const PhaseFunction& phase = medium.phase();
+    // Every shadow ray first crosses min(clear, its length) of this homogeneous medium.
+    auto survival = [&](double distance) {
+        return clear > 0.0 ? shadow_survival(medium.unit().sigma_t(), std::min(clear, distance)) : 1.0;
+    };
     RGB L;
     for (const Light& light : m_scene->lights) {
         const LightArrival a = light.arrival(x);
         if (a.irradiance.is_black()) continue;
+        const double p = survival(a.distance);
+        if (p < 1.0 && stream.next() >= p) continue;
         const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance,
                                           TransmittanceMethod::ratio_tracking, stream);
-        L += a.irradiance * phase.eval(-a.to_light, w_out) * T;
+        L += a.irradiance * phase.eval(-a.to_light, w_out) * T / p;
     }
-    if (m_scene->environment)  // the environment-sampling half; the phase-sampled half is the path's next ray
+    const double p = survival(k_infinity);
+    if (m_scene->environment && (p == 1.0 || stream.next() < p))
+        // The environment-sampling half; the phase-sampled half is the path's next ray.
         L += environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(phase, -w_out),
-                                      TransmittanceMethod::ratio_tracking, stream);
+                                      TransmittanceMethod::ratio_tracking, stream) /
+             p;
     return L;
+}
+
+double VolPathIntegrator::clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball) const {
+    if (!m_clear_balls || !medium.uniform()) return 0.0;
+    const double mean_free_path = 1.0 / medium.unit().sigma_t()[hero];
+    const double moved = glm::length(x - ball.centre), left = ball.radius - moved;
+    // A ball with less than a mean free path left would mostly send the next flight to a trace.
+    if (left >= mean_free_path) return left;
+    // The distance to the nearest surface grows by at most the distance moved: near the surface
+    // a new query could not find a mean free path either.
+    if (ball.radius >= 0.0 && ball.radius + moved < mean_free_path) return std::max(left, 0.0);
+    ball = {x, m_accel->clearance(x, k_infinity)};
+    return ball.radius;
 }
 
 Ray VolPathIntegrator::cross_dielectric(const Ray& ray, const RayPath& path, PathWeights& w,
@@ -124,10 +174,20 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
     auto throughput = [&w] { return w.beta / w.ratio.mean(); };
     Ray ray = camera_ray;
     double lobe_pdf = 0.0;  // > 0: the ray was sampled from a lobe, so escaping is MIS-weighted
+    ClearBall ball;         // the last one found, free of surfaces (none yet)
+    Collision c{};
+    double clear = 0.0;  // > 0: the ray starts at a vertex of region c.region that far from any surface
     for (int vertices = 0;;) {
-        m_accel->trace(ray, k_infinity, path);
-        Collision c{};
-        const bool scattered = sample_collision(ray, path, w, stream, c);
+        bool scattered = false;
+        double t;
+        if (clear > 0.0 && flight_in_ball(region_medium(c.region), clear, w, stream, t)) {
+            c.t = t;
+            scattered = true;
+        } else if (!w.beta.is_black()) {
+            m_accel->trace(ray, k_infinity, path);
+            scattered = sample_collision(ray, path, clear, w, stream, c);
+        }
+        clear = 0.0;
         if (w.beta.is_black()) break;
         if (!scattered && path.surface_shape < 0) {  // left the scene
             if (m_scene->environment) {
@@ -143,10 +203,12 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
         }
         if (scattered) {
             const Vec3 x = ray.at(c.t), w_out = -ray.dir;
-            L += throughput() * next_event(x, w_out, c.region, stream);
+            const Medium& medium = region_medium(c.region);
+            clear = clearance(x, medium, w.hero, ball);
+            L += throughput() * next_event(x, w_out, c.region, clear, stream);
             // Continue along a direction sampled from the phase function around the ray (the
             // adjoint direction; phase/pdf = 1).
-            const PhaseSample ps = m_scene->media[m_scene->regions[c.region].medium].phase().sample(ray.dir, stream);
+            const PhaseSample ps = medium.phase().sample(ray.dir, stream);
             ray = Ray{x, ps.dir};
             lobe_pdf = ps.value;
         } else if (m_scene->shapes[path.surface_shape].boundary() == BoundaryKind::dielectric) {

@@ -14,6 +14,14 @@
 //   ratio tracking; the environment by its own importance sampling (environment.h) and phase
 //   sampling combined with the balance heuristic (environment_lighting.h), at diffuse surfaces
 //   with the cosine lobe in the phase function's place.
+// - Clear balls (on by default): at a vertex in a homogeneous medium the distance to the nearest
+//   surface (SceneAccel::clearance, an Embree point query, reused while the walk stays well
+//   inside the ball) bounds every ray from it. A free flight that lands inside that distance
+//   traces nothing (the hero's exponential distance is drawn first; past the ball the flight goes
+//   on from its edge, exponential flights being memoryless); a shadow ray whose transmittance is
+//   bounded by e^{-sigma_t d} below 1 % is traced by Russian roulette with probability
+//   bound / 1 %. The estimator is unchanged in expectation; deep in skim milk most vertices need
+//   neither a trace nor a shadow ray.
 // - Russian roulette on the throughput only; index-matched boundaries change the medium and
 //   nothing else (they are not vertices and never counted).
 // - Dielectric boundaries (core/scene/dielectric.h) reflect or refract by the unpolarised
@@ -45,18 +53,43 @@ private:
     struct PathWeights {
         RGB beta, ratio;
         int hero;
+        // Records a sampled event whose per-channel density is pdf and value f.
+        void record(const RGB& f, const RGB& pdf) {
+            beta *= f / pdf[hero];
+            ratio *= pdf / pdf[hero];
+        }
     };
-    // Samples the next real (scattering) collision along the ray, updating the weights for
-    // every event on the way; false when the ray leaves all media without one.
-    bool sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,
+    // A ball that holds no boundary (SceneAccel::clearance): a path inside it is in one region.
+    struct ClearBall {
+        Vec3 centre{0.0};
+        double radius = -1.0;  // none yet
+        double clearance_at(const Vec3& x) const { return radius - glm::length(x - centre); }
+    };
+    const Medium& region_medium(int region) const { return m_scene->media[m_scene->regions[region].medium]; }
+    // Samples the next real (scattering) collision along the ray past t_from (where the flight
+    // already is: collisions before it were ruled out), updating the weights for every event on
+    // the way; false when the ray leaves all media without one.
+    bool sample_collision(const Ray& ray, const RayPath& path, double t_from, PathWeights& w, SampleStream& stream,
                           Collision& out) const;
-    RGB next_event(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
+    // The hero's exponential free flight in homogeneous `medium` from a vertex `clear` away from
+    // any surface: true, with its distance t, when it collides within that distance (no ray
+    // traced); otherwise the weights have passed the first `clear` of it, and the flight goes on
+    // from there by sample_collision (exponential flights are memoryless).
+    bool flight_in_ball(const Medium& medium, double clear, PathWeights& w, SampleStream& stream, double& t) const;
+    // How far (at least) the vertex x in `medium` is from any surface: from `ball` while it has
+    // a mean free path left or while no query could find one, else from a new nearest-surface
+    // query (which becomes the ball); 0 where balls are off or the medium is not homogeneous.
+    double clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball) const;
+    // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
+    // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
+    RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream) const;
     // The ray leaving the dielectric surface that `path` ends on: reflected or refracted by
     // the Fresnel probability; the media beyond are found by the next trace from its origin.
     Ray cross_dielectric(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream) const;
 
     int m_max_depth;
     int m_rr_depth;
+    bool m_clear_balls;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
 };

@@ -21,7 +21,9 @@ namespace pivol {
 
 namespace {
 
-static_assert(sizeof(RenderCounters) == 6 * sizeof(uint64_t), "RenderCounters is summed as 6 uint64 words");
+// RenderCounters is summed word by word.
+constexpr int k_counter_words = int(sizeof(RenderCounters) / sizeof(uint64_t));
+static_assert(sizeof(RenderCounters) == k_counter_words * sizeof(uint64_t), "RenderCounters holds only uint64_t");
 
 class MpiRenderJob final : public RenderJob {
 public:
@@ -73,7 +75,7 @@ private:
     RenderCounters sum_counters() {
         const RenderCounters mine = total_counters();
         RenderCounters sum;
-        MPI_Reduce(&mine, &sum, 6, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+        MPI_Reduce(&mine, &sum, k_counter_words, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
         return sum;
     }
     // Rank 0, once the other ranks serve tiles: tells them the render is over, and sums the

@@ -6,6 +6,7 @@ namespace pivol {
 
 struct RenderCounters {
     uint64_t rays = 0;            // boundary (Embree) queries, camera and shadow
+    uint64_t point_queries = 0;   // nearest-surface (Embree) queries: SceneAccel::clearance
     uint64_t medium_lookups = 0;  // density / coefficient evaluations
     uint64_t camera_samples = 0;
     uint64_t discarded_samples = 0;  // NaN/Inf/negative radiance, never added to the film
@@ -14,6 +15,7 @@ struct RenderCounters {
 
     RenderCounters& operator+=(const RenderCounters& o) {
         rays += o.rays;
+        point_queries += o.point_queries;
         medium_lookups += o.medium_lookups;
         camera_samples += o.camera_samples;
         discarded_samples += o.discarded_samples;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
+#include "core/base/stats.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 
@@ -246,4 +247,42 @@ TEST(McRaymarch, DepthZeroIsSingleScatteringAndDepthConvergesUpToVolpath) {
     EXPECT_LT(march1.mean, path.mean + 4 * std::hypot(march1.standard_error, path.standard_error));
     std::printf("mc-raymarch depth 0 %.5f, depth 1 %.5f, direct %.5f, volpath %.5f (+- %.5f)\n", march0.mean,
                 march1.mean, direct.mean, path.mean, path.standard_error);
+}
+
+TEST(VolPath, ClearBallsEstimateTheSameImageWithFewerRays) {
+    // A dense, nearly white sphere (60-120 mean free paths across) lit by a directional light,
+    // a point light close to it and the sky: skipping the
+    // traces inside balls free of surfaces, and rouletting deep shadow rays, changes the work,
+    // not the expectation.
+    Json j = {{"version", 1},
+              {"camera", {{"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
+              {"film", {{"width", 8}, {"height", 8}, {"spp", 256}, {"output", "u.exr"}}},
+              {"media",
+               {{{"name", "m"},
+                 {"type", "homogeneous"},
+                 {"sigma_a", {0.02, 0.05, 0.1}},
+                 {"sigma_s", {30.0, 45.0, 60.0}},
+                 {"phase", "henyey_greenstein"},
+                 {"g", 0.7}}}},
+              {"shapes", {{{"type", "sphere"}, {"radius", 1.0}, {"interior", "m"}}}},
+              {"lights",
+               {{{"type", "directional"}, {"to_light", {1, 1, 1}}, {"irradiance", 2.0}},
+                {{"type", "point"}, {"position", {0.6, 0.9, 0.9}}, {"intensity", 0.5}},
+                {{"type", "environment"}, {"radiance", {0.2, 0.3, 0.5}}}}},
+              {"integrator", {{"type", "volpath"}, {"clear_balls", "on"}}}};
+    reset_counters();
+    const Film on = render_film(prepare_scene(j.dump()));
+    const uint64_t rays_on = total_counters().rays;
+    j["integrator"]["clear_balls"] = "off";
+    reset_counters();
+    const Film off = render_film(prepare_scene(j.dump()), 1);
+    const uint64_t rays_off = total_counters().rays;
+    for (int c = 0; c < 3; ++c) {
+        const Estimate a = image_mean(on, c), b = image_mean(off, c);
+        EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.standard_error, b.standard_error)) << "channel " << c;
+        EXPECT_LT(a.standard_error, 0.03 * a.mean) << "channel " << c;
+    }
+    // Most vertices of paths that enter and leave again are near the surface, where balls are
+    // small: they spare about 40 % of the boundary queries here.
+    EXPECT_LT(rays_on, 3 * rays_off / 4) << "balls should spare boundary queries in a dense medium";
 }
