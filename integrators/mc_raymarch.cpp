@@ -1,6 +1,7 @@
 // The paper's recursive Monte Carlo ray marcher; see mc_raymarch.h.
 #include "integrators/mc_raymarch.h"
 
+#include <deque>
 #include <sstream>
 
 #include "core/base/sampling.h"
@@ -53,7 +54,11 @@ RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int
 }
 
 RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& stream) const {
-    RayPath path;  // not thread_local: march recurses
+    // One path per recursion depth, kept by the thread: no allocation per ray once warm (a
+    // deque, so that growing it leaves the outer calls' paths where they are).
+    thread_local std::deque<RayPath> paths_by_depth;
+    if (paths_by_depth.size() <= size_t(depth_left)) paths_by_depth.resize(depth_left + 1);
+    RayPath& path = paths_by_depth[depth_left];
     m_accel->trace(ray, k_infinity, path);
     RGB L, T_view(1.0);
     for (const MediumSegment& seg : path.segments) {

@@ -14,11 +14,24 @@ changed=0
 for scene in scenes/*.json scenes/tests/*.json scenes/stress/*.json; do
     for integrator in ${INTEGRATORS:-direct pi-wkb volpath mc-raymarch}; do
         name=$(echo "$scene.$integrator" | tr '/' '_')
+        codes=""
         for which in old new; do
             binary=$old; [ "$which" = new ] && binary=$new
+            code=0
             "$binary" render "$scene" --integrator "$integrator" --width "$width" --height "$height" --spp "$spp" \
-                -t 2 -q --png "$work/$name.$which.png" -o "$work/$name.$which.exr" > /dev/null
+                -t 2 -q --png "$work/$name.$which.png" -o "$work/$name.$which.exr" > /dev/null 2>&1 || code=$?
+            codes="$codes $code"
         done
+        # A scene an integrator refuses (exit 2: a dielectric for an index-matched integrator)
+        # must be refused by both binaries.
+        if [ "$codes" = " 2 2" ]; then
+            echo "refused   $scene $integrator"
+            continue
+        elif [ "$codes" != " 0 0" ]; then
+            echo "FAILED    $scene $integrator (exit codes$codes)"
+            changed=1
+            continue
+        fi
         mse=$("$new" diff "$work/$name.new.exr" "$work/$name.old.exr" | awk '$1 == "MSE" { print $2 }')
         if [ "$mse" = "0" ]; then
             echo "same      $scene $integrator"

@@ -24,8 +24,7 @@ double region_density(const Scene& scene, int region, const Vec3& x) {
 }
 
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
-                  double depth_total, double sigma_s_max, const MppMarchParams& params,
-                  const std::function<bool(const MppStep&)>& visit) {
+                  double depth_total, double sigma_s_max, const MppMarchParams& params, MppStepVisitor visit) {
     return march_mpp(
         scene, accel, region, x_in, [&](const Vec3&, double t) { return dir.at(t); }, depth_total, sigma_s_max, params,
         visit);
@@ -50,8 +49,8 @@ std::optional<Vec3> reentry(const SceneAccel& accel, int region, const Vec3& x, 
 }  // namespace
 
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
-                  const MppDirectionField& direction, double depth_total, double sigma_s_max,
-                  const MppMarchParams& params, const std::function<bool(const MppStep&)>& visit) {
+                  MppDirectionField direction, double depth_total, double sigma_s_max, const MppMarchParams& params,
+                  MppStepVisitor visit) {
     thread_local RayPath path;
     MppExit exit;
     exit.x = x_in;

@@ -5,9 +5,9 @@
 // coefficient, so the path goes straight through empty space. Reading A: each path has a
 // fixed total depth l_tot and continues straight along w_L once it has reached it.
 #pragma once
-#include <functional>
 
 #include "accel/scene_accel.h"
+#include "core/base/function_ref.h"
 
 namespace pivol {
 
@@ -55,14 +55,16 @@ struct MppMarchParams {
 // or (stop_at_total) at depth_total.
 // `direction(x, t)` is the tangent at x after the fraction t = l / l_tot of the turn; a point
 // light's direction changes along the path, so the end direction is the one seen from x.
-using MppDirectionField = std::function<Vec3(const Vec3& x, double t)>;
+// Both callbacks are FunctionRefs: a march runs for every camera ray, where std::function would
+// allocate for its captures.
+using MppDirectionField = FunctionRef<Vec3(const Vec3& x, double t)>;
+using MppStepVisitor = FunctionRef<bool(const MppStep&)>;
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
-                  const MppDirectionField& direction, double depth_total, double sigma_s_max,
-                  const MppMarchParams& params, const std::function<bool(const MppStep&)>& visit);
+                  MppDirectionField direction, double depth_total, double sigma_s_max, const MppMarchParams& params,
+                  MppStepVisitor visit);
 // The same with one end direction for the whole path.
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
-                  double depth_total, double sigma_s_max, const MppMarchParams& params,
-                  const std::function<bool(const MppStep&)>& visit);
+                  double depth_total, double sigma_s_max, const MppMarchParams& params, MppStepVisitor visit);
 
 // Density at x of the medium filling `region` (1 everywhere for a homogeneous medium).
 double region_density(const Scene& scene, int region, const Vec3& x);

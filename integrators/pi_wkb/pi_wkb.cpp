@@ -255,7 +255,7 @@ RGB exponential_mean(const RGB& T0, const RGB& T1) {
 
 // Reading A: one path of total density depth `total`, then straight along w_L; its action
 // A = tau_a + alpha theta^2 / l_tot (docs/physics.md 1.2, 1.9; channel mean of the absorption).
-PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir,
+PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, int light, MppDirectionField dir,
                                                     double total) const {
     PathResult r;
     Vec3 last_end(k_infinity);
@@ -280,8 +280,7 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, i
 // from the entry point; the depths grow as reading A's steps do, until an end point lies
 // outside the medium (that path's exit is the sky's entry) or the weight w has died out. T_L
 // is averaged between consecutive end points as over reading A's steps.
-PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, int light,
-                                                    const MppDirectionField& dir) const {
+PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, int light, MppDirectionField dir) const {
     MppMarchParams to_the_end = ctx.march;
     to_the_end.stop_at_total = true;
     PathResult r;
@@ -315,9 +314,10 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
     const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind)
                              ? &m_scene->lights[light]
                              : nullptr;
-    const MppDirectionField dir = [&](const Vec3& x, double t) {
+    const auto direction = [&](const Vec3& x, double t) {
         return point ? MppDirection(d_v, point->arrival(x).to_light).at(t) : fixed.at(t);
     };
+    const MppDirectionField dir = direction;  // refers to it, so it must be named
     if (m_reading_b) {
         const PathResult r = path_b(ctx, light, dir);
         L_msc += r.msc;

@@ -70,8 +70,8 @@ private:
     // Adds the bundle's multiple scattering to L_msc and, with collect_sky, its exits to `sky`.
     void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
                     std::vector<SkyExit>& sky) const;
-    PathResult path_a(const SegmentContext& ctx, int light, const MppDirectionField& dir, double total) const;
-    PathResult path_b(const SegmentContext& ctx, int light, const MppDirectionField& dir) const;
+    PathResult path_a(const SegmentContext& ctx, int light, MppDirectionField dir, double total) const;
+    PathResult path_b(const SegmentContext& ctx, int light, MppDirectionField dir) const;
     RGB source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth, const RGB& w,
                const RGB& T) const;
     RGB light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const;

@@ -30,8 +30,10 @@ RGB SkyBoundaryTerm::radiance(const Vec3& d_v, const std::vector<SkyExit>& exits
     if (total_weight.is_black() || !m_p_ms) return total_weight * env.mean();
     // The lobe technique: pick an exit by its share of the weight, then a direction around d_v
     // from a lobe with that exit's P_MS mean cosine (at its largest depth: the broadest lobe).
-    std::vector<QuadratureLobe> lobe;
-    std::vector<double> share;
+    thread_local std::vector<QuadratureLobe> lobe;  // per thread: no allocation per camera ray
+    thread_local std::vector<double> share;
+    lobe.clear();
+    share.clear();
     for (const SkyExit& e : exits) {
         lobe.emplace_back(m_p_ms->single(), m_p_ms->mean_cosine(e.ell.max()));
         share.push_back(e.weight.mean() / total_weight.mean());

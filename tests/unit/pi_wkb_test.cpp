@@ -305,7 +305,7 @@ TEST(Mpp, PathsTurnTowardsAPointLightSeenFromWhereTheyAre) {
     const SceneAccel accel(s);
     const Light lamp{PointLight{Vec3(3, 4, 0), RGB(1.0)}};
     const Vec3 d_v(0, 0, -1);
-    const MppDirectionField towards_lamp = [&](const Vec3& x, double t) {
+    const auto towards_lamp = [&](const Vec3& x, double t) {
         return MppDirection(d_v, lamp.arrival(x).to_light).at(t);
     };
     MppMarchParams params;

@@ -1,0 +1,69 @@
+// No integrator allocates per camera sample: allocation on the per-sample path is a shared hot
+// spot (the allocator's locks and caches) that keeps threads from scaling. Counted here by
+// replacing the global operator new for this test binary: a render of 4 spp must allocate no
+// more than one of 1 spp of the same scene, once the threads' scratch buffers are warm.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "tests/unit/render_harness.h"
+
+namespace {
+std::atomic<uint64_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+    ++g_allocations;
+    if (void* p = std::malloc(size ? size : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace pivol;
+using namespace pivol::test;
+
+namespace {
+uint64_t allocations_of_render(const PreparedScene& session, int spp) {
+    Film film(session->scene().film.width, session->scene().film.height);
+    RenderOptions o;
+    o.spp = spp;
+    o.progress = false;
+    const uint64_t before = g_allocations.load();
+    session->render(o, film);
+    return g_allocations.load() - before;
+}
+}  // namespace
+
+TEST(Allocation, NoIntegratorAllocatesPerSample) {
+    const std::string scenes = std::string(PIVOL_SOURCE_DIR) + "/scenes/";
+    const struct {
+        const char* scene;
+        const char* integrator;
+        std::vector<std::string> overrides;
+    } cases[] = {{"cloud_envmap.json", "pi-wkb", {}},
+                 {"cloud_sky.json", "mc-raymarch", {}},
+                 {"cloud_sky.json", "volpath", {}},
+                 {"skin_torus.json", "volpath", {}},
+                 {"skin_torus.json", "hybrid", {"integrator/grid_resolution=32"}},  // a quick solve
+                 {"milk_glass.json", "volpath", {}},
+                 {"milk_sphere.json", "direct", {}},
+                 {"milk_sphere.json", "diffusion", {"integrator/grid_resolution=32"}}};
+    for (const auto& c : cases) {
+        std::vector<std::string> overrides = c.overrides;
+        overrides.insert(overrides.end(), {"film/width=16", "film/height=12"});
+        const PreparedScene session =
+            std::make_unique<RenderSession>(load_scene(scenes + c.scene, overrides, c.integrator));
+        session->prepare();
+        allocations_of_render(session, 1);  // warms the threads' buffers
+        const uint64_t one = allocations_of_render(session, 1), four = allocations_of_render(session, 4);
+        // The render loop's own allocations (tiles, threads) do not depend on the sample count.
+        EXPECT_LE(four, one + 8) << c.scene << " " << c.integrator << ": " << one << " for 1 spp, " << four
+                                 << " for 4 spp";
+    }
+}
