@@ -2,7 +2,8 @@
 //   make_stress_vdbs scenes/stress/grids
 // Each is a hard case for the grid loader and the integrators: no active voxel, one active
 // voxel, densities up to 1e4, NaN/Inf/negative voxels (which pivol rejects, or clamps), and two
-// voxels 2,000 apart, whose dense copy would take 32 GB (refused before it is allocated).
+// voxels 2,000 apart, whose dense copy would take 32 GB (pivol's sparse grid needs 60 MiB for
+// its brick index, and is refused before allocating it under a smaller --max-memory).
 #include <openvdb/openvdb.h>
 
 #include <cmath>

@@ -1,30 +1,53 @@
-// A dense, read-only scalar density grid with trilinear lookup and a coarse majorant grid.
-// Voxel (i,j,k) holds the value at index-space point (i,j,k); the outermost layer of voxels
-// is zero padding, so the trilinear density falls to zero inside the grid's index bounds and
-// is zero everywhere outside them.
+// A read-only scalar density grid stored sparsely as a brick map, with trilinear lookup and
+// one majorant per brick. Voxel (i,j,k) holds the value at index-space point (i,j,k) (OpenVDB's
+// convention: integer index coordinates are voxel centres); the outermost layer of voxels is
+// zero, so the trilinear density falls to zero inside the grid's index bounds and is zero
+// everywhere outside them.
+//
+// Storage (docs/sparse-grids.md): the index box is cut into bricks of 8^3 trilinear cells (an
+// OpenVDB leaf node's size). Only bricks whose density is somewhere non-zero are stored, each
+// as the 9^3 voxels at its cells' corners: the one-voxel apron on the upper faces repeats the
+// first voxels of the next brick, so one lookup reads one brick. A top-level array over the box
+// holds each brick's place; every empty brick points at one shared brick of zeros, so a lookup
+// never branches on emptiness. Memory therefore grows with the active voxels plus 4 bytes per
+// 8^3 voxels of the box.
 #pragma once
-#include <memory>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/base/function_ref.h"
 #include "core/base/math.h"
 
 namespace pivol {
 
+// Receives voxels of a grid being built: the box of indices [lo, hi] (inclusive; lo == hi for
+// one voxel, larger for an OpenVDB tile) and their common value.
+using VoxelVisitor = FunctionRef<void(const glm::ivec3& lo, const glm::ivec3& hi, float value)>;
+// Hands every non-zero voxel to the visitor once, in any order. The grid calls it twice: once
+// to find the bricks to allocate (in time proportional to the bricks, not to a tile's voxels),
+// once to fill them after check_memory has accepted them.
+using VoxelSource = FunctionRef<void(VoxelVisitor)>;
+
 class DensityGrid {
 public:
-    // `values` has nx*ny*nz entries, x fastest; index_to_world maps index space to world space.
-    DensityGrid(glm::ivec3 dims, std::vector<float> values, const Mat4& index_to_world);
+    static constexpr int k_brick_shift = 3;
+    static constexpr int k_brick_cells = 1 << k_brick_shift;  // trilinear cells per brick edge
+    static constexpr int k_brick_edge = k_brick_cells + 1;    // voxels per brick edge, apron included
+    static constexpr int k_brick_voxels = k_brick_edge * k_brick_edge * k_brick_edge;
 
-    // What a grid of `dims` holds (voxels and majorant), for checking before the voxels are
-    // allocated; equals memory_bytes() once built.
-    static uint64_t estimate_bytes(glm::ivec3 dims);
+    // A grid of `dims` voxels whose non-zero voxels `voxels` lists (boxes inside [0, dims)).
+    // `what` names the grid in the message check_memory throws, before allocating, when its
+    // brick index or its bricks do not fit in memory.
+    DensityGrid(glm::ivec3 dims, const Mat4& index_to_world, VoxelSource voxels, const std::string& what);
+    // The same from dense values, nx*ny*nz entries, x fastest.
+    DensityGrid(glm::ivec3 dims, const std::vector<float>& values, const Mat4& index_to_world);
 
     double lookup_index(const Vec3& idx) const;  // trilinear; zero outside
     double lookup_world(const Vec3& p) const { return lookup_index(transform_point(m_world_to_index, p)); }
 
     glm::ivec3 dims() const { return m_dims; }
-    float voxel(int i, int j, int k) const { return m_values[(size_t(k) * m_dims.y + j) * m_dims.x + i]; }
+    float voxel(const glm::ivec3& ijk) const;  // zero outside [0, dims)
     Bounds3 index_bounds() const { return {Vec3(0.0), Vec3(m_dims - 1)}; }
     Bounds3 world_aabb() const;
     const Mat4& world_to_index() const { return m_world_to_index; }
@@ -32,31 +55,33 @@ public:
     double max_value() const { return m_max_value; }
     size_t memory_bytes() const;
     size_t nonzero_voxels() const { return m_nonzero; }
+    size_t stored_bricks() const { return m_brick_max.size() - 1; }  // not counting the shared empty one
 
-    // Coarse grid of maxima for delta/ratio tracking: cell c covers index range
-    // [c*cell_size, (c+1)*cell_size] per axis and stores the maximum of every voxel that the
-    // trilinear filter reads inside it, so majorant >= density everywhere in the cell.
-    glm::ivec3 majorant_dims() const { return m_maj_dims; }
-    Vec3 majorant_cell_size() const { return m_maj_cell; }
-    float majorant(int i, int j, int k) const { return m_majorant[(size_t(k) * m_maj_dims.y + j) * m_maj_dims.x + i]; }
+    // The majorant cells of delta/ratio tracking are the bricks: cell c covers index range
+    // [8c, 8c+8] per axis and bounds the density there by the largest of the brick's voxels,
+    // which are all the voxels the trilinear filter reads inside it (0 for an empty brick).
+    glm::ivec3 majorant_dims() const { return m_bricks; }
+    Vec3 majorant_cell_size() const { return Vec3(k_brick_cells); }
+    float majorant(int i, int j, int k) const { return m_brick_max[m_brick_index[brick_slot({i, j, k})]]; }
 
 private:
-    static constexpr int k_majorant_resolution = 16;  // cells along each axis, at most
-    static glm::ivec3 majorant_dims_for(glm::ivec3 dims);
-    void build_majorant();
+    size_t brick_slot(const glm::ivec3& b) const { return (size_t(b.z) * m_bricks.y + b.y) * m_bricks.x + b.x; }
+    void mark_bricks(VoxelSource voxels, const std::string& what);
+    void fill_bricks(VoxelSource voxels);
 
     glm::ivec3 m_dims;
-    std::vector<float> m_values;
+    glm::ivec3 m_bricks;                  // bricks along each axis over the dims-1 cells
+    std::vector<uint32_t> m_brick_index;  // per brick of the box: its place in m_voxels (0: empty)
+    std::vector<float> m_voxels;          // k_brick_voxels per stored brick, x fastest; brick 0 is zeros
+    std::vector<float> m_brick_max;       // per stored brick: its largest voxel
     Mat4 m_index_to_world, m_world_to_index;
     double m_max_value = 0.0;
     size_t m_nonzero = 0;
-    glm::ivec3 m_maj_dims{1};
-    Vec3 m_maj_cell{1.0};
-    std::vector<float> m_majorant;
 };
 
 // Walks the majorant cells that the index-space ray origin + t*dir crosses for t in [t0, t1]
-// (3-D DDA, Amanatides & Woo 1987) and calls visit(ta, tb, majorant); visit returns false to stop.
+// (3-D DDA, Amanatides & Woo 1987) and calls visit(ta, tb, majorant) once per run of cells with
+// equal majorants (so empty space is one segment); visit returns false to stop.
 template <typename Visit>
 void walk_majorant_cells(const DensityGrid& grid, const Vec3& origin, const Vec3& dir, double t0, double t1,
                          Visit&& visit) {
@@ -87,16 +112,20 @@ void walk_majorant_cells(const DensityGrid& grid, const Vec3& origin, const Vec3
             t_delta[a] = k_infinity;
         }
     }
-    double t = t0;
-    while (t < t1) {
+    double run_start = t0, run_majorant = grid.majorant(c.x, c.y, c.z);
+    while (true) {
         const int axis = (t_next.x < t_next.y) ? (t_next.x < t_next.z ? 0 : 2) : (t_next.y < t_next.z ? 1 : 2);
         const double t_end = std::min(t1, t_next[axis]);
-        if (!visit(t, t_end, double(grid.majorant(c.x, c.y, c.z)))) return;
-        t = t_end;
         c[axis] += step[axis];
-        if (c[axis] < 0 || c[axis] >= n[axis]) return;
+        if (t_end >= t1 || c[axis] < 0 || c[axis] >= n[axis]) break;
         t_next[axis] += t_delta[axis];
+        const double m = grid.majorant(c.x, c.y, c.z);
+        if (m == run_majorant) continue;
+        if (!visit(run_start, t_end, run_majorant)) return;
+        run_start = t_end;
+        run_majorant = m;
     }
+    visit(run_start, t1, run_majorant);
 }
 
 }  // namespace pivol

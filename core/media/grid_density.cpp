@@ -3,11 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace pivol {
 
 namespace {
-// The density integral along o + t d (index space) over [t0, t1], exactly: trilinear
+// The density integral along o + t d (index space) over [t0, t1] (within one brick run), exactly: trilinear
 // interpolation is a cubic in t inside each cell, so Simpson's rule on every piece between two
 // cell faces (found by a 3-D DDA) is exact. Exact also means monotone in t1, as an optical depth
 // must be (a fixed-step rule is not: its error changes with the step).
@@ -46,12 +47,12 @@ GridDensity::GridDensity(std::shared_ptr<const DensityGrid> grid, std::string so
 double GridDensity::integral(const Ray& ray, double t0, double t1) const {
     const Vec3 o = transform_point(m_grid->world_to_index(), ray.origin);
     const Vec3 d = transform_vector(m_grid->world_to_index(), ray.dir);
-    double b0, b1;  // only where the density can be non-zero
-    if (!m_grid->index_bounds().intersect(o, d, b0, b1)) return 0.0;
-    t0 = std::max(t0, b0);
-    t1 = std::min(t1, b1);
-    if (!(t0 < t1)) return 0.0;
-    return std::max(0.0, integrate_density(*m_grid, o, d, t0, t1));
+    double sum = 0.0;  // only where the density can be non-zero: the stored bricks
+    walk_majorant_cells(*m_grid, o, d, t0, t1, [&](double ta, double tb, double maj) {
+        if (maj > 0.0) sum += integrate_density(*m_grid, o, d, ta, tb);
+        return true;
+    });
+    return std::max(0.0, sum);
 }
 
 void GridDensity::for_each_majorant(const Ray& ray, double t0, double t1, MajorantVisitor visit) const {
@@ -86,8 +87,13 @@ int GridDensity::detail_resolution() const {
 }
 
 void GridDensity::record_build(BuildLog& log) const {
-    const glm::ivec3 d = m_grid->dims();
-    log.add("grid", m_source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z),
+    const glm::ivec3 d = m_grid->dims(), b = m_grid->majorant_dims();
+    const double box_bricks = double(b.x) * b.y * b.z;
+    char filled[32];
+    std::snprintf(filled, sizeof filled, "%.2f %%", 100.0 * double(m_grid->stored_bricks()) / box_bricks);
+    log.add("grid",
+            m_source + ", " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) + ", " +
+                std::to_string(m_grid->stored_bricks()) + " bricks stored (" + filled + " of its box)",
             m_load_seconds, m_grid->memory_bytes());
 }
 

@@ -1,6 +1,6 @@
-// The density field of a grid medium: a dense voxel grid (core/media/density_grid.h) read from an
-// OpenVDB file or baked from noise (core/media/grid_sources.h), with trilinear lookup and the grid's
-// coarse majorant cells as tracking segments.
+// The density field of a grid medium: a sparse voxel grid (core/media/density_grid.h) read from
+// an OpenVDB file or baked from noise (core/media/grid_sources.h), with trilinear lookup and the
+// grid's bricks as majorant cells (runs of equal majorant merged into one tracking segment).
 #pragma once
 #include <memory>
 

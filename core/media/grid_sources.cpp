@@ -111,35 +111,37 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
                          "grid \"" + grid_name + "\" in \"" + path + "\" has active voxels " +
                              "spanning more than 2^30 voxels along an axis");
     const glm::ivec3 dims(extent[0], extent[1], extent[2]);
-    check_memory(scene_file + ": " + pointer + ": the dense copy of grid \"" + grid_name + "\" in \"" + path + "\" (" +
-                     std::to_string(dims.x) + " x " + std::to_string(dims.y) + " x " + std::to_string(dims.z) +
-                     " voxels over its active bounding box)",
-                 DensityGrid::estimate_bytes(dims));
-    std::vector<float> values(size_t(dims.x) * dims.y * dims.z, 0.0f);
+    // Active values only: an inactive voxel is background in a fog volume, and the background
+    // outside the active voxels' box is taken as zero (docs/sparse-grids.md).
     size_t bad = 0;
     openvdb::Coord first_bad;
-    for (auto it = grid->cbeginValueOn(); it; ++it) {
-        openvdb::CoordBBox box;
-        it.getBoundingBox(box);  // a tile covers many voxels
-        float v = *it;
-        if (!std::isfinite(v) || v < 0.0f) {
-            if (bad == 0) first_bad = box.min();
-            bad += box.volume();
-            v = 0.0f;
+    const auto active_voxels = [&](VoxelVisitor visit) {
+        bad = 0;
+        for (auto it = grid->cbeginValueOn(); it; ++it) {
+            float v = *it;
+            openvdb::CoordBBox box;
+            it.getBoundingBox(box);  // a tile covers many voxels
+            if (!std::isfinite(v) || v < 0.0f) {
+                if (bad == 0) first_bad = box.min();
+                bad += box.volume();
+                v = 0.0f;
+            }
+            const openvdb::Coord a = box.min() - lo, b = box.max() - lo;
+            visit({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, v);
         }
-        for (auto c = box.begin(); c; ++c) {
-            const openvdb::Coord d = *c - lo;
-            values[(size_t(d.z()) * dims.y + d.y()) * dims.x + d.x()] = v;
-        }
-    }
+    };
+    const Mat4 shift = glm::translate(Mat4(1.0), Vec3(lo.x(), lo.y(), lo.z()));
+    auto density = std::make_shared<DensityGrid>(
+        dims, index_to_world * shift, active_voxels,
+        scene_file + ": " + pointer + ": grid \"" + grid_name + "\" in \"" + path + "\" (" + std::to_string(dims.x) +
+            " x " + std::to_string(dims.y) + " x " + std::to_string(dims.z) + " voxels over its active bounding box)");
     if (bad > 0 && policy == BadVoxelPolicy::reject)
         throw InputError(scene_file, pointer,
                          "grid \"" + grid_name + "\" in \"" + path + "\" has " + std::to_string(bad) +
                              " NaN, infinite or negative voxels, the first at (" + std::to_string(first_bad.x()) +
                              ", " + std::to_string(first_bad.y()) + ", " + std::to_string(first_bad.z()) +
                              "); set \"bad_voxels\": \"clamp\" to treat them as zero");
-    const Mat4 shift = glm::translate(Mat4(1.0), Vec3(lo.x(), lo.y(), lo.z()));
-    return std::make_shared<DensityGrid>(dims, std::move(values), index_to_world * shift);
+    return density;
 }
 
 namespace {
@@ -167,8 +169,9 @@ double value_noise(const Vec3& p, uint64_t seed) {
 std::shared_ptr<const DensityGrid> bake_noise_density(const NoiseParams& p) {
     const int n = p.resolution;
     const int padded = n + 2;
+    // Noise fills its box: baked densely, then stored in bricks like any grid.
     check_memory("the baked noise grid (" + std::to_string(padded) + "^3 voxels)",
-                 DensityGrid::estimate_bytes(glm::ivec3(padded)));
+                 uint64_t(padded) * padded * padded * sizeof(float));
     std::vector<float> values(size_t(padded) * padded * padded, 0.0f);
     for (int k = 0; k < n; ++k)
         for (int j = 0; j < n; ++j)
@@ -192,7 +195,7 @@ std::shared_ptr<const DensityGrid> bake_noise_density(const NoiseParams& p) {
     const Vec3 voxel = p.box.extent() / double(n);
     Mat4 m = glm::translate(Mat4(1.0), p.box.lo + voxel * 0.5 - voxel);
     m = glm::scale(m, voxel);
-    return std::make_shared<DensityGrid>(glm::ivec3(padded), std::move(values), m);
+    return std::make_shared<DensityGrid>(glm::ivec3(padded), values, m);
 }
 
 }  // namespace pivol

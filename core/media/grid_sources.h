@@ -10,8 +10,9 @@ namespace pivol {
 
 enum class BadVoxelPolicy { reject, clamp };
 
-// Reads float grid `grid_name` of `path` into a dense grid over its active bounding box (plus
-// a layer of zero padding); `world_from_grid` is applied after the file's own transform.
+// Reads the active voxels and tiles of float grid `grid_name` of `path` into a sparse grid over
+// their bounding box (plus a layer of zero padding); `world_from_grid` is applied after the
+// file's own transform.
 // Throws InputError naming `scene_file` and `pointer` for a missing file, a missing or
 // non-float grid (listing the grids present), or NaN/Inf/negative voxels (with their count
 // and the first coordinate) unless `policy` is clamp, which maps them to zero.

@@ -39,14 +39,21 @@ TEST(MemoryBudget, RefusesWhatExceedsTheCapWithTheFigures) {
     EXPECT_LT(memory_available(), 1ull << 50);
 }
 
-TEST(MemoryBudget, GridEstimatesEqualTheReportedMemory) {
-    for (const glm::ivec3 dims : {glm::ivec3(2), glm::ivec3(5, 9, 40), glm::ivec3(130, 17, 64)}) {
-        const DensityGrid grid(dims, std::vector<float>(size_t(dims.x) * dims.y * dims.z, 1.0f), Mat4(1.0));
-        EXPECT_EQ(DensityGrid::estimate_bytes(dims), grid.memory_bytes());
+TEST(MemoryBudget, GridsTooLargeForTheCapAreRefusedBeforeAllocation) {
+    // 1001^3 voxels of 1.0: an index of 125^3 bricks (7.8 MB) and every brick stored (5.7 GB).
+    set_memory_limit(1ull << 30);
+    const glm::ivec3 dims(1001);
+    try {
+        DensityGrid(
+            dims, Mat4(1.0), [&](VoxelVisitor visit) { visit(glm::ivec3(1), dims - 2, 1.0f); }, "the test grid");
+        ADD_FAILURE() << "a grid of 5.7 GB was built under a cap of 1 GiB";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(
+                      "the test grid: its 1953125 bricks of 8^3 voxels holding non-zero voxels needs 5.3 GiB"),
+                  std::string::npos)
+            << e.what();
     }
-    const auto cloud = load_vdb_density(PIVOL_SOURCE_DIR "/scenes/cloud.vdb", "density", Mat4(1.0),
-                                        BadVoxelPolicy::reject, "s.json", "/media/0/file");
-    EXPECT_EQ(DensityGrid::estimate_bytes(cloud->dims()), cloud->memory_bytes());
+    set_memory_limit(0);
 }
 
 TEST(MemoryBudget, LightCacheEstimatesEqualTheReportedMemory) {
