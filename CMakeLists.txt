@@ -88,6 +88,9 @@ target_link_libraries(pivol PRIVATE pivol_app)
 # `cmake --build build --target make_stress_vdbs && build/bin/make_stress_vdbs scenes/stress/grids`).
 add_executable(make_stress_vdbs EXCLUDE_FROM_ALL tools/make_stress_vdbs.cpp)
 target_link_libraries(make_stress_vdbs PRIVATE OpenVDB::openvdb)
+# Writes the 2,000^3-voxel, 1 %-active grid of scenes/large/sparse_cloud.json (make sparse-stress).
+add_executable(make_sparse_vdb EXCLUDE_FROM_ALL tools/make_sparse_vdb.cpp)
+target_link_libraries(make_sparse_vdb PRIVATE OpenVDB::openvdb)
 # Writes the VDB fuzzer's seed corpus (make fuzz builds and runs it).
 add_executable(make_vdb_seeds EXCLUDE_FROM_ALL tools/make_vdb_seeds.cpp)
 target_link_libraries(make_vdb_seeds PRIVATE OpenVDB::openvdb)

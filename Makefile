@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench check-sanitize check-thread fuzz format check-format clean
+.PHONY: all deps build demo test bench sparse-stress check-sanitize check-thread fuzz format check-format clean
 
 all: build
 
@@ -93,6 +93,16 @@ bench: build
 	@tools/bench_pi_wkb.py
 	@tools/pi_wkb_regimes.py
 	@tools/bench_mpi.py
+
+# The sparse stress scene (scenes/large/sparse_cloud.json): writes its grid, 2,000^3 voxels of
+# index space with 1.2 % active (a dense copy would take 32 GB; the file is 0.3 GB, so it is made
+# here, into $(BUILD_DIR)/out/, never committed), then renders it under /usr/bin/time -v, which
+# prints the peak memory (maximum resident set size) after pivol's build log and timings.
+sparse-stress: build
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target make_sparse_vdb
+	@mkdir -p $(BUILD_DIR)/out
+	@test -f $(BUILD_DIR)/out/sparse_cloud.vdb || $(BUILD_DIR)/bin/make_sparse_vdb $(BUILD_DIR)/out/sparse_cloud.vdb
+	@/usr/bin/time -v $(BUILD_DIR)/bin/pivol render scenes/large/sparse_cloud.json
 
 clean:
 	rm -rf $(BUILD_DIR) out
