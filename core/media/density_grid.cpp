@@ -45,6 +45,7 @@ DensityGrid::DensityGrid(glm::ivec3 dims, const Mat4& index_to_world, VoxelSourc
       m_world_to_index(glm::inverse(index_to_world)) {
     mark_bricks(voxels, what);
     fill_bricks(voxels);
+    find_region_maxima();
 }
 
 DensityGrid::DensityGrid(glm::ivec3 dims, const std::vector<float>& values, const Mat4& index_to_world)
@@ -103,6 +104,19 @@ void DensityGrid::fill_bricks(VoxelSource voxels) {
     }
 }
 
+void DensityGrid::find_region_maxima() {
+    m_regions = (m_bricks + k_region_bricks - 1) >> k_region_shift;
+    m_region_max.assign(size_t(m_regions.x) * m_regions.y * m_regions.z, 0.0f);
+    size_t slot = 0;
+    for (int z = 0; z < m_bricks.z; ++z)
+        for (int y = 0; y < m_bricks.y; ++y)
+            for (int x = 0; x < m_bricks.x; ++x, ++slot) {
+                const glm::ivec3 r = glm::ivec3(x, y, z) >> k_region_shift;
+                float& m = m_region_max[(size_t(r.z) * m_regions.y + r.y) * m_regions.x + r.x];
+                m = std::max(m, m_brick_max[m_brick_index[slot]]);
+            }
+}
+
 double DensityGrid::lookup_index(const Vec3& idx) const {
     ++thread_counters().medium_lookups;
     const Vec3 f = glm::floor(idx);
@@ -141,7 +155,8 @@ Bounds3 DensityGrid::world_aabb() const {
 }
 
 size_t DensityGrid::memory_bytes() const {
-    return m_brick_index.size() * sizeof(uint32_t) + (m_voxels.size() + m_brick_max.size()) * sizeof(float);
+    return m_brick_index.size() * sizeof(uint32_t) +
+           (m_voxels.size() + m_brick_max.size() + m_region_max.size()) * sizeof(float);
 }
 
 }  // namespace pivol

@@ -64,16 +64,27 @@ public:
     Vec3 majorant_cell_size() const { return Vec3(k_brick_cells); }
     float majorant(int i, int j, int k) const { return m_brick_max[m_brick_index[brick_slot({i, j, k})]]; }
 
+    // Regions of 8^3 bricks (64^3 voxels) let a majorant walk cross empty space in a few steps.
+    static constexpr int k_region_shift = 3;
+    static constexpr int k_region_bricks = 1 << k_region_shift;
+    bool region_empty(const glm::ivec3& brick) const {
+        const glm::ivec3 r = brick >> k_region_shift;
+        return m_region_max[(size_t(r.z) * m_regions.y + r.y) * m_regions.x + r.x] == 0.0f;
+    }
+
 private:
     size_t brick_slot(const glm::ivec3& b) const { return (size_t(b.z) * m_bricks.y + b.y) * m_bricks.x + b.x; }
     void mark_bricks(VoxelSource voxels, const std::string& what);
     void fill_bricks(VoxelSource voxels);
+    void find_region_maxima();
 
     glm::ivec3 m_dims;
     glm::ivec3 m_bricks;                  // bricks along each axis over the dims-1 cells
     std::vector<uint32_t> m_brick_index;  // per brick of the box: its place in m_voxels (0: empty)
     std::vector<float> m_voxels;          // k_brick_voxels per stored brick, x fastest; brick 0 is zeros
     std::vector<float> m_brick_max;       // per stored brick: its largest voxel
+    glm::ivec3 m_regions;                 // regions of bricks along each axis
+    std::vector<float> m_region_max;      // per region: its bricks' largest majorant
     Mat4 m_index_to_world, m_world_to_index;
     double m_max_value = 0.0;
     size_t m_nonzero = 0;
@@ -81,7 +92,9 @@ private:
 
 // Walks the majorant cells that the index-space ray origin + t*dir crosses for t in [t0, t1]
 // (3-D DDA, Amanatides & Woo 1987) and calls visit(ta, tb, majorant) once per run of cells with
-// equal majorants (so empty space is one segment); visit returns false to stop.
+// equal majorants (so empty space is one segment); visit returns false to stop. In an empty
+// region of bricks the DDA advances by the number of brick faces crossed before the region's
+// face on each axis at once, so it stays the same walk as brick by brick, only shorter.
 template <typename Visit>
 void walk_majorant_cells(const DensityGrid& grid, const Vec3& origin, const Vec3& dir, double t0, double t1,
                          Visit&& visit) {
@@ -114,6 +127,36 @@ void walk_majorant_cells(const DensityGrid& grid, const Vec3& origin, const Vec3
     }
     double run_start = t0, run_majorant = grid.majorant(c.x, c.y, c.z);
     while (true) {
+        if (run_majorant == 0.0 && grid.region_empty(c)) {
+            const glm::ivec3 first = (c >> DensityGrid::k_region_shift) << DensityGrid::k_region_shift;
+            glm::ivec3 left;  // brick faces to cross along each axis before the region's face
+            double t_exit = k_infinity;
+            int exit_axis = 0;
+            for (int a = 0; a < 3; ++a) {
+                left[a] = step[a] > 0 ? first[a] + DensityGrid::k_region_bricks - 1 - c[a] : c[a] - first[a];
+                const double t = step[a] != 0 ? t_next[a] + left[a] * t_delta[a] : k_infinity;
+                if (t < t_exit) {
+                    t_exit = t;
+                    exit_axis = a;
+                }
+            }
+            for (int a = 0; a < 3; ++a) {
+                const int crossed = a == exit_axis ? left[a] + 1
+                                    : t_next[a] <= t_exit
+                                        ? std::min(left[a], int((t_exit - t_next[a]) / t_delta[a]) + 1)
+                                        : 0;
+                c[a] += crossed * step[a];
+                t_next[a] += crossed * t_delta[a];
+            }
+            if (t_exit >= t1 || glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(c, n)))
+                break;
+            const double m = grid.majorant(c.x, c.y, c.z);
+            if (m == run_majorant) continue;
+            if (!visit(run_start, t_exit, run_majorant)) return;
+            run_start = t_exit;
+            run_majorant = m;
+            continue;
+        }
         const int axis = (t_next.x < t_next.y) ? (t_next.x < t_next.z ? 0 : 2) : (t_next.y < t_next.z ? 1 : 2);
         const double t_end = std::min(t1, t_next[axis]);
         c[axis] += step[axis];

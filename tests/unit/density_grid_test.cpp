@@ -78,10 +78,11 @@ TEST(DensityGrid, SparseLookupEqualsTrilinearInterpolationOfTheVoxels) {
 }
 
 TEST(DensityGrid, EmptyBricksCostNoMemory) {
-    // 201^3 voxels are 200^3 cells: an index of 25^3 bricks, 4 bytes each, and the one brick of
-    // zeros that every empty brick shares; a stored brick is 9^3 voxels and its majorant.
+    // 201^3 voxels are 200^3 cells: an index of 25^3 bricks, 4 bytes each, the one brick of
+    // zeros that every empty brick shares and 4^3 region maxima; a stored brick is 9^3 voxels
+    // and its majorant.
     const glm::ivec3 dims(201);
-    const size_t brick_bytes = (9 * 9 * 9 + 1) * 4, index_bytes = 25 * 25 * 25 * 4 + brick_bytes;
+    const size_t brick_bytes = (9 * 9 * 9 + 1) * 4, index_bytes = 25 * 25 * 25 * 4 + brick_bytes + 4 * 4 * 4 * 4;
     std::vector<float> values(size_t(dims.x) * dims.y * dims.z, 0.0f);
     const auto at = [&](int i, int j, int k) -> float& { return values[(size_t(k) * dims.y + j) * dims.x + i]; };
     const DensityGrid empty(dims, values, identity());
@@ -125,6 +126,51 @@ TEST(DensityGrid, MajorantBoundsTheDensityAlongRandomRays) {
             EXPECT_NEAR(covered, std::min(t1, 100.0) - std::max(t0, 0.0), 1e-6);
         }
     }
+}
+
+TEST(DensityGrid, WalksAcrossEmptyRegionsKeepTheBoundAndTheIntegral) {
+    // 50^3 bricks (7^3 regions of 8^3 bricks) with a few boxes of density: most of a ray's
+    // walk skips whole empty regions, and must still bound the density wherever it is non-zero.
+    const glm::ivec3 dims(401);
+    const glm::ivec3 boxes[][2] = {{{40, 50, 60}, {47, 52, 75}},     {{200, 200, 200}, {200, 200, 200}},
+                                   {{128, 64, 320}, {140, 64, 340}}, {{300, 10, 150}, {330, 40, 151}},
+                                   {{63, 255, 191}, {64, 256, 192}}, {{380, 390, 5}, {399, 399, 20}}};
+    const auto grid = std::make_shared<DensityGrid>(
+        dims, identity(),
+        [&](VoxelVisitor visit) {
+            float v = 0.3f;
+            for (const auto& box : boxes) visit(box[0], box[1], v += 0.1f);
+        },
+        "the test grid");
+    const GridDensity field(grid, "test", 0.0);
+    SampleStream s(19);
+    int crossing_density = 0;
+    for (int r = 0; r < 3000; ++r) {
+        // Aimed at a box corner, so that most rays meet density after crossing empty regions.
+        const glm::ivec3& target = boxes[r % 6][r % 2];
+        const Vec3 o(s.next() * 401, s.next() * 401, s.next() * 401);
+        const Vec3 d = glm::normalize(Vec3(target) + Vec3(s.next(), s.next(), s.next()) - 0.5 - o);
+        double covered = 0.0, last = 0.0, t_last = 0.0;
+        field.for_each_majorant({o, d}, 0.0, 1000.0, [&](const MajorantSegment& seg, DensityAlongRay density) {
+            EXPECT_GE(seg.t0, last - 1e-9);
+            last = t_last = seg.t1;
+            covered += seg.t1 - seg.t0;
+            for (int i = 0; i <= 64; ++i) {
+                const double rho = density(seg.t0 + (seg.t1 - seg.t0) * i / 64.0);
+                EXPECT_LE(rho, seg.max_density + 1e-6);
+                crossing_density += rho > 0.0;
+            }
+            return true;
+        });
+        double t0, t1;
+        ASSERT_TRUE(grid->index_bounds().intersect(o, d, t0, t1));
+        EXPECT_NEAR(covered, t1 - std::max(t0, 0.0), 1e-6);
+        const int steps = 4000;  // the exact integral against a fine midpoint sum
+        double sum = 0.0;
+        for (int i = 0; i < steps; ++i) sum += grid->lookup_index(o + (t1 * (i + 0.5) / steps) * d);
+        EXPECT_NEAR(field.integral({o, d}, 0.0, t1), sum * t1 / steps, 2e-3 * (1.0 + sum * t1 / steps));
+    }
+    EXPECT_GT(crossing_density, 3000);  // the rays did meet the boxes
 }
 
 TEST(DensityGrid, IntegralIsExactAcrossBricks) {
