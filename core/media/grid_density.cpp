@@ -8,9 +8,9 @@
 namespace pivol {
 
 namespace {
-// The density integral along o + t d (index space) over [t0, t1] (within one brick run), exactly: trilinear
-// interpolation is a cubic in t inside each cell, so Simpson's rule on every piece between two
-// cell faces (found by a 3-D DDA) is exact. Exact also means monotone in t1, as an optical depth
+// The density integral along o + t d (index space) over [t0, t1] (a run of non-empty bricks),
+// exactly: trilinear interpolation is a cubic in t inside each cell, so Simpson's rule on every
+// piece between two cell faces (found by a 3-D DDA) is exact. Exact also means monotone in t1, as an optical depth
 // must be (a fixed-step rule is not: its error changes with the step).
 double integrate_density(const DensityGrid& grid, const Vec3& o, const Vec3& d, double t0, double t1) {
     double t_next[3], t_step[3];
