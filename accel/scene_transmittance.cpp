@@ -18,6 +18,11 @@ RGB scene_transmittance(const Scene& scene, const SceneAccel& accel, const Ray& 
     thread_local RayPath path;
     accel.trace(ray, t_max, path);
     if (path.surface_shape >= 0) return RGB(0.0);
+    return path_transmittance(scene, ray, path, method, stream);
+}
+
+RGB path_transmittance(const Scene& scene, const Ray& ray, const RayPath& path, TransmittanceMethod method,
+                       SampleStream& stream) {
     RGB tr(1.0);
     for (const MediumSegment& s : path.segments) {
         tr *= segment_transmittance(scene.media[scene.regions[s.region].medium], ray, s.t0, s.t1, method, stream);

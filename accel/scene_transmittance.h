@@ -13,4 +13,8 @@ RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& 
 RGB scene_transmittance(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max,
                         TransmittanceMethod method, SampleStream& stream);
 
+// The same along a ray already traced into `path`, up to its first surface (not included).
+RGB path_transmittance(const Scene& scene, const Ray& ray, const RayPath& path, TransmittanceMethod method,
+                       SampleStream& stream);
+
 }  // namespace pivol

@@ -25,11 +25,17 @@ VolPathIntegrator::VolPathIntegrator(Parameters& p)
                     "scattering (or surface) vertices allowed; -1 is unlimited; 1 gives single scattering plus the "
                     "unscattered light")),
       m_rr_depth(p.integer("rr_depth", 3, 0, k_vertex_cap,
-                           "vertices before Russian roulette (on the throughput) may end a path")) {}
+                           "vertices before Russian roulette (on the throughput) may end a path")),
+      m_manifold_nee_on(p.choice("manifold_nee", {"on", "off"}, "on",
+                                 "delta lights seen from inside a dielectric: on, through the refracted path that "
+                                 "manifold next-event estimation finds (one per light and vertex); off, blocked "
+                                 "by the interface, so the inside is lit by the environment alone") == "on") {}
 
 void VolPathIntegrator::prepare(const PrepareContext& context) {
     m_scene = &context.scene;
     m_accel = &context.accel;
+    m_manifold_nee.reset();
+    if (m_manifold_nee_on && m_scene->first_dielectric_shape() >= 0) m_manifold_nee.emplace(*m_scene, *m_accel);
 }
 
 bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream,
@@ -89,6 +95,11 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     RGB L;
     for (const Light& light : m_scene->lights) {
+        if (m_manifold_nee) {  // through a dielectric around x as well (manifold_nee.h)
+            const LightArrival a = m_manifold_nee->arrival(x, light, stream);
+            L += a.irradiance * phase.eval(-a.to_light, w_out);
+            continue;
+        }
         const LightArrival a = light.arrival(x);
         if (a.irradiance.is_black()) continue;
         const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance,

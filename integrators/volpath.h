@@ -18,15 +18,20 @@
 //   nothing else (they are not vertices and never counted).
 // - Dielectric boundaries (core/scene/dielectric.h) reflect or refract by the unpolarised
 //   Fresnel probability: specular vertices, counted like others, with no light-sampling half.
-//   Shadow rays that meet one are blocked, so delta lights reach the inside of a dielectric
-//   only through manifold next-event estimation (Hanika et al. 2015), not implemented: such
-//   insides are lit by the environment alone, reached by phase sampling through the interface.
+//   A shadow ray from inside one towards a delta light is replaced by the refracted path that
+//   manifold next-event estimation finds (manifold_nee.h; parameter manifold_nee); with it
+//   off, or for shadow rays that meet a dielectric from outside (two interfaces), the light is
+//   blocked, and such insides are lit by the environment alone, reached by phase sampling
+//   through the interface.
 //   Dielectrics do not nest (the loader refuses it), so the outside of each has index 1.
 // - The only integrator that handles dielectrics (handles_dielectrics()).
 //
 // Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
+#include <optional>
+
 #include "integrators/integrator.h"
+#include "integrators/manifold_nee.h"
 
 namespace pivol {
 
@@ -57,6 +62,8 @@ private:
 
     int m_max_depth;
     int m_rr_depth;
+    bool m_manifold_nee_on;
+    std::optional<ManifoldNee> m_manifold_nee;  // when on and the scene has a dielectric
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
 };

@@ -1,0 +1,189 @@
+// Newton iterations for the refracted path to a delta light; see manifold_nee.h and
+// docs/physics.md, "Manifold next-event estimation", for the equations.
+#include "integrators/manifold_nee.h"
+
+#include "core/scene/dielectric.h"
+
+namespace pivol {
+
+namespace {
+
+constexpr int k_max_iterations = 32;
+constexpr int k_max_halvings = 12;
+// Converged: the refracted ray misses the light by this much, in radians (directional) or
+// relative to the path's length (point): far below any pixel or phase-function detail.
+constexpr double k_tolerance = 1e-10;
+
+// A ray from x along d refracted out of the interface, with the derivatives of its interface
+// point y and its outgoing direction w with respect to d's two coordinates along the unit
+// vectors `basis` perpendicular to d (ray differentials, Igehy 1999).
+struct DifferentialRay {
+    Vec3 dir;
+    InterfaceHit hit;
+    Vec3 y, out_dir;
+    Vec3 basis[2], dy[2], dw[2];
+};
+
+std::optional<DifferentialRay> refract_out(const Vec3& x, const Vec3& d, double ior, InterfaceTracer trace) {
+    const std::optional<InterfaceHit> hit = trace(Ray{x, d});
+    if (!hit) return std::nullopt;
+    const Vec3& N = hit->normal;
+    // Snell's law in vector form, from index ior into index 1: w = mu d - (mu c_i - c_t) N.
+    const double mu = ior, c_i = glm::dot(N, d);
+    const double c_t2 = 1.0 - mu * mu * (1.0 - c_i * c_i);
+    if (!(c_i > 0.0) || !(c_t2 > 0.0)) return std::nullopt;  // grazing, or total internal reflection
+    const double c_t = std::sqrt(c_t2);
+    DifferentialRay r{d, *hit, x + hit->t * d, glm::normalize(mu * d - (mu * c_i - c_t) * N), {}, {}, {}};
+    const Frame frame = Frame::from_normal(d);
+    r.basis[0] = frame.s;
+    r.basis[1] = frame.t;
+    for (int i = 0; i < 2; ++i) {
+        const Vec3& dd = r.basis[i];
+        // Transfer to the surface: y moves in the tangent plane, dy = t (dd - d (N.dd)/(N.d)).
+        r.dy[i] = hit->t * (dd - d * (glm::dot(N, dd) / c_i));
+        // The normal turns with y by the curvature; then the derivative of Snell's law.
+        const Vec3 dN = hit->curvature * r.dy[i];
+        const double dc_i = glm::dot(dN, d) + glm::dot(N, dd);
+        const double dc_t = mu * mu * c_i * dc_i / c_t;
+        r.dw[i] = mu * dd - (mu * dc_i - dc_t) * N - (mu * c_i - c_t) * dN;
+    }
+    return r;
+}
+
+// The constraint c(d) that vanishes on the refracted path to the light, with its derivatives:
+// the outgoing direction's difference from the light's (directional), or the outgoing ray's
+// miss vector at its closest approach to the light (point), both perpendicular to w.
+struct Constraint {
+    Vec3 value, derivative[2];
+    double scale;  // of the value, for the tolerance: 1 (an angle) or the path's length
+};
+
+Constraint constraint(const DifferentialRay& r, const Light& light) {
+    if (const auto* d = std::get_if<DirectionalLight>(&light.kind))
+        return {r.out_dir - d->to_light, {r.dw[0], r.dw[1]}, 1.0};
+    const Vec3& p = std::get<PointLight>(light.kind).position;
+    const Vec3& w = r.out_dir;
+    const double s = glm::dot(p - r.y, w);
+    auto across = [&w](const Vec3& v) { return v - w * glm::dot(w, v); };
+    // On the solution p - y is along w and dw is perpendicular to w, so the miss vector's
+    // derivative is the crossing point's in the plane through the light perpendicular to w.
+    return {r.y + s * w - p, {across(r.dy[0] + s * r.dw[0]), across(r.dy[1] + s * r.dw[1])}, r.hit.t + std::abs(s)};
+}
+
+double error(const Constraint& c) { return glm::length(c.value) / c.scale; }
+
+// Gauss-Newton step in d's two coordinates: the least-squares solution of J delta = -c (J is
+// 3x2 of rank 2 with c in its column space near the root, where this is Newton's step).
+std::optional<Vec2> newton_step(const Constraint& c) {
+    const Vec3 &j0 = c.derivative[0], &j1 = c.derivative[1];
+    const double a = glm::dot(j0, j0), b = glm::dot(j0, j1), e = glm::dot(j1, j1);
+    const double det = a * e - b * b;
+    if (!(det > 1e-300)) return std::nullopt;
+    const double g0 = -glm::dot(j0, c.value), g1 = -glm::dot(j1, c.value);
+    return Vec2((e * g0 - b * g1) / det, (a * g1 - b * g0) / det);
+}
+
+// The first guess: the straight line from x towards the light meets the interface at y0;
+// the direction at x that the tangent plane at y0 would refract onto the light (exact for a
+// directional light behind a flat face). The straight line itself may be beyond the critical
+// angle, where nothing refracts.
+std::optional<Vec3> first_guess(const Vec3& x, const Vec3& seed, const Light& light, double ior,
+                                InterfaceTracer trace) {
+    const std::optional<InterfaceHit> hit = trace(Ray{x, seed});
+    if (!hit) return std::nullopt;
+    const Vec3& N = hit->normal;
+    const Vec3 out = std::holds_alternative<DirectionalLight>(light.kind)
+                         ? std::get<DirectionalLight>(light.kind).to_light
+                         : glm::normalize(std::get<PointLight>(light.kind).position - (x + hit->t * seed));
+    if (!(glm::dot(out, N) > 0.0)) return std::nullopt;          // the light is below the tangent plane
+    const Vec3 tangential = (out - N * glm::dot(out, N)) / ior;  // Snell: n sin(theta_in) = sin(theta_out)
+    return glm::normalize(tangential + N * std::sqrt(std::max(0.0, 1.0 - glm::dot(tangential, tangential))));
+}
+
+}  // namespace
+
+std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& seed, const Light& light, double ior,
+                                                  InterfaceTracer trace) {
+    const std::optional<Vec3> guess = first_guess(x, seed, light, ior, trace);
+    if (!guess) return std::nullopt;
+    std::optional<DifferentialRay> ray = refract_out(x, *guess, ior, trace);
+    if (!ray) return std::nullopt;
+    Constraint c = constraint(*ray, light);
+    for (int iteration = 0; error(c) > k_tolerance; ++iteration) {
+        const std::optional<Vec2> step = newton_step(c);
+        if (!step || iteration == k_max_iterations) return std::nullopt;
+        // Backtracking: halve the step until the constraint decreases (the first steps from a
+        // far seed, or across a face edge, may overshoot).
+        bool improved = false;
+        for (double scale = 1.0; !improved && scale > std::ldexp(1.0, -k_max_halvings); scale *= 0.5) {
+            const Vec3 d = glm::normalize(ray->dir + scale * (step->x * ray->basis[0] + step->y * ray->basis[1]));
+            std::optional<DifferentialRay> next = refract_out(x, d, ior, trace);
+            if (!next) continue;
+            const Constraint next_c = constraint(*next, light);
+            if (error(next_c) < error(c)) {
+                ray = next;
+                c = next_c;
+                improved = true;
+            }
+        }
+        if (!improved) return std::nullopt;
+    }
+    const double s = std::holds_alternative<PointLight>(light.kind)
+                         ? glm::dot(std::get<PointLight>(light.kind).position - ray->y, ray->out_dir)
+                         : k_infinity;
+    if (!(s > 0.0)) return std::nullopt;  // the light is behind the interface point
+    // Generalised geometry term (docs/physics.md): by conservation of etendue, the irradiance
+    // at x is n^2 (1 - F) times the light's irradiance (intensity) over the area that the
+    // directions at x map to, per unit solid angle: the constraint Jacobian's determinant.
+    const double det = glm::length(glm::cross(c.derivative[0], c.derivative[1]));
+    if (!(det > 0.0)) return std::nullopt;  // on a caustic: infinite, of measure zero
+    const double fresnel = fresnel_dielectric(glm::dot(ray->dir, ray->hit.normal), 1.0 / ior);
+    return RefractedPath{ray->dir, ray->hit, ray->out_dir, s, ior * ior * (1.0 - fresnel) / det};
+}
+
+LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStream& stream) const {
+    thread_local RayPath path;
+    LightArrival a = light.arrival(x);
+    if (a.irradiance.is_black()) return a;
+    const Ray shadow{x, a.to_light};
+    m_accel.trace(shadow, a.distance, path);
+    if (path.surface_shape < 0) {
+        a.irradiance *= path_transmittance(m_scene, shadow, path, TransmittanceMethod::ratio_tracking, stream);
+        return a;
+    }
+    const bool leaves_dielectric =
+        !path.surface_from_outside && m_scene.shapes[path.surface_shape].boundary() == BoundaryKind::dielectric;
+    if (!leaves_dielectric) return {a.to_light, a.distance, RGB(0.0)};
+    return refracted_arrival(x, a.to_light, path.surface_shape, light, stream);
+}
+
+LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light,
+                                            SampleStream& stream) const {
+    const Shape& s = m_scene.shapes[shape];
+    const double curvature = s.type == ShapeType::sphere ? 1.0 / s.radius : 0.0;  // meshes have flat faces
+    thread_local std::vector<SceneAccel::SurfaceHit> hits;
+    auto trace = [&](const Ray& ray) -> std::optional<InterfaceHit> {
+        m_accel.shape_hits(ray, k_infinity, shape, hits);
+        if (hits.empty()) return std::nullopt;
+        return InterfaceHit{hits.front().t, hits.front().normal, curvature};
+    };
+    const LightArrival blocked{seed, 0.0, RGB(0.0)};
+    const std::optional<RefractedPath> p = solve_refracted_path(x, seed, light, s.dielectric().ior, trace);
+    if (!p) return blocked;
+    // The path's two straight legs through the media: inside up to the interface (which must
+    // be the first surface on the way), and outside from it to the light.
+    thread_local RayPath path;
+    const Ray inside{x, p->dir};
+    m_accel.trace(inside, k_infinity, path);
+    if (path.surface_shape != shape || std::abs(path.surface_t - p->hit.t) > 1e-6 * (p->hit.t + 1e-3)) return blocked;
+    const RGB T_inside = path_transmittance(m_scene, inside, path, TransmittanceMethod::ratio_tracking, stream);
+    const Ray outside{path.surface_point_beyond(inside), p->out_dir};
+    const RGB T_outside =
+        scene_transmittance(m_scene, m_accel, outside, p->out_distance, TransmittanceMethod::ratio_tracking, stream);
+    const RGB source = std::holds_alternative<DirectionalLight>(light.kind)
+                           ? std::get<DirectionalLight>(light.kind).irradiance
+                           : std::get<PointLight>(light.kind).intensity;
+    return {p->dir, p->hit.t + p->out_distance, source * (p->irradiance_factor * T_inside * T_outside)};
+}
+
+}  // namespace pivol
