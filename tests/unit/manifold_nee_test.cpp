@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "core/scene/dielectric.h"
 #include "tests/unit/render_harness.h"
 
@@ -233,13 +235,13 @@ namespace {
 
 // A sphere of radius 1 holding an absorbing, scattering medium, lit by a directional light
 // only, seen by volpath; `material` its boundary (none: index-matched).
-Json lit_sphere(const Json& material, const std::string& manifold_nee = "on") {
+Json lit_sphere(const Json& material, const std::string& manifold_nee = "on", double sigma_s = 1.5) {
     Json shape = {{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", 1.0}, {"interior", "milk"}};
     if (!material.is_null()) shape["material"] = material;
     return {{"version", 1},
             {"camera", {{"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 35}}},
             {"film", {{"width", 16}, {"height", 16}, {"spp", 32}, {"output", "m.exr"}}},
-            {"media", {{{"name", "milk"}, {"type", "homogeneous"}, {"sigma_a", 0.5}, {"sigma_s", 1.5}}}},
+            {"media", {{{"name", "milk"}, {"type", "homogeneous"}, {"sigma_a", 0.5}, {"sigma_s", sigma_s}}}},
             {"shapes", {shape}},
             {"lights", {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 3.0}}}},
             {"integrator", {{"type", "volpath"}, {"manifold_nee", manifold_nee}}}};
@@ -250,13 +252,17 @@ Json lit_sphere(const Json& material, const std::string& manifold_nee = "on") {
 TEST(ManifoldNee, NearlyIndexMatchedGlassRendersAsNoGlass) {
     // ior 1 + 1e-9: the interface stops every ray and every shadow ray, yet refracts nothing
     // and reflects nothing, so MNEE through it must give what ordinary NEE gives without it.
+    // With sigma_t = 12, vertices deeper than 0.38 solve by Russian roulette (manifold_nee.h).
     const Json glass = {{"type", "dielectric"}, {"ior", 1.0 + 1e-9}};
-    const Film a = render_film(prepare_scene(lit_sphere(glass).dump()));
-    const Film b = render_film(prepare_scene(lit_sphere(Json()).dump()), 7);
-    for (int c = 0; c < 3; ++c) {
-        const Estimate ea = image_mean(a, c), eb = image_mean(b, c);
-        EXPECT_GT(eb.mean, 0.05);
-        EXPECT_NEAR(ea.mean, eb.mean, 4.0 * std::hypot(ea.standard_error, eb.standard_error)) << c;
+    for (const double sigma_s : {1.5, 11.5}) {
+        const Film a = render_film(prepare_scene(lit_sphere(glass, "on", sigma_s).dump()));
+        const Film b = render_film(prepare_scene(lit_sphere(Json(), "on", sigma_s).dump()), 7);
+        for (int c = 0; c < 3; ++c) {
+            const Estimate ea = image_mean(a, c), eb = image_mean(b, c);
+            EXPECT_GT(eb.mean, 0.05);
+            EXPECT_NEAR(ea.mean, eb.mean, 4.0 * std::hypot(ea.standard_error, eb.standard_error))
+                << sigma_s << " " << c;
+        }
     }
     // Off: the light is blocked by the interface, and nothing else lights the medium.
     const Film off = render_film(prepare_scene(lit_sphere(glass, "off").dump()));
@@ -297,6 +303,18 @@ Json milk_under_glass(int spp) {
             {"integrator", {{"type", "volpath"}}}};
 }
 
+// Milk in a glass ball of radius 1, seen from inside near its top, looking down.
+Json milk_in_glass_ball(int spp) {
+    Json j = milk_under_glass(spp);
+    j["camera"]["eye"] = {0, 0.6, 0};
+    j["shapes"][0] = {{"type", "sphere"},
+                      {"center", {0, 0, 0}},
+                      {"radius", 1.0},
+                      {"interior", "milk"},
+                      {"material", {{"type", "dielectric"}, {"ior", 1.35}}}};
+    return j;
+}
+
 Estimate render_mean(Scene scene) {
     RenderSession session(std::move(scene));
     session.prepare();
@@ -308,28 +326,40 @@ Estimate render_mean(Scene scene) {
     return image_mean(film, 0);
 }
 
-}  // namespace
-
-TEST(ManifoldNee, PathTracingTowardsAShrinkingSunTendsToMneeForTheDeltaSun) {
-    // Path tracing reaches a sun disk only by escaping through the interface within it; MNEE
-    // lights every vertex from the delta sun of the same irradiance. As the disk shrinks the
-    // two must agree: the disk's directions differ from its axis by at most 8 degrees outside
-    // (6 inside), which changes path lengths to the top face by cos(6 deg) - 1 = 0.5 %.
+// Path tracing reaches a sun disk only by escaping through the interface within it; MNEE
+// lights every vertex from the delta sun of the same irradiance. As the disk shrinks the two
+// must agree. Returns the path-traced image means over MNEE's for disks of 16 and 8 degrees.
+std::vector<double> path_traced_over_mnee(const std::function<Json(int spp)>& scene, int spp_8_degrees) {
     const Mat3 tilt = Mat3(glm::rotate(Mat4(1.0), glm::radians(35.0), Vec3(0, 0, 1)));
-    Json delta = milk_under_glass(64);
+    Json delta = scene(64);
     const Vec3 axis = tilt * Vec3(0, 1, 0);
     delta["lights"] = {{{"type", "directional"}, {"to_light", {axis.x, axis.y, axis.z}}, {"irradiance", 1.0}}};
     const Estimate mnee = render_mean(parse_scene(delta.dump(), "test.json"));
+    std::vector<double> ratios;
     for (const double degrees : {16.0, 8.0}) {
-        Scene pt = parse_scene(milk_under_glass(degrees == 8.0 ? 16384 : 4096).dump(), "test.json");
+        Scene pt = parse_scene(scene(degrees == 8.0 ? spp_8_degrees : spp_8_degrees / 4).dump(), "test.json");
         pt.environment = sun_disk(glm::radians(degrees), tilt);
         const Estimate e = render_mean(std::move(pt));
-        RecordProperty("path_traced_" + std::to_string(int(degrees)) + "deg_over_mnee",
-                       std::to_string(e.mean / mnee.mean));
         std::cout << "sun of " << degrees << " degrees: path traced " << e.mean << " +- " << e.standard_error
-                  << ", MNEE (delta) " << mnee.mean << " +- " << mnee.standard_error << "\n";
+                  << ", MNEE (delta sun) " << mnee.mean << " +- " << mnee.standard_error << "\n";
+        ratios.push_back(e.mean / mnee.mean);
         if (degrees == 8.0) {
+            // The disk's directions differ from its axis by at most 8 degrees outside (6 inside),
+            // which changes path lengths to the interface by 1 - cos(6 deg) = 0.5 %.
             EXPECT_NEAR(e.mean, mnee.mean, 4.0 * std::hypot(e.standard_error, mnee.standard_error) + 0.005 * mnee.mean);
         }
     }
+    return ratios;
+}
+
+}  // namespace
+
+TEST(ManifoldNee, PathTracingTowardsAShrinkingSunTendsToMneeThroughAFlatFace) {
+    const std::vector<double> r = path_traced_over_mnee(milk_under_glass, 16384);
+    RecordProperty("path_traced_over_mnee_16_8_degrees", std::to_string(r[0]) + " " + std::to_string(r[1]));
+}
+
+TEST(ManifoldNee, PathTracingTowardsAShrinkingSunTendsToMneeThroughASphere) {
+    const std::vector<double> r = path_traced_over_mnee(milk_in_glass_ball, 16384);
+    RecordProperty("path_traced_over_mnee_16_8_degrees", std::to_string(r[0]) + " " + std::to_string(r[1]));
 }
