@@ -12,6 +12,7 @@ namespace {
 
 constexpr int k_max_iterations = 32;
 constexpr int k_max_halvings = 12;
+constexpr int k_max_starts = 4;
 // Converged: the refracted ray misses the light by this much, in radians (directional) or
 // relative to the path's length (point): far below any pixel or phase-function detail.
 constexpr double k_tolerance = 1e-10;
@@ -114,13 +115,11 @@ std::optional<InterfaceHit> sphere_exit(const Shape& s, const Ray& ray) {
     return InterfaceHit{t, (o + t * ray.dir) / s.radius, 1.0 / s.radius};
 }
 
-}  // namespace
-
-std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& seed, const Light& light, double ior,
-                                                  InterfaceTracer trace) {
-    const std::optional<Vec3> guess = first_guess(x, seed, light, ior, trace);
-    if (!guess) return std::nullopt;
-    std::optional<DifferentialRay> ray = refract_out(x, *guess, ior, trace);
+// Newton iterations from the direction `start` until the constraint vanishes; the converged
+// ray and its constraint, or none.
+std::optional<std::pair<DifferentialRay, Constraint>> newton(const Vec3& x, const Vec3& start, const Light& light,
+                                                             double ior, InterfaceTracer trace) {
+    std::optional<DifferentialRay> ray = refract_out(x, start, ior, trace);
     if (!ray) return std::nullopt;
     Constraint c = constraint(*ray, light);
     for (int iteration = 0; error(c) > k_tolerance; ++iteration) {
@@ -140,10 +139,30 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
                 improved = true;
             }
         }
-        if (!improved) return std::nullopt;
+        if (!improved) return std::nullopt;  // stuck at a fold of the map (a caustic)
     }
+    return std::make_pair(*ray, c);
+}
+
+}  // namespace
+
+std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& seed, const Light& light, double ior,
+                                                  InterfaceTracer trace) {
+    // Newton from the first guess; where it stalls (near the rim of a sphere the straight
+    // line's guess can lie across a fold from the solution), again from the guess that the
+    // tangent plane at the guess's own interface point gives: a fixed-point iteration of the
+    // flat-face refraction, which walks towards the solution while the curvature is mild.
+    std::optional<std::pair<DifferentialRay, Constraint>> solved;
+    std::optional<Vec3> start = seed;
+    for (int attempt = 0; attempt < k_max_starts && !solved; ++attempt) {
+        start = first_guess(x, *start, light, ior, trace);
+        if (!start) return std::nullopt;
+        solved = newton(x, *start, light, ior, trace);
+    }
+    if (!solved) return std::nullopt;
+    const auto& [ray, c] = *solved;
     const double s = std::holds_alternative<PointLight>(light.kind)
-                         ? glm::dot(std::get<PointLight>(light.kind).position - ray->y, ray->out_dir)
+                         ? glm::dot(std::get<PointLight>(light.kind).position - ray.y, ray.out_dir)
                          : k_infinity;
     if (!(s > 0.0)) return std::nullopt;  // the light is behind the interface point
     // Generalised geometry term (docs/physics.md): by conservation of etendue, the irradiance
@@ -151,8 +170,8 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
     // directions at x map to, per unit solid angle: the constraint Jacobian's determinant.
     const double det = glm::length(glm::cross(c.derivative[0], c.derivative[1]));
     if (!(det > 0.0)) return std::nullopt;  // on a caustic: infinite, of measure zero
-    const double fresnel = fresnel_dielectric(glm::dot(ray->dir, ray->hit.normal), 1.0 / ior);
-    return RefractedPath{ray->dir, ray->hit, ray->out_dir, s, ior * ior * (1.0 - fresnel) / det};
+    const double fresnel = fresnel_dielectric(glm::dot(ray.dir, ray.hit.normal), 1.0 / ior);
+    return RefractedPath{ray.dir, ray.hit, ray.out_dir, s, ior * ior * (1.0 - fresnel) / det};
 }
 
 ManifoldNee::ManifoldNee(const Scene& scene, const SceneAccel& accel)

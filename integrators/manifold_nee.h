@@ -3,8 +3,7 @@
 // dielectric reaches x along one refracted path x -> y -> light, y on the interface. The
 // shadow ray of ordinary NEE cannot find it (a delta light behind a delta BSDF has measure 0);
 // Newton iterations move y until the refracted ray meets the light, and the generalised
-// geometry term turns the light's power into the irradiance at x (docs/physics.md, "Manifold
-// next-event estimation").
+// geometry term turns the light's power into the irradiance at x (docs/physics.md section 12).
 //
 // - Unknowns: the direction d at x (two coordinates in the plane perpendicular to it), not
 //   the point y: the ray x + t d meets the interface at exactly one first point, so the
@@ -15,9 +14,11 @@
 //   perpendicular to the ray): the angle-difference form of the constraint (Zeltner, Georgiev
 //   & Jakob 2020, "Specular Manifold Sampling"), which has the same roots as Hanika et al.'s
 //   half-vector form (Snell's law) and a Jacobian that is the geometry term's.
-// - One solution from one seed, the straight line towards the light: where several refracted
-//   paths reach x (near the back of a sphere, behind the caustic), the others are missed.
-//   Biased there (measured: docs/physics.md), as the classical MNEE is.
+// - One solution from one seed, the straight line towards the light (restarted from a
+//   flat-face fixed point where Newton stalls): where several refracted paths reach x (near
+//   the back of a sphere, behind the caustic), the others are missed, and near the critical
+//   angle Newton can still fail. Biased there (measured for a glass sphere: -2.9 % of the
+//   light inside; docs/physics.md section 12), as the classical MNEE is.
 // - Derivatives by ray differentials (Igehy 1999, "Tracing Ray Differentials": transfer and
 //   refraction), with the interface's normal curvature: 1/R on a sphere, 0 on
 //   a flat face (the face's edges are not differentiable; a solution is accepted only where
