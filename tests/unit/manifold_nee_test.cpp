@@ -241,8 +241,8 @@ TEST(ManifoldNee, SphereSolutionsBeyondTheSeedsAreMeasured) {
 
 namespace {
 
-// A sphere of radius 1 holding an absorbing, scattering medium, lit by a directional light
-// only, seen by volpath; `material` its boundary (none: index-matched).
+// A sphere of radius 1 holding an absorbing, scattering medium, lit by a directional and a
+// point light only, seen by volpath; `material` its boundary (none: index-matched).
 Json lit_sphere(const Json& material, const std::string& manifold_nee = "on", double sigma_s = 1.5) {
     Json shape = {{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", 1.0}, {"interior", "milk"}};
     if (!material.is_null()) shape["material"] = material;
@@ -251,7 +251,9 @@ Json lit_sphere(const Json& material, const std::string& manifold_nee = "on", do
             {"film", {{"width", 16}, {"height", 16}, {"spp", 32}, {"output", "m.exr"}}},
             {"media", {{{"name", "milk"}, {"type", "homogeneous"}, {"sigma_a", 0.5}, {"sigma_s", sigma_s}}}},
             {"shapes", {shape}},
-            {"lights", {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 3.0}}}},
+            {"lights",
+             {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 3.0}},
+              {{"type", "point"}, {"position", {1.5, -2, 1}}, {"intensity", 10.0}}}},
             {"integrator", {{"type", "volpath"}, {"manifold_nee", manifold_nee}}}};
 }
 
