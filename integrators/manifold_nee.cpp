@@ -1,5 +1,5 @@
 // Newton iterations for the refracted path to a delta light; see manifold_nee.h and
-// docs/physics.md, "Manifold next-event estimation", for the equations.
+// docs/physics.md section 12 for the equations.
 #include "integrators/manifold_nee.h"
 
 #include <algorithm>

@@ -12,6 +12,7 @@
 
 #include "core/scene/dielectric.h"
 #include "tests/unit/render_harness.h"
+#include "tests/unit/test_scenes.h"
 
 using namespace pivol;
 using namespace pivol::test;
@@ -372,4 +373,63 @@ TEST(ManifoldNee, PathTracingTowardsAShrinkingSunTendsToMneeThroughAFlatFace) {
 TEST(ManifoldNee, PathTracingTowardsAShrinkingSunTendsToMneeThroughASphere) {
     const std::vector<double> r = path_traced_over_mnee(milk_in_glass_ball, 16384);
     RecordProperty("path_traced_over_mnee_16_8_degrees", std::to_string(r[0]) + " " + std::to_string(r[1]));
+}
+
+namespace {
+
+// The first face of `mesh` that the ray from inside crosses: its distance and outward unit
+// normal (Moller-Trumbore, every face tried).
+std::pair<double, Vec3> first_face(const TriangleMesh& mesh, const Ray& r) {
+    std::pair<double, Vec3> best{k_infinity, Vec3(0.0)};
+    for (const glm::uvec3& f : mesh.triangles) {
+        const Vec3 a = mesh.positions[f.x], e1 = mesh.positions[f.y] - a, e2 = mesh.positions[f.z] - a;
+        const Vec3 p = glm::cross(r.dir, e2);
+        const double det = glm::dot(e1, p);
+        if (std::abs(det) < 1e-14) continue;
+        const Vec3 s = r.origin - a, q = glm::cross(s, e1);
+        const double u = glm::dot(s, p) / det, v = glm::dot(r.dir, q) / det, t = glm::dot(e2, q) / det;
+        if (u < 0 || v < 0 || u + v > 1 || !(t > 0) || t >= best.first) continue;
+        Vec3 n = glm::normalize(glm::cross(e1, e2));
+        if (glm::dot(n, a) < 0) n = -n;  // convex around the origin: outward
+        best = {t, n};
+    }
+    return best;
+}
+
+}  // namespace
+
+TEST(ManifoldNee, FacetedSphereWalksOntoTheFaceThatRefractsTowardsTheLight) {
+    // Flat faces refract a directional light into parallel beams: x is lit through the face
+    // whose refracted beam covers it, with the flat-face irradiance (1 - F) E cos(theta_o) /
+    // cos(theta_i), times the absorbing medium's exp(-sigma_a t). The straight line towards the
+    // light leaves through another face, so Newton must walk across an edge.
+    Scene s;
+    s.media.push_back(homogeneous_medium("absorber", RGB(0.3), RGB(0.0)));
+    Shape glass = mesh_shape(icosphere(1));
+    const double n = 1.5;
+    glass.material = DielectricMaterial{n};
+    add_bounded_shape(s, glass, 0);
+    const Vec3 to_light = glm::normalize(Vec3(0.6, 0.2, 1.0));
+    s.lights.push_back(Light{DirectionalLight{to_light, RGB(2.0)}});
+    const SceneAccel accel(s);
+    const ManifoldNee mnee(s, accel);
+    SampleStream stream(3);
+    const TriangleMesh& mesh = s.shapes[0].mesh;
+    int walks = 0, lit = 0;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j) {
+            const Vec3 x(-0.4 + 0.2 * i, -0.4 + 0.2 * j, 0.1 * (i - j));
+            const LightArrival a = mnee.arrival(x, s.lights[0], stream);
+            if (a.irradiance.is_black()) continue;  // between the faces' beams, or Newton stalled at an edge
+            ++lit;
+            const auto [t, N] = first_face(mesh, Ray{x, a.to_light});
+            walks += glm::length(first_face(mesh, Ray{x, to_light}).second - N) > 1e-3;
+            const DielectricSample out = sample_dielectric(a.to_light, -N, 1.0 / n, 1.0);  // u = 1: refracted
+            EXPECT_NEAR(glm::length(out.dir - to_light), 0.0, 1e-8);
+            const double cos_i = glm::dot(a.to_light, N), cos_o = glm::dot(to_light, N);
+            const double expected = 2.0 * (1 - fresnel_dielectric(cos_o, n)) * cos_o / cos_i * std::exp(-0.3 * t);
+            EXPECT_NEAR(a.irradiance[0] / expected, 1.0, 1e-7);
+        }
+    std::cout << lit << " of 25 points lit, " << walks << " through another face than the straight line's\n";
+    EXPECT_GT(walks, 0);
 }
