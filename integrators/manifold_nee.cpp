@@ -2,8 +2,6 @@
 // docs/physics.md section 12 for the equations.
 #include "integrators/manifold_nee.h"
 
-#include <algorithm>
-
 #include "core/scene/dielectric.h"
 
 namespace pivol {
@@ -16,8 +14,6 @@ constexpr int k_max_starts = 4;
 // Converged: the refracted ray misses the light by this much, in radians (directional) or
 // relative to the path's length (point): far below any pixel or phase-function detail.
 constexpr double k_tolerance = 1e-10;
-// Below this bound on the inside leg's transmittance, Russian roulette decides whether to solve.
-constexpr double k_roulette_transmittance = 0.01;
 
 // A ray from x along d refracted out of the interface, with the derivatives of its interface
 // point y and its outgoing direction w with respect to d's two coordinates along the unit
@@ -174,30 +170,6 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
     return RefractedPath{ray.dir, ray.hit, ray.out_dir, s, ior * ior * (1.0 - fresnel) / det};
 }
 
-ManifoldNee::ManifoldNee(const Scene& scene, const SceneAccel& accel)
-    : m_scene(scene), m_accel(accel), m_min_sigma_t(scene.shapes.size(), 0.0) {
-    for (size_t i = 0; i < scene.shapes.size(); ++i) {
-        const Shape& s = scene.shapes[i];
-        if (s.type != ShapeType::sphere || s.boundary() != BoundaryKind::dielectric || s.interior_medium < 0) continue;
-        // Only the sphere's own medium may lie inside it, else a nested one could be clearer.
-        const auto overlaps = [&](const MediumRegion& r) {
-            const Bounds3& b = r.bounds;
-            return r.shape != int(i) && glm::all(glm::lessThanEqual(b.lo, s.bounds.hi)) &&
-                   glm::all(glm::lessThanEqual(s.bounds.lo, b.hi));
-        };
-        const Medium& medium = scene.media[s.interior_medium];
-        if (medium.uniform() && std::none_of(scene.regions.begin(), scene.regions.end(), overlaps))
-            m_min_sigma_t[i] = medium.unit().sigma_t().min();
-    }
-}
-
-double ManifoldNee::solve_probability(const Vec3& x, int shape) const {
-    const Shape& s = m_scene.shapes[shape];
-    if (m_min_sigma_t[shape] == 0.0) return 1.0;
-    const double depth = std::max(0.0, s.radius - glm::length(x - s.center));
-    return std::min(1.0, std::exp(-m_min_sigma_t[shape] * depth) / k_roulette_transmittance);
-}
-
 LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStream& stream) const {
     thread_local RayPath path;
     LightArrival a = light.arrival(x);
@@ -211,11 +183,7 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
     const bool leaves_dielectric =
         !path.surface_from_outside && m_scene.shapes[path.surface_shape].boundary() == BoundaryKind::dielectric;
     if (!leaves_dielectric) return {a.to_light, a.distance, RGB(0.0)};
-    const double q = solve_probability(x, path.surface_shape);
-    if (q < 1.0 && stream.next() >= q) return {a.to_light, a.distance, RGB(0.0)};
-    LightArrival refracted = refracted_arrival(x, a.to_light, path.surface_shape, light, stream);
-    refracted.irradiance *= 1.0 / q;
-    return refracted;
+    return refracted_arrival(x, a.to_light, path.surface_shape, light, stream);
 }
 
 LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light,

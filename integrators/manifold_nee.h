@@ -61,15 +61,11 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
 // ray, or, where that ray meets a dielectric from inside, by the refracted path through it.
 // Blocked (black) by opaque surfaces, by dielectrics met from outside, and by a second
 // dielectric boundary on the refracted path.
-//
-// Deep inside a dense medium the refracted path carries nothing worth its Newton iterations:
-// where the inside leg's transmittance has an upper bound below 1 % (a sphere holding one
-// homogeneous medium: exp(-min sigma_t (R - |x - c|))), the path is solved with probability
-// bound / 1 % only and weighted by its inverse (Russian roulette, unbiased; measured on
-// milk_glass_sun: README).
+// Deep inside a dense medium the caller plays the whole arrival by Russian roulette, as any
+// shadow ray (volpath's clear balls): the refracted path is no shorter than the straight line.
 class ManifoldNee {
 public:
-    ManifoldNee(const Scene& scene, const SceneAccel& accel);
+    ManifoldNee(const Scene& scene, const SceneAccel& accel) : m_scene(scene), m_accel(accel) {}
     // to_light: the direction at x along which the light arrives; irradiance includes the
     // media's transmittance (ratio tracking).
     LightArrival arrival(const Vec3& x, const Light& light, SampleStream& stream) const;
@@ -77,14 +73,9 @@ public:
 private:
     LightArrival refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light,
                                    SampleStream& stream) const;
-    // The probability of solving the refracted path from x out of dielectric `shape`.
-    double solve_probability(const Vec3& x, int shape) const;
 
     const Scene& m_scene;
     const SceneAccel& m_accel;
-    // Per shape: the least extinction (over channels) between any inside point and the
-    // boundary; 0 where no bound is known (meshes, several media, heterogeneous ones).
-    std::vector<double> m_min_sigma_t;
 };
 
 }  // namespace pivol

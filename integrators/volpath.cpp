@@ -127,15 +127,17 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
     };
     RGB L;
     for (const Light& light : m_scene->lights) {
-        if (m_manifold_nee) {  // through a dielectric around x as well (manifold_nee.h)
-            const LightArrival a = m_manifold_nee->arrival(x, light, stream);
-            L += a.irradiance * phase.eval(-a.to_light, w_out);
-            continue;
-        }
         const LightArrival a = light.arrival(x);
         if (a.irradiance.is_black()) continue;
         const double p = survival(a.distance);
         if (p < 1.0 && stream.next() >= p) continue;
+        // Through a dielectric around x as well (manifold_nee.h): the refracted path is no shorter
+        // than the straight one, so the same survival bound holds.
+        if (m_manifold_nee) {
+            const LightArrival refracted = m_manifold_nee->arrival(x, light, stream);
+            L += refracted.irradiance * phase.eval(-refracted.to_light, w_out) / p;
+            continue;
+        }
         const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance,
                                           TransmittanceMethod::ratio_tracking, stream);
         L += a.irradiance * phase.eval(-a.to_light, w_out) * T / p;

@@ -263,7 +263,7 @@ Json lit_sphere(const Json& material, const std::string& manifold_nee = "on", do
 TEST(ManifoldNee, NearlyIndexMatchedGlassRendersAsNoGlass) {
     // ior 1 + 1e-9: the interface stops every ray and every shadow ray, yet refracts nothing
     // and reflects nothing, so MNEE through it must give what ordinary NEE gives without it.
-    // With sigma_t = 12, vertices deeper than 0.38 solve by Russian roulette (manifold_nee.h).
+    // With sigma_t = 12, vertices deeper than 0.38 connect by Russian roulette (clear balls).
     const Json glass = {{"type", "dielectric"}, {"ior", 1.0 + 1e-9}};
     for (const double sigma_s : {1.5, 11.5}) {
         const Film a = render_film(prepare_scene(lit_sphere(glass, "on", sigma_s).dump()));
