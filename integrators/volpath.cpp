@@ -40,11 +40,17 @@ VolPathIntegrator::VolPathIntegrator(Parameters& p)
                              "on: inside homogeneous media, free flights that stay within the distance to the "
                              "nearest surface trace no ray, and shadow rays that must cross much of the medium are "
                              "played by Russian roulette (the same estimate, less work); off: every flight and "
-                             "shadow ray is traced") == "on") {}
+                             "shadow ray is traced") == "on"),
+      m_manifold_nee_on(p.choice("manifold_nee", {"on", "off"}, "on",
+                                 "delta lights seen from inside a dielectric: on, through the refracted path that "
+                                 "manifold next-event estimation finds (one per light and vertex); off, blocked "
+                                 "by the interface, so the inside is lit by the environment alone") == "on") {}
 
 void VolPathIntegrator::prepare(const PrepareContext& context) {
     m_scene = &context.scene;
     m_accel = &context.accel;
+    m_manifold_nee.reset();
+    if (m_manifold_nee_on && m_scene->first_dielectric_shape() >= 0) m_manifold_nee.emplace(*m_scene, *m_accel);
 }
 
 bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, double t_from, PathWeights& w,
@@ -125,6 +131,13 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
         if (a.irradiance.is_black()) continue;
         const double p = survival(a.distance);
         if (p < 1.0 && stream.next() >= p) continue;
+        // Through a dielectric around x as well (manifold_nee.h): the refracted path is no shorter
+        // than the straight one, so the same survival bound holds.
+        if (m_manifold_nee) {
+            const LightArrival refracted = m_manifold_nee->arrival(x, light, stream);
+            L += refracted.irradiance * phase.eval(-refracted.to_light, w_out) / p;
+            continue;
+        }
         const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance,
                                           TransmittanceMethod::ratio_tracking, stream);
         L += a.irradiance * phase.eval(-a.to_light, w_out) * T / p;
