@@ -7,6 +7,7 @@ Variants alternate, `--repeats` times, so machine load hits all alike; the table
 Prints a Markdown section (append it to BENCHMARKS.md).
 
 usage: tools/bench_volpath_efficiency.py SCENE --size WxH --spp N --variant NAME "ARGS" ... [--repeats 3]
+       [--pivol BINARY]
 """
 import argparse
 import json
@@ -17,7 +18,7 @@ import subprocess
 import tempfile
 import time
 
-PIVOL = "build/bin/pivol"
+PIVOL = "build/bin/pivol"  # --pivol replaces it
 
 
 def render(scene, out, size, spp, seed, extra):
@@ -35,13 +36,16 @@ def mse(a, b):
 
 
 def main():
+    global PIVOL
     ap = argparse.ArgumentParser()
     ap.add_argument("scene")
     ap.add_argument("--size", default="128x96")
     ap.add_argument("--spp", type=int, default=16)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--variant", nargs=2, action="append", metavar=("NAME", "ARGS"), required=True)
+    ap.add_argument("--pivol", default=PIVOL)
     args = ap.parse_args()
+    PIVOL = args.pivol
     results = {name: {"t": [], "mse": []} for name, _ in args.variant}
     with tempfile.TemporaryDirectory() as tmp:
         a, b = os.path.join(tmp, "a.exr"), os.path.join(tmp, "b.exr")
