@@ -33,7 +33,9 @@ find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)          # EXR files (core/image/exr_file.cpp)
+find_package(PNG REQUIRED)                     # PNG files (core/image/png_file.cpp)
+find_package(OpenImageIO CONFIG REQUIRED)      # only in the module libpivol_oiio.so (below)
 # Debian's OpenImageIO target names /usr/include/opencv4, which libopenimageio-dev does not
 # install; drop it so that generation does not fail.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -45,11 +47,22 @@ find_package(OpenVDB REQUIRED)
 
 # --- libraries -------------------------------------------------------------------------------
 file(GLOB_RECURSE PIVOL_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+list(FILTER PIVOL_CORE_SOURCES EXCLUDE REGEX "core/image/oiio/")
 add_library(pivol_core STATIC ${PIVOL_CORE_SOURCES})
 target_include_directories(pivol_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(pivol_core PUBLIC GLM_FORCE_XYZW_ONLY PIVOL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pivol_core PUBLIC glm::glm TBB::tbb nlohmann_json::nlohmann_json
-                      PRIVATE OpenImageIO::OpenImageIO OpenVDB::openvdb tinyobjloader::tinyobjloader)
+                      PRIVATE OpenEXR::OpenEXR PNG::PNG ${CMAKE_DL_LIBS} OpenVDB::openvdb tinyobjloader::tinyobjloader)
+
+# Everything pivol still does with OpenImageIO (images in formats other than EXR and PNG, the
+# comparison strip's colour map and text), in a module that pivol dlopen()s only when needed:
+# Debian's OpenImageIO loads some 250 shared libraries, 0.5-1 s per process
+# (core/image/oiio/api.h). Built into bin/, beside the executables that look for it there.
+add_library(pivol_oiio MODULE core/image/oiio/module.cpp)
+target_include_directories(pivol_oiio PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(pivol_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(pivol_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                      CXX_VISIBILITY_PRESET hidden)
 
 file(GLOB PIVOL_ACCEL_SOURCES CONFIGURE_DEPENDS accel/*.cpp)
 add_library(pivol_accel STATIC ${PIVOL_ACCEL_SOURCES})
@@ -64,7 +77,7 @@ target_link_libraries(pivol_integrators PUBLIC pivol_accel)
 file(GLOB PIVOL_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 list(FILTER PIVOL_APP_SOURCES EXCLUDE REGEX "apps/main\\.cpp$")
 add_library(pivol_app STATIC ${PIVOL_APP_SOURCES})
-target_link_libraries(pivol_app PUBLIC pivol_integrators CLI11::CLI11 PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(pivol_app PUBLIC pivol_integrators CLI11::CLI11)
 
 # MPI (optional, on by default when found): `mpiexec -n N pivol render` renders one image on N
 # processes (apps/mpi/). Without it pivol builds and behaves as before, and refuses to run as
@@ -83,6 +96,7 @@ endif()
 
 add_executable(pivol apps/main.cpp)
 target_link_libraries(pivol PRIVATE pivol_app)
+add_dependencies(pivol pivol_oiio)
 
 # Writes the grids of scenes/stress/grids/ (committed; rebuild them with
 # `cmake --build build --target make_stress_vdbs && build/bin/make_stress_vdbs scenes/stress/grids`).

@@ -1,20 +1,17 @@
-// Composition of the comparison strip with OpenImageIO's ImageBufAlgo (paste, color_map,
-// render_text and text_size; the font is Debian's DejaVu Sans).
+// Composition of the comparison strip: pasting and the PNG here, the inferno colour map and the
+// text (Debian's DejaVu Sans) through OpenImageIO's module (core/image/oiio/api.h), loaded only
+// by `pivol compare`.
 #include "apps/comparison_strip.h"
-
-#include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "core/base/atomic_file.h"
 #include "core/image/image_io.h"
+#include "core/image/oiio_module.h"
 
 namespace pivol {
-
-using namespace OIIO;
 
 namespace {
 
@@ -22,16 +19,25 @@ constexpr int k_margin = 8, k_label_height = 22, k_bar_height = 16, k_font_size 
 constexpr const char* k_font = "DejaVuSans";
 const float k_white[3] = {1.0f, 1.0f, 1.0f};
 
-ImageBuf rgb_image(int width, int height, const std::vector<float>& rgb) {
-    ImageBuf buf(ImageSpec(width, height, 3, TypeDesc::FLOAT));
-    buf.set_pixels(buf.roi(), TypeDesc::FLOAT, rgb.data());
-    return buf;
+const PivolOiioApi& oiio() { return oiio_module("the comparison strip (its colour map and text)"); }
+
+// Interleaved RGB display values.
+struct Picture {
+    int width = 0, height = 0;
+    std::vector<float> rgb;
+};
+
+Picture inferno(int width, int height, const std::vector<float>& values) {
+    Picture p{width, height, std::vector<float>(values.size() * 3)};
+    if (!oiio().inferno(values.data(), values.size(), p.rgb.data()))
+        throw std::runtime_error(std::string("cannot map the relative error to colours: ") + oiio().last_error());
+    return p;
 }
 
 // One channel: the channel mean of |x - r| / (r + eps), divided by max_error (so 1 is the top
 // of the colour scale), then mapped through inferno.
-ImageBuf error_map(int width, int height, const std::vector<float>& image, const std::vector<float>& reference,
-                   const StripSettings& s) {
+Picture error_map(int width, int height, const std::vector<float>& image, const std::vector<float>& reference,
+                  const StripSettings& s) {
     std::vector<float> error(size_t(width) * height);
     for (size_t px = 0; px < error.size(); ++px) {
         double e = 0.0;
@@ -39,32 +45,30 @@ ImageBuf error_map(int width, int height, const std::vector<float>& image, const
             e += std::abs(double(image[px * 3 + c]) - reference[px * 3 + c]) / (reference[px * 3 + c] + s.epsilon);
         error[px] = float(std::clamp(e / (3.0 * s.max_error), 0.0, 1.0));
     }
-    ImageBuf scalar(ImageSpec(width, height, 1, TypeDesc::FLOAT));
-    scalar.set_pixels(scalar.roi(), TypeDesc::FLOAT, error.data());
-    return ImageBufAlgo::color_map(scalar, 0, "inferno");
+    return inferno(width, height, error);
 }
 
-ImageBuf colour_bar(int width) {
-    ImageBuf ramp(ImageSpec(width, k_bar_height, 1, TypeDesc::FLOAT));
-    for (int x = 0; x < width; ++x)
-        for (int y = 0; y < k_bar_height; ++y) {
-            const float v = float(x) / float(std::max(1, width - 1));
-            ramp.setpixel(x, y, &v);
-        }
-    return ImageBufAlgo::color_map(ramp, 0, "inferno");
+Picture colour_bar(int width) {
+    std::vector<float> ramp(size_t(width) * k_bar_height);
+    for (int y = 0; y < k_bar_height; ++y)
+        for (int x = 0; x < width; ++x) ramp[size_t(y) * width + x] = float(x) / float(std::max(1, width - 1));
+    return inferno(width, k_bar_height, ramp);
 }
 
-void paste_or_throw(ImageBuf& canvas, const StripBox& at, const ImageBuf& part, const std::string& path) {
-    if (!ImageBufAlgo::paste(canvas, at.x0, at.y0, 0, 0, part))
-        throw std::runtime_error("cannot compose \"" + path + "\": " + canvas.geterror());
+// The layout keeps every part inside the canvas.
+void paste(Picture& canvas, const StripBox& at, const Picture& part) {
+    for (int y = 0; y < part.height; ++y)
+        std::copy_n(&part.rgb[size_t(y) * part.width * 3], size_t(part.width) * 3,
+                    &canvas.rgb[(size_t(at.y0 + y) * canvas.width + at.x0) * 3]);
 }
 
 // A text placed with its baseline starting at (x, y), with the box its glyphs cover. Without
-// the font the box is estimated (and render_text later draws nothing): the text is lost, not
-// the picture.
+// the font the box is estimated (and drawing it later fails): the text is lost, not the
+// picture.
 StripText placed(const std::string& text, int x, int y) {
-    const ROI r = ImageBufAlgo::text_size(text, k_font_size, k_font);
-    if (r.defined()) return {text, x, y, {x + r.xbegin, y + r.ybegin, x + r.xend, y + r.yend}};
+    int r[4];
+    if (oiio().text_box(text.c_str(), k_font_size, k_font, r))
+        return {text, x, y, {x + r[0], y + r[1], x + r[2], y + r[3]}};
     return {text, x, y, {x, y - k_font_size, x + int(text.size()) * k_font_size * 3 / 5, y + k_font_size / 3}};
 }
 
@@ -114,26 +118,17 @@ void write_comparison_strip(const std::string& path, int width, int height, cons
     std::vector<std::string> labels;
     for (const StripPanel& p : panels) labels.push_back(p.label);
     const StripLayout l = layout_comparison_strip(width, height, labels, s);
-    ImageBuf canvas(ImageSpec(l.width, l.height, 3, TypeDesc::FLOAT));
-    ImageBufAlgo::zero(canvas);
+    Picture canvas{l.width, l.height, std::vector<float>(size_t(l.width) * l.height * 3, 0.0f)};
     for (size_t col = 0; col <= panels.size(); ++col)
-        paste_or_throw(canvas, l.images[col],
-                       rgb_image(width, height, srgb_preview(col == 0 ? reference : *panels[col - 1].rgb, s.exposure)),
-                       path);
+        paste(canvas, l.images[col],
+              {width, height, srgb_preview(col == 0 ? reference : *panels[col - 1].rgb, s.exposure)});
     for (size_t p = 0; p < panels.size(); ++p)
-        paste_or_throw(canvas, l.images[panels.size() + 1 + p], error_map(width, height, *panels[p].rgb, reference, s),
-                       path);
-    paste_or_throw(canvas, l.bar, colour_bar(l.bar.x1 - l.bar.x0), path);
+        paste(canvas, l.images[panels.size() + 1 + p], error_map(width, height, *panels[p].rgb, reference, s));
+    paste(canvas, l.bar, colour_bar(l.bar.x1 - l.bar.x0));
     for (const StripText& t : l.texts)
-        ImageBufAlgo::render_text(canvas, t.x, t.y, t.text, k_font_size, k_font, k_white);
-
-    ImageBuf bytes;
-    const std::string tmp = temporary_path_beside(path);
-    if (!ImageBufAlgo::copy(bytes, canvas, TypeDesc::UINT8) || !bytes.write(tmp)) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("cannot write \"" + path + "\": " + bytes.geterror());
-    }
-    replace_with_temporary(tmp, path);
+        oiio().draw_text(canvas.rgb.data(), canvas.width, canvas.height, t.x, t.y, t.text.c_str(), k_font_size, k_font,
+                         k_white);
+    write_display_png(path, canvas.width, canvas.height, canvas.rgb);
 }
 
 }  // namespace pivol

@@ -1,7 +1,7 @@
 // The picture of an integrator comparison: a row of images (the reference first, then each
 // integrator at equal time, as sRGB previews) above a row of their relative-error maps
 // |x - r| / (r + epsilon), averaged over the channels, in false colour (inferno, 0 to
-// max_error, clamped), with a labelled colour bar. Written as a PNG through OpenImageIO.
+// max_error, clamped), with a labelled colour bar. Written as a PNG.
 // Columns are as wide as the wider of the image and its label, so labels never overlap, however
 // small the images.
 #pragma once

@@ -8,7 +8,7 @@ target_link_libraries(pivol_tests PRIVATE OpenVDB::openvdb)
 target_compile_definitions(pivol_tests PRIVATE
   PIVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PIVOL_BINARY="$<TARGET_FILE:pivol>")
-add_dependencies(pivol_tests pivol)
+add_dependencies(pivol_tests pivol pivol_oiio)  # the strip tests load the module themselves
 # The MPI tests run mpiexec: only where pivol is built with MPI and a launcher is found.
 if(PIVOL_MPI AND MPIEXEC_EXECUTABLE)
   target_sources(pivol_tests PRIVATE mpi/cli_mpi_test.cpp)

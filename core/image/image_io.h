@@ -1,6 +1,9 @@
-// Image files, through OpenImageIO (with comparison_strip.cpp, the only files that include
-// it). Writes go to a temporary file beside the target and are renamed over it only when
-// complete, so a failed or interrupted write never clobbers an existing image.
+// Image files: the one home of reading and writing them. EXR goes through OpenEXR
+// (exr_file.cpp) and PNG through libpng (png_file.cpp); the formats only OpenImageIO reads
+// (HDR, TIFF, JPEG, ...) go through libpivol_oiio.so, loaded only then (oiio_module.h). The
+// format of a file read is told by its first bytes, not its name. Writes go to a temporary file
+// beside the target and are renamed over it only when complete, so a failed or interrupted
+// write never clobbers an existing image.
 #pragma once
 #include <cstdint>
 #include <map>
@@ -39,6 +42,8 @@ double auto_exposure(const std::vector<float>& rgb);
 
 // 8-bit sRGB PNG preview of linear RGB, scaled by 2^exposure and clamped.
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, double exposure);
+// 8-bit PNG of interleaved RGB display values in [0, 1] (already encoded, as srgb_preview's).
+void write_display_png(const std::string& path, int width, int height, const std::vector<float>& display);
 
 struct ImageRGB {
     int width = 0, height = 0;
@@ -48,10 +53,10 @@ struct ImageRGB {
     bool stored_as_float = true;        // false for an 8- or 16-bit integer image such as a PNG
 };
 // Reads R,G,B (looked up by name, after the prefix `layer`, e.g. "variance.") and the
-// string/int/float header attributes.
+// string/int/float header attributes of an EXR; of another image (a PNG preview), its R,G,B.
 ImageRGB read_exr(const std::string& path, const std::string& layer = "");
-// Every channel of an image as stored (any format OpenImageIO reads), converted to float:
-// for inputs such as environment maps, which the caller validates.
+// Every channel of an image as stored (EXR, PNG, or any format OpenImageIO reads), converted to
+// float: for inputs such as environment maps, which the caller validates.
 struct ImageTexels {
     int width = 0, height = 0, channels = 0;
     std::vector<std::string> channel_names;
