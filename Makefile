@@ -46,9 +46,9 @@ check-thread: deps
 	@cmake --build build-tsan -j $(JOBS)
 	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tools/tsan.supp halt_on_error=1" ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer on the scene parser, the PLY and OBJ readers and the VDB loader (clang, ASan + UBSan),
-# FUZZ_SECONDS each, seeded from the shipped scenes, meshes and grids and from VDB files of every
-# variant (tools/make_vdb_seeds.cpp). An input that runs past FUZZ_TIMEOUT seconds is a finding
+# libFuzzer on the scene parser, the PLY and OBJ readers, the VDB loader and the EXR reader (clang, ASan + UBSan),
+# FUZZ_SECONDS each, seeded from the shipped scenes, meshes, grids and sky map, a small render, and
+# VDB files of every variant (tools/make_vdb_seeds.cpp). An input that runs past FUZZ_TIMEOUT seconds is a finding
 # like a crash. Findings land in build-fuzz/crashes/; keep each as a regression file in
 # tests/fuzz/regressions/ (the test suite replays them).
 FUZZ_SECONDS ?= 120
@@ -60,17 +60,20 @@ fuzz: build
 	@PIVOL_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" tools/install-deps.sh
 	@CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_FUZZ=ON \
 	  -DPIVOL_BUILD_TESTS=OFF -DPIVOL_SANITIZE=address,undefined > /dev/null
-	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb
+	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb fuzz_exr
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target make_vdb_seeds
-	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/corpus_vdb build-fuzz/crashes
+	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/corpus_vdb build-fuzz/corpus_exr build-fuzz/crashes
 	@cp scenes/*.json scenes/tests/*.json scenes/stress/*.json tests/fuzz/regressions/*.json build-fuzz/corpus_scene/
 	@cp scenes/tests/*.ply tests/fuzz/regressions/*.ply build-fuzz/corpus_ply/
 	@cp scenes/tests/*.obj tests/fuzz/regressions/*.obj build-fuzz/corpus_obj/
 	@$(BUILD_DIR)/bin/make_vdb_seeds build-fuzz/corpus_vdb > /dev/null
 	@cp scenes/cloud.vdb scenes/stress/grids/*.vdb build-fuzz/corpus_vdb/
+	@cp scenes/sky_preetham.exr build-fuzz/corpus_exr/
+	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --width 8 --height 6 --spp 1 -q -o build-fuzz/corpus_exr/film.exr
 	@build-fuzz/bin/fuzz_scene build-fuzz/corpus_scene $(FUZZ_FLAGS)
 	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply $(FUZZ_FLAGS)
 	@build-fuzz/bin/fuzz_obj build-fuzz/corpus_obj $(FUZZ_FLAGS)
+	@build-fuzz/bin/fuzz_exr build-fuzz/corpus_exr $(FUZZ_FLAGS)
 	@# OpenVDB aborts under ASan on sizes read from damaged data (each found file is kept and
 	@# replayed by the release build, where it is a clean exit 2) and leaks the nodes it made when
 	@# a damaged topology throws: fork mode goes on past such findings, leaks are not reported.

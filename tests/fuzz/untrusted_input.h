@@ -1,7 +1,8 @@
 // What pivol does with one untrusted input, shared by the fuzz targets and the replay of kept
 // regressions (tests/unit/fuzz_regressions_test.cpp): a scene must parse or fail with
 // InputError; a mesh must load, weld and be analysed, or fail with std::runtime_error; a VDB
-// file's grid "density" must load or fail with InputError.
+// file's grid "density" must load or fail with InputError; an EXR file must be read (as texels,
+// as RGB and as pivol's film state) or fail with std::runtime_error.
 // Anything else (a crash, a hang, another exception, a sanitizer report) is a bug.
 #pragma once
 #include <unistd.h>
@@ -13,29 +14,50 @@
 #include <string>
 
 #include "core/base/memory_budget.h"
+#include "core/image/image_io.h"
 #include "core/media/grid_sources.h"
 #include "core/scene/mesh.h"
 #include "core/scene/scene_loader.h"
 
 namespace pivol::fuzz {
 
-enum class InputKind { scene, ply, obj, vdb };
+enum class InputKind { scene, ply, obj, vdb, exr };
 
-// OpenVDB reads files only, so the bytes go to a file of this process's own first. Dense copies
-// beyond 1 GiB (a damaged bounding box) are refused as a user's --max-memory would refuse them.
-inline void load_untrusted_vdb(const std::string& bytes) {
+// OpenVDB and OpenEXR read files only, so the bytes go to a file of this process's own first.
+// Buffers beyond 1 GiB (a damaged bounding box or data window) are refused as a user's
+// --max-memory would refuse them.
+template <typename Load>
+void load_from_capped_file(const std::string& bytes, const std::string& extension, Load&& load) {
     struct CappedFile {  // the cap and the file last as long as the load, however it ends
-        std::string path =
-            (std::filesystem::temp_directory_path() / ("pivol_fuzz_" + std::to_string(getpid()) + ".vdb")).string();
-        CappedFile() { set_memory_limit(1ull << 30); }
+        std::string path;
+        explicit CappedFile(const std::string& extension)
+            : path((std::filesystem::temp_directory_path() / ("pivol_fuzz_" + std::to_string(getpid()) + extension))
+                       .string()) {
+            set_memory_limit(1ull << 30);
+        }
         ~CappedFile() {
             set_memory_limit(0);
             std::error_code ec;
             std::filesystem::remove(path, ec);
         }
-    } file;
+    } file(extension);
     std::ofstream(file.path, std::ios::binary | std::ios::trunc) << bytes;
-    load_vdb_density(file.path, "density", Mat4(1.0), BadVoxelPolicy::reject, "fuzz.json", "/media/0/file");
+    load(file.path);
+}
+
+inline void load_untrusted_vdb(const std::string& bytes) {
+    load_from_capped_file(bytes, ".vdb", [](const std::string& path) {
+        load_vdb_density(path, "density", Mat4(1.0), BadVoxelPolicy::reject, "fuzz.json", "/media/0/file");
+    });
+}
+
+// What an environment map, `pivol diff` and `--resume` read of an EXR.
+inline void read_untrusted_exr(const std::string& bytes) {
+    load_from_capped_file(bytes, ".exr", [](const std::string& path) {
+        read_image_texels(path);
+        if (has_exr_channel(path, "state.count")) read_exr_raw_channels(path, {"state.count"});
+        read_exr(path, "variance.");
+    });
 }
 
 inline void process_untrusted(InputKind kind, const std::string& bytes) {
@@ -46,6 +68,10 @@ inline void process_untrusted(InputKind kind, const std::string& bytes) {
         }
         if (kind == InputKind::vdb) {
             load_untrusted_vdb(bytes);
+            return;
+        }
+        if (kind == InputKind::exr) {
+            read_untrusted_exr(bytes);
             return;
         }
         std::istringstream in(bytes);

@@ -36,6 +36,7 @@ TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
         const fuzz::InputKind kind = ext == ".ply"   ? fuzz::InputKind::ply
                                      : ext == ".obj" ? fuzz::InputKind::obj
                                      : ext == ".vdb" ? fuzz::InputKind::vdb
+                                     : ext == ".exr" ? fuzz::InputKind::exr
                                                      : fuzz::InputKind::scene;
         fuzz::process_untrusted(kind, ss.str());
         ++replayed;

@@ -1,0 +1,10 @@
+// libFuzzer target: EXR file bytes (see untrusted_input.h for what must hold). Run by `make fuzz`.
+#include <cstddef>
+#include <cstdint>
+
+#include "tests/fuzz/untrusted_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    pivol::fuzz::process_untrusted(pivol::fuzz::InputKind::exr, std::string(reinterpret_cast<const char*>(data), size));
+    return 0;
+}
