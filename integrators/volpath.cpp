@@ -56,7 +56,6 @@ void VolPathIntegrator::prepare(const PrepareContext& context) {
 bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, double t_from, PathWeights& w,
                                          SampleStream& stream, Collision& out) const {
     const int h = w.hero;
-    auto record = [&w](const RGB& f, const RGB& pdf) { w.record(f, pdf); };
     for (const MediumSegment& seg : path.segments) {
         if (seg.t1 <= t_from) continue;
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
@@ -64,7 +63,7 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, do
         const RGB unit_sigma_t = unit.sigma_t();
         bool collided = false;
         auto collide = [&](double t, const RGB& f, const RGB& pdf) {
-            record(f, pdf);
+            w.record(f, pdf);
             out = {t, seg.region};
             collided = true;
             return false;
@@ -82,7 +81,7 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, do
                         });
                     if (!passed) return false;
                     const RGB T = exp_neg(sigma_t * (maj.t1 - maj.t0));
-                    record(T, T);
+                    w.record(T, T);
                     return !w.beta.is_black();
                 }
                 // Delta tracking against one grey majorant for all channels (its transmittance is
@@ -94,7 +93,7 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, do
                     const RGB sigma_t = unit_sigma_t * rho;
                     if (stream.next() * sigma_maj < sigma_t[h]) return collide(t, unit.sigma_s * rho, sigma_t);
                     const RGB sigma_n = RGB(sigma_maj) - sigma_t;
-                    record(sigma_n, sigma_n);
+                    w.record(sigma_n, sigma_n);
                     return true;
                 });
             });
@@ -125,12 +124,13 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
     auto survival = [&](double distance) {
         return clear > 0.0 ? shadow_survival(medium.unit().sigma_t(), std::min(clear, distance)) : 1.0;
     };
+    auto survives = [&](double p) { return p >= 1.0 || stream.next() < p; };
     RGB L;
     for (const Light& light : m_scene->lights) {
         const LightArrival a = light.arrival(x);
         if (a.irradiance.is_black()) continue;
         const double p = survival(a.distance);
-        if (p < 1.0 && stream.next() >= p) continue;
+        if (!survives(p)) continue;
         // Through a dielectric around x as well (manifold_nee.h): the refracted path is no shorter
         // than the straight one, so the same survival bound holds.
         if (m_manifold_nee) {
@@ -143,7 +143,7 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
         L += a.irradiance * phase.eval(-a.to_light, w_out) * T / p;
     }
     const double p = survival(k_infinity);
-    if (m_scene->environment && (p == 1.0 || stream.next() < p))
+    if (m_scene->environment && survives(p))
         // The environment-sampling half; the phase-sampled half is the path's next ray.
         L += environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(phase, -w_out),
                                       TransmittanceMethod::ratio_tracking, stream) /

@@ -68,7 +68,6 @@ private:
     struct ClearBall {
         Vec3 centre{0.0};
         double radius = -1.0;  // none yet
-        double clearance_at(const Vec3& x) const { return radius - glm::length(x - centre); }
     };
     const Medium& region_medium(int region) const { return m_scene->media[m_scene->regions[region].medium]; }
     // Samples the next real (scattering) collision along the ray past t_from (where the flight
