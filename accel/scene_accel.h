@@ -81,6 +81,9 @@ public:
     // in dense media). At most `cap`.
     double clearance(const Vec3& p, double cap) const;
 
+    // The region that shape `shape` bounds (its interior), or -1.
+    int region_of_shape(int shape) const { return m_region_of_shape[shape]; }
+
     bool has_bvh() const { return m_embree != nullptr; }
     double build_seconds() const { return m_build_seconds; }
     size_t triangle_count() const { return m_triangles; }

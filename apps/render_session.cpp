@@ -26,9 +26,7 @@ RenderSession::RenderSession(const std::string& scene_path, const std::vector<st
     : RenderSession(load_scene(scene_path, overrides, integrator)) {}
 
 RenderSession::RenderSession(Scene scene)
-    : m_scene(std::move(scene)), m_integrator(create_integrator(m_scene.integrator, m_scene.file)) {
-    check_boundaries(*m_integrator, m_scene);
-}
+    : m_scene(std::move(scene)), m_integrator(create_integrator(m_scene.integrator, m_scene.file)) {}
 
 RenderSession::~RenderSession() = default;
 

@@ -112,12 +112,12 @@ RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, Samp
 
 RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
-    m_accel->trace(ray, k_infinity, path);
-    return radiance_along(ray, path, stream);
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, s); };
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along);
 }
 
-RGB DirectIntegrator::radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream,
-                                     const std::vector<RGB>& environment_share) const {
+ViewLeg DirectIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream,
+                              const std::vector<RGB>& environment_share) const {
     RGB L, T_view(1.0);
     for (size_t i = 0; i < path.segments.size(); ++i) {
         const MediumSegment& seg = path.segments[i];
@@ -128,10 +128,11 @@ RGB DirectIntegrator::radiance_along(const Ray& ray, const RayPath& path, Sample
                                            : marched_segment(ray, seg, env_share, stream);
         L += T_view * L_seg;
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
-        if (T_view.max() < 1e-300) return L;
+        if (T_view.max() < 1e-300) return {L, RGB(0.0)};
     }
-    if (path.surface_shape >= 0) return L + T_view * surface_radiance(ray, path, stream);
-    return L + T_view * m_scene->environment_radiance(ray.dir);  // eq. 15: background seen through the media
+    if (ends_on_dielectric(*m_scene, path)) return {L, T_view};  // what lies beyond is the next leg's
+    if (path.surface_shape >= 0) return {L + T_view * surface_radiance(ray, path, stream), T_view};
+    return {L + T_view * m_scene->environment_radiance(ray.dir), T_view};  // eq. 15: background seen through the media
 }
 
 }  // namespace pivol

@@ -21,6 +21,7 @@
 
 #include "integrators/integrator.h"
 #include "integrators/light_cache/light_transmittance.h"
+#include "integrators/specular_chain.h"
 
 namespace pivol {
 
@@ -34,11 +35,12 @@ public:
     std::string name() const override { return "direct"; }
     void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
-    // The same for a ray whose boundary crossings are already traced (pi-wkb reuses them), with
+    // The same along one straight leg of a camera ray through dielectrics (specular_chain.h),
+    // whose boundary crossings are already traced (pi-wkb and diffusion reuse them), with
     // environment_share[i] the part of the environment's single scattering added along segment
     // i of the path (empty: all of it everywhere).
-    RGB radiance_along(const Ray& ray, const RayPath& path, SampleStream& stream,
-                       const std::vector<RGB>& environment_share = {}) const;
+    ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream,
+                const std::vector<RGB>& environment_share = {}) const;
 
 private:
     // Single scattering gathered along one medium segment, seen from the segment's start.

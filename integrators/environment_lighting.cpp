@@ -2,6 +2,7 @@
 #include "integrators/environment_lighting.h"
 
 #include "core/base/sampling.h"
+#include "integrators/specular_chain.h"
 
 namespace pivol {
 
@@ -28,13 +29,17 @@ RGB environment_sampled_half(const Scene& scene, const SceneAccel& accel, const 
 RGB environment_through_lobe(const Scene& scene, const SceneAccel& accel, const Vec3& x, const DirectionLobe& lobe,
                              TransmittanceMethod method, SampleStream& stream) {
     RGB L = environment_sampled_half(scene, accel, x, lobe, method, stream);
-    // The lobe-sampling half: lobe / pdf = 1.
+    // The lobe-sampling half: lobe / pdf = 1. Through dielectric interfaces on the way it is the
+    // only technique that reaches the environment (the half above is blocked there), so it
+    // counts in full.
     const LobeSample s = lobe.sample(stream);
     if (!(s.pdf > 0.0)) return L;
-    const RGB L_env = scene.environment->radiance(s.dir);
-    if (L_env.is_black()) return L;
-    const RGB T = scene_transmittance(scene, accel, Ray{x, s.dir}, k_infinity, method, stream);
-    return L + L_env * T * lobe_sampled_weight(scene, s.dir, s.pdf);
+    // A black direction of the map needs no ray, unless an interface could turn it.
+    if (scene.first_dielectric_shape() < 0 && scene.environment->radiance(s.dir).is_black()) return L;
+    const EnvironmentPath e = follow_to_environment(scene, accel, Ray{x, s.dir}, method, stream);
+    if (e.throughput.is_black()) return L;
+    const double mis = e.crossed_interface ? 1.0 : lobe_sampled_weight(scene, s.dir, s.pdf);
+    return L + scene.environment->radiance(e.dir) * e.throughput * mis;
 }
 
 }  // namespace pivol

@@ -21,10 +21,6 @@ public:
     virtual void prepare(const PrepareContext& context) = 0;
     // Radiance arriving at the ray origin from -ray.dir (pixel value L(x, -d_v)).
     virtual RGB radiance(const Ray& ray, SampleStream& stream) const = 0;
-    // Whether the integrator reflects and refracts at dielectric boundaries. One that does not
-    // treats every boundary as index-matched, and is refused a scene with a dielectric
-    // (check_boundaries) rather than render it silently wrong.
-    virtual bool handles_dielectrics() const { return false; }
     // "key=value" pairs of the parameters in effect (recorded in the EXR header).
     const std::string& parameter_summary() const { return m_parameter_summary; }
 
@@ -37,9 +33,6 @@ private:
 // Throws InputError for an unknown name (listing the known ones) or a bad parameter.
 std::unique_ptr<Integrator> create_integrator(const IntegratorSettings& settings, const std::string& scene_file);
 std::vector<std::string> integrator_names();
-// Throws InputError (naming the first dielectric material) when `integrator` cannot render
-// the scene's boundaries.
-void check_boundaries(const Integrator& integrator, const Scene& scene);
 // The parameters integrator `name` declares, in order (for docs/integrators.md and --help).
 std::vector<ParameterDescription> integrator_parameters(const std::string& name);
 

@@ -177,7 +177,7 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
     const Ray shadow{x, a.to_light};
     m_accel.trace(shadow, a.distance, path);
     if (path.surface_shape < 0) {
-        a.irradiance *= path_transmittance(m_scene, shadow, path, TransmittanceMethod::ratio_tracking, stream);
+        a.irradiance *= path_transmittance(m_scene, shadow, path, m_method, stream);
         return a;
     }
     const bool leaves_dielectric =
@@ -205,10 +205,9 @@ LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int
     const Ray inside{x, p->dir};
     m_accel.trace(inside, k_infinity, path);
     if (path.surface_shape != shape || std::abs(path.surface_t - p->hit.t) > 1e-6 * (p->hit.t + 1e-3)) return blocked;
-    const RGB T_inside = path_transmittance(m_scene, inside, path, TransmittanceMethod::ratio_tracking, stream);
+    const RGB T_inside = path_transmittance(m_scene, inside, path, m_method, stream);
     const Ray outside{path.surface_point_beyond(inside), p->out_dir};
-    const RGB T_outside =
-        scene_transmittance(m_scene, m_accel, outside, p->out_distance, TransmittanceMethod::ratio_tracking, stream);
+    const RGB T_outside = scene_transmittance(m_scene, m_accel, outside, p->out_distance, m_method, stream);
     const RGB source = std::holds_alternative<DirectionalLight>(light.kind)
                            ? std::get<DirectionalLight>(light.kind).irradiance
                            : std::get<PointLight>(light.kind).intensity;

@@ -65,9 +65,11 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
 // shadow ray (volpath's clear balls): the refracted path is no shorter than the straight line.
 class ManifoldNee {
 public:
-    ManifoldNee(const Scene& scene, const SceneAccel& accel) : m_scene(scene), m_accel(accel) {}
+    ManifoldNee(const Scene& scene, const SceneAccel& accel,
+                TransmittanceMethod method = TransmittanceMethod::ratio_tracking)
+        : m_scene(scene), m_accel(accel), m_method(method) {}
     // to_light: the direction at x along which the light arrives; irradiance includes the
-    // media's transmittance (ratio tracking).
+    // media's transmittance (by `method`).
     LightArrival arrival(const Vec3& x, const Light& light, SampleStream& stream) const;
 
 private:
@@ -76,6 +78,7 @@ private:
 
     const Scene& m_scene;
     const SceneAccel& m_accel;
+    TransmittanceMethod m_method;
 };
 
 }  // namespace pivol

@@ -6,6 +6,7 @@
 
 #include "core/base/sampling.h"
 #include "integrators/environment_lighting.h"
+#include "integrators/specular_chain.h"
 
 namespace pivol {
 
@@ -58,8 +59,11 @@ RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& st
     // deque, so that growing it leaves the outer calls' paths where they are).
     thread_local std::deque<RayPath> paths_by_depth;
     if (paths_by_depth.size() <= size_t(depth_left)) paths_by_depth.resize(depth_left + 1);
-    RayPath& path = paths_by_depth[depth_left];
-    m_accel->trace(ray, k_infinity, path);
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, depth_left, s); };
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, paths_by_depth[depth_left], stream, along);
+}
+
+ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth_left, SampleStream& stream) const {
     RGB L, T_view(1.0);
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
@@ -75,18 +79,20 @@ RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& st
             const double t = seg.t0 + (k + stream.next()) * h;  // jittered within step k
             T_view *= exp_neg(optical_depth(medium, ray, t_prev, t));
             t_prev = t;
-            if (T_view.max() < 1e-8) return L;  // nothing further is visible
+            if (T_view.max() < 1e-8) return {L, RGB(0.0)};  // nothing further is visible
             const Vec3 x = ray.at(t);
             const RGB sigma_s = medium.at(x).sigma_s;
             if (!sigma_s.is_black()) L += T_view * sigma_s * h * gather(x, seg.region, ray.dir, depth_left, stream);
         }
         T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
     }
-    if (path.surface_shape >= 0)  // diffuse surfaces: direct lighting only, no recursion
-        return L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance *
-                       diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
-                                              m_lights.shadow_method(), stream);
-    return L + T_view * m_scene->environment_radiance(ray.dir);
+    if (ends_on_dielectric(*m_scene, path)) return {L, T_view};  // the next leg's business
+    if (path.surface_shape >= 0)                                 // diffuse surfaces: direct lighting only, no recursion
+        return {L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance *
+                        diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
+                                               m_lights.shadow_method(), stream),
+                T_view};
+    return {L + T_view * m_scene->environment_radiance(ray.dir), T_view};
 }
 
 }  // namespace pivol

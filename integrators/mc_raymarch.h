@@ -19,6 +19,7 @@
 #pragma once
 #include "integrators/integrator.h"
 #include "integrators/light_cache/light_transmittance.h"
+#include "integrators/specular_chain.h"
 
 namespace pivol {
 
@@ -30,7 +31,10 @@ public:
     RGB radiance(const Ray& ray, SampleStream& stream) const override { return march(ray, m_depth, stream); }
 
 private:
+    // Radiance along a ray through any dielectrics (specular_chain.h), gathering `depth_left`
+    // more levels at each step of each straight leg.
     RGB march(const Ray& ray, int depth_left, SampleStream& stream) const;
+    ViewLeg leg(const Ray& ray, const RayPath& path, int depth_left, SampleStream& stream) const;
     RGB gather(const Vec3& x, int region, const Vec3& dir, int depth_left, SampleStream& stream) const;
 
     LightTransmittance m_lights;

@@ -49,14 +49,6 @@ std::unique_ptr<Integrator> create_integrator(const IntegratorSettings& settings
     return integrator;
 }
 
-void check_boundaries(const Integrator& integrator, const Scene& scene) {
-    const int shape = scene.first_dielectric_shape();
-    if (shape < 0 || integrator.handles_dielectrics()) return;
-    throw InputError(
-        scene.file, "/shapes/" + std::to_string(shape) + "/material",
-        "integrator " + integrator.name() + " treats boundaries as index-matched; dielectric materials need volpath");
-}
-
 std::vector<ParameterDescription> integrator_parameters(const std::string& name) {
     const auto it = factories().find(name);
     if (it == factories().end()) return {};

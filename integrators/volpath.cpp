@@ -4,9 +4,9 @@
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
 #include "core/media/tracking.h"
-#include "core/scene/dielectric.h"
 #include "integrators/environment_lighting.h"
 #include "integrators/light_cache/light_transmittance.h"
+#include "integrators/specular_chain.h"
 
 namespace pivol {
 
@@ -164,19 +164,6 @@ double VolPathIntegrator::clearance(const Vec3& x, const Medium& medium, int her
     return ball.radius;
 }
 
-Ray VolPathIntegrator::cross_dielectric(const Ray& ray, const RayPath& path, PathWeights& w,
-                                        SampleStream& stream) const {
-    const double ior = m_scene->shapes[path.surface_shape].dielectric().ior;
-    const double eta = path.surface_from_outside ? ior : 1.0 / ior;  // beyond over here
-    const DielectricSample s = sample_dielectric(ray.dir, path.surface_normal, eta, stream.next());
-    if (!s.refracted) return Ray{path.surface_point(ray), s.dir};
-    // Radiance over n^2 is what a refraction conserves (Veach 1997, sec. 5.2): the radiance
-    // here is (n_here / n_beyond)^2 times (1 - F) times the radiance beyond, and 1 - F is the
-    // probability of this branch. The factors cancel on a path that enters and leaves.
-    w.beta *= 1.0 / (eta * eta);
-    return Ray{path.surface_point_beyond(ray), s.dir};
-}
-
 RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) const {
     thread_local RayPath path;
     RGB L;
@@ -225,7 +212,7 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             ray = Ray{x, ps.dir};
             lobe_pdf = ps.value;
         } else if (m_scene->shapes[path.surface_shape].boundary() == BoundaryKind::dielectric) {
-            ray = cross_dielectric(ray, path, w, stream);
+            ray = cross_interface(*m_scene, ray, path, w.beta, stream.next());
             // A specular vertex has no light-sampling half: whatever the next ray reaches
             // (the environment, after any chain of them) counts in full.
             lobe_pdf = 0.0;

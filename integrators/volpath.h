@@ -32,7 +32,6 @@
 //   blocked, and such insides are lit by the environment alone, reached by phase sampling
 //   through the interface.
 //   Dielectrics do not nest (the loader refuses it), so the outside of each has index 1.
-// - The only integrator that handles dielectrics (handles_dielectrics()).
 //
 // Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
@@ -49,7 +48,6 @@ public:
     std::string name() const override { return "volpath"; }
     void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
-    bool handles_dielectrics() const override { return true; }
 
 private:
     struct Collision;
@@ -87,9 +85,6 @@ private:
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
     RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream) const;
-    // The ray leaving the dielectric surface that `path` ends on: reflected or refracted by
-    // the Fresnel probability; the media beyond are found by the next trace from its origin.
-    Ray cross_dielectric(const Ray& ray, const RayPath& path, PathWeights& w, SampleStream& stream) const;
 
     int m_max_depth;
     int m_rr_depth;

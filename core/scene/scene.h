@@ -93,13 +93,13 @@ struct Scene {
     IntegratorSettings integrator;
     uint64_t seed = 0;
 
-    // What a ray looking along `dir` sees once it has left the scene.
     // How messages name a shape: 'its name', or its JSON pointer when it has none.
     std::string shape_label(int shape) const {
         const std::string& name = shapes[shape].name;
         return name.empty() ? "/shapes/" + std::to_string(shape) : "'" + name + "'";
     }
 
+    // What a ray looking along `dir` sees once it has left the scene.
     RGB environment_radiance(const Vec3& dir) const { return environment ? environment->radiance(dir) : RGB(0.0); }
     // The first shape with a dielectric boundary, or -1.
     int first_dielectric_shape() const {

@@ -14,16 +14,25 @@ void DiffusionIntegrator::prepare(const PrepareContext& context) {
 
 RGB DiffusionIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
-    m_accel->trace(ray, k_infinity, path);
-    RGB L = m_direct.radiance_along(ray, path, stream);
-    RGB T_view(1.0);
-    for (const MediumSegment& seg : path.segments) {
-        if (m_bssrdf.serves(seg))
-            L += T_view * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
-        T_view *= exp_neg(optical_depth(m_scene->media[m_scene->regions[seg.region].medium], ray, seg.t0, seg.t1));
-        if (T_view.max() < 1e-300) break;
-    }
-    return L;
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) {
+        ViewLeg v = m_direct.leg(r, p, s);
+        RGB T_view(1.0);
+        for (const MediumSegment& seg : p.segments) {
+            if (m_bssrdf.serves(seg) && !entered_by_refraction(*m_scene, seg))
+                v.radiance += T_view * m_bssrdf.radiance(r.at(seg.t0), seg.entry_normal, -r.dir, seg.region, s);
+            T_view *= exp_neg(optical_depth(m_scene->media[m_scene->regions[seg.region].medium], r, seg.t0, seg.t1));
+            if (T_view.max() < 1e-300) break;
+        }
+        return v;
+    };
+    // Behind a dielectric the exitance leaves through the interface (diffusion_bssrdf.h), seen
+    // from the camera's side of it.
+    const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s) {
+        const int region = m_accel->region_of_shape(p.surface_shape);
+        if (region < 0 || !m_bssrdf.serves_region(region)) return RGB(0.0);
+        return m_bssrdf.radiance(r.at(p.surface_t), p.surface_normal, -r.dir, region, s);
+    };
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);
 }
 
 }  // namespace pivol

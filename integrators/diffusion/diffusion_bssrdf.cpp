@@ -78,9 +78,13 @@ void DiffusionBssrdf::prepare_grids(const PrepareContext& context, const std::ve
 }
 
 bool DiffusionBssrdf::serves(const MediumSegment& seg) const {
-    const MediumRegion& r = m_scene->regions[seg.region];
-    if (r.shape < 0 || seg.entry_shape != r.shape) return false;
-    return m_grid_model ? m_grids[seg.region] != nullptr : m_profiles[r.medium] != nullptr;
+    return seg.entry_shape >= 0 && seg.entry_shape == m_scene->regions[seg.region].shape && serves_region(seg.region);
+}
+
+bool DiffusionBssrdf::serves_region(int region) const {
+    const MediumRegion& r = m_scene->regions[region];
+    if (r.shape < 0) return false;
+    return m_grid_model ? m_grids[region] != nullptr : m_profiles[r.medium] != nullptr;
 }
 
 RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,

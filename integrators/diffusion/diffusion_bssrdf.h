@@ -46,6 +46,8 @@ public:
     // shape: the surface point diffusion needs (a segment may also start at the camera inside,
     // or where a nested region ends).
     bool serves(const MediumSegment& seg) const;
+    // Whether it has a model for the medium inside this region's shape.
+    bool serves_region(int region) const;
     // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o.
     RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;
 

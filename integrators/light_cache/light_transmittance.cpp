@@ -1,6 +1,8 @@
 // Cached or exact transmittance towards delta lights.
 #include "integrators/light_cache/light_transmittance.h"
 
+#include "core/base/error.h"
+
 namespace pivol {
 
 namespace {
@@ -40,6 +42,17 @@ void LightTransmittance::prepare(const PrepareContext& context) {
     m_scene = &scene;
     m_accel = &accel;
     m_caches.reset();
+    m_manifold.reset();
+    if (const int shape = scene.first_dielectric_shape(); shape >= 0) {
+        if (m_mode == CacheMode::on)
+            throw InputError(scene.file, "/integrator/light_cache",
+                             "on: a light cache holds straight optical depths, which cannot cross the dielectric "
+                             "boundary of shape " +
+                                 scene.shape_label(shape) + "; use auto or off");
+        m_manifold.emplace(scene, accel, m_shadow_method);
+        log.add("light cache", "none: manifold NEE through the dielectric boundaries instead", 0.0, 0);
+        return;
+    }
     if (m_mode == CacheMode::off || scene.lights.empty()) return;
     std::vector<bool> wanted(scene.regions.size());
     for (size_t r = 0; r < wanted.size(); ++r)
@@ -53,8 +66,21 @@ void LightTransmittance::prepare(const PrepareContext& context) {
             m_caches->build_seconds(), m_caches->memory_bytes());
 }
 
+LightArrival LightTransmittance::arrival(int light, const Vec3& x, int region, SampleStream& stream) const {
+    if (m_manifold) return m_manifold->arrival(x, m_scene->lights[light], stream);
+    LightArrival a = m_scene->lights[light].arrival(x);
+    if (!a.irradiance.is_black()) a.irradiance *= towards(light, a, x, region, stream);
+    return a;
+}
+
 RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region,
                                 SampleStream& stream) const {
+    if (m_manifold) {
+        const RGB through = m_manifold->arrival(x, m_scene->lights[light], stream).irradiance;
+        RGB factor;
+        for (int c = 0; c < 3; ++c) factor[c] = a.irradiance[c] > 0.0 ? through[c] / a.irradiance[c] : 0.0;
+        return factor;
+    }
     if (m_caches)
         if (const LightCache* c = m_caches->get(light, region)) return c->transmittance(x);
     return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
@@ -77,9 +103,8 @@ RGB LightTransmittance::delta_inscatter(const Vec3& x, int region, const Vec3& w
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     RGB L;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
-        const LightArrival a = m_scene->lights[l].arrival(x);
-        if (a.irradiance.is_black()) continue;
-        L += a.irradiance * phase.eval(-a.to_light, w_out) * towards(int(l), a, x, region, stream);
+        const LightArrival a = arrival(int(l), x, region, stream);
+        if (!a.irradiance.is_black()) L += a.irradiance * phase.eval(-a.to_light, w_out);
     }
     return L;
 }

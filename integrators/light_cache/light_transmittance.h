@@ -1,10 +1,15 @@
 // Transmittance from a point in a medium towards each delta light, shared by the integrators
-// that gather single scattering (direct, mc-raymarch, later pi-wkb): from the light cache
-// where it is built, else by a shadow ray. Also the in-scattered radiance of all delta lights.
+// that gather single scattering (direct, mc-raymarch, pi-wkb, diffusion): from the light cache
+// where it is built, else by a shadow ray; in a scene with dielectric boundaries, by manifold
+// next-event estimation (manifold_nee.h), which finds the refracted way out of a dielectric
+// (and there is no cache: its straight optical depths cannot cross an interface). Also the
+// in-scattered radiance of all delta lights.
 #pragma once
 #include <memory>
+#include <optional>
 
 #include "integrators/light_cache/light_caches.h"
+#include "integrators/manifold_nee.h"
 #include "integrators/parameters.h"
 #include "integrators/prepare_context.h"
 
@@ -23,6 +28,11 @@ public:
     // Builds the caches this scene needs ("auto": grid media only) and logs them.
     void prepare(const PrepareContext& context);
 
+    // Light `light`'s arrival at x, in `region`, with the transmittance of the way folded into
+    // its irradiance; inside a dielectric, along the refracted path (to_light is refracted).
+    LightArrival arrival(int light, const Vec3& x, int region, SampleStream& stream) const;
+    // The same as a factor on a = the light's own arrival at x: its transmittance, and through a
+    // dielectric the refracted irradiance over a's.
     RGB towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream) const;
     // sum over delta lights of E * P(-to_light, w_out) * T: radiance per unit sigma_s scattered
     // at x towards w_out (a propagation direction).
@@ -37,6 +47,7 @@ private:
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
     std::unique_ptr<LightCaches> m_caches;
+    std::optional<ManifoldNee> m_manifold;  // only in scenes with dielectrics
 };
 
 }  // namespace pivol

@@ -362,8 +362,14 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     exits.clear();
     const bool sky = m_scene->environment != nullptr;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
-        const LightArrival a = m_scene->lights[l].arrival(ctx.x_in);
+        LightArrival a = m_scene->lights[l].arrival(ctx.x_in);
         if (a.distance == 0.0) continue;
+        // Inside a dielectric the paths turn towards the light's refracted direction at the entry
+        // (docs/physics.md section 12); everywhere else this is the light's own direction.
+        if (m_scene->first_dielectric_shape() >= 0)
+            if (const LightArrival refracted = m_direct.lights().arrival(int(l), ctx.x_in, seg.region, stream);
+                !refracted.irradiance.is_black())
+                a.to_light = refracted.to_light;
         add_bundle(ctx, int(l), a.to_light, sky && l == 0, L_msc, exits);
     }
     if (sky && m_scene->lights.empty()) add_bundle(ctx, -1, ray.dir, true, L_msc, exits);
@@ -397,23 +403,34 @@ RGB PiWkbIntegrator::segment_diffusion_share(const MediumSegment& seg) const {
 
 RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, s); };
+    // Behind a dielectric the diffusion exitance leaves through the interface (diffusion_bssrdf.h).
+    const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s) {
+        const int region = m_accel->region_of_shape(p.surface_shape);
+        if (region < 0 || m_diffusion_share[region].is_black() || !m_bssrdf.serves_region(region)) return RGB(0.0);
+        return m_diffusion_share[region] * m_bssrdf.radiance(r.at(p.surface_t), p.surface_normal, -r.dir, region, s);
+    };
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);
+}
+
+ViewLeg PiWkbIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream) const {
     thread_local std::vector<RGB> shares;
-    m_accel->trace(ray, k_infinity, path);
     shares.clear();
     for (const MediumSegment& seg : path.segments) shares.push_back(segment_diffusion_share(seg));
-    RGB L = m_direct.radiance_along(ray, path, stream, shares);
+    ViewLeg v = m_direct.leg(ray, path, stream, shares);
     RGB T_view(1.0);
     for (size_t i = 0; i < path.segments.size(); ++i) {
         const MediumSegment& seg = path.segments[i];
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
         const RGB& share = shares[i];
-        if (share.min() < 1.0) L += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream);
-        if (!share.is_black())
-            L += T_view * share * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
+        if (share.min() < 1.0) v.radiance += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream);
+        if (!share.is_black() && !entered_by_refraction(*m_scene, seg))
+            v.radiance +=
+                T_view * share * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) break;
     }
-    return L;
+    return v;
 }
 
 }  // namespace pivol

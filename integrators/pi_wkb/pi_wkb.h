@@ -57,6 +57,7 @@ public:
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
 
 private:
+    ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream) const;  // specular_chain.h
     struct SegmentContext;
     struct PathResult {
         RGB msc;  // sum over the path of b E T_L w C ds

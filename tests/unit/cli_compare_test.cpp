@@ -26,19 +26,3 @@ TEST(CliCompare, AwkwardPathsAndTinyImages) {
     EXPECT_NE(read_text(dir + "/error_vs_time.gp").find("o''neil \\ scene.json"), std::string::npos);
     EXPECT_EQ(read_text(dir + "/report.md").find("No plot"), std::string::npos);
 }
-
-TEST(CliCompare, RefusesAnIntegratorThatCannotRenderADielectricBeforeRendering) {
-    const std::string dir = temp_path("compare_glass"), scene = temp_path("glass.json");
-    fs::remove_all(dir);
-    write_text(scene, tiny_scene(temp_path("unused.exr")));
-    const RunResult r = run_pivol("compare " + shell_quoted(scene) + " --integrators volpath,direct --budgets 0.05 " +
-                                  "--reference-budget 0.2 --width 4 --height 3 -q --out " + shell_quoted(dir) +
-                                  " -D 'shapes/0/material={\"type\":\"dielectric\",\"ior\":1.35}'");
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find("glass.json: /shapes/0/material: integrator direct treats boundaries as index-matched; "
-                            "dielectric materials need volpath"),
-              std::string::npos)
-        << r.output;
-    EXPECT_FALSE(fs::exists(dir + "/report.md"));
-    EXPECT_TRUE(!fs::exists(dir) || fs::is_empty(dir)) << "nothing is rendered before the refusal";
-}

@@ -1,7 +1,7 @@
 // Dielectric boundaries in whole volpath renders against known answers: a thin glass slab's
 // reflectance with its interreflections, energy conservation of clear glass, the white
 // furnace through a refracting sphere, ior 1 as an index-matched boundary; shadow rays blocked
-// by the interface; every other integrator refusing such scenes.
+// by the interface; every other integrator through the same interfaces.
 #include <gtest/gtest.h>
 
 #include "accel/scene_transmittance.h"
@@ -135,20 +135,73 @@ TEST(DielectricRender, ShadowRaysThroughTheInterfaceAreBlocked) {
     EXPECT_NEAR(scene_optical_depth(matched, matched_accel, inside, k_infinity)[0], 2.0, 1e-9);
 }
 
-TEST(DielectricRender, OtherIntegratorsRefuseDielectricScenes) {
+// Every other integrator follows camera rays through interfaces with the same Fresnel choice
+// (specular_chain.h): clear glass must give the same exact answers.
+TEST(DielectricRender, EveryIntegratorRefractsClearGlassExactly) {
+    const double n = 1.5, R = (n - 1) * (n - 1) / ((n + 1) * (n + 1));
+    const double R_total = R + (1 - R) * (1 - R) * R / (1 - R * R);
     for (const std::string& name : integrator_names()) {
-        const Scene scene = parse_scene(sphere_scene(dielectric(1.35), true, name).dump(), "test.json");
-        if (name == "volpath") {
-            EXPECT_NO_THROW(RenderSession{scene});
-            continue;
+        SCOPED_TRACE(name);
+        Json slab = slab_scene(true);
+        slab["integrator"]["type"] = name;
+        const Film f = render_film(prepare_scene(slab.dump()));
+        const double se = std::sqrt(R_total * (1 - R_total) / (32.0 * 32.0 * 64.0));
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(image_mean(f, c).mean, R_total, 4.5 * se) << c;
+        expect_every_pixel(render_film(prepare_scene(sphere_scene(dielectric(1.5), false, name).dump())), 1.0, 6.0);
+    }
+}
+
+TEST(DielectricRender, NoIntegratorExceedsTheWhiteFurnaceThroughARefractingSphere) {
+    for (const std::string& name : integrator_names()) {
+        SCOPED_TRACE(name);
+        const Film f = render_film(prepare_scene(sphere_scene(dielectric(1.35), true, name).dump()));
+        for (int y = 0; y < f.height(); ++y)
+            for (int x = 0; x < f.width(); ++x)
+                ASSERT_LE(f.mean(x, y).max(), 1.0 + 6.0 * std::sqrt(f.variance_of_mean(x, y).max()) + 1e-9)
+                    << "pixel (" << x << ", " << y << ")";
+    }
+}
+
+// Single scattering inside glass, where the medium barely scatters twice: `direct` (a sun by
+// manifold NEE, a sky by phase directions through the interface) must agree with volpath, which
+// gathers every order. Light that scatters once is trapped by internal reflection and scatters
+// again more than in the open (about 1.6 times the albedo in relative terms here), so the sun's
+// medium has albedo 0.005; the sky's 0.05, as its single scattering is seen beside the sky
+// transmitted through the sphere. An orthographic view of the sphere's middle: every pixel
+// looks into the medium.
+TEST(DielectricRender, DirectMatchesVolpathInsideGlassWhereSingleScatteringIsAll) {
+    Json sky = sphere_scene(dielectric(1.35), true);
+    sky["camera"] = {{"type", "orthographic"}, {"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"view_height", 0.8}};
+    sky["media"][0]["phase"] = "henyey_greenstein";
+    sky["media"][0]["g"] = 0.6;
+    sky["film"]["spp"] = 256;
+    Json sun = sky;
+    sky["media"][0]["sigma_s"] = 0.05;
+    sky["media"][0]["sigma_a"] = 0.95;
+    sun["media"][0]["sigma_s"] = 0.005;
+    sun["media"][0]["sigma_a"] = 0.995;
+    sun["lights"] = {{{"type", "directional"}, {"to_light", {-1, 1, 1}}, {"irradiance", 100.0}}};
+    for (const Json& scene : {sun, sky}) {
+        Json direct = scene;
+        direct["integrator"]["type"] = "direct";
+        const Film v = render_film(prepare_scene(scene.dump())), d = render_film(prepare_scene(direct.dump()));
+        for (int c = 0; c < 3; ++c) {
+            const Estimate ev = image_mean(v, c), ed = image_mean(d, c);
+            const double se = std::hypot(ev.standard_error, ed.standard_error);
+            EXPECT_NEAR(ed.mean, ev.mean, 4.5 * se + 0.01 * ev.mean) << scene["lights"].dump() << ", channel " << c;
         }
-        try {
-            RenderSession session{scene};
-            ADD_FAILURE() << name << " accepted a dielectric";
-        } catch (const InputError& e) {
-            EXPECT_EQ(std::string(e.what()), "test.json: /shapes/0/material: integrator " + name +
-                                                 " treats boundaries as index-matched; dielectric materials need "
-                                                 "volpath");
-        }
+    }
+}
+
+TEST(DielectricRender, LightCachesAreRefusedInsideDielectricScenes) {
+    Json j = sphere_scene(dielectric(1.35), true, "direct");
+    j["integrator"]["light_cache"] = "on";
+    try {
+        prepare_scene(j.dump());
+        ADD_FAILURE() << "a light cache was built across a dielectric";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("test.json: /integrator/light_cache: on: a light cache holds straight"),
+                  std::string::npos)
+            << e.what();
     }
 }
