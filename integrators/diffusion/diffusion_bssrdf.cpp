@@ -1,6 +1,7 @@
 // Diffusion BSSRDF integrated over the object's surface by probe rays; see diffusion_bssrdf.h.
 #include "integrators/diffusion/diffusion_bssrdf.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "accel/scene_transmittance.h"
@@ -11,6 +12,30 @@ namespace pivol {
 
 namespace {
 constexpr double k_axis_probability[3] = {0.5, 0.25, 0.25};  // the normal, then the two tangents
+
+// The normalised lobe of light crossing a dielectric boundary inwards, (1 - F(cos)) cos / (c pi)
+// about the outward normal (c = 1 - 2 C1(exterior)), sampled exactly by rejection from the
+// cosine lobe (accepted with probability 1 - F; on average c, over 0.9 for eta <= 1.5).
+class TransmittedCosineLobe : public DirectionLobe {
+public:
+    TransmittedCosineLobe(const Vec3& n, const DiffusionBoundary& boundary)
+        : m_cosine(n), m_n(n), m_boundary(boundary) {}
+    LobeSample sample(SampleStream& stream) const override {
+        for (;;) {
+            const LobeSample s = m_cosine.sample(stream);
+            if (stream.next() < m_boundary.transmittance(glm::dot(m_n, s.dir))) return {s.dir, pdf(s.dir)};
+        }
+    }
+    double pdf(const Vec3& dir) const override {
+        const double cosine = glm::dot(m_n, dir);
+        return cosine > 0.0 ? cosine * m_boundary.exit_weight(cosine) * k_inv_pi : 0.0;
+    }
+
+private:
+    CosineLobe m_cosine;
+    Vec3 m_n;
+    const DiffusionBoundary& m_boundary;
+};
 }  // namespace
 
 DiffusionBssrdf::DiffusionBssrdf(Parameters& p)
@@ -32,28 +57,38 @@ void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod
     m_scene = &scene;
     m_accel = &accel;
     m_shadow_method = shadow_method;
+    m_boundaries.clear();
+    for (size_t i = 0; i < scene.regions.size(); ++i) m_boundaries.push_back(region_boundary(scene, int(i)));
     m_profiles.clear();
     m_grids.clear();
-    if (m_grid_model) {
+    if (m_grid_model)
         prepare_grids(context, wanted);
-        return;
-    }
+    else
+        prepare_profiles(context, wanted);
+}
+
+// One profile per medium and boundary index that a region with a shape needs.
+void DiffusionBssrdf::prepare_profiles(const PrepareContext& context, const std::vector<bool>& wanted) {
+    const auto& [scene, accel, log] = context;
     const auto start = std::chrono::steady_clock::now();
     size_t bytes = 0;
-    int built = 0;
-    for (size_t i = 0; i < scene.media.size(); ++i) {
-        const Medium& m = scene.media[i];
+    std::vector<std::pair<int, double>> built;  // (medium, eta) of each profile
+    m_profile_of_region.assign(scene.regions.size(), -1);
+    for (size_t i = 0; i < scene.regions.size(); ++i) {
+        const MediumRegion& r = scene.regions[i];
+        const Medium& m = scene.media[r.medium];
         // Homogeneous, scattering media only: the profile assumes constant coefficients.
-        if (!m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[i])) {
-            m_profiles.push_back(nullptr);
-            continue;
-        }
-        m_profiles.push_back(std::make_unique<DiffusionProfile>(m.unit(), m.phase()));
+        if (r.shape < 0 || !m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[r.medium])) continue;
+        const std::pair<int, double> key{r.medium, m_boundaries[i].eta};
+        const auto same = std::find(built.begin(), built.end(), key);
+        m_profile_of_region[i] = int(same - built.begin());
+        if (same != built.end()) continue;
+        built.push_back(key);
+        m_profiles.push_back(std::make_unique<DiffusionProfile>(m.unit(), m.phase(), m_boundaries[i]));
         bytes += m_profiles.back()->memory_bytes();
-        ++built;
     }
-    if (built > 0)
-        log.add("diffusion", "photon beam diffusion profiles, " + std::to_string(built) + " medium(s)",
+    if (!built.empty())
+        log.add("diffusion", "photon beam diffusion profiles, " + std::to_string(built.size()) + " medium(s)",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
 
@@ -80,20 +115,22 @@ void DiffusionBssrdf::prepare_grids(const PrepareContext& context, const std::ve
 bool DiffusionBssrdf::serves(const MediumSegment& seg) const {
     const MediumRegion& r = m_scene->regions[seg.region];
     if (r.shape < 0 || seg.entry_shape != r.shape) return false;
-    return m_grid_model ? m_grids[seg.region] != nullptr : m_profiles[r.medium] != nullptr;
+    return m_grid_model ? m_grids[seg.region] != nullptr : m_profile_of_region[seg.region] >= 0;
 }
 
 RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,
                               SampleStream& stream) const {
-    return m_grid_model ? m_grids[region]->radiance(x_o, std::abs(glm::dot(n_o, w_o)))
-                        : beam_radiance(x_o, n_o, region, stream);
+    const double mu = std::abs(glm::dot(n_o, w_o));
+    return m_grid_model ? m_grids[region]->radiance(x_o, mu)
+                        : beam_radiance(x_o, n_o, region, stream) * m_boundaries[region].exit_weight(mu);
 }
 
-// (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays.
+// (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays: M/pi.
 RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const {
     thread_local std::vector<SceneAccel::SurfaceHit> hits;
     const int shape = m_scene->regions[region].shape;
-    const DiffusionProfile& profile = *m_profiles[m_scene->regions[region].medium];
+    const DiffusionProfile& profile = *m_profiles[m_profile_of_region[region]];
+    const DiffusionBoundary& boundary = m_boundaries[region];
     const Frame frame = Frame::from_normal(n_o);
     const Vec3 axes[3] = {frame.n, frame.s, frame.t};
     RGB sum;
@@ -123,27 +160,33 @@ RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region,
         }
         pdf /= double(hits.size());
         if (!(pdf > 0.0)) continue;
-        sum += profile.exitance(glm::length(d)) * irradiance(x_i, n_i, stream) / pdf;
+        sum += profile.exitance(glm::length(d)) * irradiance(x_i, n_i, boundary, stream) / pdf;
     }
     return sum / (k_pi * m_probe_samples);
 }
 
 // Irradiance on the outside of surface point x (outward normal n) from the delta lights and the
-// environment, through whatever lies between.
-RGB DiffusionBssrdf::irradiance(const Vec3& x, const Vec3& n, SampleStream& stream) const {
+// environment, through whatever lies between, times the boundary's transmittance 1 - F of each
+// direction: what enters.
+RGB DiffusionBssrdf::irradiance(const Vec3& x, const Vec3& n, const DiffusionBoundary& boundary,
+                                SampleStream& stream) const {
     const Vec3 p = x + n * (1e-6 * (max_abs_component(x) + 1e-3));  // off the surface, outwards
     RGB E;
     for (const Light& light : m_scene->lights) {
         const LightArrival a = light.arrival(p);
         const double cosine = glm::dot(n, a.to_light);
         if (!(cosine > 0.0) || a.irradiance.is_black()) continue;
-        E += a.irradiance * cosine *
+        E += a.irradiance * (cosine * boundary.transmittance(cosine)) *
              scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream);
     }
-    // E = int L T cos dw = pi times the average of L T over the cosine lobe cos / pi.
-    if (m_scene->environment)
-        E += k_pi * environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_shadow_method, stream);
-    return E;
+    if (!m_scene->environment) return E;
+    // E = int L T cos dw = pi times the average of L T over the cosine lobe cos / pi; behind a
+    // dielectric int L T (1 - F) cos dw = c pi times the average over (1 - F) cos / (c pi).
+    if (boundary.index_matched())
+        return E + k_pi * environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_shadow_method, stream);
+    return E + boundary.diffuse_transmittance() * k_pi *
+                   environment_through_lobe(*m_scene, *m_accel, p, TransmittedCosineLobe(n, boundary), m_shadow_method,
+                                            stream);
 }
 
 }  // namespace pivol

@@ -13,6 +13,14 @@
 //                ray enters a homogeneous medium, from the irradiance E at every surface point
 //                x_i, with R the photon beam diffusion profile (diffusion_profile.h).
 //                Index-matched boundaries: exitance leaves as Lambertian radiance M / pi.
+// Behind a smooth dielectric boundary (the region's shape's material; diffusion_boundary.h) the
+// separable BSSRDF of Jensen et al. 2001 (their eq. 5) in pbrt-v4's normalised form
+// (SeparableBSSRDF: Sp from the profile, Sw = (1 - F) / (c pi), NormalizedFresnelBxDF):
+//   E(x_i)  is the irradiance transmitted in, each direction's times 1 - F(cos theta_i);
+//   R(r)    is the profile with the boundary's A(eta) and exitance weights;
+//   L_msc   = M (1 - F(cos theta_o)) / (c pi), c = 1 - 2 C1(exterior), the radiance outside
+//           towards w_o, before the view ray's own reflection at x_o: the lobe integrates to 1
+//           against the cosine, so the exitance M leaves whole (energy conserved).
 //
 // The surface integral is estimated with probe rays, as pbrt-v4's BSSRDF sampling (Christensen
 // and King's method; King, Kulla, Conty, Fajardo 2013, "BSSRDF Importance Sampling"): a radius r
@@ -46,12 +54,14 @@ public:
     // shape: the surface point diffusion needs (a segment may also start at the camera inside,
     // or where a nested region ends).
     bool serves(const MediumSegment& seg) const;
-    // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o.
+    // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o, outside
+    // the region's boundary.
     RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;
 
 private:
-    RGB irradiance(const Vec3& x, const Vec3& n, SampleStream& stream) const;
+    RGB irradiance(const Vec3& x, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream) const;
     RGB beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
+    void prepare_profiles(const PrepareContext& context, const std::vector<bool>& wanted);
     void prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted);
 
     bool m_grid_model;
@@ -60,7 +70,9 @@ private:
     TransmittanceMethod m_shadow_method = TransmittanceMethod::quadrature;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
-    std::vector<std::unique_ptr<DiffusionProfile>> m_profiles;  // beam model: per medium; null: not diffused
+    std::vector<DiffusionBoundary> m_boundaries;                // per region
+    std::vector<std::unique_ptr<DiffusionProfile>> m_profiles;  // beam model: one per medium and boundary
+    std::vector<int> m_profile_of_region;                       // into m_profiles; -1: not diffused
     std::vector<std::unique_ptr<GridDiffusion>> m_grids;        // grid model: per region; null: not diffused
 };
 

@@ -26,13 +26,14 @@ double grosjean_coefficient(double sigma_a, double sigma_s_reduced) {
     return (2.0 * sigma_a + sigma_s_reduced) / (3.0 * sigma_t_reduced * sigma_t_reduced);
 }
 
-double beam_diffusion_exitance(double sigma_a, double sigma_s, double g, double r) {
+double beam_diffusion_exitance(double sigma_a, double sigma_s, double g, double r, const DiffusionBoundary& boundary) {
     const double sigma_s_reduced = sigma_s * (1.0 - g), sigma_t_reduced = sigma_a + sigma_s_reduced;
     if (!(sigma_t_reduced > 0.0)) return 0.0;
     const double albedo_reduced = sigma_s_reduced / sigma_t_reduced;
     const double D = grosjean_coefficient(sigma_a, sigma_s_reduced);
     const double sigma_tr = std::sqrt(sigma_a / D);
-    const double z_extrapolated = 2.0 * D;  // A = 1
+    const double z_extrapolated = 2.0 * boundary.A() * D;
+    const double c_phi = boundary.fluence_weight(), c_e = boundary.flux_weight();
     double sum = 0.0;
     for (int i = 0; i < k_beam_depths; ++i) {
         // Depth of the first scattering, stratified over the beam's exponential.
@@ -41,53 +42,58 @@ double beam_diffusion_exitance(double sigma_a, double sigma_s, double g, double 
         // Habel et al.'s correction kappa for the dipole's overestimate close to the entry
         // point, and the squared reduced albedo of their multiple-scattering term (as pbrt-v4).
         const double kappa = 1.0 - std::exp(-2.0 * sigma_t_reduced * (std::sqrt(r * r + z * z) + z));
-        sum += kappa * albedo_reduced * albedo_reduced * (0.25 * f.fluence + 0.5 * f.flux);
+        sum += kappa * albedo_reduced * albedo_reduced * (c_phi * f.fluence + c_e * f.flux);
     }
     return sum / k_beam_depths;
 }
 
-double classical_dipole_exitance(double sigma_a, double sigma_s, double g, double r) {
+double classical_dipole_exitance(double sigma_a, double sigma_s, double g, double r, double A) {
     const double sigma_s_reduced = sigma_s * (1.0 - g), sigma_t_reduced = sigma_a + sigma_s_reduced;
     const double D = 1.0 / (3.0 * sigma_t_reduced), z_real = 1.0 / sigma_t_reduced;
     const double sigma_tr = std::sqrt(3.0 * sigma_a * sigma_t_reduced);
     const double albedo_reduced = sigma_s_reduced / sigma_t_reduced;
-    return albedo_reduced * dipole_surface_field(r, z_real, z_real + 4.0 * D, D, sigma_tr).flux;
+    return albedo_reduced * dipole_surface_field(r, z_real, z_real + 4.0 * A * D, D, sigma_tr).flux;
 }
 
-double classical_dipole_total_reflectance(double reduced_albedo) {
+double classical_dipole_total_reflectance(double reduced_albedo, double A) {
     const double s = std::sqrt(3.0 * (1.0 - reduced_albedo));
-    return 0.5 * reduced_albedo * (1.0 + std::exp(-4.0 / 3.0 * s)) * std::exp(-s);
+    return 0.5 * reduced_albedo * (1.0 + std::exp(-4.0 / 3.0 * A * s)) * std::exp(-s);
 }
 
-double single_scattering_reflectance(double albedo, const PhaseFunction& phase) {
+double single_scattering_reflectance(double albedo, const PhaseFunction& phase, const DiffusionBoundary& boundary) {
     constexpr int n = 4096;  // midpoint rule in mu; the integrand is smooth
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
         const double mu = (i + 0.5) / n;
-        sum += phase.eval(Vec3(0, 0, -1), Vec3(std::sqrt(1.0 - mu * mu), 0.0, mu)) * mu / (1.0 + mu);
+        sum += phase.eval(Vec3(0, 0, -1), Vec3(std::sqrt(1.0 - mu * mu), 0.0, mu)) * mu / (1.0 + mu) *
+               boundary.transmittance_from_inside(mu);
     }
     return albedo * sum * 2.0 * k_pi / n;
 }
 
-double diffuse_single_scattering_reflectance(double albedo, const PhaseFunction& phase) {
+double diffuse_single_scattering_reflectance(double albedo, const PhaseFunction& phase,
+                                             const DiffusionBoundary& boundary) {
     constexpr int n = 64;  // midpoint rule in mu0, mu and the azimuth
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
-        const double mu0 = (i + 0.5) / n;
+        // mu0 outside; the entering power's share 2 mu0 (1 - F) / c arrives at mu0' inside.
+        const double mu0_outside = (i + 0.5) / n, mu0 = boundary.inside_cosine(mu0_outside);
+        const double entering = 2.0 * mu0_outside * boundary.exit_weight(mu0_outside);
         const Vec3 in(std::sqrt(1.0 - mu0 * mu0), 0.0, -mu0);
         for (int j = 0; j < n; ++j) {
             const double mu = (j + 0.5) / n, sin_theta = std::sqrt(1.0 - mu * mu);
             for (int k = 0; k < n; ++k) {
                 const double phi = 2.0 * k_pi * (k + 0.5) / n;
                 const Vec3 out(sin_theta * std::cos(phi), sin_theta * std::sin(phi), mu);
-                sum += 2.0 * mu0 * phase.eval(in, out) * mu / (mu + mu0);
+                sum += entering * phase.eval(in, out) * mu / (mu + mu0) * boundary.transmittance_from_inside(mu);
             }
         }
     }
     return albedo * sum * 2.0 * k_pi / (double(n) * n * n);
 }
 
-DiffusionProfile::DiffusionProfile(const Coefficients& sigma, const PhaseFunction& phase) {
+DiffusionProfile::DiffusionProfile(const Coefficients& sigma, const PhaseFunction& phase,
+                                   const DiffusionBoundary& boundary) {
     const double g = phase.mean_cosine();
     for (int c = 0; c < 3; ++c) {
         std::vector<double>&radii = m_radii[c], &values = m_values[c], &cdf = m_cdf[c];
@@ -96,7 +102,8 @@ DiffusionProfile::DiffusionProfile(const Coefficients& sigma, const PhaseFunctio
         const double ratio = std::pow(k_largest / k_smallest, 1.0 / (k_radii - 1));
         for (int k = 0; k < k_radii; ++k) radii.push_back(k_smallest * mfp * std::pow(ratio, k));
         values.clear();
-        for (double r : radii) values.push_back(beam_diffusion_exitance(sigma.sigma_a[c], sigma.sigma_s[c], g, r));
+        for (double r : radii)
+            values.push_back(beam_diffusion_exitance(sigma.sigma_a[c], sigma.sigma_s[c], g, r, boundary));
         cdf = {0.0};
         for (size_t k = 1; k < radii.size(); ++k)
             cdf.push_back(cdf.back() +
@@ -112,7 +119,7 @@ DiffusionProfile::DiffusionProfile(const Coefficients& sigma, const PhaseFunctio
         for (double& p : cdf) p = m_total[c] > 0.0 ? p / m_total[c] : 0.0;
         const double sigma_t = sigma.sigma_a[c] + sigma.sigma_s[c];
         const double albedo = sigma_t > 0.0 ? sigma.sigma_s[c] / sigma_t : 0.0;
-        const double cap = std::max(0.0, 1.0 - single_scattering_reflectance(albedo, phase));
+        const double cap = std::max(0.0, 1.0 - single_scattering_reflectance(albedo, phase, boundary));
         if (m_total[c] > cap) {  // the energy cap (see the header); the shape is kept
             for (double& v : values) v *= cap / m_total[c];
             m_total[c] = cap;

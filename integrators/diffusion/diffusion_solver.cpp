@@ -16,7 +16,7 @@ struct DiffusionOperator {
     std::vector<RGB> diag;  // per unknown
     std::vector<RGB> inv_diag;
 
-    DiffusionOperator(const DiffusionCells& c, const RGB& D, const RGB& sigma_a) : cells(c) {
+    DiffusionOperator(const DiffusionCells& c, const RGB& D, const RGB& sigma_a, double A) : cells(c) {
         const double h = cells.lattice.h;
         coupling = D / (h * h);
         diag.resize(cells.unknowns());
@@ -28,7 +28,7 @@ struct DiffusionOperator {
                     d += coupling;
                     continue;
                 }
-                for (int c = 0; c < 3; ++c) d[c] += D[c] / (h * cells.surface[u][f].zero_at(2.0 * D[c]));
+                for (int c = 0; c < 3; ++c) d[c] += D[c] / (h * cells.surface[u][f].zero_at(2.0 * A * D[c]));
             }
             diag[u] = d;
             inv_diag[u] = RGB(1.0) / d;
@@ -122,9 +122,10 @@ DiffusionCells make_diffusion_cells(const CellLattice& lattice, const std::vecto
 }
 
 DiffusionSolution solve_diffusion(const DiffusionCells& cells, const RGB& D, const RGB& sigma_a,
-                                  const std::vector<RGB>& source, double tolerance, int max_iterations) {
+                                  const std::vector<RGB>& source, double tolerance, int max_iterations,
+                                  double boundary_A) {
     const size_t n = cells.unknowns();
-    const DiffusionOperator A(cells, D, sigma_a);
+    const DiffusionOperator A(cells, D, sigma_a, boundary_A);
     DiffusionSolution out;
     out.fluence.assign(n, RGB(0.0));
     std::vector<RGB>& x = out.fluence;
@@ -158,14 +159,14 @@ DiffusionSolution solve_diffusion(const DiffusionCells& cells, const RGB& D, con
     return out;
 }
 
-RGB surface_outflow(const DiffusionCells& cells, const RGB& D, const std::vector<RGB>& fluence) {
+RGB surface_outflow(const DiffusionCells& cells, const RGB& D, const std::vector<RGB>& fluence, double A) {
     const double h = cells.lattice.h;
     RGB total;
     for (size_t u = 0; u < cells.unknowns(); ++u)
         for (int f = 0; f < k_cell_faces; ++f) {
             if (cells.neighbours[u][f] >= 0) continue;
             for (int c = 0; c < 3; ++c)
-                total[c] += D[c] * fluence[u][c] / cells.surface[u][f].zero_at(2.0 * D[c]) * h * h;
+                total[c] += D[c] * fluence[u][c] / cells.surface[u][f].zero_at(2.0 * A * D[c]) * h * h;
         }
     return total;
 }

@@ -8,7 +8,7 @@
 //
 // phi the fluence, Q the source, D the diffusion coefficient, and the Robin condition the
 // extrapolated boundary: the fluence, continued linearly, vanishes at distance 2AD outside the
-// surface (A = 1: index-matched).
+// surface (A = 1: index-matched; behind a dielectric A(eta) of diffusion_boundary.h).
 //
 // Cell-centred finite volumes on cells of side h. Between two inside cells the flux per unit
 // area is D (phi_i - phi_j) / h. Across a face whose neighbour lies outside, the surface is at
@@ -89,12 +89,13 @@ struct DiffusionSolution {
 };
 
 // Solves the system above for the source density `source` (per unknown), with homogeneous
-// D and sigma_a per channel, to relative residual `tolerance` (or max_iterations).
+// D and sigma_a per channel and the boundary's A, to relative residual `tolerance` (or
+// max_iterations).
 DiffusionSolution solve_diffusion(const DiffusionCells& cells, const RGB& D, const RGB& sigma_a,
-                                  const std::vector<RGB>& source, double tolerance, int max_iterations);
+                                  const std::vector<RGB>& source, double tolerance, int max_iterations, double A = 1.0);
 
 // The power leaving through the surface per channel, sum of D phi_i / s0 h^2 over
 // the surface faces: equals the source's power less what is absorbed (energy balance).
-RGB surface_outflow(const DiffusionCells& cells, const RGB& D, const std::vector<RGB>& fluence);
+RGB surface_outflow(const DiffusionCells& cells, const RGB& D, const std::vector<RGB>& fluence, double A = 1.0);
 
 }  // namespace pivol

@@ -3,10 +3,14 @@
 
 #include <algorithm>
 
+#include "accel/scene_transmittance.h"
 #include "core/base/memory_budget.h"
 #include "core/base/parallel.h"
+#include "core/base/sampling.h"
 #include "core/media/transmittance.h"
+#include "core/scene/dielectric.h"
 #include "integrators/diffusion/diffusion_profile.h"
+#include "integrators/manifold_nee.h"
 
 namespace pivol {
 
@@ -50,32 +54,50 @@ CellLattice lattice_over(const Bounds3& bounds, double h) {
     return lattice;
 }
 
-// Transmittance of the light reaching the origin: the region's own medium by its reduced
-// coefficient, every other medium by its own, opaque surfaces block. `inside` says whether the
-// origin lies in the region.
-RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int region, const RGB& sigma_t_reduced,
-                          const Ray& ray, double t_max, bool& inside) {
-    thread_local RayPath path;
-    accel.trace(ray, t_max, path);
-    inside = !path.segments.empty() && path.segments.front().region == region && path.segments.front().t0 == 0.0;
-    if (!inside || path.surface_t < t_max) return RGB(0.0);
+// Whether the traced ray starts in the region.
+bool starts_in(const RayPath& path, int region) {
+    return !path.segments.empty() && path.segments.front().region == region && path.segments.front().t0 == 0.0;
+}
+
+// The optical depth along the traced ray: the region's own medium by its reduced coefficient,
+// every other medium by its own.
+RGB reduced_depth(const Scene& scene, int region, const RGB& sigma_t_reduced, const Ray& ray, const RayPath& path) {
     RGB tau;
     for (const MediumSegment& seg : path.segments)
         tau += seg.region == region ? sigma_t_reduced * (seg.t1 - seg.t0)
                                     : optical_depth(scene.media[scene.regions[seg.region].medium], ray, seg.t0, seg.t1);
-    return exp_neg(tau);
+    return tau;
+}
+
+// Transmittance of the light reaching the origin as reduced_depth counts it; opaque surfaces
+// block. `inside` says whether the origin lies in the region.
+RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int region, const RGB& sigma_t_reduced,
+                          const Ray& ray, double t_max, bool& inside) {
+    thread_local RayPath path;
+    accel.trace(ray, t_max, path);
+    inside = starts_in(path, region);
+    if (!inside || path.surface_t < t_max) return RGB(0.0);
+    return exp_neg(reduced_depth(scene, region, sigma_t_reduced, ray, path));
+}
+
+// E e^{tau} per channel, as exp(log E + tau): MNEE's E holds e^{-sigma_t t}, which may be far
+// smaller than e^{tau} is large.
+RGB exp_restored(const RGB& E, const RGB& tau) {
+    RGB out;
+    for (int c = 0; c < 3; ++c) out[c] = E[c] > 0.0 ? std::exp(std::log(E[c]) + tau[c]) : 0.0;
+    return out;
 }
 
 }  // namespace
 
-double half_space_reflectance(double sigma_a, double sigma_s_reduced) {
+double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A) {
     // Where sigma_tr = sigma'_t (sigma'_s = sigma_a) C and B diverge with finite sum: step aside.
     if (std::abs(sigma_s_reduced - sigma_a) < 1e-6 * sigma_a) sigma_a *= 1.0 + 1e-5;
     const double sigma_t = sigma_a + sigma_s_reduced, D = grosjean_coefficient(sigma_a, sigma_s_reduced);
-    const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * D;
+    const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * A * D;
     const double C = sigma_s_reduced / sigma_t * sigma_s_reduced / (sigma_a - D * sigma_t * sigma_t);
     const double B = -C * (1.0 + z_b * sigma_t) / (1.0 + z_b * sigma_tr);
-    return 0.5 * (C + B);
+    return 0.5 * (C + B) / A;
 }
 
 GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int region,
@@ -85,13 +107,16 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
     const Coefficients& sigma = medium.unit();
     const RGB sigma_s_reduced = sigma.sigma_s * (1.0 - medium.phase().mean_cosine());
     m_sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
+    m_sigma_removed = sigma.sigma_s - sigma_s_reduced;
+    m_boundary = region_boundary(scene, region);
+    m_shape = r.shape;
     // Single scattering's reflectance is linear in the albedo: integrated once, for albedo 1.
-    const double white_single_scattering = diffuse_single_scattering_reflectance(1.0, medium.phase());
+    const double white_single_scattering = diffuse_single_scattering_reflectance(1.0, medium.phase(), m_boundary);
     for (int c = 0; c < 3; ++c) {
         m_D[c] = grosjean_coefficient(sigma.sigma_a[c], sigma_s_reduced[c]);
         const double albedo = sigma.sigma_s[c] / sigma.sigma_t()[c];
         const double returned = 1.0 - albedo * white_single_scattering;
-        const double diffused = half_space_reflectance(sigma.sigma_a[c], sigma_s_reduced[c]);
+        const double diffused = half_space_reflectance(sigma.sigma_a[c], sigma_s_reduced[c], m_boundary.A());
         m_source_strength[c] = sigma_s_reduced[c] * sigma_s_reduced[c] / m_sigma_t_reduced[c] *
                                (diffused > returned ? returned / diffused : 1.0);
     }
@@ -112,7 +137,7 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
                                    [&](int i, int j, int k, int face) { return surface_crossing(i, j, k, face); });
     const DiffusionSolution solution =
         solve_diffusion(m_cells, m_D, sigma.sigma_a, sources(scene, accel, region, settings.source_samples),
-                        settings.tolerance, k_max_iterations);
+                        settings.tolerance, k_max_iterations, m_boundary.A());
     m_iterations = solution.iterations;
     place_surface_samples(solution.fluence);
 }
@@ -209,7 +234,8 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
                 const Vec3 jitter = at_surface ? Vec3(stream.next(), stream.next(), stream.next()) : Vec3(0.5);
                 const Vec3 p = lattice.origin + lattice.h * (Vec3(i, j, k) + (stratum + jitter) / double(n));
                 bool inside = false;
-                const RGB E = source_at(scene, accel, region, p, stream, inside);
+                const RGB E = m_boundary.index_matched() ? source_at(scene, accel, region, p, stream, inside)
+                                                         : refracted_source_at(scene, accel, region, p, stream, inside);
                 if (!inside) continue;
                 sum += E;
                 ++inside_points;
@@ -248,6 +274,55 @@ RGB GridDiffusion::source_at(const Scene& scene, const SceneAccel& accel, int re
     return E;
 }
 
+// E_ri at p behind the region's dielectric boundary. Delta lights by manifold NEE, whose
+// irradiance holds the inside leg's e^{-sigma_t t}: restored by e^{g sigma_s t}, which leaves
+// the reduced e^{-sigma'_t t}. The environment: uniform directions inside, refracted out where
+// they meet the boundary (see environment_inside).
+RGB GridDiffusion::refracted_source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p,
+                                       SampleStream& stream, bool& inside) const {
+    thread_local RayPath path;
+    const ManifoldNee mnee(scene, accel);
+    RGB E;
+    inside = false;
+    for (const Light& light : scene.lights) {
+        const LightArrival a = mnee.arrival(p, light, stream);
+        accel.trace(Ray{p, a.to_light}, k_infinity, path);
+        if (!starts_in(path, region)) return RGB(0.0);
+        inside = true;
+        RGB removed;
+        for (const MediumSegment& seg : path.segments)
+            if (seg.region == region) removed += m_sigma_removed * (seg.t1 - seg.t0);
+        E += exp_restored(a.irradiance, removed);
+    }
+    if (!scene.environment) return E;
+    for (int d = 0; d < k_environment_directions; ++d) {
+        const Ray ray{p, sample_uniform_sphere(stream.next2())};
+        accel.trace(ray, k_infinity, path);
+        if (!starts_in(path, region)) return RGB(0.0);
+        inside = true;
+        E += environment_inside(scene, accel, region, ray, path, stream) /
+             (uniform_sphere_pdf() * k_environment_directions);
+    }
+    return E;
+}
+
+// The sky's radiance arriving at the ray's origin inside from along -ray.dir, attenuated as
+// reduced_depth counts it: where the ray meets the region's own boundary, it refracts out with
+// probability 1 - F (the Fresnel weight over its probability is 1) and carries eta^2 times the
+// radiance outside (radiance over n^2 is conserved); internally reflected, it is dropped (light
+// reaching the point after internal reflections is left out), as is any other surface first.
+RGB GridDiffusion::environment_inside(const Scene& scene, const SceneAccel& accel, int region, const Ray& ray,
+                                      const RayPath& path, SampleStream& stream) const {
+    if (path.surface_shape != m_shape || path.surface_from_outside) return RGB(0.0);
+    const DielectricSample out = sample_dielectric(ray.dir, path.surface_normal, 1.0 / m_boundary.eta, stream.next());
+    if (!out.refracted) return RGB(0.0);
+    const Ray escape{path.surface_point_beyond(ray), out.dir};
+    const RGB T_outside =
+        scene_transmittance(scene, accel, escape, k_infinity, TransmittanceMethod::quadrature, stream);
+    return scene.environment->radiance(out.dir) * T_outside *
+           exp_neg(reduced_depth(scene, region, m_sigma_t_reduced, ray, path)) * (m_boundary.eta * m_boundary.eta);
+}
+
 // One sample per surface face: where the face's axis line crosses the surface, the linear
 // continuation phi_i (1 - delta / s0) of its cell's fluence, which the Robin condition makes
 // vanish at s0.
@@ -270,15 +345,24 @@ void GridDiffusion::place_surface_samples(const std::vector<RGB>& fluence) {
             sample.position = lattice.center(i, j, k);
             sample.position[face_axis(f)] += face_sign(f) * crossing.distance;
             for (int c = 0; c < 3; ++c)
-                sample.fluence[c] = float(fluence[u][c] * (1.0 - crossing.distance / crossing.zero_at(2.0 * m_D[c])));
+                sample.fluence[c] =
+                    float(fluence[u][c] * (1.0 - crossing.distance / crossing.zero_at(2.0 * m_boundary.A() * m_D[c])));
         }
     }
+}
+
+// Index-matched, the P1 radiance (phi/(4 pi)) (1 + 3 mu / 2); behind a dielectric the exitance
+// M = phi/(2A) in the normalised Fresnel lobe (1 - F(mu)) / (c pi) (grid_diffusion.h).
+RGB GridDiffusion::radiance(const Vec3& x_o, double mu) const {
+    const RGB phi = surface_fluence(x_o);
+    if (m_boundary.index_matched()) return phi * (k_inv_4pi * (1.0 + 1.5 * mu));
+    return phi * (m_boundary.exit_weight(mu) * k_inv_pi / (2.0 * m_boundary.A()));
 }
 
 // phi at x_o: the surface samples within k_sample_radius cell sizes, weighted by a smooth
 // compact kernel (1 - d^2/R^2)^2, so the value changes continuously as x_o moves; trilinear
 // interpolation of the cells would show the staircase of cells on a curved surface.
-RGB GridDiffusion::radiance(const Vec3& x_o, double mu) const {
+RGB GridDiffusion::surface_fluence(const Vec3& x_o) const {
     const CellLattice& lattice = m_cells.lattice;
     const double radius = k_sample_radius * lattice.h, r2_max = radius * radius;
     const Vec3 q = glm::floor((x_o - lattice.origin) / lattice.h);
@@ -310,7 +394,7 @@ RGB GridDiffusion::radiance(const Vec3& x_o, double mu) const {
                 }
             }
     const RGB phi = weight > 0.0 ? sum / weight : nearest;
-    return RGB(std::max(phi.r, 0.0), std::max(phi.g, 0.0), std::max(phi.b, 0.0)) * (k_inv_4pi * (1.0 + 1.5 * mu));
+    return RGB(std::max(phi.r, 0.0), std::max(phi.g, 0.0), std::max(phi.b, 0.0));
 }
 
 size_t GridDiffusion::memory_bytes() const {

@@ -18,8 +18,14 @@
 //             that of uniform incidence (under a sky single scattering returns more than under
 //             a light along the normal, and the diffused part, at albedo 1, is all the rest at
 //             any incidence): the white furnace holds.
+//             Behind a dielectric boundary (diffusion_boundary.h) the light enters refracted:
+//             each delta light by manifold NEE (manifold_nee.h: the refracted path, its Fresnel
+//             transmittance and focusing), its inside leg re-attenuated by sigma'_t; the sky
+//             along uniformly sampled directions inside that refract out where they meet the
+//             boundary (chosen with probability 1 - F, radiance times eta^2 inside); light that
+//             reaches x only after internal reflections is left out (an approximation).
 //   Solve:    D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) (Grosjean, as the beam profile), the
-//             extrapolated boundary at 2D, on a lattice of cubic cells over the object (by
+//             extrapolated boundary at 2AD (A = 1 index-matched), on a lattice of cubic cells over the object (by
 //             default 0.3 transport mean free paths of the densest channel, at most 4 million
 //             cells); a cell counts as inside if its centre is.
 //   Radiance: the diffusion (P1) radiance L(w) = phi/(4 pi) + (3/(4 pi)) J . w with the flux
@@ -30,6 +36,11 @@
 //             bright at grazing angles. The tangential flux is left out: it sends no net light
 //             out. phi at the surface point comes from the solve's own surface values (one
 //             per surface face, by the Robin condition) near it, by a smooth kernel.
+//             Behind a dielectric the exitance is M = J . n = phi / (2A) (diffusion_boundary.h),
+//             leaving in the normalised Fresnel lobe (1 - F(mu)) / (c pi), as the beam model's.
+//             (The P1 radiance inside refracted out, (1 - F(mu)) / eta^2 (phi/(4 pi))
+//             (1 + 3 mu' / (2A)), has the same exitance, but is brighter along the normal than
+//             the isotropic light of a white furnace: 4.8 % too bright there at eta = 1.3.)
 //
 // Built once per region in prepare(); radiance() is then a lookup, free of noise.
 #pragma once
@@ -37,6 +48,7 @@
 #include <vector>
 
 #include "accel/scene_accel.h"
+#include "integrators/diffusion/diffusion_boundary.h"
 #include "integrators/diffusion/diffusion_solver.h"
 
 namespace pivol {
@@ -47,17 +59,17 @@ struct GridDiffusionSettings {
     double tolerance = 1e-4;  // relative residual of the solve
 };
 
-// The solve's exitance J+ = phi(0)/2 of a semi-infinite medium lit along its normal by unit
-// irradiance, in closed form: with Q(z) = alpha' sigma'_s e^{-sigma'_t z},
+// The solve's exitance J+ = phi(0)/(2A) of a semi-infinite medium lit along its normal by unit
+// irradiance entering, in closed form: with Q(z) = alpha' sigma'_s e^{-sigma'_t z},
 // phi(z) = C e^{-sigma'_t z} + B e^{-sigma_tr z}, C = alpha' sigma'_s / (sigma_a - D sigma'_t^2),
-// B = -C (1 + 2D sigma'_t) / (1 + 2D sigma_tr), sigma_tr = sqrt(sigma_a / D).
-double half_space_reflectance(double sigma_a, double sigma_s_reduced);
+// B = -C (1 + 2AD sigma'_t) / (1 + 2AD sigma_tr), sigma_tr = sqrt(sigma_a / D).
+double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A = 1.0);
 
 class GridDiffusion {
 public:
     GridDiffusion(const Scene& scene, const SceneAccel& accel, int region, const GridDiffusionSettings& settings);
 
-    // L_msc leaving the object's surface point x_o at cosine mu to its normal.
+    // L_msc leaving the object's surface point x_o at cosine mu to its normal, outside.
     RGB radiance(const Vec3& x_o, double mu) const;
 
     size_t unknowns() const { return m_cells.unknowns(); }
@@ -82,9 +94,16 @@ private:
     std::vector<RGB> sources(const Scene& scene, const SceneAccel& accel, int region, int samples) const;
     RGB source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p, SampleStream& stream,
                   bool& inside) const;
+    RGB refracted_source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p,
+                            SampleStream& stream, bool& inside) const;
+    RGB environment_inside(const Scene& scene, const SceneAccel& accel, int region, const Ray& ray, const RayPath& path,
+                           SampleStream& stream) const;
+    RGB surface_fluence(const Vec3& x_o) const;
     void place_surface_samples(const std::vector<RGB>& fluence);
 
-    RGB m_D, m_sigma_t_reduced, m_source_strength;
+    RGB m_D, m_sigma_t_reduced, m_sigma_removed, m_source_strength;  // removed: g sigma_s = sigma_t - sigma'_t
+    DiffusionBoundary m_boundary;
+    int m_shape = -1;
     std::array<AxisLines, 3> m_lines;
     DiffusionCells m_cells;
     int m_iterations = 0;
