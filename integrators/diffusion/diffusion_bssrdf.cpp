@@ -160,17 +160,22 @@ RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region,
         }
         pdf /= double(hits.size());
         if (!(pdf > 0.0)) continue;
-        sum += profile.exitance(glm::length(d)) * irradiance(x_i, n_i, boundary, stream) / pdf;
+        // Just outside x_i. Embree's hit distance is a float, so x_i lies up to ~1e-7 t off the
+        // surface: behind a dielectric the offset must exceed that, or the shadow rays start
+        // inside and the interface blocks them (a fifth of them near x_o, measured); an
+        // index-matched boundary keeps its offset (the side changes nothing but ~1e-7 of depth).
+        const double scale = max_abs_component(x_i) + 1e-3 + (boundary.index_matched() ? 0.0 : hits[k].t);
+        const Vec3 p = x_i + n_i * (1e-6 * scale);
+        sum += profile.exitance(glm::length(d)) * irradiance(p, n_i, boundary, stream) / pdf;
     }
     return sum / (k_pi * m_probe_samples);
 }
 
-// Irradiance on the outside of surface point x (outward normal n) from the delta lights and the
-// environment, through whatever lies between, times the boundary's transmittance 1 - F of each
-// direction: what enters.
-RGB DiffusionBssrdf::irradiance(const Vec3& x, const Vec3& n, const DiffusionBoundary& boundary,
+// Irradiance at p, just outside a surface point of outward normal n, from the delta lights and
+// the environment, through whatever lies between, times the boundary's transmittance 1 - F of
+// each direction: what enters.
+RGB DiffusionBssrdf::irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary,
                                 SampleStream& stream) const {
-    const Vec3 p = x + n * (1e-6 * (max_abs_component(x) + 1e-3));  // off the surface, outwards
     RGB E;
     for (const Light& light : m_scene->lights) {
         const LightArrival a = light.arrival(p);

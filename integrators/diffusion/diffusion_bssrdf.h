@@ -59,7 +59,7 @@ public:
     RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;
 
 private:
-    RGB irradiance(const Vec3& x, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream) const;
+    RGB irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream) const;
     RGB beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
     void prepare_profiles(const PrepareContext& context, const std::vector<bool>& wanted);
     void prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted);

@@ -159,6 +159,32 @@ DiffusionBssrdf make_bssrdf(const std::string& model, const test::PreparedScene&
 
 }  // namespace
 
+// A slab 12 wide and 6 thick of skin-like coefficients behind a dielectric of this ior, lit by a
+// directional light of unit irradiance from `to_light`.
+test::PreparedScene lit_dielectric_slab(double eta, const Vec3& to_light) {
+    const nlohmann::json j = {
+        {"version", 1},
+        {"camera", {{"eye", {0, 0, 10}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
+        {"film", {{"width", 1}, {"height", 1}, {"spp", 1}}},
+        {"media",
+         {{{"name", "m"},
+           {"type", "homogeneous"},
+           {"sigma_a", 0.5},
+           {"sigma_s", 5.0},
+           {"phase", "henyey_greenstein"},
+           {"g", 0.8}}}},
+        {"shapes",
+         {{{"type", "box"},
+           {"min", {-6, -6, -6}},
+           {"max", {6, 6, 0}},
+           {"interior", "m"},
+           {"material", {{"type", "dielectric"}, {"ior", eta}}}}}},
+        {"lights",
+         {{{"type", "directional"}, {"to_light", {to_light.x, to_light.y, to_light.z}}, {"irradiance", 1.0}}}},
+        {"integrator", {{"type", "volpath"}}}};
+    return prepare(j);
+}
+
 // A thick dielectric slab lit along its normal (as GridDiffusion.LitSlabMatchesTheOneDimensional-
 // Solution, behind ior 1.3 and 1.5): the unit irradiance enters times 1 - F(0) (manifold NEE
 // through the flat face), the fluence is the half-space's with z_b = 2AD, phi(0) = C + B, the
@@ -168,25 +194,7 @@ DiffusionBssrdf make_bssrdf(const std::string& model, const test::PreparedScene&
 TEST(DiffusionDielectric, GridLitSlabMatchesTheOneDimensionalSolution) {
     const double sigma_a = 0.5, sigma_s = 5.0, g = 0.8;
     for (const double eta : {1.3, 1.5}) {
-        const nlohmann::json j = {{"version", 1},
-                                  {"camera", {{"eye", {0, 0, 10}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
-                                  {"film", {{"width", 1}, {"height", 1}, {"spp", 1}}},
-                                  {"media",
-                                   {{{"name", "m"},
-                                     {"type", "homogeneous"},
-                                     {"sigma_a", sigma_a},
-                                     {"sigma_s", sigma_s},
-                                     {"phase", "henyey_greenstein"},
-                                     {"g", g}}}},
-                                  {"shapes",
-                                   {{{"type", "box"},
-                                     {"min", {-6, -6, -6}},
-                                     {"max", {6, 6, 0}},
-                                     {"interior", "m"},
-                                     {"material", {{"type", "dielectric"}, {"ior", eta}}}}}},
-                                  {"lights", {{{"type", "directional"}, {"to_light", {0, 0, 1}}, {"irradiance", 1.0}}}},
-                                  {"integrator", {{"type", "volpath"}}}};
-        const auto session = prepare(j);
+        const auto session = lit_dielectric_slab(eta, Vec3(0, 0, 1));
         const DiffusionBoundary b = DiffusionBoundary::dielectric(eta);
         const double s_reduced = sigma_s * (1.0 - g), t_reduced = sigma_a + s_reduced, albedo = s_reduced / t_reduced;
         const double D = (2.0 * sigma_a + s_reduced) / (3.0 * t_reduced * t_reduced);
@@ -256,4 +264,34 @@ TEST(DiffusionDielectric, WhiteFurnaceNeverGainsEnergy) {
                 EXPECT_GT(total, 0.9) << eta << " " << model;
             }
         }
+}
+
+// The beam model on the same slab lit at 60 degrees: the profile integrated over the face is its
+// total R, so the radiance leaving at cosine mu is R E cos(60) (1 - F(cos 60)) (1 - F(mu)) / (c pi),
+// the delta light's irradiance transmitted in and the exitance in the normalised Fresnel lobe.
+// Measured: 0.978 +- 0.012 of it at ior 1 (index-matched), 1.3 and 1.5 alike; before the shadow
+// rays started off the surface by more than the probe's hit error, 0.76 behind the dielectric.
+TEST(DiffusionDielectric, BeamLitSlabTransmitsAndLeavesThroughFresnel) {
+    const double cos_in = 0.5;
+    for (const double eta : {1.0, 1.3, 1.5}) {
+        const auto session = lit_dielectric_slab(eta, Vec3(std::sqrt(1.0 - cos_in * cos_in), 0.0, cos_in));
+        const DiffusionBoundary b = eta == 1.0 ? DiffusionBoundary{} : DiffusionBoundary::dielectric(eta);
+        const DiffusionProfile profile({RGB(0.5), RGB(5.0)}, PhaseFunction(HenyeyGreensteinPhase{0.8}), b);
+        const DiffusionBssrdf bssrdf = make_bssrdf("beam", session);
+        for (const double mu : {1.0, 0.5}) {
+            const Vec3 n_o(0, 0, 1), w_o(std::sqrt(1.0 - mu * mu), 0.0, mu);
+            const double expected =
+                profile.total_reflectance().g * cos_in * b.transmittance(cos_in) * b.exit_weight(mu) * k_inv_pi;
+            const int n = 20000;
+            double sum = 0.0, sum2 = 0.0;
+            SampleStream stream(5);
+            for (int i = 0; i < n; ++i) {
+                const double L = bssrdf.radiance(Vec3(0.0), n_o, w_o, 0, stream).g;
+                sum += L;
+                sum2 += L * L;
+            }
+            const double mean = sum / n, error = std::sqrt((sum2 / n - mean * mean) / (n - 1));
+            EXPECT_NEAR(mean, expected, 4.0 * error + 0.01 * expected) << eta << " " << mu;
+        }
+    }
 }
