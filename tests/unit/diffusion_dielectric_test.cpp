@@ -59,11 +59,12 @@ TEST(DiffusionDielectric, DiffuseReflectanceMatchesEganAndHilgemansFit) {
 }
 
 // Reciprocity (Stokes): the diffuse transmittance from inside is that from outside over eta^2,
-// 1 - 2 C1(inside) = (1 - 2 C1(outside)) / eta^2, total internal reflection included.
+// 1 - 2 C1(inside) = (1 - 2 C1(outside)) / eta^2, total internal reflection included. (A plain
+// midpoint rule in mu, blind to F's kink at the critical angle, missed it by 2e-7 at eta 2.4.)
 TEST(DiffusionDielectric, DiffuseTransmittanceIsReciprocal) {
     for (const double eta : {1.1, 1.33, 1.5, 2.4}) {
         const DiffusionBoundary b = DiffusionBoundary::dielectric(eta);
-        EXPECT_NEAR(1.0 - 2.0 * b.c1, b.diffuse_transmittance() / (eta * eta), 1e-7) << eta;
+        EXPECT_NEAR(1.0 - 2.0 * b.c1, b.diffuse_transmittance() / (eta * eta), 1e-9) << eta;
     }
 }
 
