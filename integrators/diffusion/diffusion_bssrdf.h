@@ -14,8 +14,9 @@
 //                x_i, with R the photon beam diffusion profile (diffusion_profile.h).
 //                Index-matched boundaries: exitance leaves as Lambertian radiance M / pi.
 // Behind a smooth dielectric boundary (the region's shape's material; diffusion_boundary.h) the
-// separable BSSRDF of Jensen et al. 2001 (their eq. 5) in pbrt-v4's normalised form
-// (SeparableBSSRDF: Sp from the profile, Sw = (1 - F) / (c pi), NormalizedFresnelBxDF):
+// separable BSSRDF of Jensen et al. 2001 (their diffusion term (1/pi) F_t R_d F_t) in pbrt-v4's
+// normalised form (SeparableBSSRDF: Sp from the profile, Sw = (1 - F) / (c pi),
+// NormalizedFresnelBxDF):
 //   E(x_i)  is the irradiance transmitted in, each direction's times 1 - F(cos theta_i);
 //   R(r)    is the profile with the boundary's A(eta) and exitance weights;
 //   L_msc   = M (1 - F(cos theta_o)) / (c pi), c = 1 - 2 C1(exterior), the radiance outside

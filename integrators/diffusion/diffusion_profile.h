@@ -1,6 +1,6 @@
 // The radial profile of multiple scattering in a homogeneous medium behind an index-matched or
-// smooth dielectric boundary: R(r), the radiant exitance at distance r from where unit power enters a
-// semi-infinite half-space, by photon beam diffusion (Habel, Christensen, Jarosz 2013, "Photon
+// smooth dielectric boundary: R(r), the radiant exitance at distance r from where unit power
+// enters a semi-infinite half-space, by photon beam diffusion (Habel, Christensen, Jarosz 2013, "Photon
 // Beam Diffusion: A Hybrid Monte Carlo Method for Subsurface Scattering", Sec. 4; pbrt-v4's
 // BeamDiffusionMS follows it). The entering beam first scatters at depth z with density
 // sigma'_t e^{-sigma'_t z}; each such event starts a dipole (a real source at z, a mirrored

@@ -25,9 +25,9 @@
 //             boundary (chosen with probability 1 - F, radiance times eta^2 inside); light that
 //             reaches x only after internal reflections is left out (an approximation).
 //   Solve:    D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) (Grosjean, as the beam profile), the
-//             extrapolated boundary at 2AD (A = 1 index-matched), on a lattice of cubic cells over the object (by
-//             default 0.3 transport mean free paths of the densest channel, at most 4 million
-//             cells); a cell counts as inside if its centre is.
+//             extrapolated boundary at 2AD (A = 1 index-matched), on a lattice of cubic cells
+//             over the object (by default 0.3 transport mean free paths of the densest channel,
+//             at most 4 million cells); a cell counts as inside if its centre is.
 //   Radiance: the diffusion (P1) radiance L(w) = phi/(4 pi) + (3/(4 pi)) J . w with the flux
 //             J = -D grad phi (Stam 1995, eq. 8; Ishimaru 1978, Sec. 9-2). At an index-matched
 //             surface the Robin condition gives J . n = phi/2, so what leaves at cosine mu to
