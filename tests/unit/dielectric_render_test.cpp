@@ -151,15 +151,24 @@ TEST(DielectricRender, EveryIntegratorRefractsClearGlassExactly) {
     }
 }
 
+// An optically thin sphere (radius 2 mean free paths) and a thick one (20). Diffusion is a model
+// of thick media only: in the thin sphere it sends out 5 % more than the sky (8 % behind an
+// index-matched boundary; measured, README), so it is held to the thick one.
 TEST(DielectricRender, NoIntegratorExceedsTheWhiteFurnaceThroughARefractingSphere) {
-    for (const std::string& name : integrator_names()) {
-        SCOPED_TRACE(name);
-        const Film f = render_film(prepare_scene(sphere_scene(dielectric(1.35), true, name).dump()));
-        for (int y = 0; y < f.height(); ++y)
-            for (int x = 0; x < f.width(); ++x)
-                ASSERT_LE(f.mean(x, y).max(), 1.0 + 6.0 * std::sqrt(f.variance_of_mean(x, y).max()) + 1e-9)
-                    << "pixel (" << x << ", " << y << ")";
-    }
+    for (const std::string& name : integrator_names())
+        for (const double sigma_s : {2.0, 20.0}) {
+            if (name == "diffusion" && sigma_s < 20.0) continue;
+            SCOPED_TRACE(name + ", sigma_s " + std::to_string(sigma_s));
+            Json j = sphere_scene(dielectric(1.35), true, name);
+            j["media"][0]["sigma_s"] = sigma_s;
+            const Film f = render_film(prepare_scene(j.dump()));
+            const Estimate mean = image_mean(f, 0);
+            EXPECT_LE(mean.mean, 1.0 + 4.0 * mean.standard_error);
+            for (int y = 0; y < f.height(); ++y)
+                for (int x = 0; x < f.width(); ++x)
+                    ASSERT_LE(f.mean(x, y).max(), 1.0 + 6.0 * std::sqrt(f.variance_of_mean(x, y).max()) + 1e-9)
+                        << "pixel (" << x << ", " << y << ")";
+        }
 }
 
 // Single scattering inside glass, where the medium barely scatters twice: `direct` (a sun by
