@@ -82,7 +82,9 @@ TEST(Accel, ClearanceIsTheNearestBoundaryAndNoRayCrossesOneSooner) {
         for (int d = 0; d < 8; ++d) {
             accel.trace({p, sample_uniform_sphere(rng.next2())}, k_infinity, path);
             for (const MediumSegment& seg : path.segments) {
-                if (seg.t0 > 0.0) EXPECT_GE(seg.t0, clear - 1e-9);
+                if (seg.t0 > 0.0) {
+                    EXPECT_GE(seg.t0, clear - 1e-9);
+                }
                 EXPECT_GE(seg.t1, clear - 1e-9);
             }
         }
