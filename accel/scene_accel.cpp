@@ -173,7 +173,7 @@ SceneAccel::SceneAccel(const Scene& scene) : m_scene(scene), m_region_of_shape(s
 
 SceneAccel::~SceneAccel() = default;
 
-void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) const {
+void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out, int stop_at) const {
     out.clear();
     for (int r : m_standalone_regions) {
         double t0, t1;
@@ -222,6 +222,7 @@ void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out) c
         if (len > 0.0) {
             n /= len;
             out.push_back({t, m_region_of_shape[shape], shape, glm::dot(n, ray.dir) < 0.0, n});
+            if (shape == stop_at && t > 0.0) return;
         }
         // Keep going past opaque surfaces too: an exit beyond one still tells that the
         // origin is inside a medium (a diffuse object inside fog).
@@ -306,6 +307,14 @@ void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, std::vector
         last_entering = int(c.entering);
         out.push_back({c.t, c.normal});
     }
+}
+
+std::optional<SceneAccel::SurfaceHit> SceneAccel::first_shape_hit(const Ray& ray, int shape) const {
+    thread_local std::vector<Crossing> crossings;
+    collect_crossings(ray, crossings, shape);
+    for (const Crossing& c : crossings)
+        if (c.shape == shape && c.t > 0.0) return SurfaceHit{c.t, c.normal};
+    return std::nullopt;
 }
 
 void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {

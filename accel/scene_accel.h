@@ -5,6 +5,7 @@
 // index-matched (opaque or dielectric).
 #pragma once
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/scene/scene.h"
@@ -74,6 +75,9 @@ public:
     // Where the ray crosses shape `shape`'s boundary for t in (0, t_max), in order (a shared
     // edge reported twice counts once): the surface probes of the diffusion integrator.
     void shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const;
+    // The first of them (the same as shape_hits(...).front(), found with fewer Embree queries):
+    // manifold NEE's walk on a mesh, which re-traces towards the interface at every Newton step.
+    std::optional<SurfaceHit> first_shape_hit(const Ray& ray, int shape) const;
 
     // The distance from p to the nearest boundary of any shape, or to the box of a medium that
     // bounds itself (a grid without a shape; 0 inside such a box): no ray from p crosses a
@@ -96,7 +100,8 @@ private:
         bool entering;
         Vec3 normal;
     };
-    void collect_crossings(const Ray& ray, std::vector<Crossing>& out) const;
+    // Every crossing along the ray, or up to the first one of shape `stop_at` beyond the origin.
+    void collect_crossings(const Ray& ray, std::vector<Crossing>& out, int stop_at = -1) const;
 
     const Scene& m_scene;
     std::vector<int> m_region_of_shape;

@@ -189,12 +189,11 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
 LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light,
                                             SampleStream& stream) const {
     const Shape& s = m_scene.shapes[shape];
-    thread_local std::vector<SceneAccel::SurfaceHit> hits;
     auto trace = [&](const Ray& ray) -> std::optional<InterfaceHit> {
         if (s.type == ShapeType::sphere) return sphere_exit(s, ray);  // analytic: Newton calls it a few times
-        m_accel.shape_hits(ray, k_infinity, shape, hits);
-        if (hits.empty()) return std::nullopt;
-        return InterfaceHit{hits.front().t, hits.front().normal, 0.0};  // meshes have flat faces
+        const std::optional<SceneAccel::SurfaceHit> hit = m_accel.first_shape_hit(ray, shape);
+        if (!hit) return std::nullopt;
+        return InterfaceHit{hit->t, hit->normal, 0.0};  // meshes have flat faces
     };
     const LightArrival blocked{seed, 0.0, RGB(0.0)};
     const std::optional<RefractedPath> p = solve_refracted_path(x, seed, light, s.dielectric().ior, trace);

@@ -222,3 +222,27 @@ TEST(Accel, SceneWithoutShapesBuildsNoBvh) {
     accel.trace({Vec3(0), Vec3(0, 0, 1)}, k_infinity, path);
     EXPECT_TRUE(path.segments.empty());
 }
+
+TEST(Accel, FirstShapeHitIsTheFirstOfTheShapesHits) {
+    // Manifold NEE walks a mesh with first_shape_hit, which stops the Embree queries early: it
+    // must find what shape_hits lists first, through other shapes on the way and from inside.
+    const Scene s = scene_with({{mesh_shape(icosphere(2)), 0}, {sphere_shape(Vec3(0.3, 0, 0), 0.4), 1}}, 2);
+    const SceneAccel accel(s);
+    SampleStream rng(7);
+    std::vector<SceneAccel::SurfaceHit> hits;
+    int found = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const Vec3 origin = (i % 2 ? 0.5 : 3.0) * sample_uniform_sphere(rng.next2());
+        const Ray ray{origin, sample_uniform_sphere(rng.next2())};
+        for (int shape : {0, 1}) {
+            accel.shape_hits(ray, k_infinity, shape, hits);
+            const std::optional<SceneAccel::SurfaceHit> first = accel.first_shape_hit(ray, shape);
+            ASSERT_EQ(first.has_value(), !hits.empty()) << i;
+            if (!first) continue;
+            EXPECT_EQ(first->t, hits.front().t);
+            EXPECT_EQ(first->normal, hits.front().normal);
+            ++found;
+        }
+    }
+    EXPECT_GT(found, 1000);
+}
