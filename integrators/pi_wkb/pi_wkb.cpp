@@ -365,7 +365,7 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
         LightArrival a = m_scene->lights[l].arrival(ctx.x_in);
         if (a.distance == 0.0) continue;
         // Inside a dielectric the paths turn towards the light's refracted direction at the entry
-        // (docs/physics.md section 12); everywhere else this is the light's own direction.
+        // (docs/physics.md section 13); everywhere else this is the light's own direction.
         if (m_scene->first_dielectric_shape() >= 0)
             if (const LightArrival refracted = m_direct.lights().arrival(int(l), ctx.x_in, seg.region, stream);
                 !refracted.irradiance.is_black())
