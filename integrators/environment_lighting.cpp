@@ -35,7 +35,7 @@ RGB environment_through_lobe(const Scene& scene, const SceneAccel& accel, const 
     const LobeSample s = lobe.sample(stream);
     if (!(s.pdf > 0.0)) return L;
     // A black direction of the map needs no ray, unless an interface could turn it.
-    if (scene.first_dielectric_shape() < 0 && scene.environment->radiance(s.dir).is_black()) return L;
+    if (scene.environment->radiance(s.dir).is_black() && scene.first_dielectric_shape() < 0) return L;
     const EnvironmentPath e = follow_to_environment(scene, accel, Ray{x, s.dir}, method, stream);
     if (e.throughput.is_black()) return L;
     const double mis = e.crossed_interface ? 1.0 : lobe_sampled_weight(scene, s.dir, s.pdf);

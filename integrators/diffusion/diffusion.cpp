@@ -28,8 +28,8 @@ RGB DiffusionIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     // Behind a dielectric the exitance leaves through the interface (diffusion_bssrdf.h), seen
     // from the camera's side of it.
     const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s) {
-        const int region = m_accel->region_of_shape(p.surface_shape);
-        if (region < 0 || !m_bssrdf.serves_region(region)) return RGB(0.0);
+        const int region = m_bssrdf.served_region_behind(p);
+        if (region < 0) return RGB(0.0);
         return m_bssrdf.radiance(r.at(p.surface_t), p.surface_normal, -r.dir, region, s);
     };
     return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);

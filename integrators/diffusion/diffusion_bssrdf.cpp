@@ -116,6 +116,11 @@ bool DiffusionBssrdf::serves(const MediumSegment& seg) const {
     return seg.entry_shape >= 0 && seg.entry_shape == m_scene->regions[seg.region].shape && serves_region(seg.region);
 }
 
+int DiffusionBssrdf::served_region_behind(const RayPath& path) const {
+    const int region = m_accel->region_of_shape(path.surface_shape);
+    return region >= 0 && serves_region(region) ? region : -1;
+}
+
 bool DiffusionBssrdf::serves_region(int region) const {
     if (m_scene->regions[region].shape < 0) return false;
     return m_grid_model ? m_grids[region] != nullptr : m_profile_of_region[region] >= 0;

@@ -57,6 +57,8 @@ public:
     bool serves(const MediumSegment& seg) const;
     // Whether it has a model for the medium inside this region's shape.
     bool serves_region(int region) const;
+    // The region behind the surface that `path` ends on, where it has a model for it; else -1.
+    int served_region_behind(const RayPath& path) const;
     // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o, outside
     // the region's boundary.
     RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;

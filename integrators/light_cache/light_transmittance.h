@@ -39,6 +39,8 @@ public:
     RGB delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const;
 
     TransmittanceMethod shadow_method() const { return m_shadow_method; }
+    // Whether lights are reached through dielectric interfaces (the scene has one).
+    bool refracts() const { return m_manifold.has_value(); }
 
 private:
     CacheMode m_mode;

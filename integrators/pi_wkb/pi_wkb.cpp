@@ -366,7 +366,7 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
         if (a.distance == 0.0) continue;
         // Inside a dielectric the paths turn towards the light's refracted direction at the entry
         // (docs/physics.md section 13); everywhere else this is the light's own direction.
-        if (m_scene->first_dielectric_shape() >= 0)
+        if (m_direct.lights().refracts())
             if (const LightArrival refracted = m_direct.lights().arrival(int(l), ctx.x_in, seg.region, stream);
                 !refracted.irradiance.is_black())
                 a.to_light = refracted.to_light;
@@ -406,8 +406,9 @@ RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, s); };
     // Behind a dielectric the diffusion exitance leaves through the interface (diffusion_bssrdf.h).
     const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s) {
-        const int region = m_accel->region_of_shape(p.surface_shape);
-        if (region < 0 || m_diffusion_share[region].is_black() || !m_bssrdf.serves_region(region)) return RGB(0.0);
+        if (m_ms == MsModel::wkb) return RGB(0.0);  // no diffusion model was prepared
+        const int region = m_bssrdf.served_region_behind(p);
+        if (region < 0 || m_diffusion_share[region].is_black()) return RGB(0.0);
         return m_diffusion_share[region] * m_bssrdf.radiance(r.at(p.surface_t), p.surface_normal, -r.dir, region, s);
     };
     return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);
