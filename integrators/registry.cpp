@@ -6,6 +6,7 @@
 #include "integrators/diffusion/diffusion.h"
 #include "integrators/direct.h"
 #include "integrators/integrator.h"
+#include "integrators/mc_diffusion.h"
 #include "integrators/mc_raymarch.h"
 #include "integrators/pi_wkb/pi_wkb.h"
 #include "integrators/volpath.h"
@@ -18,6 +19,7 @@ const std::map<std::string, Factory>& factories() {
     static const std::map<std::string, Factory> table = {
         {"diffusion", [](Parameters& p) { return std::make_unique<DiffusionIntegrator>(p); }},
         {"direct", [](Parameters& p) { return std::make_unique<DirectIntegrator>(p); }},
+        {"mc-diffusion", [](Parameters& p) { return std::make_unique<McDiffusionIntegrator>(p); }},
         {"mc-raymarch", [](Parameters& p) { return std::make_unique<McRaymarchIntegrator>(p); }},
         {"hybrid", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p, "hybrid"); }},
         {"pi-wkb", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p, "pi-wkb"); }},

@@ -4,6 +4,7 @@
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
 #include "core/media/tracking.h"
+#include "integrators/diffusion/diffusion_tail.h"
 #include "integrators/environment_lighting.h"
 #include "integrators/light_cache/light_transmittance.h"
 #include "integrators/specular_chain.h"
@@ -197,6 +198,10 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             break;
         }
         if (m_max_depth >= 0 && vertices >= m_max_depth) break;
+        if (scattered && m_tail && m_tail->ends_walk(c.region, vertices)) {
+            L += throughput() * m_tail->in_scattered(ray.at(c.t), -ray.dir, c.region, stream);
+            break;
+        }
         if (++vertices >= k_vertex_cap) {
             ++thread_counters().path_cap_hits;
             break;

@@ -42,12 +42,17 @@
 
 namespace pivol {
 
+class DiffusionTail;
+
 class VolPathIntegrator : public Integrator {
 public:
     explicit VolPathIntegrator(Parameters& params);
     std::string name() const override { return "volpath"; }
     void prepare(const PrepareContext& context) override;
     RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    // From now on a walk that reaches its (K+1)-th scattering vertex in a region `tail` serves
+    // ends there with the tail's in-scattered light (mc_diffusion.h); null: never.
+    void end_walks_in(const DiffusionTail* tail) { m_tail = tail; }
 
 private:
     struct Collision;
@@ -91,6 +96,7 @@ private:
     bool m_clear_balls;
     bool m_manifold_nee_on;
     std::optional<ManifoldNee> m_manifold_nee;  // when on and the scene has a dielectric
+    const DiffusionTail* m_tail = nullptr;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
 };

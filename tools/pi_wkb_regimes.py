@@ -4,8 +4,8 @@ scaled from radius 0.03 mm (sigma_s r = 0.2 on red: a few scattering events) to 
 reference scene: sigma_s' r = 7, diffusive), lit from the camera's side (the reference scene's
 light: light must turn by 125 degrees towards the viewer) and from behind (transmission: 35
 degrees). For each configuration every estimator (pi-wkb's readings A and B, diffusion and
-hybrid, which is pi-wkb with ms = auto, each with the grid solve and the beam profile) is
-measured against volpath; volpath is run twice with different seeds for half
+hybrid, which is pi-wkb with ms = auto, each with the grid solve and the beam profile, and
+mc-diffusion, volpath ending in diffusion) is measured against volpath; volpath is run twice with different seeds for half
 the budget each, and the reference is their average, so the table states how far the
 reference's own mean is known.
 
@@ -47,14 +47,17 @@ def diff(image, reference):
     return json.loads(out.stdout)
 
 
-# The estimators compared, in the table's column order: name -> (integrator, extra defines).
+# The estimators compared, in the table's column order: name -> (integrator, extra defines,
+# samples per pixel). The deterministic ones (per camera ray) need few samples; mc-diffusion is
+# Monte Carlo, and its image mean needs more.
 ESTIMATORS = {
-    "pi-wkb A": ("pi-wkb", []),
-    "pi-wkb B": ("pi-wkb", ["integrator/path=B"]),
-    "diffusion": ("diffusion", []),
-    "diffusion beam": ("diffusion", ["integrator/diffusion_model=beam"]),
-    "hybrid": ("hybrid", []),
-    "hybrid beam": ("hybrid", ["integrator/diffusion_model=beam"]),
+    "pi-wkb A": ("pi-wkb", [], 4),
+    "pi-wkb B": ("pi-wkb", ["integrator/path=B"], 4),
+    "diffusion": ("diffusion", [], 4),
+    "diffusion beam": ("diffusion", ["integrator/diffusion_model=beam"], 4),
+    "hybrid": ("hybrid", [], 4),
+    "hybrid beam": ("hybrid", ["integrator/diffusion_model=beam"], 4),
+    "mc-diffusion": ("mc-diffusion", [], 64),
 }
 
 
@@ -91,11 +94,11 @@ def main():
     if unknown:
         ap.error(f"unknown estimator {unknown[0]!r} (expected some of: {', '.join(ESTIMATORS)})")
     described = "; ".join(f"{c}: `--integrator {ESTIMATORS[c][0]}" + "".join(f" -D {d}" for d in ESTIMATORS[c][1]) +
-                          "`" for c in columns)
+                          f" --spp {ESTIMATORS[c][2]}`" for c in columns)
     lines = ["", "## Estimators by regime (scaled milk sphere)", "",
              f"Command: `tools/pi_wkb_regimes.py --budget {args.budget:g} --size {args.size}`: `{SCENE}` with "
              "`-D shapes/0/radius=r -D camera/eye=[0,0,5r]` and the light's `to_light` as named; volpath for "
-             f"{args.budget / 2:g} s twice (seeds 1, 2) averaged as the reference; each estimator at 4 spp ({described}). "
+             f"{args.budget / 2:g} s twice (seeds 1, 2) averaged as the reference; the estimators: {described}. "
              "Relative bias = mean(image - reference) / mean(reference) per channel; "
              "'reference mean known to' = |mean(run 1) - mean(run 2)| / (their sum), green.", "",
              "| radius (mm) | sigma_s r (R, B) | light | " + " | ".join(f"{c}: bias R, G, B" for c in columns) +
@@ -111,9 +114,9 @@ def main():
                 mean = stats(ref)
                 cells = []
                 for column in columns:
-                    integrator, defines = ESTIMATORS[column]
+                    integrator, defines, spp = ESTIMATORS[column]
                     image = f"{tmp}/estimate.exr"
-                    render(image, width, height, scene + defines, ["--integrator", integrator, "--spp", "4"])
+                    render(image, width, height, scene + defines, ["--integrator", integrator, "--spp", str(spp)])
                     bias = diff(image, ref)["mean_bias"]
                     cells.append(", ".join(f"{100 * b / m:+.0f} %" for b, m in zip(bias, mean)))
                 lines.append(f"| {r:g} | {7.0 * r:.2g}, {19.0 * r:.2g} | {light_name} | " + " | ".join(cells) +

@@ -94,22 +94,11 @@ void DiffusionBssrdf::prepare_profiles(const PrepareContext& context, const std:
 
 // One solve per region that a wanted, uniform, scattering medium fills inside its own shape.
 void DiffusionBssrdf::prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted) {
-    const auto& [scene, accel, log] = context;
+    const Scene& scene = context.scene;
     m_grids.resize(scene.regions.size());
-    for (size_t i = 0; i < scene.regions.size(); ++i) {
-        const MediumRegion& r = scene.regions[i];
-        const Medium& m = scene.media[r.medium];
-        if (r.shape < 0 || !m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[r.medium])) continue;
-        if (!(max_abs_component(r.bounds.extent()) > 0.0)) continue;  // no volume to solve over
-        const auto start = std::chrono::steady_clock::now();
-        m_grids[i] = std::make_unique<GridDiffusion>(scene, accel, int(i), m_grid_settings);
-        const GridDiffusion& grid = *m_grids[i];
-        log.add("diffusion",
-                "grid solve for shape " + scene.shape_label(r.shape) + ": " + std::to_string(grid.unknowns()) +
-                    " cells of " + std::to_string(grid.cell_size()) + ", " + std::to_string(grid.iterations()) +
-                    " CG iterations",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), grid.memory_bytes());
-    }
+    for (size_t i = 0; i < scene.regions.size(); ++i)
+        if (grid_diffusion_serves(scene, int(i)) && (wanted.empty() || wanted[scene.regions[i].medium]))
+            m_grids[i] = GridDiffusion::build(context, int(i), m_grid_settings);
 }
 
 bool DiffusionBssrdf::serves(const MediumSegment& seg) const {

@@ -2,6 +2,7 @@
 #include "integrators/diffusion/grid_diffusion.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "accel/scene_transmittance.h"
 #include "core/base/memory_budget.h"
@@ -54,40 +55,6 @@ CellLattice lattice_over(const Bounds3& bounds, double h) {
     return lattice;
 }
 
-// Whether the traced ray starts in the region.
-bool starts_in(const RayPath& path, int region) {
-    return !path.segments.empty() && path.segments.front().region == region && path.segments.front().t0 == 0.0;
-}
-
-// The optical depth along the traced ray: the region's own medium by its reduced coefficient,
-// every other medium by its own.
-RGB reduced_depth(const Scene& scene, int region, const RGB& sigma_t_reduced, const Ray& ray, const RayPath& path) {
-    RGB tau;
-    for (const MediumSegment& seg : path.segments)
-        tau += seg.region == region ? sigma_t_reduced * (seg.t1 - seg.t0)
-                                    : optical_depth(scene.media[scene.regions[seg.region].medium], ray, seg.t0, seg.t1);
-    return tau;
-}
-
-// Transmittance of the light reaching the origin as reduced_depth counts it; opaque surfaces
-// block. `inside` says whether the origin lies in the region.
-RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int region, const RGB& sigma_t_reduced,
-                          const Ray& ray, double t_max, bool& inside) {
-    thread_local RayPath path;
-    accel.trace(ray, t_max, path);
-    inside = starts_in(path, region);
-    if (!inside || path.surface_t < t_max) return RGB(0.0);
-    return exp_neg(reduced_depth(scene, region, sigma_t_reduced, ray, path));
-}
-
-// E e^{tau} per channel, as exp(log E + tau): MNEE's E holds e^{-sigma_t t}, which may be far
-// smaller than e^{tau} is large.
-RGB exp_restored(const RGB& E, const RGB& tau) {
-    RGB out;
-    for (int c = 0; c < 3; ++c) out[c] = E[c] > 0.0 ? std::exp(std::log(E[c]) + tau[c]) : 0.0;
-    return out;
-}
-
 }  // namespace
 
 double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A) {
@@ -100,16 +67,35 @@ double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A) 
     return 0.5 * (C + B) / A;
 }
 
+bool grid_diffusion_serves(const Scene& scene, int region) {
+    const MediumRegion& r = scene.regions[region];
+    const Medium& m = scene.media[r.medium];
+    return r.shape >= 0 && m.uniform() && m.scatters() && max_abs_component(r.bounds.extent()) > 0.0;
+}
+
+std::unique_ptr<GridDiffusion> GridDiffusion::build(const PrepareContext& context, int region,
+                                                    const GridDiffusionSettings& settings) {
+    const auto start = std::chrono::steady_clock::now();
+    auto grid = std::make_unique<GridDiffusion>(context.scene, context.accel, region, settings);
+    const std::string fluence = settings.source == DiffusionSource::scattered ? "scattered" : "multiply scattered";
+    context.log.add("diffusion",
+                    "grid solve (" + fluence + " light) for shape " +
+                        context.scene.shape_label(context.scene.regions[region].shape) + ": " +
+                        std::to_string(grid->unknowns()) + " cells of " + std::to_string(grid->cell_size()) + ", " +
+                        std::to_string(grid->iterations()) + " CG iterations",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                    grid->memory_bytes());
+    return grid;
+}
+
 GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int region,
                              const GridDiffusionSettings& settings) {
     const MediumRegion& r = scene.regions[region];
     const Medium& medium = scene.media[r.medium];
     const Coefficients& sigma = medium.unit();
     const RGB sigma_s_reduced = sigma.sigma_s * (1.0 - medium.phase().mean_cosine());
-    m_sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
-    m_sigma_removed = sigma.sigma_s - sigma_s_reduced;
+    const RGB sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
     m_boundary = region_boundary(scene, region);
-    m_shape = r.shape;
     // Single scattering's reflectance is linear in the albedo: integrated once, for albedo 1.
     const double white_single_scattering = diffuse_single_scattering_reflectance(1.0, medium.phase(), m_boundary);
     for (int c = 0; c < 3; ++c) {
@@ -117,12 +103,14 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
         const double albedo = sigma.sigma_s[c] / sigma.sigma_t()[c];
         const double returned = 1.0 - albedo * white_single_scattering;
         const double diffused = half_space_reflectance(sigma.sigma_a[c], sigma_s_reduced[c], m_boundary.A());
-        m_source_strength[c] = sigma_s_reduced[c] * sigma_s_reduced[c] / m_sigma_t_reduced[c] *
-                               (diffused > returned ? returned / diffused : 1.0);
+        m_source_strength[c] = settings.source == DiffusionSource::scattered
+                                   ? sigma_s_reduced[c]
+                                   : sigma_s_reduced[c] * sigma_s_reduced[c] / sigma_t_reduced[c] *
+                                         (diffused > returned ? returned / diffused : 1.0);
     }
 
     m_cells.lattice =
-        lattice_over(r.bounds, automatic_cell_size(r.bounds.extent(), settings.resolution, m_sigma_t_reduced.max()));
+        lattice_over(r.bounds, automatic_cell_size(r.bounds.extent(), settings.resolution, sigma_t_reduced.max()));
     // Checked twice: the lattice's tables before the cells are classified, the system after.
     const std::string what =
         scene.file + ": /integrator/grid_resolution: the diffusion grid of shape " + scene.shape_label(r.shape) + " (";
@@ -140,6 +128,9 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
                         settings.tolerance, k_max_iterations, m_boundary.A());
     m_iterations = solution.iterations;
     place_surface_samples(solution.fluence);
+    m_fluence.resize(solution.fluence.size());
+    for (size_t u = 0; u < m_fluence.size(); ++u)
+        m_fluence[u] = {float(solution.fluence[u].r), float(solution.fluence[u].g), float(solution.fluence[u].b)};
 }
 
 size_t GridDiffusion::line_index(int axis, int i, int j, int k) const {
@@ -215,6 +206,7 @@ SurfaceCrossing GridDiffusion::surface_crossing(int i, int j, int k, int face) c
 
 std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& accel, int region, int samples) const {
     const CellLattice& lattice = m_cells.lattice;
+    const ReducedLight light(scene, accel, region);
     std::vector<RGB> Q(m_cells.unknowns());
     const int tasks = int((Q.size() + k_cells_per_task - 1) / k_cells_per_task);
     parallel_for_index(0, tasks, [&](int task) {
@@ -234,8 +226,7 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
                 const Vec3 jitter = at_surface ? Vec3(stream.next(), stream.next(), stream.next()) : Vec3(0.5);
                 const Vec3 p = lattice.origin + lattice.h * (Vec3(i, j, k) + (stratum + jitter) / double(n));
                 bool inside = false;
-                const RGB E = m_boundary.index_matched() ? source_at(scene, accel, region, p, stream, inside)
-                                                         : refracted_source_at(scene, accel, region, p, stream, inside);
+                const RGB E = light.fluence(p, k_environment_directions, stream, inside);
                 if (!inside) continue;
                 sum += E;
                 ++inside_points;
@@ -244,83 +235,6 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
         }
     });
     return Q;
-}
-
-// The unscattered fluence E_ri at p from the delta lights and the environment.
-RGB GridDiffusion::source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p,
-                             SampleStream& stream, bool& inside) const {
-    RGB E;
-    bool known = false;
-    for (const Light& light : scene.lights) {
-        const LightArrival a = light.arrival(p);
-        if (a.distance == 0.0) continue;
-        E += a.irradiance *
-             reduced_transmittance(scene, accel, region, m_sigma_t_reduced, Ray{p, a.to_light}, a.distance, inside);
-        if (!inside) return RGB(0.0);
-        known = true;
-    }
-    if (scene.environment) {
-        for (int d = 0; d < k_environment_directions; ++d) {  // importance-sampled by the environment
-            const EnvironmentSample w = scene.environment->sample(stream.next2());
-            if (!(w.pdf > 0.0)) continue;
-            E += w.radiance *
-                 reduced_transmittance(scene, accel, region, m_sigma_t_reduced, Ray{p, w.dir}, k_infinity, inside) /
-                 (w.pdf * k_environment_directions);
-            if (!inside) return RGB(0.0);
-            known = true;
-        }
-    }
-    inside = inside && known;
-    return E;
-}
-
-// E_ri at p behind the region's dielectric boundary. Delta lights by manifold NEE, whose
-// irradiance holds the inside leg's e^{-sigma_t t}: restored by e^{g sigma_s t}, which leaves
-// the reduced e^{-sigma'_t t}. The environment: uniform directions inside, refracted out where
-// they meet the boundary (see environment_inside).
-RGB GridDiffusion::refracted_source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p,
-                                       SampleStream& stream, bool& inside) const {
-    thread_local RayPath path;
-    const ManifoldNee mnee(scene, accel);
-    RGB E;
-    inside = false;
-    for (const Light& light : scene.lights) {
-        const LightArrival a = mnee.arrival(p, light, stream);
-        accel.trace(Ray{p, a.to_light}, k_infinity, path);
-        if (!starts_in(path, region)) return RGB(0.0);
-        inside = true;
-        RGB removed;
-        for (const MediumSegment& seg : path.segments)
-            if (seg.region == region) removed += m_sigma_removed * (seg.t1 - seg.t0);
-        E += exp_restored(a.irradiance, removed);
-    }
-    if (!scene.environment) return E;
-    for (int d = 0; d < k_environment_directions; ++d) {
-        const Ray ray{p, sample_uniform_sphere(stream.next2())};
-        accel.trace(ray, k_infinity, path);
-        if (!starts_in(path, region)) return RGB(0.0);
-        inside = true;
-        E += environment_inside(scene, accel, region, ray, path, stream) /
-             (uniform_sphere_pdf() * k_environment_directions);
-    }
-    return E;
-}
-
-// The sky's radiance arriving at the ray's origin inside from along -ray.dir, attenuated as
-// reduced_depth counts it: where the ray meets the region's own boundary, it refracts out with
-// probability 1 - F (the Fresnel weight over its probability is 1) and carries eta^2 times the
-// radiance outside (radiance over n^2 is conserved); internally reflected, it is dropped (light
-// reaching the point after internal reflections is left out), as is any other surface first.
-RGB GridDiffusion::environment_inside(const Scene& scene, const SceneAccel& accel, int region, const Ray& ray,
-                                      const RayPath& path, SampleStream& stream) const {
-    if (path.surface_shape != m_shape || path.surface_from_outside) return RGB(0.0);
-    const DielectricSample out = sample_dielectric(ray.dir, path.surface_normal, 1.0 / m_boundary.eta, stream.next());
-    if (!out.refracted) return RGB(0.0);
-    const Ray escape{path.surface_point_beyond(ray), out.dir};
-    const RGB T_outside =
-        scene_transmittance(scene, accel, escape, k_infinity, TransmittanceMethod::quadrature, stream);
-    return scene.environment->radiance(out.dir) * T_outside *
-           exp_neg(reduced_depth(scene, region, m_sigma_t_reduced, ray, path)) * (m_boundary.eta * m_boundary.eta);
 }
 
 // One sample per surface face: where the face's axis line crosses the surface, the linear
@@ -397,9 +311,64 @@ RGB GridDiffusion::surface_fluence(const Vec3& x_o) const {
     return RGB(std::max(phi.r, 0.0), std::max(phi.g, 0.0), std::max(phi.b, 0.0));
 }
 
+// The unknown of x's cell, or where that cell is outside (x within half a cell of the surface),
+// of the inside cell among its 26 neighbours whose centre is nearest x; -1 if none.
+int GridDiffusion::inside_cell_near(const Vec3& x) const {
+    const CellLattice& lattice = m_cells.lattice;
+    const Vec3 q = glm::floor((x - lattice.origin) / lattice.h);
+    int best = -1;
+    double best_d2 = k_infinity;
+    for (int dk = -1; dk <= 1; ++dk)
+        for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+                const int i = int(q.x) + di, j = int(q.y) + dj, k = int(q.z) + dk;
+                if (i < 0 || j < 0 || k < 0 || i >= lattice.n[0] || j >= lattice.n[1] || k >= lattice.n[2]) continue;
+                const int u = m_cells.unknown_of_cell[lattice.index(i, j, k)];
+                if (u < 0) continue;
+                if (di == 0 && dj == 0 && dk == 0) return u;
+                const Vec3 d = lattice.center(i, j, k) - x;
+                if (glm::dot(d, d) < best_d2) {
+                    best_d2 = glm::dot(d, d);
+                    best = u;
+                }
+            }
+    return best;
+}
+
+// Per axis, the fluence's slope on the cell's two faces (from the neighbours, or across the
+// surface from the Robin condition's linear continuation, which vanishes at s0), interpolated
+// linearly to x: the gradient to second order, where central differences over two cells would
+// flatten the steep, curved fluence under the lit surface. phi follows by integrating that
+// gradient from the cell's centre.
+GridDiffusion::Fluence GridDiffusion::interior(const Vec3& x) const {
+    Fluence out;
+    const int u = inside_cell_near(x);
+    if (u < 0) return out;
+    const auto [i, j, k] = m_cells.cell_of_unknown[u];
+    const double h = m_cells.lattice.h;
+    const Vec3 offset = x - m_cells.lattice.center(i, j, k);
+    for (int c = 0; c < 3; ++c) {
+        const double phi = m_fluence[u][c];
+        auto beyond = [&](int face) {
+            const int v = m_cells.neighbours[u][face];
+            if (v >= 0) return double(m_fluence[v][c]);
+            return phi * (1.0 - h / m_cells.surface[u][face].zero_at(2.0 * m_boundary.A() * m_D[c]));
+        };
+        double value = phi;
+        for (int a = 0; a < 3; ++a) {
+            const double below = (phi - beyond(2 * a + 1)) / h, above = (beyond(2 * a) - phi) / h;
+            const double t = offset[a] / h + 0.5;  // 0 on the lower face, 1 on the upper
+            out.gradient[c][a] = below + t * (above - below);
+            value += offset[a] * (below + 0.5 * (t + 0.5) * (above - below));  // the slope halfway to x
+        }
+        out.phi[c] = std::max(0.0, value);
+    }
+    return out;
+}
+
 size_t GridDiffusion::memory_bytes() const {
-    size_t bytes =
-        m_cells.memory_bytes() + m_first_sample.size() * sizeof(uint32_t) + m_samples.size() * sizeof(SurfaceSample);
+    size_t bytes = m_cells.memory_bytes() + m_first_sample.size() * sizeof(uint32_t) +
+                   m_samples.size() * sizeof(SurfaceSample) + m_fluence.size() * sizeof(m_fluence[0]);
     for (const AxisLines& lines : m_lines)
         for (const std::vector<Crossing>& line : lines) bytes += sizeof(line) + line.size() * sizeof(Crossing);
     return bytes;

@@ -3,13 +3,14 @@
 // crosses a finite object, turns round a non-convex one or enters obliquely goes where the
 // object's real shape takes it (docs/physics.md section 7.2).
 //
-//   Source:   Q(x) = alpha' sigma'_s E_ri(x), E_ri the light reaching x unscattered, attenuated
-//             inside the object by the reduced coefficient sigma'_t = sigma_a + (1 - g) sigma_s
-//             (the similarity relation: the forward part of the phase function counts as
-//             unscattered), and by whatever lies outside as shadow rays see it. sigma'_s E_ri is
-//             the first scattering's source (Stam 1995, eq. 12); the further alpha' makes it the
-//             source of orders >= 2, as photon beam diffusion's multiple-scattering term does
-//             (Habel et al. 2013, Sec. 4): the integrator adds single scattering exactly.
+//   Source:   Q(x) = sigma'_s E_ri(x) (Stam 1995, eq. 12): E_ri the reduced unscattered light
+//             of reduced_light.h, which the similarity relation attenuates inside the object by
+//             sigma'_t = sigma_a + (1 - g) sigma_s. phi is then the fluence of the light
+//             scattered at least once (DiffusionSource::scattered, for the walk that ends in
+//             diffusion, diffusion_tail.h). For the surface radiance (multiply_scattered) a
+//             further alpha' = sigma'_s / sigma'_t makes Q the source of orders >= 2, as photon
+//             beam diffusion's multiple-scattering term does (Habel et al. 2013, Sec. 4): the
+//             integrators add single scattering exactly.
 //             Energy cap, as the beam profile's: at albedo near 1 diffusion returns all the light
 //             from a half-space, single scattering included, so with single scattering added
 //             exactly it would gain energy. Q is scaled per channel so that the half-space's
@@ -18,16 +19,13 @@
 //             that of uniform incidence (under a sky single scattering returns more than under
 //             a light along the normal, and the diffused part, at albedo 1, is all the rest at
 //             any incidence): the white furnace holds.
-//             Behind a dielectric boundary (diffusion_boundary.h) the light enters refracted:
-//             each delta light by manifold NEE (manifold_nee.h: the refracted path, its Fresnel
-//             transmittance and focusing), its inside leg re-attenuated by sigma'_t; the sky
-//             along uniformly sampled directions inside that refract out where they meet the
-//             boundary (chosen with probability 1 - F, radiance times eta^2 inside); light that
-//             reaches x only after internal reflections is left out (an approximation).
 //   Solve:    D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) (Grosjean, as the beam profile), the
 //             extrapolated boundary at 2AD (A = 1 index-matched), on a lattice of cubic cells
 //             over the object (by default 0.3 transport mean free paths of the densest channel,
 //             at most 4 million cells); a cell counts as inside if its centre is.
+//   Inside:   phi and grad phi at any point of the object (interior()): the cell's fluence and
+//             its central differences, across a surface face the Robin condition's linear
+//             continuation; what the walk that ends in diffusion scatters at its last vertex.
 //   Radiance: the diffusion (P1) radiance L(w) = phi/(4 pi) + (3/(4 pi)) J . w with the flux
 //             J = -D grad phi (Stam 1995, eq. 8; Ishimaru 1978, Sec. 9-2). At an index-matched
 //             surface the Robin condition gives J . n = phi/2, so what leaves at cosine mu to
@@ -45,15 +43,23 @@
 // Built once per region in prepare(); radiance() is then a lookup, free of noise.
 #pragma once
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "accel/scene_accel.h"
 #include "integrators/diffusion/diffusion_boundary.h"
 #include "integrators/diffusion/diffusion_solver.h"
+#include "integrators/diffusion/reduced_light.h"
+#include "integrators/prepare_context.h"
 
 namespace pivol {
 
+// What the solve's fluence holds: the light scattered at least once, or (for the surface
+// radiance, beside exact single scattering) at least twice, energy-capped (above).
+enum class DiffusionSource { multiply_scattered, scattered };
+
 struct GridDiffusionSettings {
+    DiffusionSource source = DiffusionSource::multiply_scattered;
     int resolution = 0;       // cells along the region's longest side; 0: from the medium (grid_diffusion.cpp)
     int source_samples = 2;   // per axis in cells at the surface: their source is the mean of n^3 points
     double tolerance = 1e-4;  // relative residual of the solve
@@ -65,12 +71,28 @@ struct GridDiffusionSettings {
 // B = -C (1 + 2AD sigma'_t) / (1 + 2AD sigma_tr), sigma_tr = sqrt(sigma_a / D).
 double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A = 1.0);
 
+// Whether the region can have a solve: a uniform, scattering medium filling its own shape, with
+// a volume to solve over.
+bool grid_diffusion_serves(const Scene& scene, int region);
+
 class GridDiffusion {
 public:
     GridDiffusion(const Scene& scene, const SceneAccel& accel, int region, const GridDiffusionSettings& settings);
+    // Solves, and adds the solve's size, time and memory to the build log.
+    static std::unique_ptr<GridDiffusion> build(const PrepareContext& context, int region,
+                                                const GridDiffusionSettings& settings);
 
     // L_msc leaving the object's surface point x_o at cosine mu to its normal, outside.
     RGB radiance(const Vec3& x_o, double mu) const;
+    // The fluence phi and its gradient (per channel) at x inside the object: a linear model
+    // about the centre of x's cell (or, where that centre lies outside, of the nearest inside
+    // cell), clamped at phi = 0; zero where no inside cell is near.
+    struct Fluence {
+        RGB phi;
+        std::array<Vec3, 3> gradient;  // per channel
+    };
+    Fluence interior(const Vec3& x) const;
+    const RGB& diffusion_coefficient() const { return m_D; }
 
     size_t unknowns() const { return m_cells.unknowns(); }
     int iterations() const { return m_iterations; }
@@ -92,18 +114,12 @@ private:
     std::vector<char> inside_cells() const;
     SurfaceCrossing surface_crossing(int i, int j, int k, int face) const;
     std::vector<RGB> sources(const Scene& scene, const SceneAccel& accel, int region, int samples) const;
-    RGB source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p, SampleStream& stream,
-                  bool& inside) const;
-    RGB refracted_source_at(const Scene& scene, const SceneAccel& accel, int region, const Vec3& p,
-                            SampleStream& stream, bool& inside) const;
-    RGB environment_inside(const Scene& scene, const SceneAccel& accel, int region, const Ray& ray, const RayPath& path,
-                           SampleStream& stream) const;
+    int inside_cell_near(const Vec3& x) const;
     RGB surface_fluence(const Vec3& x_o) const;
     void place_surface_samples(const std::vector<RGB>& fluence);
 
-    RGB m_D, m_sigma_t_reduced, m_sigma_removed, m_source_strength;  // removed: g sigma_s = sigma_t - sigma'_t
+    RGB m_D, m_source_strength;
     DiffusionBoundary m_boundary;
-    int m_shape = -1;
     std::array<AxisLines, 3> m_lines;
     DiffusionCells m_cells;
     int m_iterations = 0;
@@ -115,6 +131,7 @@ private:
     };
     std::vector<uint32_t> m_first_sample;
     std::vector<SurfaceSample> m_samples;
+    std::vector<std::array<float, 3>> m_fluence;  // per unknown, for interior()
 };
 
 }  // namespace pivol

@@ -161,6 +161,8 @@ TEST(DielectricRender, NoIntegratorExceedsTheWhiteFurnaceThroughARefractingSpher
             SCOPED_TRACE(name + ", sigma_s " + std::to_string(sigma_s));
             Json j = sphere_scene(dielectric(1.35), true, name);
             j["media"][0]["sigma_s"] = sigma_s;
+            // Its solve's resolution sets how close the tail comes, not whether it exceeds 1.
+            if (name == "mc-diffusion") j["integrator"]["grid_resolution"] = 48;
             const Film f = render_film(prepare_scene(j.dump()));
             const Estimate mean = image_mean(f, 0);
             EXPECT_LE(mean.mean, 1.0 + 4.0 * mean.standard_error);

@@ -105,3 +105,44 @@ TEST(GridDiffusion, LitSlabMatchesTheOneDimensionalSolution) {
         EXPECT_NEAR(grid.radiance(Vec3(0.0), 1.0).g / expected, 1.0, 0.03) << resolution;
     }
 }
+
+// The same slab solved for the light scattered at least once (DiffusionSource::scattered, the
+// source sigma'_s E e^{-sigma'_t z}, without alpha'), looked up inside: phi and its gradient
+// at depths of a fifth to three transport mean free paths against the closed form
+// phi(z) = C e^{-sigma'_t z} + B e^{-sigma_tr z}, C = sigma'_s E / (sigma_a - D sigma'_t^2).
+// The gradient is compared on the scale of the flux that leaves, phi(0) / 2D (it changes
+// sign near depth 0.3).
+TEST(GridDiffusion, InteriorFluenceOfALitSlabMatchesTheOneDimensionalSolution) {
+    const double sigma_a = 0.5, sigma_s = 5.0, g = 0.8;
+    const auto session = test::prepare_scene(R"({
+      "version": 1,
+      "camera": {"type": "pinhole", "eye": [0, 0, 10], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
+      "film": {"width": 1, "height": 1, "spp": 1},
+      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
+                 "phase": "henyey_greenstein", "g": 0.8}],
+      "shapes": [{"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"}],
+      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
+      "integrator": {"type": "direct"}
+    })");
+    const double s_reduced = sigma_s * (1.0 - g), t_reduced = sigma_a + s_reduced;
+    const double D = (2.0 * sigma_a + s_reduced) / (3.0 * t_reduced * t_reduced);
+    const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * D;
+    const double C = s_reduced / (sigma_a - D * t_reduced * t_reduced);
+    const double B = -C * (1.0 + z_b * t_reduced) / (1.0 + z_b * sigma_tr);
+    auto phi = [&](double z) { return C * std::exp(-t_reduced * z) + B * std::exp(-sigma_tr * z); };
+    auto dphi_dz = [&](double z) {
+        return -t_reduced * C * std::exp(-t_reduced * z) - sigma_tr * B * std::exp(-sigma_tr * z);
+    };
+    GridDiffusionSettings settings;
+    settings.source = DiffusionSource::scattered;
+    settings.resolution = 96;  // h = 0.125, sigma'_t h = 0.19
+    const GridDiffusion grid(session->scene(), session->accel(), 0, settings);
+    for (const double depth : {0.13, 0.5, 1.0, 2.0}) {
+        const GridDiffusion::Fluence f = grid.interior(Vec3(0.03, -0.02, -depth));
+        EXPECT_NEAR(f.phi.g / phi(depth), 1.0, 0.03) << depth;
+        // grad phi along +z is minus d phi / d depth.
+        const double scale = phi(0.0) / (2.0 * D);
+        EXPECT_NEAR(-f.gradient[1].z / scale, dphi_dz(depth) / scale, 0.05) << depth;
+        EXPECT_LT(std::abs(f.gradient[1].x) + std::abs(f.gradient[1].y), 0.01 * scale) << depth;
+    }
+}

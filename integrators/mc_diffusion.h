@@ -1,0 +1,26 @@
+// `mc-diffusion`: `volpath` whose walks inside homogeneous translucent objects end in diffusion
+// after K scatterings (diffusion_tail.h; Wang & Jacques 1993's hybrid Monte Carlo-diffusion
+// method). Orders up to K are volpath's, exactly; the rest is a diffusion solve over the object
+// seen from the walk's last vertex. Elsewhere (grids, objects it cannot diffuse) the walk goes
+// on as volpath's.
+//
+// Parameters (all of volpath's, then mc_orders and grid_resolution): docs/integrators.md.
+#pragma once
+#include "integrators/diffusion/diffusion_tail.h"
+#include "integrators/volpath.h"
+
+namespace pivol {
+
+class McDiffusionIntegrator : public Integrator {
+public:
+    explicit McDiffusionIntegrator(Parameters& params);
+    std::string name() const override { return "mc-diffusion"; }
+    void prepare(const PrepareContext& context) override;
+    RGB radiance(const Ray& ray, SampleStream& stream) const override { return m_walk.radiance(ray, stream); }
+
+private:
+    VolPathIntegrator m_walk;
+    DiffusionTail m_tail;
+};
+
+}  // namespace pivol
