@@ -57,7 +57,7 @@ ESTIMATORS = {
     "diffusion beam": ("diffusion", ["integrator/diffusion_model=beam"], 4),
     "hybrid": ("hybrid", [], 4),
     "hybrid beam": ("hybrid", ["integrator/diffusion_model=beam"], 4),
-    "mc-diffusion": ("mc-diffusion", [], 64),
+    "mc-diffusion": ("mc-diffusion", [], 512),
 }
 
 

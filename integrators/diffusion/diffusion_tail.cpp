@@ -10,6 +10,11 @@ namespace {
 constexpr int k_sky_directions = 1;          // per tail: the walks average them
 constexpr double k_direction_memory = 0.05;  // g^K at the automatic K
 constexpr int k_min_automatic_orders = 4, k_max_automatic_orders = 1000;
+// The solve's cells: the tail looks up the field K scatterings deep, where it varies more
+// slowly than under the surface. Measured on skin_torus (128x96, 256 spp): cells of 0.44 mm
+// (0.65 transport mean free paths in blue) give the image of 0.235 mm cells to 0.1 % of its
+// mean in each channel, for a solve of 1.0 s instead of 7.5 s; 0.875 mm (1.3) are 0.5 % darker.
+constexpr double k_cell_mean_free_paths = 0.6;
 
 // The first K with |g|^K <= k_direction_memory, at least k_min_automatic_orders: even for
 // isotropic scattering the P1 field is poor within a few mean free paths of the surface
@@ -28,9 +33,10 @@ DiffusionTail::DiffusionTail(Parameters& p)
                          "comes from the diffusion solve; larger is closer to volpath and noisier; -1: the first K at "
                          "which g^K <= 5 % (14 for g = 0.8, 29 for g = 0.9; at least 4)")) {
     m_grid_settings.source = DiffusionSource::scattered;
+    m_grid_settings.cell_mean_free_paths = k_cell_mean_free_paths;
     m_grid_settings.resolution =
         p.integer("grid_resolution", m_grid_settings.resolution, 0, 512,
-                  "cells along the longest side of each diffusing object's bounding box; 0: cells of 0.3 transport "
+                  "cells along the longest side of each diffusing object's bounding box; 0: cells of 0.6 transport "
                   "mean free paths, at most 4 million");
 }
 

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "integrators/diffusion/grid_diffusion.h"
+#include "integrators/diffusion/reduced_light.h"
 #include "integrators/parameters.h"
 
 namespace pivol {

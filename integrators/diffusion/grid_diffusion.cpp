@@ -4,14 +4,11 @@
 #include <algorithm>
 #include <chrono>
 
-#include "accel/scene_transmittance.h"
 #include "core/base/memory_budget.h"
 #include "core/base/parallel.h"
-#include "core/base/sampling.h"
-#include "core/media/transmittance.h"
-#include "core/scene/dielectric.h"
+#include "core/base/rng.h"
 #include "integrators/diffusion/diffusion_profile.h"
-#include "integrators/manifold_nee.h"
+#include "integrators/diffusion/reduced_light.h"
 
 namespace pivol {
 
@@ -22,10 +19,8 @@ constexpr int k_max_iterations = 20000;
 constexpr int k_cells_per_task = 256;
 constexpr double k_smallest_cosine = 0.05;  // bounds s0 where a line grazes the surface
 constexpr double k_sample_radius = 2.5;     // of the surface-sample kernel, in cell sizes
-// The automatic cell size (automatic_cell_size): fine enough to resolve the source's e^{-sigma'_t z} near
-// the lit surface (the slab test's error is 1-3 % at 0.2-0.4 mean free paths), bounded in memory
-// (about 150 bytes per inside cell for the system and the solve).
-constexpr double k_cell_mfp = 0.3;
+// The automatic cell size (automatic_cell_size): GridDiffusionSettings::cell_mean_free_paths,
+// bounded in memory (about 150 bytes per inside cell for the system and the solve).
 constexpr double k_min_cells = 64, k_max_cells = 512, k_max_lattice_cells = 4.0e6;
 // Memory checked before the system is built: the lattice's index and sample tables, and per
 // inside cell the system (DiffusionCells) with the solve's six vectors and the source.
@@ -33,13 +28,13 @@ constexpr size_t k_bytes_per_lattice_cell = 2 * sizeof(uint32_t) + 1;
 constexpr size_t k_bytes_per_inside_cell =
     sizeof(std::array<int, 3>) + sizeof(std::array<int, 6>) + sizeof(std::array<SurfaceCrossing, 6>) + 7 * sizeof(RGB);
 
-// The cell size: `resolution` cells along the longest side, or (0) k_cell_mfp transport mean free
-// paths of the densest channel, between k_min_cells and k_max_cells along the longest side and
-// within k_max_lattice_cells in all.
-double automatic_cell_size(const Vec3& extent, int resolution, double sigma_t_reduced_max) {
+// The cell size: `resolution` cells along the longest side, or (0) `mean_free_paths` transport mean
+// free paths of the densest channel, between k_min_cells and k_max_cells along the longest side
+// and within k_max_lattice_cells in all.
+double automatic_cell_size(const Vec3& extent, int resolution, double mean_free_paths, double sigma_t_reduced_max) {
     const double longest = std::max({extent.x, extent.y, extent.z});
     if (resolution > 0) return longest / resolution;
-    double h = std::clamp(k_cell_mfp / sigma_t_reduced_max, longest / k_max_cells, longest / k_min_cells);
+    double h = std::clamp(mean_free_paths / sigma_t_reduced_max, longest / k_max_cells, longest / k_min_cells);
     const double volume = (extent.x + 2.0 * h) * (extent.y + 2.0 * h) * (extent.z + 2.0 * h);
     return std::max(h, std::cbrt(volume / k_max_lattice_cells));
 }
@@ -109,8 +104,8 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
                                          (diffused > returned ? returned / diffused : 1.0);
     }
 
-    m_cells.lattice =
-        lattice_over(r.bounds, automatic_cell_size(r.bounds.extent(), settings.resolution, sigma_t_reduced.max()));
+    m_cells.lattice = lattice_over(r.bounds, automatic_cell_size(r.bounds.extent(), settings.resolution,
+                                                                 settings.cell_mean_free_paths, sigma_t_reduced.max()));
     // Checked twice: the lattice's tables before the cells are classified, the system after.
     const std::string what =
         scene.file + ": /integrator/grid_resolution: the diffusion grid of shape " + scene.shape_label(r.shape) + " (";

@@ -22,10 +22,12 @@
 //   Solve:    D = (2 sigma_a + sigma'_s) / (3 sigma'_t^2) (Grosjean, as the beam profile), the
 //             extrapolated boundary at 2AD (A = 1 index-matched), on a lattice of cubic cells
 //             over the object (by default 0.3 transport mean free paths of the densest channel,
-//             at most 4 million cells); a cell counts as inside if its centre is.
-//   Inside:   phi and grad phi at any point of the object (interior()): the cell's fluence and
-//             its central differences, across a surface face the Robin condition's linear
-//             continuation; what the walk that ends in diffusion scatters at its last vertex.
+//             0.6 for the walk's tail, at most 4 million cells); a cell counts as inside if its
+//             centre is.
+//   Inside:   phi and grad phi at any point of the object (interior()): per axis the fluence's
+//             slopes on the cell's two faces (across a surface face the Robin condition's linear
+//             continuation) interpolated to the point, phi integrated from the cell's centre;
+//             what the walk that ends in diffusion scatters at its last vertex.
 //   Radiance: the diffusion (P1) radiance L(w) = phi/(4 pi) + (3/(4 pi)) J . w with the flux
 //             J = -D grad phi (Stam 1995, eq. 8; Ishimaru 1978, Sec. 9-2). At an index-matched
 //             surface the Robin condition gives J . n = phi/2, so what leaves at cosine mu to
@@ -49,7 +51,6 @@
 #include "accel/scene_accel.h"
 #include "integrators/diffusion/diffusion_boundary.h"
 #include "integrators/diffusion/diffusion_solver.h"
-#include "integrators/diffusion/reduced_light.h"
 #include "integrators/prepare_context.h"
 
 namespace pivol {
@@ -60,7 +61,12 @@ enum class DiffusionSource { multiply_scattered, scattered };
 
 struct GridDiffusionSettings {
     DiffusionSource source = DiffusionSource::multiply_scattered;
-    int resolution = 0;       // cells along the region's longest side; 0: from the medium (grid_diffusion.cpp)
+    int resolution = 0;  // cells along the region's longest side; 0: from the medium (grid_diffusion.cpp)
+    // The automatic cell size in transport mean free paths of the densest channel: for the
+    // surface radiance fine enough to resolve the source's e^{-sigma'_t z} under the lit surface
+    // (the slab test's error is 1-3 % at 0.2-0.4); the walk's tail looks up the field deeper,
+    // where it is smoother (diffusion_tail.cpp).
+    double cell_mean_free_paths = 0.3;
     int source_samples = 2;   // per axis in cells at the surface: their source is the mean of n^3 points
     double tolerance = 1e-4;  // relative residual of the solve
 };
@@ -84,9 +90,9 @@ public:
 
     // L_msc leaving the object's surface point x_o at cosine mu to its normal, outside.
     RGB radiance(const Vec3& x_o, double mu) const;
-    // The fluence phi and its gradient (per channel) at x inside the object: a linear model
-    // about the centre of x's cell (or, where that centre lies outside, of the nearest inside
-    // cell), clamped at phi = 0; zero where no inside cell is near.
+    // The fluence phi and its gradient (per channel) at x inside the object, from x's cell (or,
+    // where that centre lies outside, the nearest inside cell), phi clamped at 0; zero where no
+    // inside cell is near.
     struct Fluence {
         RGB phi;
         std::array<Vec3, 3> gradient;  // per channel

@@ -51,7 +51,9 @@ TEST(Allocation, NoIntegratorAllocatesPerSample) {
                  {"cloud_sky.json", "volpath", {}},
                  {"skin_torus.json", "volpath", {}},
                  {"skin_torus.json", "hybrid", {"integrator/grid_resolution=32"}},  // a quick solve
+                 {"skin_torus.json", "mc-diffusion", {"integrator/grid_resolution=32"}},
                  {"milk_glass.json", "volpath", {}},
+                 {"milk_glass.json", "mc-diffusion", {"integrator/grid_resolution=32"}},
                  {"milk_sphere.json", "direct", {}},
                  {"milk_sphere.json", "diffusion", {"integrator/grid_resolution=32"}}};
     for (const auto& c : cases) {

@@ -47,6 +47,21 @@ double point_source_error(double h, double r) {
     return std::abs(s.fluence[at].g - expected) / expected;
 }
 
+// The slab of the tests below: sigma_a = 0.5, sigma_s = 5, g = 0.8 (sigma'_t = 1.5, 1/sigma_tr =
+// 0.77), its top face at z = 0 lit along its normal by unit irradiance.
+test::PreparedScene lit_slab() {
+    return test::prepare_scene(R"({
+      "version": 1,
+      "camera": {"type": "pinhole", "eye": [0, 0, 10], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
+      "film": {"width": 1, "height": 1, "spp": 1},
+      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
+                 "phase": "henyey_greenstein", "g": 0.8}],
+      "shapes": [{"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"}],
+      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
+      "integrator": {"type": "direct"}
+    })");
+}
+
 }  // namespace
 
 TEST(GridDiffusion, PointSourceFluenceConvergesUnderRefinement) {
@@ -82,16 +97,7 @@ TEST(GridDiffusion, SourcePowerLeavesOrIsAbsorbed) {
 // z_b = 2D, and the radiance leaving along the normal is (phi(0) / (4 pi)) (1 + 3/2).
 TEST(GridDiffusion, LitSlabMatchesTheOneDimensionalSolution) {
     const double sigma_a = 0.5, sigma_s = 5.0, g = 0.8;  // sigma'_t = 1.5, alpha' = 0.67, 1/sigma_tr = 0.77
-    const auto session = test::prepare_scene(R"({
-      "version": 1,
-      "camera": {"type": "pinhole", "eye": [0, 0, 10], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
-      "film": {"width": 1, "height": 1, "spp": 1},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
-                 "phase": "henyey_greenstein", "g": 0.8}],
-      "shapes": [{"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
-      "integrator": {"type": "direct"}
-    })");
+    const auto session = lit_slab();
     const double s_reduced = sigma_s * (1.0 - g), t_reduced = sigma_a + s_reduced, albedo = s_reduced / t_reduced;
     const double D = (2.0 * sigma_a + s_reduced) / (3.0 * t_reduced * t_reduced);
     const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * D;
@@ -114,16 +120,7 @@ TEST(GridDiffusion, LitSlabMatchesTheOneDimensionalSolution) {
 // sign near depth 0.3).
 TEST(GridDiffusion, InteriorFluenceOfALitSlabMatchesTheOneDimensionalSolution) {
     const double sigma_a = 0.5, sigma_s = 5.0, g = 0.8;
-    const auto session = test::prepare_scene(R"({
-      "version": 1,
-      "camera": {"type": "pinhole", "eye": [0, 0, 10], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
-      "film": {"width": 1, "height": 1, "spp": 1},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
-                 "phase": "henyey_greenstein", "g": 0.8}],
-      "shapes": [{"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
-      "integrator": {"type": "direct"}
-    })");
+    const auto session = lit_slab();
     const double s_reduced = sigma_s * (1.0 - g), t_reduced = sigma_a + s_reduced;
     const double D = (2.0 * sigma_a + s_reduced) / (3.0 * t_reduced * t_reduced);
     const double sigma_tr = std::sqrt(sigma_a / D), z_b = 2.0 * D;
