@@ -28,6 +28,7 @@ struct Registration {
         r.live.push_back(&counters);
     }
     ~Registration() {
+        detail::t_thread_counters = nullptr;  // no pointer to the counters outlives them
         Registry& r = registry();
         std::lock_guard lock(r.mutex);
         r.retired += counters;
@@ -36,10 +37,15 @@ struct Registration {
 };
 }  // namespace
 
-RenderCounters& thread_counters() {
+namespace detail {
+thread_local RenderCounters* t_thread_counters = nullptr;
+
+RenderCounters& register_thread_counters() {
     thread_local Registration registration;
+    t_thread_counters = &registration.counters;
     return registration.counters;
 }
+}  // namespace detail
 
 RenderCounters total_counters() {
     Registry& r = registry();

@@ -25,8 +25,19 @@ struct RenderCounters {
     }
 };
 
+namespace detail {
+// This thread's counters once registered (null before): a constant-initialised thread_local
+// pointer, so that the hot paths' counting is one TLS load and an add, with no call and no
+// initialisation guard (density lookups count every one).
+extern thread_local RenderCounters* t_thread_counters;
+RenderCounters& register_thread_counters();
+}  // namespace detail
+
 // This thread's counters.
-RenderCounters& thread_counters();
+inline RenderCounters& thread_counters() {
+    RenderCounters* counters = detail::t_thread_counters;
+    return counters ? *counters : detail::register_thread_counters();
+}
 // Sum over all threads, living and exited.
 RenderCounters total_counters();
 void reset_counters();
