@@ -33,8 +33,6 @@ public:
     // The sum of the arrivals' irradiance: the reduced fluence E_ri(p); 0 where p is outside.
     RGB fluence(const Vec3& p, int sky_directions, SampleStream& stream, bool& inside) const;
 
-    const RGB& sigma_t_reduced() const { return m_sigma_t_reduced; }
-
 private:
     bool visit_index_matched(const Vec3& p, int sky_directions, SampleStream& stream,
                              ReducedArrivalVisitor visit) const;
