@@ -210,11 +210,21 @@ struct PiWkbIntegrator::SegmentContext {
     double alpha;  // curvature constant of the action
     double sigma_a_mean;
     SampleStream& stream;
+    double view_depth;  // density optical depth of the camera ray's segment, entry to exit
 
-    // w = exp(-tau_a) (1 - e^{-l}) per channel (eq. 19 in the stable form of docs/physics.md 2).
+    // w = exp(-tau_a) (1 - e^{-l}) per channel (eq. 19 in the stable form of docs/physics.md 2),
+    // with the depth in the "at least one scattering" factor no larger than the view segment's.
+    // Light reaches the camera from this segment only if it scatters on the view ray: until its
+    // first scattering the (reversed) photon runs straight along d_v, and one that has not
+    // scattered by the segment's end leaves it unscattered (L_un). So that factor is at most
+    // 1 - e^{-l_v}. The quasi-MPP turns from its start and gathers its depth l off the view ray;
+    // uncapped, a view ray that only grazes a cloud's thin rim (l_v = 0.2 to 2 along the bottom
+    // of cloud_vdb) took w = 1 from the bulk its path turned into (docs/physics.md 1.7).
     RGB w(double depth) const {
+        const double scattered = std::min(depth, view_depth);
         RGB v;
-        for (int c = 0; c < 3; ++c) v[c] = std::exp(-unit.sigma_a[c] * depth) * -std::expm1(-unit.sigma_s[c] * depth);
+        for (int c = 0; c < 3; ++c)
+            v[c] = std::exp(-unit.sigma_a[c] * depth) * -std::expm1(-unit.sigma_s[c] * scattered);
         return v;
     }
 };
@@ -347,6 +357,10 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     const MsAngularTable* table = m_tables[m_scene->regions[seg.region].medium].get();
     if (!table) return RGB(0.0);
     const Coefficients unit = medium.unit();
+    // Nothing on the view ray to scatter: no multiple scattering reaches the camera from here
+    // (SegmentContext::w), and the march through an empty stretch of a grid's box is skipped.
+    const double view_depth = medium.density().integral(ray, seg.t0, seg.t1);
+    if (!(view_depth > 0.0)) return RGB(0.0);
     const SegmentContext ctx{ray,
                              seg.region,
                              *table,
@@ -356,7 +370,8 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
                              m_march[seg.region],
                              m_alpha > 0.0 ? m_alpha : 0.25 / (1.0 - medium.phase().mean_cosine()),
                              (unit.sigma_a.r + unit.sigma_a.g + unit.sigma_a.b) / 3.0,
-                             stream};
+                             stream,
+                             view_depth};
     RGB L_msc;
     thread_local std::vector<SkyExit> exits;
     exits.clear();

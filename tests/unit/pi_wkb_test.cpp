@@ -265,6 +265,31 @@ TEST(PiWkb, PerpendicularLightGivesNoMultipleScatteringAsGTendsToOne) {
     EXPECT_LT(previous, 1e-2 * isotropic);
 }
 
+// A camera ray that grazes a ball's limb on the side away from the light crosses a chord of
+// scattering depth l_v = 0.02, while its quasi-MPP turns into the ball towards the lit side and
+// gathers l >> l_v there. Light reaches the camera only if it scatters on that chord (until its
+// first scattering the reversed photon runs straight along d_v), so L_msc is at most of order
+// l_v times the light scattered inside; with w taking l from the path alone the limb was as
+// bright as the ball's centre (the bright rim along the bottom of cloud_vdb).
+TEST(PiWkb, GrazingViewRayScattersNoMoreThanItsChordAllows) {
+    const Json lights = {{{"type", "directional"}, {"to_light", {1, 0, 0}}, {"irradiance", 1.0}}};
+    const Json phase = {{"phase", "henyey_greenstein"}, {"g", 0.5}};
+    const double sigma_s = 5.0, chord = 0.004;  // l_v = 0.02
+    const double r = std::sqrt(1.0 - 0.25 * chord * chord);
+    auto ball = [&](const std::string& integrator, double x) {
+        Json j = slab_scene(1.0, 0.05, sigma_s, phase, lights, {{"type", integrator}});
+        j["shapes"][0] = {{"type", "sphere"}, {"center", {0, 0, -2}}, {"radius", 1}, {"interior", "m"}};
+        const PreparedScene p = prepare_scene(j.dump());
+        SampleStream stream(0, 0, 0);
+        return p->integrator().radiance(Ray{Vec3(x, 0, 5), Vec3(0, 0, -1)}, stream).g;
+    };
+    const double centre = ball("pi-wkb", 0.0) - ball("direct", 0.0);
+    const double limb = ball("pi-wkb", -r) - ball("direct", -r);
+    ASSERT_GT(centre, 0.0);
+    EXPECT_GE(limb, 0.0);
+    EXPECT_LT(limb, 0.1 * centre) << "limb " << limb << ", centre " << centre;
+}
+
 // exp(-action) weights: identical straight paths (light along the view) have equal actions
 // up to absorption, so the forward-only closed form holds with them too.
 TEST(PiWkb, ActionWeightsSumToOne) {
