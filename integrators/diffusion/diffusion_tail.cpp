@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/scene/shape_measures.h"
+#include "integrators/pi_wkb/ms_phase.h"
+#include "integrators/pi_wkb/ms_regime.h"
+
 namespace pivol {
 
 namespace {
@@ -19,19 +23,36 @@ constexpr double k_cell_mean_free_paths = 0.6;
 // The first K with |g|^K <= k_direction_memory, at least k_min_automatic_orders: even for
 // isotropic scattering the P1 field is poor within a few mean free paths of the surface
 // (measured on an isotropic half-space: -6 % at K = 0, -2 % at 4).
-int automatic_orders(double g) {
+int direction_memory_orders(double g) {
     if (std::abs(g) >= 1.0) return k_max_automatic_orders;
     if (std::abs(g) <= k_direction_memory) return k_min_automatic_orders;
     const int K = int(std::ceil(std::log(k_direction_memory) / std::log(std::abs(g))));
     return std::clamp(K, k_min_automatic_orders, k_max_automatic_orders);
+}
+
+// K for a region: in a thick object (reduced optical size tau' = sigma'_t 4V/S above 8, by its
+// thinnest channel: ms_regime.h, the bound hybrid uses) the smallest, where light that has
+// scattered four times is already deep in an object diffusion describes; in a thin one (below
+// 2) until the direction is forgotten; between, geometrically in the same share as hybrid's.
+// Measured on the scaled milk sphere (BENCHMARKS.md, "mc-diffusion"): K = 4 is within 2-7 % at
+// radius 10 mm (tau' 9-25) but +22 % at 1 mm and -13 % behind it (tau' 0.9-2.5), where 29 is
+// within 3 %.
+int automatic_orders(const Scene& scene, int region) {
+    const MediumRegion& r = scene.regions[region];
+    const Medium& medium = scene.media[r.medium];
+    const double g = medium.phase().mean_cosine();
+    const RGB share = diffusion_share(medium.unit(), g, mean_chord_length(scene.shapes[r.shape]));
+    const double s = share.min(), thin = direction_memory_orders(g), thick = k_min_automatic_orders;
+    return int(std::lround(std::exp((1.0 - s) * std::log(thin) + s * std::log(thick))));
 }
 }  // namespace
 
 DiffusionTail::DiffusionTail(Parameters& p)
     : m_orders(p.integer("mc_orders", -1, -1, 1000000,
                          "scattering vertices a path makes inside a diffusing object before the rest of its light "
-                         "comes from the diffusion solve; larger is closer to volpath and noisier; -1: the first K at "
-                         "which g^K <= 5 % (14 for g = 0.8, 29 for g = 0.9; at least 4)")) {
+                         "comes from the diffusion solve; larger is closer to volpath and noisier; -1: by the object's "
+                         "reduced optical size, 4 in thick objects (tau' > 8), in thin ones (tau' < 2) the first K "
+                         "at which g^K <= 5 % (29 for g = 0.9), between them in hybrid's proportion")) {
     m_grid_settings.source = DiffusionSource::scattered;
     m_grid_settings.cell_mean_free_paths = k_cell_mean_free_paths;
     m_grid_settings.resolution =
@@ -49,23 +70,52 @@ void DiffusionTail::prepare(const PrepareContext& context) {
     m_orders_of_region.assign(context.scene.regions.size(), 0);
     for (size_t i = 0; i < context.scene.regions.size(); ++i) {
         if (!grid_diffusion_serves(context.scene, int(i))) continue;
-        const double g = context.scene.media[context.scene.regions[i].medium].phase().mean_cosine();
-        m_orders_of_region[i] = m_orders >= 0 ? m_orders : automatic_orders(g);
+        m_orders_of_region[i] = m_orders >= 0 ? m_orders : automatic_orders(context.scene, int(i));
+        context.log.add("diffusion",
+                        "walks in shape " + context.scene.shape_label(context.scene.regions[i].shape) +
+                            " hand over to diffusion after " + std::to_string(m_orders_of_region[i]) + " scatterings",
+                        0.0, 0);
         m_grids[i] = GridDiffusion::build(context, int(i), m_grid_settings);
         m_light[i] = std::make_unique<ReducedLight>(context.scene, context.accel, int(i));
     }
 }
 
+// One reduced arrival scattered at x towards w_out. Of E' (attenuated by sigma'_t over the
+// length inside), the part that arrives unscattered, E' e^{-g sigma_s length} = E e^{-sigma_t
+// length}, is a true delta beam and scatters by the phase function p itself. The rest is light
+// the similarity relation counts as unscattered because it was scattered forward: n >= 1 times
+// (Poisson with mean l = sigma_s length, given one), so it arrives spread as the n-fold
+// convolution of p and scatters as p convolved n + 1 times, HG(g^{n+1}) for Henyey-Greenstein
+// (docs/physics.md 1.5). That mixture is replaced by the one HG lobe of the same mean cosine,
+// g g_MS(l), g_MS(l) = (e^{-l(1-g)} - e^{-l}) / (1 - e^{-l}) (the stand-in docs/physics.md 1.5
+// names). Scattering the whole of E' by p instead put the forward-scattered light into p's sharp
+// peak: on the milk sphere lit from behind 20-29 % too bright at K = 1-4, and too little of it
+// sideways and back (docs/physics.md 7.4).
+RGB DiffusionTail::scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
+                                     int region) const {
+    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
+    const PhaseFunction& phase = medium.phase();
+    const double g = phase.mean_cosine(), p = phase.eval(-to_light, w_out);
+    RGB L;
+    for (int c = 0; c < 3; ++c) {
+        const double ell = medium.unit().sigma_s[c] * inside_length;
+        const double unscattered = E[c] * std::exp(-g * ell);
+        const double spread = HenyeyGreensteinPhase{g * ms_mean_cosine_exact(g, ell)}.eval(-to_light, w_out);
+        L[c] = unscattered * p + (E[c] - unscattered) * spread;
+    }
+    return L;
+}
+
 RGB DiffusionTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const {
-    const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     RGB reduced;
-    const bool inside = m_light[region]->visit(x, k_sky_directions, stream, [&](const RGB& E, const Vec3& to_light) {
-        reduced += E * phase.eval(-to_light, w_out);
-    });
+    const bool inside = m_light[region]->visit(
+        x, k_sky_directions, stream, [&](const RGB& E, const Vec3& to_light, double inside_length) {
+            reduced += scattered_arrival(E, to_light, inside_length, w_out, region);
+        });
     if (!inside) reduced = RGB(0.0);  // x a few ulps outside: the reduced light's rays could not tell
     const GridDiffusion& grid = *m_grids[region];
     const GridDiffusion::Fluence f = grid.interior(x);
-    const double g = phase.mean_cosine();
+    const double g = m_scene->media[m_scene->regions[region].medium].phase().mean_cosine();
     RGB diffuse;
     for (int c = 0; c < 3; ++c)
         diffuse[c] = std::max(

@@ -8,26 +8,28 @@
 // the previous vertex (w_out) of all the light arriving at x, in the similarity relation's
 // decomposition (grid_diffusion.h, reduced_light.h):
 //
-//   L_tail(x, w_out) = sum_arrivals p(-w_i, w_out) E'_i(x)                 the reduced light
-//                    + (phi(x) - 3 g D grad phi(x) . w_out) / (4 pi)       diffusion's P1
+//   L_tail(x, w_out) = sum_i [ E_i p(-w_i, w_out) + (E'_i - E_i) p_i(-w_i, w_out) ]   reduced light
+//                    + (phi(x) - 3 g D grad phi(x) . w_out) / (4 pi)                  diffusion's P1
 //
-// E'_i the reduced unscattered irradiance from direction w_i (attenuated by sigma'_t inside,
-// so it holds the forward-scattered light as well), phi the fluence of a solve whose source is
-// sigma'_s E' (DiffusionSource::scattered), J = -D grad phi its flux, and the P1 radiance
+// E'_i the reduced irradiance from direction w_i (attenuated by sigma'_t inside, so it holds the
+// forward-scattered light as well), E_i = E'_i e^{-g sigma_s t} the part of it that arrives truly
+// unscattered over the length t inside, scattered by the phase function p; the rest has been
+// scattered forward and arrives spread, scattered by p_i = HG(g g_MS(sigma_s t)), the one lobe
+// with the mean cosine of p convolved with the Poisson mixture of its own self-convolutions
+// (docs/physics.md 1.5, 7.4). phi is the fluence of a solve whose source is sigma'_s E'
+// (DiffusionSource::scattered), J = -D grad phi its flux, and the P1 radiance
 // (phi + 3 J . w)/(4 pi) convolved with the phase function, whose first moment is g. The
 // albedo at x is in the caller's throughput, as for next-event estimation.
 //
 // Orders 1..K are then exact (the walk's next-event estimation), and diffusion serves only the
-// light that scatters more than K times, seen from a vertex K scatterings into the object
-// (where the light has forgotten its direction, unlike at the surface): the exit through the
-// boundary, the low orders that make a forward-scattered rim, and a low albedo's few
-// scatterings are all Monte Carlo. K = 0 stops at the first vertex on the camera ray; as K grows
-// the estimate tends to `volpath`'s, at the cost of longer paths. By default K is the number of
-// scatterings after which a direction's memory g^K has fallen to 5 % (the phase function's mean
-// cosine g: 14 for g = 0.8, 29 for g = 0.9; at least 4, for isotropic scattering too): the similarity
-// relation's diffusion holds for light that has forgotten its direction, and measured on a
-// half-space of skin its P1 field is 10-13 % too dark even there, so the tail should carry as
-// little as the walk's cost allows (docs/physics.md 7.4).
+// light that scatters more than K times, seen from a vertex K scatterings into the object: the
+// exit through the boundary, the low orders that make a forward-scattered rim, and a low
+// albedo's few scatterings are all Monte Carlo. K = 0 stops at the first vertex on the camera
+// ray; as K grows the estimate tends to `volpath`'s, at the cost of longer, noisier paths. By
+// default K follows the object's reduced optical size as `hybrid`'s choice does (ms_regime.h):
+// 4 in thick objects, in thin ones the scatterings after which a direction's memory g^K has
+// fallen to 5 % (29 for g = 0.9), where diffusion holds only for light that has forgotten its
+// direction (docs/physics.md 7.4).
 #pragma once
 #include <memory>
 #include <vector>
@@ -53,6 +55,9 @@ public:
     RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
 
 private:
+    RGB scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
+                          int region) const;
+
     int m_orders;  // -1: from each medium's g
     GridDiffusionSettings m_grid_settings;
     std::vector<int> m_orders_of_region;

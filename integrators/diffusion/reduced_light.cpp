@@ -26,13 +26,22 @@ RGB reduced_depth(const Scene& scene, int region, const RGB& sigma_t_reduced, co
     return tau;
 }
 
+// How much of the traced ray lies in the region.
+double length_inside(const RayPath& path, int region) {
+    double length = 0.0;
+    for (const MediumSegment& seg : path.segments)
+        if (seg.region == region) length += seg.t1 - seg.t0;
+    return length;
+}
+
 // Transmittance of the light reaching the origin as reduced_depth counts it; opaque surfaces
-// block. `inside` says whether the origin lies in the region.
+// block. `inside` says whether the origin lies in the region, `length` how much of the ray does.
 RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int region, const RGB& sigma_t_reduced,
-                          const Ray& ray, double t_max, bool& inside) {
+                          const Ray& ray, double t_max, bool& inside, double& length) {
     thread_local RayPath path;
     accel.trace(ray, t_max, path);
     inside = starts_in(path, region);
+    length = length_inside(path, region);
     if (!inside || path.surface_t < t_max) return RGB(0.0);
     return exp_neg(reduced_depth(scene, region, sigma_t_reduced, ray, path));
 }
@@ -65,7 +74,7 @@ bool ReducedLight::visit(const Vec3& p, int sky_directions, SampleStream& stream
 RGB ReducedLight::fluence(const Vec3& p, int sky_directions, SampleStream& stream, bool& inside) const {
     RGB E;
     bool any = false;
-    inside = visit(p, sky_directions, stream, [&](const RGB& e, const Vec3&) {
+    inside = visit(p, sky_directions, stream, [&](const RGB& e, const Vec3&, double) {
         E += e;
         any = true;
     });
@@ -76,22 +85,23 @@ RGB ReducedLight::fluence(const Vec3& p, int sky_directions, SampleStream& strea
 bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, SampleStream& stream,
                                        ReducedArrivalVisitor visit) const {
     bool inside = true;
+    double length = 0.0;
     for (const Light& light : m_scene.lights) {
         const LightArrival a = light.arrival(p);
         if (a.distance == 0.0) continue;
         const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, a.to_light},
-                                            a.distance, inside);
+                                            a.distance, inside, length);
         if (!inside) return false;
-        visit(a.irradiance * T, a.to_light);
+        visit(a.irradiance * T, a.to_light, length);
     }
     if (!m_scene.environment) return true;
     for (int d = 0; d < sky_directions; ++d) {  // importance-sampled by the environment
         const EnvironmentSample w = m_scene.environment->sample(stream.next2());
         if (!(w.pdf > 0.0)) continue;
-        const RGB T =
-            reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, w.dir}, k_infinity, inside);
+        const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, w.dir}, k_infinity,
+                                            inside, length);
         if (!inside) return false;
-        visit(w.radiance * T / (w.pdf * sky_directions), w.dir);
+        visit(w.radiance * T / (w.pdf * sky_directions), w.dir, length);
     }
     return true;
 }
@@ -107,17 +117,16 @@ bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStre
         const LightArrival a = mnee.arrival(p, light, stream);
         m_accel.trace(Ray{p, a.to_light}, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
-        RGB removed;
-        for (const MediumSegment& seg : path.segments)
-            if (seg.region == m_region) removed += m_sigma_removed * (seg.t1 - seg.t0);
-        visit(exp_restored(a.irradiance, removed), a.to_light);
+        const double length = length_inside(path, m_region);
+        visit(exp_restored(a.irradiance, m_sigma_removed * length), a.to_light, length);
     }
     if (!m_scene.environment) return true;
     for (int d = 0; d < sky_directions; ++d) {
         const Ray ray{p, sample_uniform_sphere(stream.next2())};
         m_accel.trace(ray, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
-        visit(environment_inside(ray, path, stream) / (uniform_sphere_pdf() * sky_directions), ray.dir);
+        visit(environment_inside(ray, path, stream) / (uniform_sphere_pdf() * sky_directions), ray.dir,
+              length_inside(path, m_region));
     }
     return true;
 }

@@ -20,8 +20,9 @@
 namespace pivol {
 
 // One arrival at the point: irradiance E from direction to_light (a sky direction's radiance
-// already divided by its sampling density and count).
-using ReducedArrivalVisitor = FunctionRef<void(const RGB& E, const Vec3& to_light)>;
+// already divided by its sampling density and count), having crossed `inside_length` of the
+// region's own medium on its way.
+using ReducedArrivalVisitor = FunctionRef<void(const RGB& E, const Vec3& to_light, double inside_length)>;
 
 class ReducedLight {
 public:
