@@ -92,8 +92,7 @@ void DiffusionTail::prepare(const PrepareContext& context) {
 // peak: on the milk sphere lit from behind 20-29 % too bright at K = 1-4, and too little of it
 // sideways and back (docs/physics.md 7.4).
 RGB DiffusionTail::scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
-                                     int region) const {
-    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
+                                     const Medium& medium) {
     const PhaseFunction& phase = medium.phase();
     const double g = phase.mean_cosine(), p = phase.eval(-to_light, w_out);
     RGB L;
@@ -107,15 +106,16 @@ RGB DiffusionTail::scattered_arrival(const RGB& E, const Vec3& to_light, double 
 }
 
 RGB DiffusionTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     RGB reduced;
     const bool inside = m_light[region]->visit(
         x, k_sky_directions, stream, [&](const RGB& E, const Vec3& to_light, double inside_length) {
-            reduced += scattered_arrival(E, to_light, inside_length, w_out, region);
+            reduced += scattered_arrival(E, to_light, inside_length, w_out, medium);
         });
     if (!inside) reduced = RGB(0.0);  // x a few ulps outside: the reduced light's rays could not tell
     const GridDiffusion& grid = *m_grids[region];
     const GridDiffusion::Fluence f = grid.interior(x);
-    const double g = m_scene->media[m_scene->regions[region].medium].phase().mean_cosine();
+    const double g = medium.phase().mean_cosine();
     RGB diffuse;
     for (int c = 0; c < 3; ++c)
         diffuse[c] = std::max(

@@ -55,8 +55,8 @@ public:
     RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
 
 private:
-    RGB scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
-                          int region) const;
+    static RGB scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
+                                 const Medium& medium);
 
     int m_orders;  // -1: from each medium's g
     GridDiffusionSettings m_grid_settings;
