@@ -1,11 +1,13 @@
 // `pivol compare` with awkward paths and tiny images: an output folder and a scene whose names
 // hold a quote, a double quote, spaces and a backslash get their plot (gnuplot is run without a
 // shell, and the scene's name is quoted inside the gnuplot script), and a 4x3 image still gives
-// a complete report.
+// a complete report. Without --integrators it lists what the scene calls for.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
+#include "apps/compare_command.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 
@@ -25,4 +27,25 @@ TEST(CliCompare, AwkwardPathsAndTinyImages) {
         EXPECT_TRUE(fs::is_regular_file(dir + "/" + file)) << file;
     EXPECT_NE(read_text(dir + "/error_vs_time.gp").find("o''neil \\ scene.json"), std::string::npos);
     EXPECT_EQ(read_text(dir + "/report.md").find("No plot"), std::string::npos);
+}
+
+// Without --integrators compare measures the answer for translucent objects, mc-diffusion, where
+// an object diffuses, and leaves it out where it would be volpath again (nothing scatters).
+TEST(CliCompare, ListsMcDiffusionByDefaultWhereAnObjectDiffuses) {
+    const std::string dir = temp_path("compare_default"), scene = temp_path("compare_default.json");
+    fs::remove_all(dir);
+    write_text(scene, tiny_scene(temp_path("unused.exr")));
+    const RunResult r = run_pivol("compare " + scene + " --budgets 0.05 --reference-budget 0.2 --width 4 --height 3 " +
+                                  "-q --out " + dir);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string csv = read_text(dir + "/results.csv");
+    for (const char* name : {"direct", "pi-wkb", "hybrid", "mc-diffusion", "volpath", "mc-raymarch"})
+        EXPECT_NE(csv.find(std::string("\n") + name + ","), std::string::npos) << name << " missing:\n" << csv;
+
+    Scene absorbing;
+    absorbing.media.push_back(homogeneous_medium("ink", RGB(1.0), RGB(0.0)));
+    add_bounded_shape(absorbing, sphere_shape(Vec3(0.0), 1.0), 0);
+    const std::vector<std::string> names = default_compare_integrators(absorbing);
+    EXPECT_EQ(std::count(names.begin(), names.end(), "mc-diffusion"), 0);
+    EXPECT_EQ(std::count(names.begin(), names.end(), "volpath"), 1);
 }
