@@ -165,6 +165,15 @@ double VolPathIntegrator::clearance(const Vec3& x, const Medium& medium, int her
     return ball.radius;
 }
 
+bool VolPathIntegrator::deeper_than(const Vec3& x, double depth, ClearBall& ball) const {
+    if (depth <= 0.0) return true;
+    const double moved = glm::length(x - ball.centre);
+    if (ball.radius >= 0.0 && ball.radius - moved >= depth) return true;
+    if (ball.radius >= 0.0 && ball.radius + moved < depth) return false;
+    ball = {x, m_accel->clearance(x, k_infinity)};
+    return ball.radius >= depth;
+}
+
 RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) const {
     thread_local RayPath path;
     RGB L;
@@ -198,7 +207,9 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             break;
         }
         if (m_max_depth >= 0 && vertices >= m_max_depth) break;
-        if (scattered && m_tail && m_tail->ends_walk(c.region, vertices)) {
+        if (scattered && m_tail && m_tail->ends_walk(c.region, vertices, [&](double depth) {
+                return deeper_than(ray.at(c.t), depth, ball);
+            })) {
             L += throughput() * m_tail->in_scattered(ray.at(c.t), -ray.dir, c.region, stream);
             break;
         }

@@ -87,6 +87,9 @@ private:
     // a mean free path left or while no query could find one, else from a new nearest-surface
     // query (which becomes the ball); 0 where balls are off or the medium is not homogeneous.
     double clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball) const;
+    // Whether x is at least `depth` from every surface: from `ball` where it tells, else from a
+    // new nearest-surface query (which becomes the ball). For the diffusion tail's handover.
+    bool deeper_than(const Vec3& x, double depth, ClearBall& ball) const;
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
     RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream) const;

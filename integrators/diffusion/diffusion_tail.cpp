@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/scene/shape_measures.h"
 #include "integrators/pi_wkb/ms_phase.h"
@@ -45,6 +46,14 @@ int automatic_orders(const Scene& scene, int region) {
     const double s = share.min(), thin = direction_memory_orders(g), thick = k_min_automatic_orders;
     return int(std::lround(std::exp((1.0 - s) * std::log(thin) + s * std::log(thick))));
 }
+
+// 1 / sigma'_t of the region's medium in its most penetrating channel.
+double longest_transport_mean_free_path(const Scene& scene, int region) {
+    const Medium& medium = scene.media[scene.regions[region].medium];
+    const double g = medium.phase().mean_cosine();
+    const RGB reduced = medium.unit().sigma_a + medium.unit().sigma_s * (1.0 - g);
+    return 1.0 / reduced.min();
+}
 }  // namespace
 
 DiffusionTail::DiffusionTail(Parameters& p)
@@ -52,7 +61,11 @@ DiffusionTail::DiffusionTail(Parameters& p)
                          "scattering vertices a path makes inside a diffusing object before the rest of its light "
                          "comes from the diffusion solve; larger is closer to volpath and noisier; -1: by the object's "
                          "reduced optical size, 4 in thick objects (tau' > 8), in thin ones (tau' < 2) the first K "
-                         "at which g^K <= 5 % (29 for g = 0.9), between them in hybrid's proportion")) {
+                         "at which g^K <= 5 % (29 for g = 0.9), between them in hybrid's proportion")),
+      m_depth_in_paths(p.number("mc_depth", 2.0, 0.0, 1e6,
+                                "transport mean free paths (1 / sigma'_t of the object's most penetrating channel) a "
+                                "vertex must lie inside a diffusing object's surface for its walk to hand over to "
+                                "diffusion there; 0: the K scatterings alone decide")) {
     m_grid_settings.source = DiffusionSource::scattered;
     m_grid_settings.cell_mean_free_paths = k_cell_mean_free_paths;
     m_grid_settings.resolution =
@@ -68,12 +81,19 @@ void DiffusionTail::prepare(const PrepareContext& context) {
     m_grids.resize(context.scene.regions.size());
     m_light.resize(context.scene.regions.size());
     m_orders_of_region.assign(context.scene.regions.size(), 0);
+    m_handover_depth.assign(context.scene.regions.size(), 0.0);
     for (size_t i = 0; i < context.scene.regions.size(); ++i) {
         if (!grid_diffusion_serves(context.scene, int(i))) continue;
         m_orders_of_region[i] = m_orders >= 0 ? m_orders : automatic_orders(context.scene, int(i));
+        // 0 x infinity (a channel neither scattering nor absorbing) is "no depth asked".
+        if (m_depth_in_paths > 0.0)
+            m_handover_depth[i] = m_depth_in_paths * longest_transport_mean_free_path(context.scene, int(i));
+        char depth[32];
+        std::snprintf(depth, sizeof depth, "%.3g", m_handover_depth[i]);
         context.log.add("diffusion",
                         "walks in shape " + context.scene.shape_label(context.scene.regions[i].shape) +
-                            " hand over to diffusion after " + std::to_string(m_orders_of_region[i]) + " scatterings",
+                            " hand over to diffusion after " + std::to_string(m_orders_of_region[i]) +
+                            " scatterings, at least " + depth + " inside its surface",
                         0.0, 0);
         m_grids[i] = GridDiffusion::build(context, int(i), m_grid_settings);
         m_light[i] = std::make_unique<ReducedLight>(context.scene, context.accel, int(i));

@@ -22,7 +22,13 @@
 // albedo at x is in the caller's throughput, as for next-event estimation.
 //
 // Orders 1..K are then exact (the walk's next-event estimation), and diffusion serves only the
-// light that scatters more than K times, seen from a vertex K scatterings into the object: the
+// light that scatters more than K times, seen from a vertex K scatterings into the object and
+// at least two transport mean free paths (1 / sigma'_t of its most penetrating channel) inside
+// its surface (parameter mc_depth): a walk that stays nearer goes on, whatever its K. Near the
+// surface the similarity relation's field of a forward-scattering medium is too dark (a skin
+// half-space lit and seen along its normal: -9.3/-7.0/-3.5 % at K = 4 and -8/-6/-3 % at K = 16
+// with the walks ended anywhere, -0.5/-0.9/-2.2 % at K = 4 ended two transport mean free paths
+// deep; docs/physics.md 7.4), as Wang & Jacques's own hybrid hands over only below a depth. The
 // exit through the boundary, the low orders that make a forward-scattered rim, and a low
 // albedo's few scatterings are all Monte Carlo. K = 0 stops at the first vertex on the camera
 // ray; as K grows the estimate tends to `volpath`'s, at the cost of longer, noisier paths. By
@@ -47,9 +53,12 @@ public:
     // One solve per diffusing region (grid_diffusion_serves).
     void prepare(const PrepareContext& context);
     // Whether a walk whose vertex in `region` is its (vertices + 1)-th ends there: the region
-    // has a solve and the walk has made its K scattering vertices.
-    bool ends_walk(int region, int vertices) const {
-        return m_grids[region] != nullptr && vertices >= m_orders_of_region[region];
+    // has a solve, the walk has made its K scattering vertices, and the vertex lies at least the
+    // handover depth inside the object (deeper_than(depth), asked last: it may cost a query).
+    template <class DeeperThan>
+    bool ends_walk(int region, int vertices, DeeperThan&& deeper_than) const {
+        return m_grids[region] != nullptr && vertices >= m_orders_of_region[region] &&
+               deeper_than(m_handover_depth[region]);
     }
     // L_tail above at vertex x of `region`.
     RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
@@ -58,9 +67,11 @@ private:
     static RGB scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
                                  const Medium& medium);
 
-    int m_orders;  // -1: from each medium's g
+    int m_orders;             // -1: from each medium's g
+    double m_depth_in_paths;  // the handover depth in transport mean free paths
     GridDiffusionSettings m_grid_settings;
     std::vector<int> m_orders_of_region;
+    std::vector<double> m_handover_depth;  // per region, in scene units
     const Scene* m_scene = nullptr;
     std::vector<std::unique_ptr<GridDiffusion>> m_grids;  // per region; null: the walk goes on
     std::vector<std::unique_ptr<ReducedLight>> m_light;   // per region, beside its grid

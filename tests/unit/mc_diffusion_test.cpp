@@ -1,7 +1,7 @@
 // `mc-diffusion` (diffusion_tail.h): volpath whose walks end in diffusion after K scatterings.
 // Beyond every path's length it is volpath itself; in an isotropic half-space its error against
-// volpath falls as K grows (the tail serves fewer, deeper orders); it never exceeds the white
-// furnace.
+// volpath falls as K grows (the tail serves fewer, deeper orders); in a forward-scattering one it
+// agrees with volpath once walks hand over only deep inside; it never exceeds the white furnace.
 #include <gtest/gtest.h>
 
 #include "core/base/json_reader.h"
@@ -28,6 +28,23 @@ Json half_space(const std::string& integrator) {
     })");
 }
 
+// A forward-scattering half-space (g = 0.8, reduced albedo 0.95 as skin's red) lit and seen
+// along its normal: a box 3 diffusion lengths (1 / sigma_tr = 3.2) from the pixels seen to its
+// sides, 2.5 deep.
+Json forward_half_space(const std::string& integrator) {
+    return Json::parse(R"({
+      "version": 1,
+      "camera": {"type": "orthographic", "eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "view_height": 2},
+      "film": {"width": 8, "height": 8, "spp": 1024},
+      "media": [{"name": "m", "type": "homogeneous", "sigma_a": 0.04, "sigma_s": 4,
+                 "phase": "henyey_greenstein", "g": 0.8}],
+      "shapes": [{"name": "slab", "type": "box", "min": [-10, -10, -8], "max": [10, 10, 0], "interior": "m"}],
+      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": 3.14159}],
+      "integrator": {"type": ")" +
+                       integrator + R"("}
+    })");
+}
+
 Json without_grid_resolution(Json j) {
     j["integrator"].erase("grid_resolution");
     return j;
@@ -49,7 +66,8 @@ TEST(McDiffusion, BeyondEveryPathsLengthItIsVolpath) {
         for (int x = 0; x < a.width(); ++x) ASSERT_EQ(a.mean(x, y), b.mean(x, y)) << x << ", " << y;
 }
 
-// Measured here: -7.5 % at K = 0, -1.8 % at 4, -0.6 % at 16 (red; noise 0.2-0.4 %).
+// With walks handing over wherever they are after K scatterings (mc_depth 0). Measured here:
+// -7.5 % at K = 0, -1.8 % at 4, -0.6 % at 16 (red; noise 0.2-0.4 %).
 TEST(McDiffusion, IsotropicHalfSpaceApproachesVolpathAsOrdersGrow) {
     const Film reference = render_film(prepare_scene(without_grid_resolution([] {
                                                          Json j = half_space("volpath");
@@ -62,6 +80,7 @@ TEST(McDiffusion, IsotropicHalfSpaceApproachesVolpathAsOrdersGrow) {
         SCOPED_TRACE("K = " + std::to_string(K));
         Json j = half_space("mc-diffusion");
         j["integrator"]["mc_orders"] = K;
+        j["integrator"]["mc_depth"] = 0;
         const Film f = render_film(prepare_scene(j.dump()), 3);
         const Estimate e = image_mean(f, 0), r = image_mean(reference, 0);
         const double error = std::abs(e.mean / r.mean - 1.0);
@@ -74,6 +93,17 @@ TEST(McDiffusion, IsotropicHalfSpaceApproachesVolpathAsOrdersGrow) {
             EXPECT_LT(error, 0.03 + 4.0 * noise);
         }
     }
+}
+
+// Under a forward-scattering medium's surface the similarity relation's field is too dark: walks
+// handed over wherever they have made their K = 4 scatterings leave the half-space 9 % dark.
+// Handed over only two transport mean free paths inside (the default) they agree with volpath.
+TEST(McDiffusion, ForwardScatteringHalfSpaceMatchesVolpathWhenWalksHandOverDeep) {
+    const Film reference = render_film(prepare_scene(forward_half_space("volpath").dump()));
+    const Film f = render_film(prepare_scene(forward_half_space("mc-diffusion").dump()), 3);
+    const Estimate e = image_mean(f, 0), r = image_mean(reference, 0);
+    const double noise = std::hypot(e.standard_error, r.standard_error) / r.mean;
+    EXPECT_LT(std::abs(e.mean / r.mean - 1.0), 0.02 + 4.0 * noise) << e.mean << " against " << r.mean;
 }
 
 // Albedo 1 under a uniform sky of 1: every pixel 1 (diffusion's share included, for an
