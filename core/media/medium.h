@@ -26,6 +26,9 @@ public:
     const PhaseFunction& phase() const { return m_phase; }
     // The coefficients where the density is 1 (everywhere, for a homogeneous medium).
     const Coefficients& unit() const { return m_unit; }
+    // The similarity relation's reduced scattering coefficient where the density is 1,
+    // (1 - g) sigma_s: forward scattering counted as none (docs/physics.md 7.2).
+    RGB reduced_sigma_s() const { return m_unit.sigma_s * (1.0 - m_phase.mean_cosine()); }
     const DensityField& density() const { return *m_density; }
     bool uniform() const { return m_density->uniform(); }
 

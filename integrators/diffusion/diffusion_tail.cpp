@@ -50,9 +50,7 @@ int automatic_orders(const Scene& scene, int region) {
 // 1 / sigma'_t of the region's medium in its most penetrating channel.
 double longest_transport_mean_free_path(const Scene& scene, int region) {
     const Medium& medium = scene.media[scene.regions[region].medium];
-    const double g = medium.phase().mean_cosine();
-    const RGB reduced = medium.unit().sigma_a + medium.unit().sigma_s * (1.0 - g);
-    return 1.0 / reduced.min();
+    return 1.0 / (medium.unit().sigma_a + medium.reduced_sigma_s()).min();
 }
 }  // namespace
 

@@ -88,7 +88,7 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
     const MediumRegion& r = scene.regions[region];
     const Medium& medium = scene.media[r.medium];
     const Coefficients& sigma = medium.unit();
-    const RGB sigma_s_reduced = sigma.sigma_s * (1.0 - medium.phase().mean_cosine());
+    const RGB sigma_s_reduced = medium.reduced_sigma_s();
     const RGB sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
     m_boundary = region_boundary(scene, region);
     // Single scattering's reflectance is linear in the albedo: integrated once, for albedo 1.

@@ -60,7 +60,7 @@ ReducedLight::ReducedLight(const Scene& scene, const SceneAccel& accel, int regi
     : m_scene(scene), m_accel(accel), m_region(region), m_shape(scene.regions[region].shape) {
     const Medium& medium = scene.media[scene.regions[region].medium];
     const Coefficients& sigma = medium.unit();
-    const RGB sigma_s_reduced = sigma.sigma_s * (1.0 - medium.phase().mean_cosine());
+    const RGB sigma_s_reduced = medium.reduced_sigma_s();
     m_sigma_t_reduced = sigma.sigma_a + sigma_s_reduced;
     m_sigma_removed = sigma.sigma_s - sigma_s_reduced;
     m_boundary = region_boundary(scene, region);
