@@ -17,37 +17,70 @@ std::vector<double> luminances(const std::vector<float>& rgb) {
     return y;
 }
 
-std::vector<bool> object_mask(const std::vector<double>& reference_luminance) {
+// The median of the pixels of (px, py)'s 3x3 neighbourhood in `y` that `mask` holds (into
+// `median`), and how many there are.
+size_t neighbourhood_median(const std::vector<double>& y, const std::vector<bool>& mask, int width, int height, int px,
+                            int py, std::vector<double>& scratch, double& median) {
+    scratch.clear();
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = px + dx, qy = py + dy;
+            if (qx < 0 || qy < 0 || qx >= width || qy >= height || !mask[size_t(qy) * width + qx]) continue;
+            scratch.push_back(y[size_t(qy) * width + qx]);
+        }
+    if (scratch.empty()) return 0;
+    auto middle = scratch.begin() + scratch.size() / 2;
+    std::nth_element(scratch.begin(), middle, scratch.end());
+    median = *middle;
+    return scratch.size();
+}
+
+// The object: where the reference's luminance, median-filtered over 3x3 pixels, exceeds 1 % of
+// its 99th percentile. The filter keeps the reference's noise near the threshold from punching
+// holes in the object, each of which would make its neighbours outline pixels.
+std::vector<bool> object_mask(const std::vector<double>& reference_luminance, int width, int height) {
     std::vector<double> sorted = reference_luminance;
     const size_t rank = size_t(0.99 * double(sorted.size() - 1));
     std::nth_element(sorted.begin(), sorted.begin() + rank, sorted.end());
     const double threshold = 0.01 * sorted[rank];
+    const std::vector<bool> image(reference_luminance.size(), true);
     std::vector<bool> mask(reference_luminance.size());
-    for (size_t i = 0; i < mask.size(); ++i) mask[i] = threshold > 0.0 && reference_luminance[i] > threshold;
+    std::vector<double> scratch;
+    for (int py = 0; py < height; ++py)
+        for (int px = 0; px < width; ++px) {
+            double median = 0.0;
+            neighbourhood_median(reference_luminance, image, width, height, px, py, scratch, median);
+            mask[size_t(py) * width + px] = threshold > 0.0 && median > threshold;
+        }
     return mask;
 }
 
-double speckle_fraction(const std::vector<double>& y, const std::vector<bool>& mask, int width, int height,
-                        size_t& object_pixels) {
+// A pixel is a speckle when it is off what its neighbourhood says it should be by more than half
+// the median of its object neighbours (at least 5). Inside the object it should be that median.
+// On the outline (a neighbour outside the object) it should be the median scaled by the
+// reference pixel's own ratio to its neighbours' median, since a partly covered pixel is darker
+// than the rest: against the median alone every such pixel counted (3 % of skin_torus's object
+// pixels in its 5,494-spp reference, all on the outline). Inside, the reference is not asked,
+// so its own noise does not count.
+double speckle_fraction(const std::vector<double>& y, const std::vector<double>& reference_y,
+                        const std::vector<bool>& mask, int width, int height, size_t& object_pixels) {
     size_t speckles = 0;
     object_pixels = 0;
-    std::vector<double> neighbourhood;
+    std::vector<double> scratch;
     for (int py = 0; py < height; ++py)
         for (int px = 0; px < width; ++px) {
-            if (!mask[size_t(py) * width + px]) continue;
+            const size_t i = size_t(py) * width + px;
+            if (!mask[i]) continue;
             ++object_pixels;
-            neighbourhood.clear();
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int qx = px + dx, qy = py + dy;
-                    if (qx < 0 || qy < 0 || qx >= width || qy >= height || !mask[size_t(qy) * width + qx]) continue;
-                    neighbourhood.push_back(y[size_t(qy) * width + qx]);
-                }
-            if (neighbourhood.size() < 5) continue;
-            auto middle = neighbourhood.begin() + neighbourhood.size() / 2;
-            std::nth_element(neighbourhood.begin(), middle, neighbourhood.end());
-            const double median = *middle;
-            if (std::abs(y[size_t(py) * width + px] - median) > 0.5 * median) ++speckles;
+            double median = 0.0, reference_median = 0.0;
+            const size_t neighbours = neighbourhood_median(y, mask, width, height, px, py, scratch, median);
+            if (neighbours < 5) continue;
+            double expected = median;
+            if (neighbours < 9) {
+                neighbourhood_median(reference_y, mask, width, height, px, py, scratch, reference_median);
+                expected *= reference_y[i] / reference_median;  // > 0: the object's pixels are lit
+            }
+            if (std::abs(y[i] - expected) > 0.5 * median) ++speckles;
         }
     return object_pixels > 0 ? double(speckles) / double(object_pixels) : 0.0;
 }
@@ -58,9 +91,10 @@ ObjectMetrics object_metrics(const std::vector<float>& image, const std::vector<
                              int height) {
     if (width <= 0 || height <= 0 || image.size() != size_t(width) * height * 3 || reference.size() != image.size())
         throw std::invalid_argument("images differ in size (or are empty)");
-    const std::vector<bool> mask = object_mask(luminances(reference));
+    const std::vector<double> reference_y = luminances(reference);
+    const std::vector<bool> mask = object_mask(reference_y, width, height);
     ObjectMetrics m;
-    m.speckle_fraction = speckle_fraction(luminances(image), mask, width, height, m.object_pixels);
+    m.speckle_fraction = speckle_fraction(luminances(image), reference_y, mask, width, height, m.object_pixels);
     size_t within = 0;
     for (int by = 0; by + 8 <= height; by += 8)
         for (int bx = 0; bx + 8 <= width; bx += 8) {

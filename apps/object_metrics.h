@@ -1,6 +1,7 @@
 // How an image of an object agrees with its reference locally, beyond the mean: the speckle
 // (isolated pixels far from their neighbours) and the agreement of 8x8-pixel blocks, over the
-// object's pixels: those where the reference's luminance exceeds 1 % of its 99th percentile.
+// object's pixels: those where the reference's luminance, median-filtered over 3x3 pixels,
+// exceeds 1 % of its 99th percentile.
 // These are the translucent-object targets of BENCHMARKS.md ("at most 0.1 % speckle, 95 % of
 // the blocks within 10 %").
 #pragma once
@@ -12,7 +13,9 @@ namespace pivol {
 struct ObjectMetrics {
     size_t object_pixels = 0;
     // Of the object's pixels, those whose luminance differs by more than 50 % from the median of
-    // the object pixels of their 3x3 neighbourhood (at least 5 of them).
+    // the object pixels of their 3x3 neighbourhood (at least 5 of them); on the outline (where
+    // the neighbourhood leaves the object) from that median times the reference pixel's own
+    // ratio to its neighbours' median, so a silhouette's partly covered pixels are none.
     double speckle_fraction = 0.0;
     // Of the 8x8 blocks that lie wholly in the object, those whose mean is within 10 % of the
     // reference's block mean in every channel.

@@ -40,13 +40,24 @@ TEST(Metrics, DiffCommandPrintsTheSameNumbers) {
 }
 
 namespace {
-// A 64x64 image: a smooth disk of radius 24 (luminance rising to the right) on black.
+// A 64x64 image: a smooth disk of radius 24 (luminance rising to the right) on black, its
+// outline's pixels as partly covered as a renderer's box filter leaves them (4x4 subpixels).
+double disk_coverage(int x, int y) {
+    int inside = 0;
+    for (int sy = 0; sy < 4; ++sy)
+        for (int sx = 0; sx < 4; ++sx) {
+            const double u = x + (sx + 0.5) / 4.0 - 32.0, v = y + (sy + 0.5) / 4.0 - 32.0;
+            inside += u * u + v * v < 24.0 * 24.0;
+        }
+    return inside / 16.0;
+}
+
 std::vector<float> disk_image() {
     std::vector<float> rgb(64 * 64 * 3, 0.0f);
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 64; ++x)
-            if ((x - 32) * (x - 32) + (y - 32) * (y - 32) < 24 * 24)
-                for (int c = 0; c < 3; ++c) rgb[3 * (size_t(y) * 64 + x) + c] = float(1.0 + x / 64.0);
+            for (int c = 0; c < 3; ++c)
+                rgb[3 * (size_t(y) * 64 + x) + c] = float(disk_coverage(x, y) * (1.0 + x / 64.0));
     return rgb;
 }
 }  // namespace
@@ -55,9 +66,20 @@ TEST(ObjectMetrics, CountsIsolatedPixelsAndBlocksOffTheReference) {
     const std::vector<float> reference = disk_image();
     const ObjectMetrics same = object_metrics(reference, reference, 64, 64);
     EXPECT_GT(same.object_pixels, 1700u);   // pi 24^2 = 1810
-    EXPECT_EQ(same.speckle_fraction, 0.0);  // the disk's edge against black is no speckle
+    EXPECT_EQ(same.speckle_fraction, 0.0);  // the disk's partly covered outline against black is no speckle
     EXPECT_GT(same.blocks, 10u);
     EXPECT_EQ(same.blocks_within_10_percent, 1.0);
+
+    std::vector<float> outline = reference;  // an outline pixel a quarter covered, drawn as if wholly
+    int x_quarter = 0, y_quarter = 0;
+    while (disk_coverage(x_quarter, y_quarter) < 0.2 || disk_coverage(x_quarter, y_quarter) > 0.4)
+        if (++x_quarter == 64) x_quarter = 0, ++y_quarter;
+    for (int c = 0; c < 3; ++c) outline[3 * (size_t(y_quarter) * 64 + x_quarter) + c] = float(1.0 + x_quarter / 64.0);
+    EXPECT_NEAR(object_metrics(outline, reference, 64, 64).speckle_fraction, 1.0 / double(same.object_pixels), 1e-12);
+
+    std::vector<float> holed = reference;  // a reference's black noise pixel is object, not a hole in it
+    for (int c = 0; c < 3; ++c) holed[3 * (size_t(40) * 64 + 30) + c] = 0.0f;
+    EXPECT_EQ(object_metrics(holed, holed, 64, 64).object_pixels, same.object_pixels);
 
     std::vector<float> speckled = reference;
     for (const int x : {20, 30, 40}) speckled[3 * (size_t(32) * 64 + x) + 1] = 0.0f;  // three black pixels
