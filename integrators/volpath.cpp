@@ -106,7 +106,7 @@ bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, do
 bool VolPathIntegrator::flight_in_ball(const Medium& medium, double clear, PathWeights& w, SampleStream& stream,
                                        double& t) const {
     const RGB sigma_t = medium.unit().sigma_t();
-    t = -std::log1p(-stream.next()) / sigma_t[w.hero];
+    t = sample_unit_exponential(stream.next()) / sigma_t[w.hero];
     if (t < clear) {
         const RGB T = exp_neg(sigma_t * t);
         w.record(medium.unit().sigma_s * T, sigma_t * T);

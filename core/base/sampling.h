@@ -6,6 +6,11 @@
 
 namespace pivol {
 
+// An exponential variate of rate 1, -ln(1 - u), from u in [0, 1). The samples are multiples of
+// 2^-53 (to_unit_double in rng.h), so 1 - u is exact and log is as accurate as log1p(-u), which
+// costs about three times as much (13 ns against 4.6 ns a call here: 10 % of a cloud's render).
+inline double sample_unit_exponential(double u) { return -std::log(1.0 - u); }
+
 inline Vec3 sample_uniform_sphere(const Vec2& u) {
     const double z = 1.0 - 2.0 * u.x;
     const double r = std::sqrt(std::max(0.0, 1.0 - z * z));

@@ -69,7 +69,7 @@ PhaseSample GaussianPhase::sample(const Vec3& w_in, const Vec2& u_first, SampleS
     double theta = 0.0;
     for (int attempt = 0; attempt < 256; ++attempt) {
         if (m_mu < 1.0) {
-            theta = m_mu * std::sqrt(-2.0 * std::log1p(-u.x));
+            theta = m_mu * std::sqrt(2.0 * sample_unit_exponential(u.x));
             if (theta <= k_pi && u.y * theta <= std::sin(theta)) break;
         } else {
             theta = std::acos(1.0 - 2.0 * u.x);

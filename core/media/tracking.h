@@ -4,9 +4,9 @@
 // real and a null collision; ratio tracking (shadow-ray transmittance) multiplies by the null
 // probability. Callers take their segments from DensityField::for_each_majorant.
 #pragma once
-#include <cmath>
 
 #include "core/base/rng.h"
+#include "core/base/sampling.h"
 
 namespace pivol {
 
@@ -18,7 +18,7 @@ bool sample_tentative_collisions(double ta, double tb, double sigma_maj, SampleS
                                  OnCollision&& on_collision) {
     if (!(sigma_maj > 0.0)) return true;
     for (double t = ta;;) {
-        const double step = -std::log1p(-stream.next()) / sigma_maj;
+        const double step = sample_unit_exponential(stream.next()) / sigma_maj;
         t += step;
         if (t >= tb) return true;
         if (!on_collision(t, step)) return false;

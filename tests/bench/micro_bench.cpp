@@ -1,10 +1,11 @@
-// Google Benchmark micro-benchmarks of the hot loops: density lookup, phase sampling,
+// Google Benchmark micro-benchmarks of the hot loops: density lookup, phase and free-flight sampling,
 // transmittance estimators through the reference cloud, boundary queries, and pi-wkb's per-step
 // pieces (a quasi-MPP through the cloud, the angular table) and its table build.
 // Run: build/bin/pivol_bench (make bench); not part of the test suite.
 #include <benchmark/benchmark.h>
 
 #include "accel/scene_transmittance.h"
+#include "core/base/sampling.h"
 #include "core/media/grid_density.h"
 #include "core/media/grid_sources.h"
 #include "core/media/phase.h"
@@ -44,6 +45,14 @@ static void BM_HenyeyGreensteinSample(benchmark::State& state) {
     benchmark::DoNotOptimize(w);
 }
 BENCHMARK(BM_HenyeyGreensteinSample);
+
+static void BM_UnitExponentialSample(benchmark::State& state) {  // every free flight and tentative collision
+    SampleStream s(4);
+    double sum = 0.0;
+    for (auto _ : state) sum += sample_unit_exponential(s.next());
+    benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_UnitExponentialSample);
 
 static void BM_CloudTransmittance(benchmark::State& state) {
     const Medium m = cloud_medium();

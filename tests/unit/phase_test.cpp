@@ -143,6 +143,29 @@ TEST(Sampling, VonMisesFisherChiSquareAndMeanCosine) {
     }
 }
 
+TEST(Sampling, UnitExponentialMatchesItsCdfAndLog1p) {
+    // On the stream's 2^-53 grid 1 - u is exact, so log(1 - u) agrees with log1p(-u) to rounding,
+    // down to the smallest step and up to the largest.
+    for (const double u : {0.0, 0x1.0p-53, 12345 * 0x1.0p-53, 0x1.0p-30, 0.5, 0.999, 1.0 - 0x1.0p-53}) {
+        const double exact = -std::log1p(-u);
+        EXPECT_NEAR(sample_unit_exponential(u), exact, 4e-16 * exact) << u;
+    }
+    const int bins = 40, n = 200000;  // binned chi-square against F(t) = 1 - e^{-t} on [0, 8)
+    std::vector<double> observed(bins, 0.0);
+    SampleStream s(77);
+    for (int i = 0; i < n; ++i) {
+        const double t = sample_unit_exponential(s.next());
+        ASSERT_GE(t, 0.0);
+        if (t < 8.0) observed[int(t / 8.0 * bins)] += 1;
+    }
+    double chi2 = 0.0;
+    for (int b = 0; b < bins; ++b) {
+        const double expected = n * (std::exp(-8.0 * b / bins) - std::exp(-8.0 * (b + 1) / bins));
+        chi2 += (observed[b] - expected) * (observed[b] - expected) / expected;
+    }
+    EXPECT_GT(test::gamma_q(0.5 * (bins - 1), 0.5 * chi2), 1e-3);
+}
+
 TEST(Sampling, TruncatedExponentialMatchesItsCdf) {
     // Binned chi-square in t against the closed-form cdf F(t) = (1-e^{-sigma t})/(1-e^{-sigma L}),
     // for optical depths from the thin to the stiff extreme.
