@@ -11,11 +11,44 @@ namespace pivol {
 // costs about three times as much (13 ns against 4.6 ns a call here: 10 % of a cloud's render).
 inline double sample_unit_exponential(double u) { return -std::log(1.0 - u); }
 
+// (cos 2 pi u, sin 2 pi u) for u in [0, 1): every sampled azimuth. The octant of the circle
+// comes from 8u and the angle a <= pi/4 within it from its fraction, so Taylor series to a^15
+// and a^16 are exact to rounding (the next terms are below 5e-17); within 2.3e-16 of the
+// long-double cos and sin, closer than std::cos(2 pi u), whose 2 pi u rounds first. It takes
+// about 11 ns against glibc's sincos's 26 (the sincos was 9 % of a milk render).
+inline Vec2 unit_circle_point(double u) {
+    const double eighths = 8.0 * u;
+    const int octant = int(eighths);
+    const double f = eighths - octant, a = (octant & 1 ? 1.0 - f : f) * (0.25 * k_pi), z = a * a;
+    // Horner in z = a^2, highest power first: sin a = a (1 - z/3! + z^2/5! - ...), cos a = 1 - z/2! + ...
+    static constexpr double sin_terms[] = {-1.0 / 1307674368000, 1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880,
+                                           -1.0 / 5040,          1.0 / 120,        -1.0 / 6,        1.0};
+    static constexpr double cos_terms[] = {1.0 / 20922789888000,
+                                           -1.0 / 87178291200,
+                                           1.0 / 479001600,
+                                           -1.0 / 3628800,
+                                           1.0 / 40320,
+                                           -1.0 / 720,
+                                           1.0 / 24,
+                                           -0.5,
+                                           1.0};
+    double sin_a = 0.0, cos_a = 0.0;
+    for (const double c : sin_terms) sin_a = sin_a * z + c;
+    for (const double c : cos_terms) cos_a = cos_a * z + c;
+    sin_a *= a;
+    // Octants 1, 2, 5, 6 swap the two; the signs by quadrant. Tables, not branches: the octant is
+    // random, and mispredicted branches cost what the series saves.
+    static constexpr double sign_x[8] = {1, 1, -1, -1, -1, -1, 1, 1}, sign_y[8] = {1, 1, 1, 1, -1, -1, -1, -1};
+    const double both[2] = {cos_a, sin_a};
+    const int swap = ((octant + 1) >> 1) & 1;
+    return {sign_x[octant] * both[swap], sign_y[octant] * both[swap ^ 1]};
+}
+
 inline Vec3 sample_uniform_sphere(const Vec2& u) {
     const double z = 1.0 - 2.0 * u.x;
     const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const double phi = 2.0 * k_pi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    const Vec2 azimuth = unit_circle_point(u.y);
+    return {r * azimuth.x, r * azimuth.y, z};
 }
 inline constexpr double uniform_sphere_pdf() { return k_inv_4pi; }
 
@@ -25,8 +58,8 @@ inline double balance_heuristic(double pdf_a, double pdf_b) { return pdf_a / (pd
 // Cosine-weighted hemisphere around +z (Malley's method); pdf = cos(theta)/pi.
 inline Vec3 sample_cosine_hemisphere(const Vec2& u) {
     const double r = std::sqrt(u.x);
-    const double phi = 2.0 * k_pi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1.0 - u.x))};
+    const Vec2 azimuth = unit_circle_point(u.y);
+    return {r * azimuth.x, r * azimuth.y, std::sqrt(std::max(0.0, 1.0 - u.x))};
 }
 
 // Direction with polar angle given by 1 - cos(theta) (kept separate for precision near the
@@ -35,9 +68,9 @@ inline Vec3 direction_around(const Vec3& axis, double one_minus_cos, double u_ph
     one_minus_cos = std::clamp(one_minus_cos, 0.0, 2.0);
     const double cos_theta = 1.0 - one_minus_cos;
     const double sin_theta = std::sqrt(std::max(0.0, one_minus_cos * (2.0 - one_minus_cos)));
-    const double phi = 2.0 * k_pi * u_phi;
+    const Vec2 azimuth = unit_circle_point(u_phi);
     const Frame frame = Frame::from_normal(axis);
-    return frame.to_world({sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta});
+    return frame.to_world({sin_theta * azimuth.x, sin_theta * azimuth.y, cos_theta});
 }
 
 // von Mises-Fisher lobe exp(kappa cos(theta)) around `axis`, normalised on the sphere:

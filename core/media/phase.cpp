@@ -8,11 +8,16 @@ namespace pivol {
 
 PhaseSample IsotropicPhase::sample(const Vec3&, const Vec2& u) const { return {sample_uniform_sphere(u), k_inv_4pi}; }
 
+double HenyeyGreensteinPhase::at(double one_minus_cos) const {
+    const double one_minus_g = 1.0 - g;
+    const double denom = one_minus_g * one_minus_g + 2.0 * g * one_minus_cos;
+    return (1.0 - g * g) * k_inv_4pi / (denom * std::sqrt(denom));
+}
+
+// |w_in - w_out|^2 = 2 (1 - cos): no cancellation near the forward peak.
 double HenyeyGreensteinPhase::eval(const Vec3& w_in, const Vec3& w_out) const {
     const Vec3 d = w_in - w_out;
-    const double one_minus_g = 1.0 - g;
-    const double denom = one_minus_g * one_minus_g + g * glm::dot(d, d);
-    return (1.0 - g * g) * k_inv_4pi / (denom * std::sqrt(denom));
+    return at(0.5 * glm::dot(d, d));
 }
 
 // Inversion of the HG cdf, rewritten as 1 - cos(theta) = (1-g)(1-u)(s+1-g)/(1-g+2gu) with
@@ -27,8 +32,7 @@ PhaseSample HenyeyGreensteinPhase::sample(const Vec3& w_in, const Vec2& u) const
         const double s = (1.0 - g * g) / denom;
         one_minus_cos = one_minus_g * (1.0 - u.x) * (s + one_minus_g) / denom;
     }
-    const Vec3 dir = direction_around(w_in, one_minus_cos, u.y);
-    return {dir, eval(w_in, dir)};
+    return {direction_around(w_in, one_minus_cos, u.y), at(one_minus_cos)};
 }
 
 namespace {

@@ -31,6 +31,8 @@ struct HenyeyGreensteinPhase {
     double eval(const Vec3& w_in, const Vec3& w_out) const;
     PhaseSample sample(const Vec3& w_in, const Vec2& u) const;
     double mean_cosine() const { return g; }
+    // p at the angle whose 1 - cos(theta) is given: 1 + g^2 - 2 g cos = (1 - g)^2 + 2 g (1 - cos).
+    double at(double one_minus_cos) const;
 };
 
 // The paper's Section 6 Gaussian phase function, read as P(theta) = exp(-theta^2/(2 mu^2))/N(mu)

@@ -143,6 +143,19 @@ TEST(Sampling, VonMisesFisherChiSquareAndMeanCosine) {
     }
 }
 
+TEST(Sampling, UnitCirclePointIsCosAndSinOfTwoPiU) {
+    // Against long-double cos and sin of 2 pi u (std::cos(2 pi u) in double is off by up to 7e-16:
+    // its argument rounds first), at the octants' edges and at random u.
+    const long double two_pi = 6.283185307179586476925286766559L;
+    SampleStream s(5);
+    for (int i = 0; i < 200000; ++i) {
+        const double u = i <= 8 ? (i < 8 ? i / 8.0 : 1.0 - 0x1.0p-53) : s.next();
+        const Vec2 p = unit_circle_point(u);
+        EXPECT_NEAR(p.x, double(std::cos(two_pi * u)), 3e-16) << u;
+        EXPECT_NEAR(p.y, double(std::sin(two_pi * u)), 3e-16) << u;
+    }
+}
+
 TEST(Sampling, UnitExponentialMatchesItsCdfAndLog1p) {
     // On the stream's 2^-53 grid 1 - u is exact, so log(1 - u) agrees with log1p(-u) to rounding,
     // down to the smallest step and up to the largest.
