@@ -78,7 +78,7 @@ double speckle_fraction(const std::vector<double>& y, const std::vector<double>&
             double expected = median;
             if (neighbours < 9) {
                 neighbourhood_median(reference_y, mask, width, height, px, py, scratch, reference_median);
-                expected *= reference_y[i] / reference_median;  // > 0: the object's pixels are lit
+                if (reference_median > 0.0) expected *= reference_y[i] / reference_median;
             }
             if (std::abs(y[i] - expected) > 0.5 * median) ++speckles;
         }
