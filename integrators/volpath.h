@@ -36,6 +36,7 @@
 // Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
 #include <optional>
+#include <vector>
 
 #include "integrators/integrator.h"
 #include "integrators/manifold_nee.h"
@@ -90,14 +91,37 @@ private:
     // Whether x is at least `depth` from every surface: from `ball` where it tells, else from a
     // new nearest-surface query (which becomes the ball). For the diffusion tail's handover.
     bool deeper_than(const Vec3& x, double depth, ClearBall& ball) const;
+    // Where the vertex just reached was sampled from, when that vertex also sent light segments
+    // (below): its phase function, the pdf of the direction taken and each delta light's
+    // direction there (zero where the light sent none).
+    struct SegmentOrigin {
+        const PhaseFunction* phase = nullptr;  // null: no segments, no weights
+        double direction_pdf = 0.0;
+        std::vector<Vec3>* to_light = nullptr;
+    };
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
-    RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream) const;
+    // With an origin, each delta light's share is weighted against the light segments that the
+    // origin sent (the balance heuristic over the direction `arrived` that reached x).
+    RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream,
+                   const SegmentOrigin& origin, const Vec3& arrived) const;
+    // One delta light's share of next_event (without the weight).
+    RGB delta_light(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, const Light& light,
+                    SampleStream& stream) const;
+    // Light segments from medium vertex x of `region` (`clear` its clearance), reached along
+    // `arrived`: with probability k_segment_share, for each delta light a direction sampled from
+    // the phase function around the light's direction, a free flight along it and that light's
+    // share at the collision, weighted by the balance heuristic against the same vertex reached by
+    // the path's own phase-sampled direction (docs/physics.md 3.1). It takes the forward peak's
+    // spike out of next-event estimation where a path heads for the light. Fills origin.to_light.
+    RGB light_segments(const Vec3& x, const Vec3& arrived, int region, double clear, const PathWeights& w,
+                       SampleStream& stream, SegmentOrigin& origin) const;
 
     int m_max_depth;
     int m_rr_depth;
     bool m_clear_balls;
     bool m_manifold_nee_on;
+    bool m_light_segments;
     std::optional<ManifoldNee> m_manifold_nee;  // when on and the scene has a dielectric
     const DiffusionTail* m_tail = nullptr;
     const Scene* m_scene = nullptr;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/scene/shape_measures.h"
 #include "integrators/pi_wkb/ms_phase.h"
@@ -80,9 +81,11 @@ void DiffusionTail::prepare(const PrepareContext& context) {
     m_light.resize(context.scene.regions.size());
     m_orders_of_region.assign(context.scene.regions.size(), 0);
     m_handover_depth.assign(context.scene.regions.size(), 0.0);
+    m_fewest_orders = std::numeric_limits<int>::max();
     for (size_t i = 0; i < context.scene.regions.size(); ++i) {
         if (!grid_diffusion_serves(context.scene, int(i))) continue;
         m_orders_of_region[i] = m_orders >= 0 ? m_orders : automatic_orders(context.scene, int(i));
+        m_fewest_orders = std::min(m_fewest_orders, m_orders_of_region[i]);
         // 0 x infinity (a channel neither scattering nor absorbing) is "no depth asked".
         if (m_depth_in_paths > 0.0)
             m_handover_depth[i] = m_depth_in_paths * longest_transport_mean_free_path(context.scene, int(i));

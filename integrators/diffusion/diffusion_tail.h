@@ -60,6 +60,9 @@ public:
         return m_grids[region] != nullptr && vertices >= m_orders_of_region[region] &&
                deeper_than(m_handover_depth[region]);
     }
+    // The fewest scattering vertices after which any walk may end here: before them every vertex
+    // takes its next-event estimate as volpath's does (volpath.h's light segments rely on it).
+    int fewest_orders() const { return m_fewest_orders; }
     // L_tail above at vertex x of `region`.
     RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
 
@@ -71,6 +74,7 @@ private:
     double m_depth_in_paths;  // the handover depth in transport mean free paths
     GridDiffusionSettings m_grid_settings;
     std::vector<int> m_orders_of_region;
+    int m_fewest_orders = 0;
     std::vector<double> m_handover_depth;  // per region, in scene units
     const Scene* m_scene = nullptr;
     std::vector<std::unique_ptr<GridDiffusion>> m_grids;  // per region; null: the walk goes on

@@ -286,3 +286,47 @@ TEST(VolPath, ClearBallsEstimateTheSameImageWithFewerRays) {
     // small: they spare about 40 % of the boundary queries here.
     EXPECT_LT(rays_on, 3 * rays_off / 4) << "balls should spare boundary queries in a dense medium";
 }
+
+// Light segments (docs/physics.md 3.1) are an MIS partner of next-event estimation: the image's
+// expectation stays, its variance from the phase function's forward peak falls. A forward-
+// scattering sphere, homogeneous and as a noise grid (delta tracking), lit by a directional and a
+// point light; a weight left out or counted twice moves the mean by far more than its noise.
+TEST(VolPath, LightSegmentsKeepTheMeanAndLowerTheVariance) {
+    const Json homogeneous = {{"name", "m"},
+                              {"type", "homogeneous"},
+                              {"sigma_a", {0.05, 0.1, 0.2}},
+                              {"sigma_s", {6.0, 8.0, 10.0}},
+                              {"phase", "henyey_greenstein"},
+                              {"g", 0.9}};
+    const Json grid = {{"name", "m"},    {"type", "noise"}, {"resolution", 24},
+                       {"albedo", 0.98}, {"sigma_t", 12.0}, {"phase", "henyey_greenstein"},
+                       {"g", 0.85}};
+    for (const Json& medium : {homogeneous, grid}) {
+        Json j = {{"version", 1},
+                  {"camera", {{"eye", {0, 0, 4}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}}},
+                  {"film", {{"width", 12}, {"height", 12}, {"spp", 256}, {"output", "u.exr"}}},
+                  {"media", {medium}},
+                  {"shapes", {{{"type", "sphere"}, {"radius", 1.0}, {"interior", "m"}}}},
+                  {"lights",
+                   {{{"type", "directional"}, {"to_light", {0.3, 1, 0.4}}, {"irradiance", 2.0}},
+                    {{"type", "point"}, {"position", {-1.5, 0.5, 1.0}}, {"intensity", 1.0}}}},
+                  {"integrator", {{"type", "volpath"}, {"light_segments", "on"}}}};
+        const Film on = render_film(prepare_scene(j.dump()), 3);
+        j["integrator"]["light_segments"] = "off";
+        const Film off = render_film(prepare_scene(j.dump()), 4);
+        double variance_on = 0.0, variance_off = 0.0;
+        for (int y = 0; y < on.height(); ++y)
+            for (int x = 0; x < on.width(); ++x) {
+                variance_on += on.variance_of_mean(x, y).mean();
+                variance_off += off.variance_of_mean(x, y).mean();
+            }
+        for (int c = 0; c < 3; ++c) {
+            const Estimate a = image_mean(on, c), b = image_mean(off, c);
+            EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.standard_error, b.standard_error))
+                << medium["type"] << " channel " << c;
+        }
+        EXPECT_LT(variance_on, 0.8 * variance_off) << medium["type"];
+        std::printf("%s: variance with segments / without %.3f\n", medium["type"].get<std::string>().c_str(),
+                    variance_on / variance_off);
+    }
+}
