@@ -25,9 +25,12 @@ constexpr double k_shadow_threshold = 0.01;
 // noise; a half costs a third less time than every vertex.
 constexpr double k_segment_share = 0.5;
 
-// The probability of tracing a shadow ray that first crosses `depth` of a homogeneous medium.
-double shadow_survival(const RGB& sigma_t, double depth) {
-    return std::min(1.0, std::exp(-sigma_t.min() * depth) / k_shadow_threshold);  // the largest transmittance
+// The probability of tracing a shadow ray of length `distance` from a vertex `clear` from any
+// surface of its homogeneous medium: it first crosses min(clear, distance) of it, so its largest
+// transmittance bounds it (1 without a ball).
+double shadow_survival(const RGB& sigma_t, double clear, double distance) {
+    if (!(clear > 0.0)) return 1.0;
+    return std::min(1.0, std::exp(-sigma_t.min() * std::min(clear, distance)) / k_shadow_threshold);
 }
 }  // namespace
 
@@ -133,8 +136,7 @@ RGB VolPathIntegrator::delta_light(const Vec3& x, const Vec3& w_out, const Mediu
                                    const Light& light, SampleStream& stream) const {
     const LightArrival a = light.arrival(x);
     if (a.irradiance.is_black()) return RGB(0.0);
-    // Every shadow ray first crosses min(clear, its length) of this homogeneous medium.
-    const double p = clear > 0.0 ? shadow_survival(medium.unit().sigma_t(), std::min(clear, a.distance)) : 1.0;
+    const double p = shadow_survival(medium.unit().sigma_t(), clear, a.distance);
     if (p < 1.0 && stream.next() >= p) return RGB(0.0);
     // Through a dielectric around x as well (manifold_nee.h): the refracted path is no shorter
     // than the straight one, so the same survival bound holds.
@@ -159,7 +161,7 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
         }
         L += weight * delta_light(x, w_out, medium, clear, m_scene->lights[j], stream);
     }
-    const double p = clear > 0.0 ? shadow_survival(medium.unit().sigma_t(), clear) : 1.0;
+    const double p = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
     if (m_scene->environment && (p >= 1.0 || stream.next() < p))
         // The environment-sampling half; the phase-sampled half is the path's next ray.
         L += environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(medium.phase(), -w_out),
