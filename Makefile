@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench sparse-stress check-sanitize check-thread fuzz format check-format clean
+.PHONY: all deps build demo test bench bench-translucent sparse-stress check-sanitize check-thread fuzz format check-format clean
 
 all: build
 
@@ -96,6 +96,20 @@ bench: build
 	@tools/bench_pi_wkb.py
 	@tools/pi_wkb_regimes.py
 	@tools/bench_mpi.py
+
+# Issue 11's translucent objects at 512x384 (tools/bench_time_to_rmse.py): mc-diffusion's time,
+# error, blocks and speckle, and how long volpath needs to reach its RMSE, on skin_torus,
+# milk_sphere and the milk lit from behind; about 45 minutes on 2 cores (the volpath references);
+# appends three tables to BENCHMARKS.md.
+TRANSLUCENT_ESTIMATORS = --estimator '`mc-diffusion` (depth 2)' "--integrator mc-diffusion" \
+	--estimator 'depth 0' "--integrator mc-diffusion -D integrator/mc_depth=0"
+bench-translucent: build
+	@tools/bench_time_to_rmse.py scenes/skin_torus.json --pivol $(BUILD_DIR)/bin/pivol --reference-spp 512 \
+		$(TRANSLUCENT_ESTIMATORS) >> BENCHMARKS.md
+	@tools/bench_time_to_rmse.py scenes/milk_sphere.json --pivol $(BUILD_DIR)/bin/pivol --reference-spp 512 \
+		$(TRANSLUCENT_ESTIMATORS) >> BENCHMARKS.md
+	@tools/bench_time_to_rmse.py scenes/milk_sphere.json --pivol $(BUILD_DIR)/bin/pivol --reference-spp 256 \
+		-D "lights/0/to_light=[0.4,-0.4,-1]" $(TRANSLUCENT_ESTIMATORS) >> BENCHMARKS.md
 
 # The sparse stress scene (scenes/large/sparse_cloud.json): writes its grid, 2,000^3 voxels of
 # index space with 1.2 % active (a dense copy would take 32 GB; the file is 0.3 GB, so it is made

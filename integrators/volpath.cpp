@@ -34,6 +34,12 @@ double shadow_survival(const RGB& sigma_t, double clear, double distance) {
 }
 }  // namespace
 
+double VolPathIntegrator::SegmentOrigin::partner_weight(size_t light, const Vec3& arrived) const {
+    if (!phase || (*to_light)[light] == Vec3(0.0)) return 1.0;
+    const double q = phase->eval((*to_light)[light], arrived);
+    return direction_pdf / (direction_pdf + k_segment_share * q);
+}
+
 struct VolPathIntegrator::Collision {
     double t;
     int region;
@@ -67,6 +73,7 @@ void VolPathIntegrator::prepare(const PrepareContext& context) {
     m_accel = &context.accel;
     m_manifold_nee.reset();
     if (m_manifold_nee_on && m_scene->first_dielectric_shape() >= 0) m_manifold_nee.emplace(*m_scene, *m_accel);
+    m_tail_sees_shadow_rays_light = m_manifold_nee_on || m_scene->first_dielectric_shape() < 0;
 }
 
 bool VolPathIntegrator::sample_collision(const Ray& ray, const RayPath& path, double t_from, PathWeights& w,
@@ -153,14 +160,8 @@ RGB VolPathIntegrator::next_event(const Vec3& x, const Vec3& w_out, int region, 
                                   const SegmentOrigin& origin, const Vec3& arrived) const {
     const Medium& medium = region_medium(region);
     RGB L;
-    for (size_t j = 0; j < m_scene->lights.size(); ++j) {
-        double weight = 1.0;
-        if (origin.phase && (*origin.to_light)[j] != Vec3(0.0)) {
-            const double q = origin.phase->eval((*origin.to_light)[j], arrived);
-            weight = origin.direction_pdf / (origin.direction_pdf + k_segment_share * q);
-        }
-        L += weight * delta_light(x, w_out, medium, clear, m_scene->lights[j], stream);
-    }
+    for (size_t j = 0; j < m_scene->lights.size(); ++j)
+        L += origin.partner_weight(j, arrived) * delta_light(x, w_out, medium, clear, m_scene->lights[j], stream);
     const double p = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
     if (m_scene->environment && (p >= 1.0 || stream.next() < p))
         // The environment-sampling half; the phase-sampled half is the path's next ray.
@@ -267,7 +268,9 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
         if (scattered && m_tail && m_tail->ends_walk(c.region, vertices, [&](double depth) {
                 return deeper_than(ray.at(c.t), depth, ball);
             })) {
-            L += throughput() * m_tail->in_scattered(ray.at(c.t), -ray.dir, c.region, stream);
+            L += throughput() * m_tail->in_scattered(ray.at(c.t), -ray.dir, c.region, stream, [&](int light) {
+                return origin.partner_weight(size_t(light), ray.dir);
+            });
             break;
         }
         if (++vertices >= k_vertex_cap) {
@@ -284,9 +287,10 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
             const PhaseSample ps = medium.phase().sample(ray.dir, stream);
             origin.phase = nullptr;
             // Segments only where the vertex that the path reaches next takes its next-event
-            // estimate (their MIS partner): not past max_depth or the cap, not where a diffusion
-            // tail may end the walk there instead.
-            if (m_light_segments && (!m_tail || vertices < m_tail->fewest_orders()) &&
+            // estimate, or a diffusion tail its equal (their MIS partner): not past max_depth or
+            // the cap, nor where a tail may end the walk with delta light that shadow rays do not
+            // see (manifold_nee off behind a dielectric: the tail's light refracts in).
+            if (m_light_segments && (!m_tail || m_tail_sees_shadow_rays_light || vertices < m_tail->fewest_orders()) &&
                 (m_max_depth < 0 || vertices < m_max_depth) && vertices + 1 < k_vertex_cap) {
                 L += light_segments(x, ray.dir, c.region, clear, w, stream, origin);
                 origin = {&medium.phase(), ps.value, &to_light};

@@ -98,6 +98,9 @@ private:
         const PhaseFunction* phase = nullptr;  // null: no segments, no weights
         double direction_pdf = 0.0;
         std::vector<Vec3>* to_light = nullptr;
+        // The balance heuristic's weight of delta light `light`'s next-event estimate at the
+        // vertex reached along `arrived` against this origin's segments (1 where it sent none).
+        double partner_weight(size_t light, const Vec3& arrived) const;
     };
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
@@ -123,6 +126,9 @@ private:
     bool m_manifold_nee_on;
     bool m_light_segments;
     std::optional<ManifoldNee> m_manifold_nee;  // when on and the scene has a dielectric
+    // Whether a diffusion tail's unscattered delta light is what next-event estimation sees: not
+    // with manifold_nee off and a dielectric (the tail's light refracts in, shadow rays' is blocked).
+    bool m_tail_sees_shadow_rays_light = true;
     const DiffusionTail* m_tail = nullptr;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;

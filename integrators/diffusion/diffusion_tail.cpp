@@ -111,9 +111,10 @@ void DiffusionTail::prepare(const PrepareContext& context) {
 // g g_MS(l), g_MS(l) = (e^{-l(1-g)} - e^{-l}) / (1 - e^{-l}) (the stand-in docs/physics.md 1.5
 // names). Scattering the whole of E' by p instead put the forward-scattered light into p's sharp
 // peak: on the milk sphere lit from behind 20-29 % too bright at K = 1-4, and too little of it
-// sideways and back (docs/physics.md 7.4).
+// sideways and back (docs/physics.md 7.4). The unscattered part is what next-event estimation
+// takes at x, so it carries that estimate's MIS weight against light segments.
 RGB DiffusionTail::scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
-                                     const Medium& medium) {
+                                     const Medium& medium, double unscattered_weight) {
     const PhaseFunction& phase = medium.phase();
     const double g = phase.mean_cosine(), p = phase.eval(-to_light, w_out);
     RGB L;
@@ -121,17 +122,19 @@ RGB DiffusionTail::scattered_arrival(const RGB& E, const Vec3& to_light, double 
         const double ell = medium.unit().sigma_s[c] * inside_length;
         const double unscattered = E[c] * std::exp(-g * ell);
         const double spread = HenyeyGreensteinPhase{g * ms_mean_cosine_exact(g, ell)}.eval(-to_light, w_out);
-        L[c] = unscattered * p + (E[c] - unscattered) * spread;
+        L[c] = unscattered_weight * unscattered * p + (E[c] - unscattered) * spread;
     }
     return L;
 }
 
-RGB DiffusionTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const {
+RGB DiffusionTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream,
+                                FunctionRef<double(int light)> unscattered_weight) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     RGB reduced;
     const bool inside = m_light[region]->visit(
-        x, k_sky_directions, stream, [&](const RGB& E, const Vec3& to_light, double inside_length) {
-            reduced += scattered_arrival(E, to_light, inside_length, w_out, medium);
+        x, k_sky_directions, stream, [&](const RGB& E, const Vec3& to_light, double inside_length, int light) {
+            const double weight = light >= 0 ? unscattered_weight(light) : 1.0;
+            reduced += scattered_arrival(E, to_light, inside_length, w_out, medium, weight);
         });
     if (!inside) reduced = RGB(0.0);  // x a few ulps outside: the reduced light's rays could not tell
     const GridDiffusion& grid = *m_grids[region];

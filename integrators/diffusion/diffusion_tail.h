@@ -61,14 +61,18 @@ public:
                deeper_than(m_handover_depth[region]);
     }
     // The fewest scattering vertices after which any walk may end here: before them every vertex
-    // takes its next-event estimate as volpath's does (volpath.h's light segments rely on it).
+    // takes its next-event estimate as volpath's does (volpath.h's light segments rely on it
+    // where the tail's unscattered light is not next-event estimation's).
     int fewest_orders() const { return m_fewest_orders; }
-    // L_tail above at vertex x of `region`.
-    RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream) const;
+    // L_tail above at vertex x of `region`, each delta light's truly unscattered part E_i p times
+    // unscattered_weight(i) (i its index in Scene::lights): it is what next-event estimation
+    // would have taken at x, so volpath's light segments weigh it as they weigh that (volpath.h).
+    RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream,
+                     FunctionRef<double(int light)> unscattered_weight) const;
 
 private:
     static RGB scattered_arrival(const RGB& E, const Vec3& to_light, double inside_length, const Vec3& w_out,
-                                 const Medium& medium);
+                                 const Medium& medium, double unscattered_weight);
 
     int m_orders;             // -1: from each medium's g
     double m_depth_in_paths;  // the handover depth in transport mean free paths

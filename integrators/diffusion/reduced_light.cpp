@@ -74,7 +74,7 @@ bool ReducedLight::visit(const Vec3& p, int sky_directions, SampleStream& stream
 RGB ReducedLight::fluence(const Vec3& p, int sky_directions, SampleStream& stream, bool& inside) const {
     RGB E;
     bool any = false;
-    inside = visit(p, sky_directions, stream, [&](const RGB& e, const Vec3&, double) {
+    inside = visit(p, sky_directions, stream, [&](const RGB& e, const Vec3&, double, int) {
         E += e;
         any = true;
     });
@@ -86,13 +86,13 @@ bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, Sample
                                        ReducedArrivalVisitor visit) const {
     bool inside = true;
     double length = 0.0;
-    for (const Light& light : m_scene.lights) {
-        const LightArrival a = light.arrival(p);
+    for (size_t j = 0; j < m_scene.lights.size(); ++j) {
+        const LightArrival a = m_scene.lights[j].arrival(p);
         if (a.distance == 0.0) continue;
         const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, a.to_light},
                                             a.distance, inside, length);
         if (!inside) return false;
-        visit(a.irradiance * T, a.to_light, length);
+        visit(a.irradiance * T, a.to_light, length, int(j));
     }
     if (!m_scene.environment) return true;
     for (int d = 0; d < sky_directions; ++d) {  // importance-sampled by the environment
@@ -101,7 +101,7 @@ bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, Sample
         const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, w.dir}, k_infinity,
                                             inside, length);
         if (!inside) return false;
-        visit(w.radiance * T / (w.pdf * sky_directions), w.dir, length);
+        visit(w.radiance * T / (w.pdf * sky_directions), w.dir, length, -1);
     }
     return true;
 }
@@ -113,12 +113,12 @@ bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStre
                                    ReducedArrivalVisitor visit) const {
     thread_local RayPath path;
     const ManifoldNee mnee(m_scene, m_accel);
-    for (const Light& light : m_scene.lights) {
-        const LightArrival a = mnee.arrival(p, light, stream);
+    for (size_t j = 0; j < m_scene.lights.size(); ++j) {
+        const LightArrival a = mnee.arrival(p, m_scene.lights[j], stream);
         m_accel.trace(Ray{p, a.to_light}, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
         const double length = length_inside(path, m_region);
-        visit(exp_restored(a.irradiance, m_sigma_removed * length), a.to_light, length);
+        visit(exp_restored(a.irradiance, m_sigma_removed * length), a.to_light, length, int(j));
     }
     if (!m_scene.environment) return true;
     for (int d = 0; d < sky_directions; ++d) {
@@ -126,7 +126,7 @@ bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStre
         m_accel.trace(ray, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
         visit(environment_inside(ray, path, stream) / (uniform_sphere_pdf() * sky_directions), ray.dir,
-              length_inside(path, m_region));
+              length_inside(path, m_region), -1);
     }
     return true;
 }

@@ -21,8 +21,9 @@ namespace pivol {
 
 // One arrival at the point: irradiance E from direction to_light (a sky direction's radiance
 // already divided by its sampling density and count), having crossed `inside_length` of the
-// region's own medium on its way.
-using ReducedArrivalVisitor = FunctionRef<void(const RGB& E, const Vec3& to_light, double inside_length)>;
+// region's own medium on its way; `light` is the delta light's index in Scene::lights, -1 for
+// the sky.
+using ReducedArrivalVisitor = FunctionRef<void(const RGB& E, const Vec3& to_light, double inside_length, int light)>;
 
 class ReducedLight {
 public:

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/base/json_reader.h"
+#include "tests/unit/light_segments_check.h"
 #include "tests/unit/render_harness.h"
 
 using namespace pivol;
@@ -131,4 +132,23 @@ TEST(McDiffusion, NeverExceedsTheWhiteFurnace) {
                 ASSERT_LE(f.mean(x, y).max(), 1.0 + 6.0 * std::sqrt(f.variance_of_mean(x, y).max()) + 1e-9)
                     << "pixel (" << x << ", " << y << ")";
     }
+}
+
+// Light segments (volpath.h) are sent past the K-th vertex too: where the vertex they stand in
+// for ends the walk, the tail's unscattered delta light is their MIS partner, weighted as
+// next-event estimation would be. A forward-scattering sphere handing over after one scattering
+// wherever the walk is, lit by a directional and a point light.
+TEST(McDiffusion, LightSegmentsPastTheHandoverKeepTheMean) {
+    const Json j = Json::parse(R"({
+      "version": 1,
+      "camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 30},
+      "film": {"width": 12, "height": 12, "spp": 1024},
+      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.05, 0.1, 0.2], "sigma_s": [15, 20, 25],
+                 "phase": "henyey_greenstein", "g": 0.9}],
+      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "interior": "m"}],
+      "lights": [{"type": "directional", "to_light": [0.3, 1, 0.4], "irradiance": 2},
+                 {"type": "point", "position": [-1.5, 0.5, 1.0], "intensity": 1}],
+      "integrator": {"type": "mc-diffusion", "mc_orders": 1, "mc_depth": 0, "grid_resolution": 32}
+    })");
+    expect_segments_keep_the_mean_and_lower_the_variance(j, "mc-diffusion");
 }

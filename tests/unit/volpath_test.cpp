@@ -5,6 +5,7 @@
 #include <openvdb/openvdb.h>
 
 #include "core/base/stats.h"
+#include "tests/unit/light_segments_check.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 
@@ -310,23 +311,7 @@ TEST(VolPath, LightSegmentsKeepTheMeanAndLowerTheVariance) {
                   {"lights",
                    {{{"type", "directional"}, {"to_light", {0.3, 1, 0.4}}, {"irradiance", 2.0}},
                     {{"type", "point"}, {"position", {-1.5, 0.5, 1.0}}, {"intensity", 1.0}}}},
-                  {"integrator", {{"type", "volpath"}, {"light_segments", "on"}}}};
-        const Film on = render_film(prepare_scene(j.dump()), 3);
-        j["integrator"]["light_segments"] = "off";
-        const Film off = render_film(prepare_scene(j.dump()), 4);
-        double variance_on = 0.0, variance_off = 0.0;
-        for (int y = 0; y < on.height(); ++y)
-            for (int x = 0; x < on.width(); ++x) {
-                variance_on += on.variance_of_mean(x, y).mean();
-                variance_off += off.variance_of_mean(x, y).mean();
-            }
-        for (int c = 0; c < 3; ++c) {
-            const Estimate a = image_mean(on, c), b = image_mean(off, c);
-            EXPECT_NEAR(a.mean, b.mean, 4 * std::hypot(a.standard_error, b.standard_error))
-                << medium["type"] << " channel " << c;
-        }
-        EXPECT_LT(variance_on, 0.8 * variance_off) << medium["type"];
-        std::printf("%s: variance with segments / without %.3f\n", medium["type"].get<std::string>().c_str(),
-                    variance_on / variance_off);
+                  {"integrator", {{"type", "volpath"}}}};
+        expect_segments_keep_the_mean_and_lower_the_variance(j, medium["type"]);
     }
 }
