@@ -16,6 +16,7 @@ usage: tools/bench_time_to_rmse.py SCENE --size WxH --reference-spp N --spp N --
        [--seeds 31 32 33] [--volpath-spp 16] [--references DIR] [--pivol BINARY] [-D POINTER=VALUE ...]
 """
 import argparse
+import hashlib
 import json
 import os
 import shlex
@@ -52,10 +53,13 @@ def channel_means(image):
 
 
 def reference(directory, scene, size, spp, defines):
-    """The merged reference and its two halves in `directory` (reused when there), and the halves'
-    render times."""
-    halves = [os.path.join(directory, f"reference_half{i}.exr") for i in (0, 1)]
-    merged = os.path.join(directory, "reference.exr")
+    """The merged reference and its two halves in `directory`, named by the scene, size, spp and
+    overrides, so a later run of the same configuration reuses them; and the halves' render times
+    (none when reused)."""
+    overrides = hashlib.sha1(" ".join(defines).encode()).hexdigest()[:8]
+    key = f"{os.path.splitext(os.path.basename(scene))[0]}_{size}_{spp}spp_{overrides}"
+    halves = [os.path.join(directory, f"{key}_half{i}.exr") for i in (0, 1)]
+    merged = os.path.join(directory, f"{key}.exr")
     times = []
     for i, half in enumerate(halves):
         if not os.path.exists(half):
