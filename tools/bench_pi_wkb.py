@@ -15,13 +15,10 @@ import os
 import subprocess
 import time
 
+from pivol_images import diff_metrics
+
 PIVOL = "build/bin/pivol"
 SCENES = ["cloud_vdb", "cloud_sky", "milk_sphere"]
-
-
-def diff(image, reference):
-    out = subprocess.run([PIVOL, "diff", "--json", image, reference], check=True, capture_output=True, text=True)
-    return json.loads(out.stdout)
 
 
 def volpath_time_at(rows, key, value):
@@ -69,7 +66,7 @@ def main():
                             "-D", f"integrator/phase_ms={mode}", "-D", f"integrator/weights={weights}", "-o", image,
                             "-D", 'film/png=""', "-q"], check=True)
             seconds = time.monotonic() - start
-            m = diff(image, reference)
+            m = diff_metrics(PIVOL, image, reference)
             bias = ", ".join(f"{100 * b / r:+.1f} %" for b, r in zip(m["mean_bias"], mean))
             t_rel = volpath_time_at(rows, "rel_mse", m["rel_mse"])
             t_rmse = volpath_time_at(rows, "rmse", m["rmse"])

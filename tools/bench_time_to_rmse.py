@@ -17,13 +17,14 @@ usage: tools/bench_time_to_rmse.py SCENE --size WxH --reference-spp N --spp N --
 """
 import argparse
 import hashlib
-import json
 import os
 import shlex
 import statistics
 import subprocess
 import tempfile
 import time
+
+from pivol_images import channel_means, diff_metrics
 
 PIVOL = "build/bin/pivol"  # --pivol replaces it
 
@@ -38,18 +39,6 @@ def render(scene, out, size, seed, extra):
     w, h = size.split("x")
     return run(["render", scene, "-o", out, "-q", "-D", 'film/png=""', "--width", w, "--height", h, "--seed",
                 str(seed)] + extra)
-
-
-def diff(image, reference):
-    out = subprocess.run([PIVOL, "diff", "--json", image, reference], check=True, capture_output=True, text=True)
-    return json.loads(out.stdout)
-
-
-def channel_means(image):
-    out = subprocess.run(["oiiotool", image, "--ch", "R,G,B", "--printstats"], check=True, capture_output=True,
-                         text=True)
-    line = next(l for l in out.stdout.splitlines() if "Stats Avg:" in l)
-    return [float(v) for v in line.split(":")[1].split()[:3]]
 
 
 def reference(directory, scene, size, spp, defines):
@@ -91,7 +80,7 @@ def main():
         keep = args.references or tmp
         os.makedirs(keep, exist_ok=True)
         ref, halves, ref_times = reference(keep, args.scene, args.size, args.reference_spp, defines)
-        halves_mse = diff(halves[0], halves[1])["mse"]
+        halves_mse = diff_metrics(PIVOL, halves[0], halves[1])["mse"]
         ref_noise = halves_mse / 4
         sample_variance = halves_mse / 2 * (args.reference_spp // 2)
         ref_mean = channel_means(ref)
@@ -102,7 +91,7 @@ def main():
         for seed in args.seeds:
             for name, extra in runs:
                 t = render(args.scene, out, args.size, seed, extra + defines)
-                rows[name].append((t, diff(out, ref)))
+                rows[name].append((t, diff_metrics(PIVOL, out, ref)))
     print_table(args, rows, ref_noise, sample_variance, ref_mean, ref_times)
 
 

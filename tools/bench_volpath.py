@@ -9,13 +9,14 @@ Thread scaling: the median of three runs at each thread count, the counts altern
 +-15 %.
 """
 import argparse
-import json
 import math
 import os
 import re
 import statistics
 import subprocess
 import tempfile
+
+from pivol_images import diff_metrics
 
 PIVOL = "build/bin/pivol"
 
@@ -43,11 +44,6 @@ def render_pair(scene, tmp, spp):
     runs = [subprocess.Popen(render_args(scene, os.path.join(tmp, f"p{i}.exr"), spp, 1), stdout=subprocess.DEVNULL,
                              stderr=subprocess.PIPE, text=True) for i in range(2)]
     return statistics.mean(render_seconds(r.communicate()[1]) for r in runs)
-
-
-def rel_mse(image, reference):
-    out = subprocess.run([PIVOL, "diff", "--json", image, reference], check=True, capture_output=True, text=True).stdout
-    return json.loads(out)["rel_mse"]
 
 
 def main():
@@ -96,7 +92,7 @@ def convergence(tmp, lines):
         for spp in budgets:
             img = os.path.join(tmp, f"i{spp}.exr")
             t = render(scene, img, spp, 2, w, h)
-            rows.append((spp, t, rel_mse(img, ref)))
+            rows.append((spp, t, diff_metrics(PIVOL, img, ref)["rel_mse"]))
         reach = "not reached"
         for (s0, t0, e0), (s1, t1, e1) in zip(rows, rows[1:]):
             if e0 > 1e-3 >= e1:

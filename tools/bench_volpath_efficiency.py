@@ -14,13 +14,14 @@ usage: tools/bench_volpath_efficiency.py SCENE --size WxH --spp N --variant NAME
        [--pivol BINARY] [--binary NAME BINARY ...] [--integrator volpath]
 """
 import argparse
-import json
 import os
 import shlex
 import statistics
 import subprocess
 import tempfile
 import time
+
+from pivol_images import diff_metrics
 
 PIVOL = "build/bin/pivol"  # --pivol replaces it
 
@@ -34,11 +35,6 @@ def render(pivol, integrator, scene, out, size, spp, seed, extra):
     start = time.monotonic()
     subprocess.run(args, check=True, capture_output=True, text=True)
     return time.monotonic() - start
-
-
-def mse(a, b):
-    out = subprocess.run([PIVOL, "diff", "--json", a, b], check=True, capture_output=True, text=True).stdout
-    return json.loads(out)["mse"]
 
 
 def main():
@@ -64,7 +60,7 @@ def main():
                 t = render(pivol, args.integrator, args.scene, a, args.size, args.spp, 2 * r + 1, extra)
                 t += render(pivol, args.integrator, args.scene, b, args.size, args.spp, 2 * r + 2, extra)
                 results[name]["t"].append(t / 2)
-                results[name]["mse"].append(mse(a, b))
+                results[name]["mse"].append(diff_metrics(PIVOL, a, b)["mse"])
     base = args.variant[0][0]
     base_eff = 1.0 / (statistics.median(results[base]["t"]) * statistics.median(results[base]["mse"]))
     own = all("--integrator" in shlex.split(extra) for _, extra in args.variant)

@@ -16,10 +16,11 @@ usage: tools/pi_wkb_regimes.py [--out BENCHMARKS.md] [--budget 40] [--size 64x48
                                [--estimators "pi-wkb A,diffusion"] [--references DIR]
 """
 import argparse
-import json
 import os
 import subprocess
 import tempfile
+
+from pivol_images import channel_means, diff_metrics
 
 PIVOL = "build/bin/pivol"
 SCENE = "scenes/milk_sphere.json"
@@ -33,18 +34,6 @@ def render(out, width, height, defines, extra):
     for d in defines:
         args += ["-D", d]
     subprocess.run(args, check=True, capture_output=True)
-
-
-def stats(image):
-    """Per-channel means of R, G, B (oiiotool --printstats)."""
-    out = subprocess.run(["oiiotool", image, "--ch", "R,G,B", "--printstats"], check=True, capture_output=True, text=True)
-    line = next(l for l in out.stdout.splitlines() if "Stats Avg:" in l)
-    return [float(v) for v in line.split(":")[1].split()[:3]]
-
-
-def diff(image, reference):
-    out = subprocess.run([PIVOL, "diff", "--json", image, reference], check=True, capture_output=True, text=True)
-    return json.loads(out.stdout)
 
 
 # The estimators compared, in the table's column order: name -> (integrator, extra defines,
@@ -74,7 +63,7 @@ def reference(directory, width, height, scene, budget):
     if not os.path.exists(average):
         subprocess.run(["oiiotool", runs[0], "--ch", "R,G,B", runs[1], "--ch", "R,G,B", "--add", "--mulc", "0.5",
                         "-o", average], check=True)
-    m1, m2 = stats(runs[0])[1], stats(runs[1])[1]
+    m1, m2 = channel_means(runs[0])[1], channel_means(runs[1])[1]
     return average, abs(m1 - m2) / (m1 + m2)
 
 
@@ -111,13 +100,13 @@ def main():
             for r in RADII:
                 scene = [f"shapes/0/radius={r}", f"camera/eye=[0,0,{5 * r}]", f"lights/0/to_light={to_light}"]
                 ref, known = reference(keep, width, height, scene, args.budget)
-                mean = stats(ref)
+                mean = channel_means(ref)
                 cells = []
                 for column in columns:
                     integrator, defines, spp = ESTIMATORS[column]
                     image = f"{tmp}/estimate.exr"
                     render(image, width, height, scene + defines, ["--integrator", integrator, "--spp", str(spp)])
-                    bias = diff(image, ref)["mean_bias"]
+                    bias = diff_metrics(PIVOL, image, ref)["mean_bias"]
                     cells.append(", ".join(f"{100 * b / m:+.0f} %" for b, m in zip(bias, mean)))
                 lines.append(f"| {r:g} | {7.0 * r:.2g}, {19.0 * r:.2g} | {light_name} | " + " | ".join(cells) +
                              f" | {100 * known:.1f} % |")
