@@ -119,6 +119,7 @@ if(PIVOL_FUZZ)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${target} PRIVATE pivol_core)
   endforeach()
+  target_link_libraries(fuzz_exr PRIVATE pivol_app)  # the film state that merge and --resume read
 endif()
 
 # --- tests -----------------------------------------------------------------------------------

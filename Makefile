@@ -70,6 +70,8 @@ fuzz: build
 	@cp scenes/cloud.vdb scenes/stress/grids/*.vdb build-fuzz/corpus_vdb/
 	@cp scenes/sky_preetham.exr build-fuzz/corpus_exr/
 	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --width 8 --height 6 --spp 1 -q -o build-fuzz/corpus_exr/film.exr
+	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --width 8 --height 6 --samples 2:4 -q --no-png \
+	  -o build-fuzz/corpus_exr/part.exr
 	@build-fuzz/bin/fuzz_scene build-fuzz/corpus_scene $(FUZZ_FLAGS)
 	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply $(FUZZ_FLAGS)
 	@build-fuzz/bin/fuzz_obj build-fuzz/corpus_obj $(FUZZ_FLAGS)

@@ -1,11 +1,13 @@
 // How every subcommand turns exceptions into exit codes and messages: bad input (InputError,
-// naming the file and field) is 2, a failure while working is 1.
+// naming the file and field) is 2, a failure while working is 1, a stop request (Ctrl-C,
+// SIGTERM) honoured before any image was written 130.
 #pragma once
 #include <exception>
 #include <iostream>
 #include <string>
 
 #include "core/base/error.h"
+#include "core/base/stop_request.h"
 
 namespace pivol {
 
@@ -21,6 +23,8 @@ inline ErrorReport current_error_report(const char* what) {
         throw;
     } catch (const InputError& e) {
         return {2, std::string("pivol: error: ") + e.what()};
+    } catch (const StopRequested&) {
+        return {130, std::string("pivol: ") + what + " interrupted before its first image; nothing was written"};
     } catch (const std::exception& e) {
         return {1, std::string("pivol: ") + what + " failed: " + e.what()};
     }

@@ -104,12 +104,6 @@ std::string with_default(const std::string& description, double default_value) {
     return with_default(description, number_text(default_value));
 }
 
-std::string number_text(double value) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", value);
-    return buf;
-}
-
 std::string joined(const std::vector<std::string>& items) {
     std::string s;
     for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;

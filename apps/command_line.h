@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/base/number_text.h"
+
 namespace pivol {
 
 // "description (default: value)": every option's help states its default.
@@ -14,7 +16,6 @@ std::string with_default(const std::string& description, const std::string& defa
 std::string with_default(const std::string& description, double default_value);
 // "a, b, c", for defaults that are lists and for the choices of an option.
 std::string joined(const std::vector<std::string>& items);
-std::string number_text(double value);  // "%g"
 
 // Accept only a whole number (before CLI::Range, whose message would say "not in range").
 CLI::Validator whole_number();

@@ -19,6 +19,8 @@
 #include "apps/interrupt.h"
 #include "apps/render_job.h"
 #include "apps/render_session.h"
+#include "core/base/input_file.h"
+#include "core/base/stop_request.h"
 #include "core/image/image_io.h"
 #include "core/scene/scene_loader.h"
 #include "integrators/diffusion/grid_diffusion.h"
@@ -98,7 +100,6 @@ struct Reference {
 
 // Ctrl-C or SIGTERM during one of compare's renders: it stops there and writes nothing more
 // (no reference is cached, no report replaces an earlier one).
-struct CompareInterrupted {};
 
 // A failure that an MPI job's rank 0 has reported already (RenderJob::on_every_rank).
 struct CompareFailed {
@@ -121,14 +122,14 @@ void render_reference(const CompareCommandOptions& o, RenderSession& session, do
     ro.time_budget = budget;
     ro.seed = session.scene().seed + 1;  // independent of the compared volpath's samples
     ro.progress = !o.quiet;
-    ro.stop = &interrupt_flag();
+    ro.stop = &stop_request_flag();
     if (!job.is_root()) return job.serve(session, ro);
     Film film(session.scene().film.width, session.scene().film.height);
-    ro.run_pass = job.pass_runner(ro, film, interrupt_flag());
+    ro.run_pass = job.pass_runner(ro, film, stop_request_flag());
     const RenderResult r = session.render(ro, film);
     job.counters();
     if (!o.quiet && !job.summary().empty()) std::fprintf(stderr, "compare: reference: %s\n", job.summary().c_str());
-    if (r.interrupted) throw CompareInterrupted{};
+    if (r.interrupted) throw StopRequested();
     write_film_exr(path, film, session.image_metadata(r, ro.seed), false);
 }
 
@@ -159,7 +160,8 @@ Reference load_reference(const CompareCommandOptions& o, const Scene& scene, con
     if (o.reference == "auto") {
         ref = auto_reference(o, scene, folder, reference_budget(o), job);
     } else {
-        if (!fs::is_regular_file(o.reference)) throw InputError(o.reference, "", "the reference image does not exist");
+        if (const auto problem = input_file_problem(o.reference))
+            throw InputError(o.reference, "", "the reference image " + *problem);
         try {
             ref.image = read_exr(o.reference);
         } catch (const std::exception& e) {
@@ -196,7 +198,7 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     ro.time_budget = o.budgets.back();
     ro.seed = scene.seed;
     ro.progress = false;
-    ro.stop = &interrupt_flag();
+    ro.stop = &stop_request_flag();
     std::vector<ComparisonRow> rows;
     size_t next = 0;
     const RenderResult result = session.render(ro, film, [&](const RenderResult& r) {
@@ -212,7 +214,7 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
             rows.push_back(row);
         }
     });
-    if (result.interrupted) throw CompareInterrupted{};
+    if (result.interrupted) throw StopRequested();
     final_image = film.mean_rgb();
     return rows;
 }
@@ -249,7 +251,7 @@ int compare(const CompareCommandOptions& o, RenderJob& job) {
             return 0;
         }
         write_comparison(opt, *scene, folder, job);
-    } catch (const CompareInterrupted&) {
+    } catch (const StopRequested&) {
         std::fprintf(stderr, "compare: interrupted; the images finished so far are in %s, no report was written\n",
                      folder.c_str());
         return 130;

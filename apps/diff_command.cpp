@@ -3,6 +3,7 @@
 // --tolerance, exits 1 when the RMSE exceeds it; with --out, writes image - reference.
 #include "apps/diff_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -11,6 +12,8 @@
 #include "apps/metrics.h"
 #include "apps/object_metrics.h"
 #include "core/base/error.h"
+#include "core/base/input_file.h"
+#include "core/base/path_identity.h"
 #include "core/image/image_io.h"
 
 namespace pivol {
@@ -34,7 +37,7 @@ void add_diff_command(CLI::App& app, DiffCommandOptions& o) {
 namespace {
 
 ImageRGB read_input(const std::string& path) {
-    if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such image");
+    if (const auto problem = input_file_problem(path)) throw InputError(path, "", "the image " + *problem);
     try {
         return read_exr(path);
     } catch (const std::exception& e) {
@@ -42,9 +45,13 @@ ImageRGB read_input(const std::string& path) {
     }
 }
 
-void check_difference_path(const std::string& path) {
+void check_difference_path(const DiffCommandOptions& o) {
+    const std::string& path = o.out;
     if (image_extension(path) != ".exr")
         throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
+    if (std::optional<RoleOfFile> same =
+            find_same_file(path, {{o.image, "the image judged"}, {o.reference, "the reference"}}))
+        throw InputError("--out", "", "\"" + path + "\" is " + same->role + "; writing it would replace that");
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {
@@ -81,17 +88,31 @@ std::vector<float> difference(const std::vector<float>& image, const std::vector
     return d;
 }
 
+// A number in JSON: null where it is not finite (an image holding NaN or Inf), which JSON cannot write.
+std::string json_number(double value) {
+    if (!std::isfinite(value)) return "null";
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    return text;
+}
+
+// NaN is within no tolerance.
+bool within_tolerance(const ImageMetrics& m, double tolerance) { return m.rmse <= tolerance; }
+
 void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m, const ObjectMetrics& object) {
     if (o.json) {
         std::printf(
-            "{\"mse\": %.9g, \"rmse\": %.9g, \"rel_mse\": %.9g, \"mae\": %.9g, \"epsilon\": %g, "
-            "\"mean_bias\": [%.9g, %.9g, %.9g], \"object_pixels\": %zu, \"speckle_fraction\": %.9g, "
-            "\"object_blocks\": %zu, \"blocks_within_10_percent\": %.9g",
-            m.mse, m.rmse, m.rel_mse, m.mae, m.epsilon, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b,
-            object.object_pixels, object.speckle_fraction, object.blocks, object.blocks_within_10_percent);
+            "{\"mse\": %s, \"rmse\": %s, \"rel_mse\": %s, \"mae\": %s, \"epsilon\": %g, "
+            "\"mean_bias\": [%s, %s, %s], \"object_pixels\": %zu, \"speckle_fraction\": %s, "
+            "\"object_blocks\": %zu, \"blocks_within_10_percent\": %s",
+            json_number(m.mse).c_str(), json_number(m.rmse).c_str(), json_number(m.rel_mse).c_str(),
+            json_number(m.mae).c_str(), m.epsilon, json_number(m.mean_bias.r).c_str(),
+            json_number(m.mean_bias.g).c_str(), json_number(m.mean_bias.b).c_str(), object.object_pixels,
+            json_number(object.speckle_fraction).c_str(), object.blocks,
+            json_number(object.blocks_within_10_percent).c_str());
         if (o.tolerance)
             std::printf(", \"tolerance\": %.9g, \"within_tolerance\": %s", *o.tolerance,
-                        m.rmse <= *o.tolerance ? "true" : "false");
+                        within_tolerance(m, *o.tolerance) ? "true" : "false");
         std::printf("}\n");
     } else {
         std::printf(
@@ -106,7 +127,7 @@ void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m, const Obj
 }
 
 int diff(const DiffCommandOptions& o) {
-    if (!o.out.empty()) check_difference_path(o.out);
+    if (!o.out.empty()) check_difference_path(o);
     const ImageRGB a = read_input(o.image), b = read_input(o.reference);
     if (a.width != b.width || a.height != b.height)
         throw InputError("", "",
@@ -120,8 +141,8 @@ int diff(const DiffCommandOptions& o) {
                   {{"pivol:difference", o.image + " - " + o.reference}, {"pivol:rmse", float(m.rmse)}});
     }
     print_metrics(o, m, object_metrics(a.rgb, b.rgb, a.width, a.height));
-    if (o.tolerance && m.rmse > *o.tolerance) {
-        std::fprintf(stderr, "pivol: RMSE %.6g exceeds the tolerance %.6g\n", m.rmse, *o.tolerance);
+    if (o.tolerance && !within_tolerance(m, *o.tolerance)) {
+        std::fprintf(stderr, "pivol: RMSE %.6g is not within the tolerance %.6g\n", m.rmse, *o.tolerance);
         return 1;
     }
     return 0;

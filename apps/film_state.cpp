@@ -1,7 +1,9 @@
 // Film state <-> EXR uint channels: each double is split into its two 32-bit halves.
 #include "apps/film_state.h"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <stdexcept>
 
 namespace pivol {
@@ -61,6 +63,55 @@ std::vector<RawChannel> state_channels(const Film& film) {
     return channels;
 }
 
+std::string header_text(const ImageMetadata& metadata, const std::string& key) {
+    const auto it = metadata.find(key);
+    const std::string* text = it == metadata.end() ? nullptr : std::get_if<std::string>(&it->second);
+    return text ? *text : "";
+}
+
+// The ranges a header records; a film rendered whole (no pivol:samples) is the range 0:end.
+std::vector<SampleRange> recorded_ranges(const std::string& path, const ImageMetadata& metadata, const Film& film) {
+    if (!metadata.count("pivol:samples")) return {{0, film.max_taken()}};
+    const auto ranges = parse_sample_ranges(header_text(metadata, "pivol:samples"));
+    if (!ranges)
+        throw std::runtime_error("\"" + path + "\": its header's pivol:samples \"" +
+                                 header_text(metadata, "pivol:samples") + "\" is not a list of ranges A:B");
+    return *ranges;
+}
+
+// How many samples of `ranges` lie below the index `taken`: the most a pixel there can hold.
+uint64_t samples_below(const std::vector<SampleRange>& ranges, uint32_t taken) {
+    uint64_t n = 0;
+    for (const SampleRange& r : ranges)
+        if (taken > r.first) n += std::min(taken, r.end) - r.first;
+    return n;
+}
+
+// What no render writes: the state of a damaged or forged file (see film_state.h).
+void check_pixel_state(const std::string& path, const Film::Pixel& p, const std::vector<SampleRange>& ranges, int x,
+                       int y) {
+    const std::string where = "\"" + path + "\": pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") ";
+    const std::pair<const char*, const RGB*> sums[] = {
+        {"sum", &p.sum}, {"sumsq", &p.sum_sq}, {"sumerr", &p.sum_err}, {"sumsqerr", &p.sum_sq_err}};
+    for (const auto& [name, value] : sums)
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite((*value)[c]) || (value != &p.sum_err && value != &p.sum_sq_err && (*value)[c] < 0.0))
+                throw std::runtime_error(where + "has state." + name + "RGB"[c] + " = " + std::to_string((*value)[c]) +
+                                         ": sums of samples are finite and non-negative");
+    if (p.count == 0 && (p.sum.max() > 0.0 || p.sum_sq.max() > 0.0))
+        throw std::runtime_error(where + "counts no sample (state.count 0) but its sums are not zero");
+    const uint32_t last =
+        std::max_element(ranges.begin(), ranges.end(), [](const SampleRange& a, const SampleRange& b) {
+            return a.end < b.end;
+        })->end;
+    if (p.taken > last)
+        throw std::runtime_error(where + "stands at sample " + std::to_string(p.taken) + ", past its sample ranges " +
+                                 sample_ranges_text(ranges));
+    if (p.count > samples_below(ranges, p.taken))
+        throw std::runtime_error(where + "counts " + std::to_string(p.count) + " samples, more than its samples " +
+                                 sample_ranges_text(ranges) + " hold below its next sample " + std::to_string(p.taken));
+}
+
 }  // namespace
 
 void write_film_exr(const std::string& path, const Film& film, const ImageMetadata& metadata, bool with_state) {
@@ -71,7 +122,7 @@ void write_film_exr(const std::string& path, const Film& film, const ImageMetada
 
 StoredFilm read_film_state(const std::string& path) {
     const ImageRGB image = read_exr(path);
-    StoredFilm stored{Film(image.width, image.height), image.metadata};
+    StoredFilm stored{Film(image.width, image.height), image.metadata, {}};
     const std::vector<RawChannel> channels = read_exr_raw_channels(path, state_channel_names());
     std::vector<RawChannel> errors;
     if (has_exr_channel(path, error_channel_names().front()))
@@ -83,11 +134,14 @@ StoredFilm read_film_state(const std::string& path) {
             for (int c = 0; c < 3; ++c) (*v)[c] = get_double(channels, k, i);
         p.count = channels[k++].words[i];
         p.taken = channels[k].words[i];
-        if (p.count > p.taken) throw std::runtime_error("\"" + path + "\" has inconsistent sample counts");
         k = 0;
         if (!errors.empty())
             for (RGB* v : {&p.sum_err, &p.sum_sq_err})
                 for (int c = 0; c < 3; ++c) (*v)[c] = get_double(errors, k, i);
+    });
+    stored.ranges = recorded_ranges(path, stored.metadata, stored.film);
+    for_each_pixel(image.width, image.height, [&](int x, int y, size_t) {
+        check_pixel_state(path, stored.film.pixel(x, y), stored.ranges, x, y);
     });
     return stored;
 }

@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 
+#include "apps/sample_ranges.h"
 #include "core/image/film.h"
 #include "core/image/image_io.h"
 
@@ -16,8 +17,13 @@ void write_film_exr(const std::string& path, const Film& film, const ImageMetada
 struct StoredFilm {
     Film film;
     ImageMetadata metadata;
+    std::vector<SampleRange> ranges;  // its header's pivol:samples; without one, 0 to its last sample
 };
-// Reads a film written with its state. Throws std::runtime_error if the file has none.
+// Reads a film written with its state. Throws std::runtime_error, naming the pixel and the
+// channel, if the file has none or holds a state no render writes: a sum that is not finite or
+// negative (negative samples are discarded), sums without samples, a pixel past its last
+// sample, more samples than its sample ranges hold below its next sample index, or a header
+// whose pivol:samples is not a list of ranges.
 StoredFilm read_film_state(const std::string& path);
 
 }  // namespace pivol

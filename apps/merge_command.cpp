@@ -9,6 +9,8 @@
 #include "apps/film_state.h"
 #include "apps/sample_ranges.h"
 #include "core/base/error.h"
+#include "core/base/input_file.h"
+#include "core/base/path_identity.h"
 #include "core/image/image_io.h"
 
 namespace pivol {
@@ -34,9 +36,13 @@ std::string field_text(const ImageMetadata& meta, const std::string& key) {
     return std::to_string(std::get<float>(it->second));
 }
 
-// Before any part is combined: the right extension, and a folder that exists (or is created).
-void check_output_path(const std::string& path, const std::string& extension, const std::string& option) {
+// Before any part is combined: the right extension, no part's file (or the other output), and a
+// folder that exists (or is created).
+void check_output_path(const std::string& path, const std::string& extension, const std::string& option,
+                       const std::vector<RoleOfFile>& taken) {
     if (image_extension(path) != extension) throw InputError(option, "", "\"" + path + "\" must end in " + extension);
+    if (std::optional<RoleOfFile> same = find_same_file(path, taken))
+        throw InputError(option, "", "\"" + path + "\" is " + same->role + "; writing it would replace that");
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {
@@ -51,19 +57,18 @@ struct Part {
 };
 
 Part read_part(const std::string& path) {
-    if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such image");
+    if (const auto problem = input_file_problem(path)) throw InputError(path, "", "the part " + *problem);
     Part part{path, {Film(0, 0), {}}, {}};
     try {
         part.stored = read_film_state(path);
     } catch (const std::exception& e) {
         throw InputError(path, "", std::string(e.what()) + " (a part is written by `pivol render --samples A:B`)");
     }
-    const auto ranges = parse_sample_ranges(field_text(part.stored.metadata, "pivol:samples"));
-    if (!ranges || ranges->size() != 1)
+    if (!part.stored.metadata.count("pivol:samples") || part.stored.ranges.size() != 1)
         throw InputError(path, "pivol:samples",
                          "is not a part of `render --samples A:B` (header: \"" +
                              field_text(part.stored.metadata, "pivol:samples") + "\")");
-    part.range = ranges->front();
+    part.range = part.stored.ranges.front();
     const Film& f = part.stored.film;
     if (f.min_taken() != part.range.end || f.max_taken() != part.range.end)
         throw InputError(path, "",
@@ -98,8 +103,11 @@ int merge(const MergeCommandOptions& o) {
             throw InputError(parts[i].path, "pivol:samples",
                              "samples " + sample_ranges_text({parts[i].range}) + " overlap " + parts[i - 1].path +
                                  "'s " + sample_ranges_text({parts[i - 1].range}));
-    check_output_path(o.output, ".exr", "--output");
-    if (!o.png.empty()) check_output_path(o.png, ".png", "--png");
+    std::vector<RoleOfFile> taken;
+    for (const std::string& path : o.parts) taken.push_back({path, "a part being merged"});
+    check_output_path(o.output, ".exr", "--output", taken);
+    taken.push_back({o.output, "the merged EXR"});
+    if (!o.png.empty()) check_output_path(o.png, ".png", "--png", taken);
 
     Film merged = parts.front().stored.film;
     std::vector<SampleRange> ranges = {parts.front().range};

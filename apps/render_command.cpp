@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -18,6 +19,7 @@
 #include "apps/sample_ranges.h"
 #include "core/base/memory_budget.h"
 #include "core/base/stats.h"
+#include "core/base/stop_request.h"
 #include "core/image/image_io.h"
 
 namespace pivol {
@@ -103,6 +105,9 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
         ->excludes(budget)
         ->excludes(snapshots);
     cmd->add_flag("-q,--quiet", o.quiet, "No progress or statistics");
+    cmd->add_flag("--keep-nonfinite", o.keep_nonfinite,
+                  "Write the image even if some pixels are not finite as 32-bit floats (otherwise exit 1, "
+                  "writing nothing)");
     add_max_memory_option(*cmd);
 }
 
@@ -150,14 +155,6 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
     if (!job_summary.empty()) std::fprintf(stderr, "%s\n", job_summary.c_str());
 }
 
-// out/cloud.exr at 2 s -> out/cloud_2s.exr
-std::string snapshot_path(const std::string& output, double seconds) {
-    const fs::path p(output);
-    char t[32];
-    std::snprintf(t, sizeof t, "_%gs", seconds);
-    return (p.parent_path() / (p.stem().string() + t + p.extension().string())).string();
-}
-
 RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, const std::vector<double>& snapshots,
                              const std::optional<SampleRange>& samples) {
     RenderOptions ro;
@@ -166,13 +163,13 @@ RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, 
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
     ro.progress = !o.quiet;
-    ro.stop = &interrupt_flag();
+    ro.stop = &stop_request_flag();
     return ro;
 }
 
 // Keeps what was rendered beside the requested output, which stays untouched.
 int save_interrupted(const RenderOutputs& out, const Film& film, ImageMetadata meta, double seconds) {
-    const std::string partial = partial_path(out.exr);
+    const std::string& partial = out.partial;
     meta["pivol:partial"] = 1;
     write_film_exr(partial, film, meta, true);
     std::fprintf(stderr,
@@ -180,6 +177,17 @@ int save_interrupted(const RenderOutputs& out, const Film& film, ImageMetadata m
                  "command and --resume %s)\n",
                  seconds, partial.c_str(), partial.c_str());
     return 130;
+}
+
+// Pixels whose mean or variance is Inf or NaN as the EXR's 32-bit floats: what every sample
+// being finite in double precision does not rule out (values or squares beyond 3.4e38).
+size_t nonfinite_pixels(const Film& film) {
+    const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
+    size_t n = 0;
+    for (size_t i = 0; i < mean.size(); i += 3)
+        n += !(std::isfinite(mean[i]) && std::isfinite(mean[i + 1]) && std::isfinite(mean[i + 2]) &&
+               std::isfinite(variance[i]) && std::isfinite(variance[i + 1]) && std::isfinite(variance[i + 2]));
+    return n;
 }
 
 // A part (--samples) keeps its state for `pivol merge`.
@@ -209,29 +217,29 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
     std::optional<ResumedFilm> start;
     if (int code = job.on_every_rank("render", [&] {
             if (!job.is_root()) return;
-            out = resolve_render_outputs(scene, {o.output, o.png, o.no_png});
+            out = resolve_render_outputs(scene, {o.output, o.png, o.no_png}, snapshots);
             start.emplace(o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
-                                           : load_resumed_film(o.resume, scene, ro.spp));
+                                           : load_resumed_film(o.resume, scene, ro.spp, samples));
             if (samples && o.resume.empty()) start->film.start_at_sample(samples->first);
-            prepare_render_outputs(scene, out);  // the last check, as it creates folders
+            prepare_render_outputs(scene, out, o.resume);  // the last check, as it creates folders
         }))
         return code;
     std::optional<tbb::global_control> limit;
     if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(o.threads));
     reset_counters();
+    install_interrupt_handlers();  // preparation polls the stop request too
     if (int code = job.on_every_rank("render", [&] { session.prepare(); })) return code;
-    install_interrupt_handlers();
     if (!job.is_root()) {
         job.serve(session, ro);
         return 0;
     }
     Film& film = start->film;
-    ro.run_pass = job.pass_runner(ro, film, interrupt_flag());
+    ro.run_pass = job.pass_runner(ro, film, stop_request_flag());
     // Snapshots: the film as it stands after the first pass that ends past each moment.
     size_t next_snapshot = 0;
     auto write_snapshots = [&](const RenderResult& r) {
         for (; next_snapshot < snapshots.size() && r.seconds >= snapshots[next_snapshot]; ++next_snapshot)
-            write_film_exr(snapshot_path(out.exr, snapshots[next_snapshot]), film,
+            write_film_exr(out.snapshots[next_snapshot], film,
                            session.image_metadata(r, scene.seed, start->earlier_seconds), false);
     };
     const RenderResult result =
@@ -242,6 +250,15 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
     if (samples) meta["pivol:samples"] = sample_ranges_text({*samples});
     if (result.interrupted) return save_interrupted(out, film, meta, result.seconds);
     if (samples) meta["samplesPerPixel"] = int(samples->end - samples->first);
+    if (const size_t bad = nonfinite_pixels(film); bad > 0) {
+        std::fprintf(stderr,
+                     "pivol: %zu of the image's %d pixels are not finite as 32-bit floats (a light or "
+                     "medium far beyond ordinary values)%s\n",
+                     bad, film.width() * film.height(),
+                     o.keep_nonfinite ? "; written as asked (--keep-nonfinite)"
+                                      : "; nothing was written (--keep-nonfinite writes it anyway)");
+        if (!o.keep_nonfinite) return 1;
+    }
     write_outputs(out, film, meta, o.exposure, scene.film.exposure, samples.has_value());
     if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);
     if (!o.quiet) print_statistics(session.log(), result, start->spp, counters, job.summary());

@@ -19,6 +19,7 @@ struct RenderCommandOptions {
     std::string resume;   // a partial image to continue
     std::string samples;  // "A:B": render only sample indices [A, B) of every pixel
     bool quiet = false;
+    bool keep_nonfinite = false;  // write an image whose pixels overflow the EXR's floats
 };
 
 void add_render_command(CLI::App& app, RenderCommandOptions& options);

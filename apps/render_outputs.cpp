@@ -3,7 +3,10 @@
 
 #include <filesystem>
 
+#include "apps/render_resume.h"
 #include "core/base/error.h"
+#include "core/base/number_text.h"
+#include "core/base/path_identity.h"
 #include "core/image/image_io.h"
 
 namespace pivol {
@@ -16,6 +19,12 @@ std::string with_extension(const std::string& path, const char* extension) {
     return fs::path(path).replace_extension(extension).string();
 }
 
+// out/cloud.exr at 2 s -> out/cloud_2s.exr
+std::string snapshot_path(const std::string& output, double seconds) {
+    const fs::path p(output);
+    return (p.parent_path() / (p.stem().string() + "_" + number_text(seconds) + "s" + p.extension().string())).string();
+}
+
 void prepare(const Scene& scene, const std::string& path, const char* pointer) {
     try {
         prepare_output_file(path);
@@ -26,7 +35,8 @@ void prepare(const Scene& scene, const std::string& path, const char* pointer) {
 
 }  // namespace
 
-RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& request) {
+RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& request,
+                                     const std::vector<double>& snapshot_seconds) {
     const bool from_command_line = !request.output.empty();
     const std::string output = from_command_line ? request.output : scene.film.output;
     const std::string extension = image_extension(output);
@@ -50,10 +60,33 @@ RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& re
                              "; pivol writes .exr (or .png: the PNG preview, with the EXR beside it)");
     }
     if (!request.no_png) outputs.png = request.png.empty() ? implied_png : request.png;
+    if (!outputs.png.empty() && image_extension(outputs.png) != ".png")
+        throw InputError(scene.file, "/film/png", "\"" + outputs.png + "\" must end in .png (the preview is a PNG)");
+    for (double t : snapshot_seconds) outputs.snapshots.push_back(snapshot_path(outputs.exr, t));
+    outputs.partial = partial_path(outputs.exr);
     return outputs;
 }
 
-void prepare_render_outputs(const Scene& scene, const RenderOutputs& outputs) {
+void prepare_render_outputs(const Scene& scene, const RenderOutputs& outputs, const std::string& resume) {
+    std::vector<RoleOfFile> read = {{scene.file, "the scene file"}};
+    for (const std::string& input : scene.input_files) read.push_back({input, "a file the scene reads"});
+    std::vector<RoleOfFile> written;
+    // The EXR and the partial image may replace the image resumed: each holds all its samples.
+    auto check = [&](const std::string& path, const std::string& role, const char* pointer, bool holds_resumed) {
+        if (path.empty()) return;
+        std::optional<RoleOfFile> same = find_same_file(path, read);
+        if (!same) same = find_same_file(path, written);
+        if (!same && !holds_resumed) same = find_same_file(path, {{resume, "the image to resume"}});
+        if (same)
+            throw InputError(
+                scene.file, pointer,
+                role + " \"" + path + "\" is " + same->role + " \"" + same->path + "\"; writing it would replace that");
+        written.push_back({path, role});
+    };
+    check(outputs.exr, "the EXR", "/film/output", true);
+    check(outputs.png, "the PNG preview", "/film/png", false);
+    for (const std::string& snapshot : outputs.snapshots) check(snapshot, "the snapshot", "/film/output", false);
+    check(outputs.partial, "the partial image kept on interruption", "/film/output", true);
     prepare(scene, outputs.exr, "/film/output");
     if (!outputs.png.empty()) prepare(scene, outputs.png, "/film/png");
 }

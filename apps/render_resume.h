@@ -2,8 +2,10 @@
 // against the scene it is to continue, and the partial file's removal once the render it
 // held has been completed.
 #pragma once
+#include <optional>
 #include <string>
 
+#include "apps/sample_ranges.h"
 #include "core/image/film.h"
 #include "core/scene/scene.h"
 
@@ -19,8 +21,12 @@ struct ResumedFilm {
 };
 
 // Throws InputError (naming the file and the header field) for a missing file, a file without
-// render state, another scene's or seed's image, another resolution, or more samples than `spp`.
-ResumedFilm load_resumed_film(const std::string& path, const Scene& scene, int spp);
+// render state (or a damaged one, film_state.h), another scene's or seed's image, another
+// resolution, more samples than `spp`, or other samples than the render asks for: a part
+// (`--samples A:B`) resumes only as a part from the same A, a whole render only as a whole one,
+// and a merge of parts not at all. `part`: the --samples range asked for, if any.
+ResumedFilm load_resumed_film(const std::string& path, const Scene& scene, int spp,
+                              const std::optional<SampleRange>& part);
 
 // Removes the partial image once the render it held has been written to `output` in full,
 // unless the two are the same file.

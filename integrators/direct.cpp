@@ -4,7 +4,9 @@
 #include <sstream>
 
 #include "core/base/sampling.h"
+#include "core/base/stop_request.h"
 #include "integrators/environment_lighting.h"
+#include "integrators/march_step.h"
 
 namespace pivol {
 
@@ -25,6 +27,9 @@ void DirectIntegrator::prepare(const PrepareContext& context) {
     m_scene = &scene;
     m_accel = &accel;
     m_lights.prepare(context);
+    if (m_step > 0.0)
+        for (size_t i = 0; i < scene.regions.size(); ++i)
+            if (!scene.media[scene.regions[i].medium].uniform()) check_march_step(scene, int(i), m_step, "step");
 }
 
 RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, const RGB& env_share,
@@ -86,6 +91,7 @@ RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, 
             const double t = seg.t0 + (k + jitter) * dt;
             if (t >= maj.t1) break;
             if (t < maj.t0) continue;
+            poll_stop_request();
             const double rho = density(t);
             tau_density += 0.5 * (density_prev + rho) * (t - t_prev);  // trapezoid
             t_prev = t;

@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "core/base/sampling.h"
+#include "core/base/stop_request.h"
 #include "integrators/environment_lighting.h"
+#include "integrators/march_step.h"
 #include "integrators/specular_chain.h"
 
 namespace pivol {
@@ -27,8 +29,10 @@ void McRaymarchIntegrator::prepare(const PrepareContext& context) {
     m_accel = &accel;
     m_lights.prepare(context);
     m_region_dx.clear();
-    for (const MediumRegion& r : scene.regions)
-        m_region_dx.push_back(m_dx > 0.0 ? m_dx : glm::length(r.bounds.extent()) / 32.0);
+    for (size_t i = 0; i < scene.regions.size(); ++i) {
+        if (m_dx > 0.0) check_march_step(scene, int(i), m_dx, "dx");
+        m_region_dx.push_back(m_dx > 0.0 ? m_dx : glm::length(scene.regions[i].bounds.extent()) / 32.0);
+    }
 }
 
 RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int depth_left,
@@ -76,6 +80,7 @@ ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth
         const double h = (seg.t1 - seg.t0) / steps;
         double t_prev = seg.t0;
         for (int k = 0; k < steps; ++k) {
+            poll_stop_request();
             const double t = seg.t0 + (k + stream.next()) * h;  // jittered within step k
             T_view *= exp_neg(optical_depth(medium, ray, t_prev, t));
             t_prev = t;

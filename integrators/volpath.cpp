@@ -3,6 +3,7 @@
 
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
+#include "core/base/stop_request.h"
 #include "core/media/tracking.h"
 #include "integrators/diffusion/diffusion_tail.h"
 #include "integrators/environment_lighting.h"
@@ -246,6 +247,7 @@ RGB VolPathIntegrator::radiance(const Ray& camera_ray, SampleStream& stream) con
     thread_local std::vector<Vec3> to_light;
     SegmentOrigin origin{nullptr, 0.0, &to_light};  // the last vertex's light segments, if it sent any
     for (int vertices = 0;;) {
+        poll_stop_request();
         bool scattered = false;
         double t;
         if (clear > 0.0 && flight_in_ball(region_medium(c.region), clear, w, stream, t)) {

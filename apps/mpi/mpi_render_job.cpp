@@ -13,9 +13,9 @@
 #include <stdexcept>
 
 #include "apps/command_errors.h"
-#include "apps/interrupt.h"
 #include "apps/mpi/tile_coordinator.h"
 #include "apps/mpi/tile_worker.h"
+#include "core/base/stop_request.h"
 
 namespace pivol {
 
@@ -44,7 +44,7 @@ public:
     }
     void serve(const RenderSession& session, const RenderOptions& options) override {
         gather_threads();
-        serve_tiles(session, options, interrupt_flag(), m_messenger);
+        serve_tiles(session, options, stop_request_flag(), m_messenger);
         sum_counters();
     }
     RenderCounters counters() override {

@@ -13,6 +13,8 @@
 
 #if defined(__SANITIZE_THREAD__)
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 #endif
@@ -24,12 +26,21 @@ void parallel_for_index(int begin, int end, const Body& body) {
 #if defined(__SANITIZE_THREAD__)
     const size_t n_threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
     std::atomic<int> next{begin};
+    std::mutex failure_mutex;
+    std::exception_ptr failure;  // the first exception a body threw, rethrown here as oneTBB does
     std::vector<std::thread> workers;
     for (size_t t = 0; t < n_threads; ++t)
         workers.emplace_back([&] {
-            for (int i = next++; i < end; i = next++) body(i);
+            try {
+                for (int i = next++; i < end; i = next++) body(i);
+            } catch (...) {
+                next = end;
+                const std::lock_guard<std::mutex> lock(failure_mutex);
+                if (!failure) failure = std::current_exception();
+            }
         });
     for (std::thread& w : workers) w.join();
+    if (failure) std::rethrow_exception(failure);
 #else
     tbb::parallel_for(begin, end, 1, body, tbb::simple_partitioner());
 #endif

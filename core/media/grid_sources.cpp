@@ -9,6 +9,7 @@
 
 #include "core/base/deadline.h"
 #include "core/base/error.h"
+#include "core/base/input_file.h"
 #include "core/base/memory_budget.h"
 #include "core/base/rng.h"
 #include "core/media/vdb_file_check.h"
@@ -82,8 +83,8 @@ std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, con
                                                     const std::string& scene_file, const std::string& pointer) {
     static const bool initialized = (openvdb::initialize(), true);  // once, thread-safe
     (void)initialized;
-    if (!std::filesystem::is_regular_file(path))
-        throw InputError(scene_file, pointer, "VDB file \"" + path + "\" does not exist or is not a file");
+    if (const auto problem = input_file_problem(path))
+        throw InputError(scene_file, pointer, "VDB file \"" + path + "\" " + *problem);
     try {
         check_vdb_file_structure(path);
     } catch (const std::exception& e) {

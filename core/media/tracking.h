@@ -7,6 +7,7 @@
 
 #include "core/base/rng.h"
 #include "core/base/sampling.h"
+#include "core/base/stop_request.h"
 
 namespace pivol {
 
@@ -21,6 +22,7 @@ bool sample_tentative_collisions(double ta, double tb, double sigma_maj, SampleS
         const double step = sample_unit_exponential(stream.next()) / sigma_maj;
         t += step;
         if (t >= tb) return true;
+        poll_stop_request();  // a dense grid may hold a walk here for long
         if (!on_collision(t, step)) return false;
     }
 }

@@ -9,6 +9,7 @@
 
 #include "core/base/parallel.h"
 #include "core/base/stats.h"
+#include "core/base/stop_request.h"
 #include "core/render/progress.h"
 
 namespace pivol {
@@ -33,7 +34,12 @@ void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderO
                 SampleStream stream(opt.seed, pixel, s);
                 const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, s);
                 const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
-                const RGB L = radiance(ray, stream);
+                RGB L;
+                try {
+                    L = radiance(ray, stream);
+                } catch (const StopRequested&) {
+                    return;  // the sample is dropped: taken again, from its own numbers, on resume
+                }
                 ++counters.camera_samples;
                 if (!L.is_finite() || L.min() < 0.0) {
                     ++counters.discarded_samples;

@@ -4,9 +4,12 @@
 #include <filesystem>
 
 #include "core/base/error.h"
+#include "core/base/input_file.h"
 #include "core/base/memory_budget.h"
+#include "core/base/number_text.h"
 #include "core/base/sampling.h"
 #include "core/image/image_io.h"
+#include "core/scene/light.h"
 
 namespace pivol {
 
@@ -109,7 +112,7 @@ EnvironmentMap load_environment_map(const std::string& path, double scale, const
     auto fail = [&](const std::string& problem) {
         throw InputError(scene_file, pointer, "environment map \"" + path + "\" " + problem);
     };
-    if (!std::filesystem::exists(path)) fail("does not exist");
+    if (const auto problem = input_file_problem(path)) fail(*problem);
     ImageTexels img;
     try {
         img = read_image_texels(path);
@@ -126,11 +129,15 @@ EnvironmentMap load_environment_map(const std::string& path, double scale, const
     for (uint64_t i = 0; i < texels; ++i)
         for (int c = 0; c < 3; ++c) {
             const float v = img.values[i * img.channels + channel[c]];
+            const std::string texel = "has texel (" + std::to_string(i % img.width) + ", " +
+                                      std::to_string(i / img.width) + ") channel " + "RGB"[c] + " = ";
             if (!(std::isfinite(v) && v >= 0.0f))
-                fail("has texel (" + std::to_string(i % img.width) + ", " + std::to_string(i / img.width) +
-                     ") channel " + "RGB"[c] + " = " + (std::isnan(v) ? "NaN" : std::to_string(v)) +
+                fail(texel + (std::isnan(v) ? "NaN" : std::to_string(v)) +
                      "; radiance must be finite and non-negative");
             map.texels[i][c] = scale * double(v);
+            if (map.texels[i][c] > k_max_light_value)
+                fail(texel + number_text(v) + ", times the scale " + number_text(scale) + " above " +
+                     number_text(k_max_light_value) + ", the most a light may give");
         }
     return map;
 }

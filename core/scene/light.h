@@ -9,6 +9,12 @@
 
 namespace pivol {
 
+// The largest value a scene may give a light (an irradiance, an intensity, a radiance, or an
+// environment map's texel times its scale). Samples and their squares then stay within the
+// 32-bit floats of the EXR for any but pathological geometry; an image that still overflows is
+// reported and not written (render_command.cpp).
+constexpr double k_max_light_value = 1e15;
+
 struct DirectionalLight {
     Vec3 to_light;  // unit, from the scene towards the light
     RGB irradiance;

@@ -6,12 +6,13 @@
 #include <tuple>
 
 #include "core/base/error.h"
+#include "core/base/input_file.h"
 
 namespace pivol {
 
 TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& pointer) {
-    if (!std::filesystem::is_regular_file(path))
-        throw InputError(scene_file, pointer, "mesh file \"" + path + "\" does not exist or is not a file");
+    if (const auto problem = input_file_problem(path))
+        throw InputError(scene_file, pointer, "mesh file \"" + path + "\" " + *problem);
     const std::string ext = std::filesystem::path(path).extension().string();
     try {
         TriangleMesh mesh;

@@ -30,6 +30,11 @@ struct DielectricMaterial {
 // and refract it (dielectric).
 enum class BoundaryKind { index_matched, opaque, dielectric };
 
+// How far from the origin any position of a scene may lie (camera, shapes after their
+// transforms, point lights, grid boxes). Embree traces single-precision rays and asserts that
+// their origins lie within 1.8e18 of the origin; at 1e12 a float still resolves 1e5 units.
+constexpr double k_max_coordinate = 1e12;
+
 enum class ShapeType { mesh, sphere, box };
 
 struct Shape {

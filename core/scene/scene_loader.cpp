@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "core/base/content_hash.h"
+#include "core/base/input_file.h"
 #include "core/base/memory_budget.h"
+#include "core/base/number_text.h"
 #include "core/image/film.h"
 #include "core/media/constant_density.h"
 #include "core/media/grid_density.h"
@@ -54,7 +56,7 @@ private:
     void parse_into(Scene& s) {
         s.file = m_file;
         m_root.integer("version", 1, 1, 1);
-        s.units = m_root.string("units", std::string("m"));
+        s.units = m_root.choice("units", {"nm", "um", "mm", "cm", "m", "km", "in", "ft"}, std::string("m"));
         s.seed = uint64_t(m_root.integer("seed", 0, 0, 2147483647));
         {
             JsonReader film = m_root.object("film");
@@ -96,8 +98,8 @@ private:
         c.type = type == "pinhole"        ? CameraType::pinhole
                  : type == "orthographic" ? CameraType::orthographic
                                           : CameraType::equirectangular;
-        c.eye = r.vec3("eye");
-        c.look_at = r.vec3("look_at");
+        c.eye = within_reach(r, "eye", r.vec3("eye"));
+        c.look_at = within_reach(r, "look_at", r.vec3("look_at"));
         c.up = r.unit_vec3("up", Vec3(0, 1, 0));
         const Vec3 forward = c.look_at - c.eye;
         if (!(glm::length(forward) > 0.0)) r.fail("look_at", "look_at equals eye; the view direction is undefined");
@@ -108,7 +110,10 @@ private:
             if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0))
                 r.fail("fov_y", "expected a field of view in (0, 180) degrees");
         }
-        if (c.type == CameraType::orthographic) c.view_height = r.positive("view_height");
+        if (c.type == CameraType::orthographic) {
+            c.view_height = r.positive("view_height");
+            within_reach(r, "view_height", Vec3(c.view_height));
+        }
         r.finish();
         return c;
     }
@@ -200,6 +205,7 @@ private:
             }
             r.finish();
             grid = load_vdb_density(resolve(file), grid_name, xf, policy, m_file, r.pointer("file"));
+            within_reach(r, r.has("transform") ? "transform" : "file", grid->world_aabb(), "the grid's box");
             source = "vdb " + file + ":" + grid_name;
         } else {
             NoiseParams p;
@@ -207,6 +213,8 @@ private:
             p.box.hi = r.vec3("box_max", Vec3(1.0));
             if (p.box.empty() || !(p.box.extent().x > 0 && p.box.extent().y > 0 && p.box.extent().z > 0))
                 r.fail("box_max", "box_max must exceed box_min on every axis");
+            within_reach(r, "box_min", p.box.lo);
+            within_reach(r, "box_max", p.box.hi);
             p.resolution = r.integer("resolution", 64, 2, 512);  // 512^3 floats: 0.5 GB
             p.octaves = r.integer("octaves", 4, 1, 12);
             p.frequency = r.positive("frequency", 4.0);
@@ -298,6 +306,9 @@ private:
                 t.finish();
                 for (Vec3& p : s.mesh.positions) p = transform_point(xf, p);
             }
+            for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);
+            // Before the boundary's checks, which are meaningless where floats cannot resolve it.
+            within_reach(r, r.has("transform") ? "transform" : "file", s.bounds, "the shape's bounding box");
             // A medium's or a dielectric's inside must be closed, and its normals face outwards
             // so that a crossing tells entering from leaving.
             if (s.interior_medium >= 0 || s.boundary() == BoundaryKind::dielectric)
@@ -305,9 +316,11 @@ private:
                                         s.type == ShapeType::mesh ? "mesh \"" + r.string("file") + "\"" : "the box",
                                         s.interior_medium >= 0 ? "a medium" : "a dielectric");
         }
-        if (s.type != ShapeType::sphere) {
+        if (s.type == ShapeType::box) {
             for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);
         }
+        if (s.type != ShapeType::mesh)
+            within_reach(r, type == "sphere" ? "center" : "max", s.bounds, "the shape's bounding box");
         if (s.interior_medium < 0 && s.boundary() == BoundaryKind::index_matched && !r.has("material"))
             r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
         r.finish();
@@ -317,9 +330,10 @@ private:
     void parse_light(JsonReader& r, Scene& s) {
         const std::string type = r.choice("type", {"directional", "point", "environment"});
         if (type == "directional") {
-            s.lights.push_back({DirectionalLight{r.unit_vec3("to_light"), r.rgb("irradiance")}});
+            s.lights.push_back({DirectionalLight{r.unit_vec3("to_light"), light_value(r, "irradiance")}});
         } else if (type == "point") {
-            s.lights.push_back({PointLight{r.vec3("position"), r.rgb("intensity")}});
+            s.lights.push_back(
+                {PointLight{within_reach(r, "position", r.vec3("position")), light_value(r, "intensity")}});
         } else {
             if (s.environment) r.fail("type", "only one environment light is allowed");
             s.environment = parse_environment(r);
@@ -333,14 +347,39 @@ private:
             for (const char* key : {"scale", "rotation"})
                 if (r.has(key))
                     r.fail(key, "applies to a map (\"file\"); a uniform sky is given by \"radiance\" alone");
-            return std::make_shared<Environment>(r.rgb("radiance"));
+            return std::make_shared<Environment>(light_value(r, "radiance"));
         }
         if (r.has("radiance")) r.fail("radiance", "give either a uniform \"radiance\" or a map \"file\", not both");
         const std::string file = r.string("file");
         const double scale = r.positive("scale", 1.0);
+        if (scale > k_max_light_value)
+            r.fail("scale", "is above " + number_text(k_max_light_value) + ", the most a light may give");
         const Mat3 rotation = r.has("rotation") ? parse_rotation(r, "rotation") : Mat3(1.0);
         return std::make_shared<Environment>(load_environment_map(resolve(file), scale, m_file, r.pointer("file")),
                                              rotation);
+    }
+
+    // Positions beyond k_max_coordinate (scene.h) are refused, naming `key`.
+    static Vec3 within_reach(JsonReader& r, const std::string& key, const Vec3& p) {
+        within_reach(r, key, Bounds3{p, p}, "the position");
+        return p;
+    }
+    static void within_reach(JsonReader& r, const std::string& key, const Bounds3& b, const std::string& what) {
+        double reach = 0.0;
+        for (int a = 0; a < 3; ++a) reach = std::max({reach, std::abs(b.lo[a]), std::abs(b.hi[a])});
+        if (!is_finite(b.lo) || !is_finite(b.hi)) reach = k_infinity;
+        if (!(reach <= k_max_coordinate))
+            r.fail(key, what + " reaches " + number_text(reach) + " from the origin; a scene must lie within " +
+                            number_text(k_max_coordinate) + " units of it (Embree traces in single precision)");
+    }
+
+    // A light's RGB value: non-negative and at most k_max_light_value (light.h).
+    static RGB light_value(JsonReader& r, const std::string& key) {
+        const RGB value = r.rgb(key);
+        if (value.max() > k_max_light_value)
+            r.fail(key, number_text(value.max()) + " is above " + number_text(k_max_light_value) +
+                            ", the most a light may give (its samples would overflow the image's floats)");
+        return value;
     }
 
     void build_regions(Scene& s) {
@@ -476,7 +515,7 @@ Scene with_integrator(const Scene& scene, const std::string& integrator) {
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator) {
-    if (fs::is_directory(path)) throw InputError(path, "", "is a folder, not a scene file");
+    if (const auto problem = input_file_problem(path)) throw InputError(path, "", "the scene file " + *problem);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the scene file");
     std::stringstream ss;

@@ -2,6 +2,7 @@
 #include "integrators/diffusion/diffusion_solver.h"
 
 #include "core/base/parallel.h"
+#include "core/base/stop_request.h"
 
 namespace pivol {
 
@@ -137,6 +138,7 @@ DiffusionSolution solve_diffusion(const DiffusionCells& cells, const RGB& D, con
     out.relative_residual = RGB(1.0);
     for (out.iterations = 0; out.iterations < max_iterations; ++out.iterations) {
         if (out.relative_residual.max() <= tolerance) break;
+        poll_stop_request();
         const RGB pAp = parallel_sum(n, [&](size_t u) {
             Ap[u] = A.apply(u, p);
             return p[u] * Ap[u];

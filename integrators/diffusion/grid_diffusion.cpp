@@ -7,6 +7,7 @@
 #include "core/base/memory_budget.h"
 #include "core/base/parallel.h"
 #include "core/base/rng.h"
+#include "core/base/stop_request.h"
 #include "integrators/diffusion/diffusion_profile.h"
 #include "integrators/diffusion/reduced_light.h"
 
@@ -206,6 +207,7 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
     const int tasks = int((Q.size() + k_cells_per_task - 1) / k_cells_per_task);
     parallel_for_index(0, tasks, [&](int task) {
         const size_t end = std::min(Q.size(), size_t(task + 1) * k_cells_per_task);
+        poll_stop_request();
         for (size_t u = size_t(task) * k_cells_per_task; u < end; ++u) {
             const auto [i, j, k] = m_cells.cell_of_unknown[u];
             SampleStream stream(mix64(scene.seed) ^ mix64(uint64_t(region) << 40 ^ u));

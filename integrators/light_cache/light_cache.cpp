@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/base/parallel.h"
+#include "core/base/stop_request.h"
 
 namespace pivol {
 
@@ -37,6 +38,7 @@ LightCache::LightCache(const Bounds3& bounds, int resolution, const OpticalDepth
     for (int a = 0; a < 3; ++a) m_inv_spacing[a] = (m_res[a] - 1) / ext[a];
     m_tau.resize(size_t(m_res.x) * m_res.y * m_res.z * 3);
     parallel_for_index(0, m_res.z, [&](int k) {
+        poll_stop_request();
         for (int j = 0; j < m_res.y; ++j)
             for (int i = 0; i < m_res.x; ++i) {
                 const Vec3 p = m_bounds.lo + Vec3(i, j, k) / m_inv_spacing;

@@ -3,6 +3,8 @@
 
 #include <optional>
 
+#include "core/base/stop_request.h"
+
 namespace pivol {
 
 MppDirection::MppDirection(const Vec3& from, const Vec3& to)
@@ -59,6 +61,7 @@ MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const
     const double inv_total = depth_total > 0.0 ? 1.0 / depth_total : 0.0;
     const double min_step = 1e-9 * params.max_step;
     for (; exit.steps < params.max_steps; ++exit.steps) {
+        poll_stop_request();
         const double ell = sigma_s_max * depth;
         const double d_depth = std::max(params.dl, params.dl_growth * ell) / std::max(sigma_s_max, 1e-300);
         // Sized by the density where the last step's midpoint was (the density at x only

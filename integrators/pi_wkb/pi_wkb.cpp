@@ -5,6 +5,7 @@
 #include <chrono>
 #include <sstream>
 
+#include "core/base/stop_request.h"
 #include "core/scene/shape_measures.h"
 #include "integrators/pi_wkb/ms_regime.h"
 
@@ -297,6 +298,7 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, i
     const double cap = m_l_cap / ctx.sigma_s_max;
     RGB T_last = light >= 0 ? light_transmittance(ctx, light, ctx.x_in) : RGB(0.0);
     for (double depth = 0.0; depth < cap;) {
+        poll_stop_request();
         const double next =
             std::min(cap, depth + std::max(m_dl, m_dl_growth * ctx.sigma_s_max * depth) / ctx.sigma_s_max);
         r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, next, ctx.sigma_s_max, to_the_end,

@@ -13,9 +13,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "apps/film_state.h"
 #include "core/base/memory_budget.h"
 #include "core/image/image_io.h"
 #include "core/media/grid_sources.h"
+#include "core/scene/environment.h"
 #include "core/scene/mesh.h"
 #include "core/scene/scene_loader.h"
 
@@ -51,12 +53,16 @@ inline void load_untrusted_vdb(const std::string& bytes) {
     });
 }
 
-// What an environment map, `pivol diff` and `--resume` read of an EXR.
+// What an environment map, `pivol diff`, `merge` and `--resume` read of an EXR: the map, the
+// variance layer, and the film state with its validation.
 inline void read_untrusted_exr(const std::string& bytes) {
     load_from_capped_file(bytes, ".exr", [](const std::string& path) {
-        read_image_texels(path);
-        if (has_exr_channel(path, "state.count")) read_exr_raw_channels(path, {"state.count"});
+        try {
+            load_environment_map(path, 1.0, "fuzz.json", "/lights/0/file");
+        } catch (const InputError&) {  // most EXRs are no map; the film state is read on
+        }
         read_exr(path, "variance.");
+        if (has_exr_channel(path, "state.count")) read_film_state(path);
     });
 }
 

@@ -53,7 +53,7 @@ TEST(CliDiff, ToleranceOnTheRmseDecidesTheExitCode) {
     EXPECT_EQ(within.output.find("warning"), std::string::npos) << "same scene, float images:\n" << within.output;
     const RunResult beyond = run_pivol(diff + " --tolerance " + std::to_string(rmse / 2) + " --json");
     EXPECT_EQ(beyond.exit_code, 1) << beyond.output;
-    EXPECT_NE(beyond.output.find("exceeds the tolerance"), std::string::npos) << beyond.output;
+    EXPECT_NE(beyond.output.find("is not within the tolerance"), std::string::npos) << beyond.output;
     EXPECT_NE(beyond.output.find("\"within_tolerance\": false"), std::string::npos) << beyond.output;
     EXPECT_EQ(run_pivol("diff " + in.low + " " + in.low + " --tolerance 0").exit_code, 0);  // equal: RMSE 0
     EXPECT_EQ(run_pivol(diff + " --tolerance -1").exit_code, 2);

@@ -60,7 +60,7 @@ TEST(CliMerge, PartsThatDoNotBelongTogetherAreRefused) {
     for (const Case& k : {Case{a + " " + b, out, b + ": pivol:samples: samples 1:3 overlap"},
                           Case{a + " " + other_seed, out, other_seed + ": pivol:sceneHash"},  // the seed is part of it
                           Case{a + " " + whole, out, whole + ": "},
-                          Case{a + " " + f.dir + "/missing.exr", out, "missing.exr: no such image"},
+                          Case{a + " " + f.dir + "/missing.exr", out, "missing.exr: the part does not exist"},
                           Case{a + " " + c, f.dir + "/x.png", "must end in .exr"}}) {
         const test::RunResult r = test::run_pivol("merge " + k.parts + " -o " + k.output);
         EXPECT_EQ(r.exit_code, 2) << k.parts << "\n" << r.output;

@@ -1,12 +1,18 @@
 // Every hostile input of tests/hostile/cases.json, given to the pivol binary as a user would: each
 // must end with the expected exit code and a message that names the damaged file and says what
-// is wrong, and no image may appear. The README's table of hostile inputs is generated from the
+// is wrong, and no image may appear. Cases of kind "command" run any pivol command in a folder
+// holding a copy of the shipped scenes, after `setup` commands and an optional forged film
+// state; they may send a signal and bound how long pivol takes to stop, and name files that must
+// be left as they were. The README's table of hostile inputs is generated from the
 // same list (PIVOL_UPDATE_README=1 rewrites it), so the table cannot drift from what is tested.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
+#include "apps/film_state.h"
 #include "core/base/json_reader.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
@@ -48,10 +54,53 @@ std::string scene_with(const std::string& output, const std::string& member) {
 }
 
 struct Invocation {
-    std::string args;        // what follows `pivol render`
+    std::string args;        // what follows `pivol`
     std::string named_file;  // the file (or folder) the message must name
     std::string image;       // the image that must not appear
 };
+
+// A film state no render writes, in place of a real one: one pixel's sum, count or next sample
+// index set to `value` (a number, or "nan"), through pivol's own writer.
+void forge_film_state(const Json& forge, const fs::path& dir) {
+    const std::string path = (dir / forge["file"].get<std::string>()).string();
+    StoredFilm stored = read_film_state(path);
+    Film::Pixel& p = stored.film.pixel(forge["pixel"][0].get<int>(), forge["pixel"][1].get<int>());
+    const std::string field = forge["set"];
+    const Json& value = forge["value"];
+    const double number = value.is_string() ? std::nan("") : value.get<double>();
+    if (field == "sumR")
+        p.sum.r = number;
+    else if (field == "count")
+        p.count = uint32_t(number);
+    else if (field == "taken")
+        p.taken = uint32_t(number);
+    else
+        ADD_FAILURE() << "cannot forge " << field;
+    write_film_exr(path, stored.film, stored.metadata, true);
+}
+
+// Kind "command": the files it writes and copies, then the setup's commands, which must succeed;
+// the case's command is then what is judged.
+Invocation prepare_command(const Json& c, const fs::path& dir) {
+    fs::copy(k_source + "/scenes", dir / "scenes", fs::copy_options::recursive);
+    const Json files = c.value("write", Json::object());
+    for (const auto& [name, text] : files.items())
+        std::ofstream((dir / name).string(), std::ios::binary) << text.get<std::string>();
+    const Json copies = c.value("copy", Json::object());  // name: the shipped file it copies
+    for (const auto& [name, from] : copies.items()) {
+        fs::create_directories((dir / name).parent_path());
+        fs::copy_file(k_source + "/" + from.get<std::string>(), dir / name);
+    }
+    for (const Json& step : c.value("setup", Json::array())) {  // pivol's arguments, or {"shell": ...}
+        const std::string command = step.is_object() ? step["shell"].get<std::string>()
+                                                     : std::string(PIVOL_BINARY) + " " + step.get<std::string>();
+        const test::RunResult r =
+            test::run_shell("cd " + test::shell_quoted(dir.string()) + " && " + command + " 2>&1");
+        EXPECT_EQ(r.exit_code, 0) << step << "\n" << r.output;
+    }
+    if (c.contains("forge")) forge_film_state(c["forge"], dir);
+    return {c["command"], c["names"], c.value("absent", std::string())};
+}
 
 // Writes the case's files into `dir` and says how to run it.
 Invocation prepare(const Json& c, const fs::path& dir) {
@@ -61,6 +110,7 @@ Invocation prepare(const Json& c, const fs::path& dir) {
         std::ofstream((dir / name).string(), std::ios::binary) << bytes;
         return (dir / name).string();
     };
+    if (kind == "command") return prepare_command(c, dir);
     if (kind == "vdb") {
         write("damaged.vdb", damaged_bytes(c));
         write(
@@ -68,7 +118,7 @@ Invocation prepare(const Json& c, const fs::path& dir) {
             scene_with(
                 exr,
                 R"("media":[{"name":"c","type":"vdb","file":"damaged.vdb","grid":"density","sigma_a":0.1,"sigma_s":1}])"));
-        return {scene + extra, "damaged.vdb", exr};
+        return {"render " + scene + extra, "damaged.vdb", exr};
     }
     if (kind == "obj" || kind == "ply") {
         const std::string mesh = "damaged." + kind;
@@ -76,7 +126,7 @@ Invocation prepare(const Json& c, const fs::path& dir) {
         write("scene.json", scene_with(exr, R"("media":[{"name":"m","type":"homogeneous","sigma_a":0.1,"sigma_s":1}],
             "shapes":[{"type":"mesh","file":")" +
                                                 mesh + R"(","interior":"m"}])"));
-        return {scene + extra, mesh, exr};
+        return {"render " + scene + extra, mesh, exr};
     }
     if (kind == "envmap") {  // an environment map made by oiiotool, or shipped bytes damaged
         const std::string map = c.value("map", std::string("damaged.exr"));
@@ -89,12 +139,12 @@ Invocation prepare(const Json& c, const fs::path& dir) {
         write("scene.json", R"({"version":1, "camera":{"eye":[0,0,4],"look_at":[0,0,0]},
             "film":{"width":12,"height":8,"spp":1,"output":")" +
                                 exr + R"("}, "lights":[{"type":"environment","file":")" + map + R"("}]})");
-        return {scene + extra, map, exr};
+        return {"render " + scene + extra, map, exr};
     }
     if (kind == "scene") {
         write("scene.json", c.value("tiny_scene", false) ? test::tiny_scene(exr, c.value("scene_extra", std::string()))
                                                          : damaged_bytes(c));
-        return {scene + extra, "scene.json", exr};
+        return {"render " + scene + extra, "scene.json", exr};
     }
     write("scene.json", test::tiny_scene(exr));
     if (kind == "resume") {
@@ -103,14 +153,14 @@ Invocation prepare(const Json& c, const fs::path& dir) {
             EXPECT_EQ(test::run_pivol("render " + scene + " -q -o " + partial).exit_code, 0);
         else
             write("damaged.partial.exr", damaged_bytes(c));
-        return {scene + " --resume " + partial + extra, "damaged.partial.exr", exr};
+        return {"render " + scene + " --resume " + partial + extra, "damaged.partial.exr", exr};
     }
     std::string output = c["output"];  // kind "output"
     if (c.contains("link_to")) {
         output = (dir / output).string();
         fs::create_symlink(c["link_to"].get<std::string>(), output);
     }
-    return {scene + " -o " + output + extra, c.value("names", output), ""};
+    return {"render " + scene + " -o " + output + extra, c.value("names", output), ""};
 }
 
 }  // namespace
@@ -124,13 +174,26 @@ TEST(HostileInputs, EachEndsWithItsExitCodeAndAMessageNamingTheFileAndTheDamage)
         fs::remove_all(dir);
         fs::create_directories(dir);
         const Invocation run = prepare(c, dir);
-        const test::RunResult r = test::run_pivol("render " + run.args);
+        std::map<std::string, std::string> kept;  // files the command must leave as they were
+        for (const Json& f : c.value("unchanged", Json::array())) kept[f] = test::read_text((dir / f).string());
+        const std::string pivol = "cd " + test::shell_quoted(dir.string()) + " && ";
+        const test::RunResult r =
+            c.contains("signal")
+                ? test::run_shell(pivol + "timeout --preserve-status -s " + c["signal"]["name"].get<std::string>() +
+                                  " " + std::to_string(c["signal"]["after"].get<int>()) + " " + PIVOL_BINARY + " " +
+                                  run.args + " 2>&1")
+                : test::run_shell(pivol + PIVOL_BINARY + " " + run.args + " 2>&1");
         SCOPED_TRACE(c["input"].get<std::string>() + ": " + c["damage"].get<std::string>() + "\n" + r.output);
         EXPECT_EQ(r.exit_code, c.value("exit", 2));
         EXPECT_NE(r.output.find(c["expect"].get<std::string>()), std::string::npos);
         EXPECT_NE(r.output.find(run.named_file), std::string::npos);
         if (!run.image.empty()) {
-            EXPECT_FALSE(fs::exists(run.image));
+            EXPECT_FALSE(fs::exists(dir / run.image));  // an absolute image path stays itself
+        }
+        for (const auto& [file, bytes] : kept) EXPECT_EQ(test::read_text((dir / file).string()), bytes) << file;
+        // Stopping "within a second" of the signal, with a margin for a loaded test machine.
+        if (c.contains("signal")) {
+            EXPECT_LT(r.seconds, c["signal"]["after"].get<int>() + c["signal"]["within"].get<double>());
         }
     }
 }

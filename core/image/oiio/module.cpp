@@ -42,6 +42,12 @@ PivolOiioImage* open_image(const char* path, PivolOiioImageInfo* info) {
         auto input = ImageInput::open(path);
         if (!input) return fail(OIIO::geterror());
         const ImageSpec& spec = input->spec();
+        // read_pixels fills width x height texels: a volume (OpenImageIO reads an OpenVDB grid as
+        // one) or deep data would overflow that buffer.
+        if (spec.depth > 1)
+            return fail("a volume of " + std::to_string(spec.depth) + " slices (" + input->format_name() +
+                        "), not a 2D image");
+        if (spec.deep) return fail("deep (multi-sample) data, not a flat 2D image");
         info->width = spec.width;
         info->height = spec.height;
         info->channels = spec.nchannels;
