@@ -85,7 +85,7 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
         {"render " + good + " -D film/width=0", "/film/width: value 0 is out of range"},
         {"render " + good + " -D film/width=1000000000 -D film/height=1000000000", "/film/width"},
         {"render " + good + " -D media/0/sigma_s=-3", "/media/0/sigma_s: value -3.000000 is below the minimum"},
-        {"render " + test::temp_path("missing.json"), "missing.json: cannot open the scene file"},
+        {"render " + test::temp_path("missing.json"), "missing.json: the scene file does not exist"},
         {"render " + fs::path(exr).parent_path().string(), "the scene file is a folder, not a file"},
         {"render " + good + " -o " + exr + "/dir/out.exr", "/film/output: cannot create the output folder"},
         {"render " + good + " --png " + exr + "/dir/out.png", "/film/png: cannot create the output folder"},
