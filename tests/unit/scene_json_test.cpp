@@ -221,7 +221,8 @@ TEST(SceneJson, MissingAndFolderSceneFiles) {
         load_scene("/nonexistent/scene.json");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: the scene file does not exist"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: the scene file does not exist"),
+                  std::string::npos);
     }
     try {
         load_scene(PIVOL_SOURCE_DIR "/scenes");
