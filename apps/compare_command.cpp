@@ -98,9 +98,6 @@ struct Reference {
     ReferenceInfo info;
 };
 
-// Ctrl-C or SIGTERM during one of compare's renders: it stops there and writes nothing more
-// (no reference is cached, no report replaces an earlier one).
-
 // A failure that an MPI job's rank 0 has reported already (RenderJob::on_every_rank).
 struct CompareFailed {
     int exit_code;
@@ -251,7 +248,7 @@ int compare(const CompareCommandOptions& o, RenderJob& job) {
             return 0;
         }
         write_comparison(opt, *scene, folder, job);
-    } catch (const StopRequested&) {
+    } catch (const StopRequested&) {  // nothing more is written: no reference cached, no report
         std::fprintf(stderr, "compare: interrupted; the images finished so far are in %s, no report was written\n",
                      folder.c_str());
         return 130;

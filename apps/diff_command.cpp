@@ -49,9 +49,9 @@ void check_difference_path(const DiffCommandOptions& o) {
     const std::string& path = o.out;
     if (image_extension(path) != ".exr")
         throw InputError("--out", "", "\"" + path + "\": the difference image is written as .exr (signed floats)");
-    if (std::optional<RoleOfFile> same =
-            find_same_file(path, {{o.image, "the image judged"}, {o.reference, "the reference"}}))
-        throw InputError("--out", "", "\"" + path + "\" is " + same->role + "; writing it would replace that");
+    if (const auto problem =
+            replaced_file_problem(path, {{o.image, "the image judged"}, {o.reference, "the reference"}}))
+        throw InputError("--out", "", *problem);
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {

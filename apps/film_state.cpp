@@ -63,19 +63,13 @@ std::vector<RawChannel> state_channels(const Film& film) {
     return channels;
 }
 
-std::string header_text(const ImageMetadata& metadata, const std::string& key) {
-    const auto it = metadata.find(key);
-    const std::string* text = it == metadata.end() ? nullptr : std::get_if<std::string>(&it->second);
-    return text ? *text : "";
-}
-
 // The ranges a header records; a film rendered whole (no pivol:samples) is the range 0:end.
 std::vector<SampleRange> recorded_ranges(const std::string& path, const ImageMetadata& metadata, const Film& film) {
     if (!metadata.count("pivol:samples")) return {{0, film.max_taken()}};
-    const auto ranges = parse_sample_ranges(header_text(metadata, "pivol:samples"));
+    const auto ranges = parse_sample_ranges(metadata_text(metadata, "pivol:samples"));
     if (!ranges)
         throw std::runtime_error("\"" + path + "\": its header's pivol:samples \"" +
-                                 header_text(metadata, "pivol:samples") + "\" is not a list of ranges A:B");
+                                 metadata_text(metadata, "pivol:samples") + "\" is not a list of ranges A:B");
     return *ranges;
 }
 
@@ -91,12 +85,19 @@ uint64_t samples_below(const std::vector<SampleRange>& ranges, uint32_t taken) {
 void check_pixel_state(const std::string& path, const Film::Pixel& p, const std::vector<SampleRange>& ranges, int x,
                        int y) {
     const std::string where = "\"" + path + "\": pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") ";
-    const std::pair<const char*, const RGB*> sums[] = {
-        {"sum", &p.sum}, {"sumsq", &p.sum_sq}, {"sumerr", &p.sum_err}, {"sumsqerr", &p.sum_sq_err}};
-    for (const auto& [name, value] : sums)
+    // The sums are non-negative; their rounding errors (film.h) may have either sign.
+    const struct {
+        const char* name;
+        const RGB& value;
+        bool signed_value;
+    } sums[] = {{"sum", p.sum, false},
+                {"sumsq", p.sum_sq, false},
+                {"sumerr", p.sum_err, true},
+                {"sumsqerr", p.sum_sq_err, true}};
+    for (const auto& s : sums)
         for (int c = 0; c < 3; ++c)
-            if (!std::isfinite((*value)[c]) || (value != &p.sum_err && value != &p.sum_sq_err && (*value)[c] < 0.0))
-                throw std::runtime_error(where + "has state." + name + "RGB"[c] + " = " + std::to_string((*value)[c]) +
+            if (!std::isfinite(s.value[c]) || (!s.signed_value && s.value[c] < 0.0))
+                throw std::runtime_error(where + "has state." + s.name + "RGB"[c] + " = " + std::to_string(s.value[c]) +
                                          ": sums of samples are finite and non-negative");
     if (p.count == 0 && (p.sum.max() > 0.0 || p.sum_sq.max() > 0.0))
         throw std::runtime_error(where + "counts no sample (state.count 0) but its sums are not zero");

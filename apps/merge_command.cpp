@@ -28,21 +28,12 @@ namespace {
 // Header fields every part of one image shares: what makes their samples the same image's.
 constexpr const char* k_shared_fields[] = {"pivol:sceneHash", "pivol:seed", "pivol:integrator", "pivol:parameters"};
 
-std::string field_text(const ImageMetadata& meta, const std::string& key) {
-    const auto it = meta.find(key);
-    if (it == meta.end()) return "";
-    if (const auto* s = std::get_if<std::string>(&it->second)) return *s;
-    if (const auto* i = std::get_if<int>(&it->second)) return std::to_string(*i);
-    return std::to_string(std::get<float>(it->second));
-}
-
 // Before any part is combined: the right extension, no part's file (or the other output), and a
 // folder that exists (or is created).
 void check_output_path(const std::string& path, const std::string& extension, const std::string& option,
                        const std::vector<RoleOfFile>& taken) {
     if (image_extension(path) != extension) throw InputError(option, "", "\"" + path + "\" must end in " + extension);
-    if (std::optional<RoleOfFile> same = find_same_file(path, taken))
-        throw InputError(option, "", "\"" + path + "\" is " + same->role + "; writing it would replace that");
+    if (const auto problem = replaced_file_problem(path, taken)) throw InputError(option, "", *problem);
     try {
         prepare_output_file(path);
     } catch (const std::exception& e) {
@@ -67,7 +58,7 @@ Part read_part(const std::string& path) {
     if (!part.stored.metadata.count("pivol:samples") || part.stored.ranges.size() != 1)
         throw InputError(path, "pivol:samples",
                          "is not a part of `render --samples A:B` (header: \"" +
-                             field_text(part.stored.metadata, "pivol:samples") + "\")");
+                             metadata_text(part.stored.metadata, "pivol:samples") + "\")");
     part.range = part.stored.ranges.front();
     const Film& f = part.stored.film;
     if (f.min_taken() != part.range.end || f.max_taken() != part.range.end)
@@ -85,10 +76,10 @@ void check_belongs(const Part& part, const Part& first) {
                          "is " + std::to_string(f.width()) + "x" + std::to_string(f.height()) + ", " + first.path +
                              " is " + std::to_string(g.width()) + "x" + std::to_string(g.height()));
     for (const char* key : k_shared_fields)
-        if (field_text(part.stored.metadata, key) != field_text(first.stored.metadata, key))
+        if (metadata_text(part.stored.metadata, key) != metadata_text(first.stored.metadata, key))
             throw InputError(part.path, key,
-                             "\"" + field_text(part.stored.metadata, key) + "\" differs from " + first.path + "'s \"" +
-                                 field_text(first.stored.metadata, key) + "\": not parts of one image");
+                             "\"" + metadata_text(part.stored.metadata, key) + "\" differs from " + first.path +
+                                 "'s \"" + metadata_text(first.stored.metadata, key) + "\": not parts of one image");
 }
 
 int merge(const MergeCommandOptions& o) {

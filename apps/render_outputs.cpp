@@ -74,13 +74,11 @@ void prepare_render_outputs(const Scene& scene, const RenderOutputs& outputs, co
     // The EXR and the partial image may replace the image resumed: each holds all its samples.
     auto check = [&](const std::string& path, const std::string& role, const char* pointer, bool holds_resumed) {
         if (path.empty()) return;
-        std::optional<RoleOfFile> same = find_same_file(path, read);
-        if (!same) same = find_same_file(path, written);
-        if (!same && !holds_resumed) same = find_same_file(path, {{resume, "the image to resume"}});
-        if (same)
-            throw InputError(
-                scene.file, pointer,
-                role + " \"" + path + "\" is " + same->role + " \"" + same->path + "\"; writing it would replace that");
+        std::vector<RoleOfFile> taken = read;
+        taken.insert(taken.end(), written.begin(), written.end());
+        if (!holds_resumed) taken.push_back({resume, "the image to resume"});
+        if (const auto problem = replaced_file_problem(path, taken))
+            throw InputError(scene.file, pointer, role + " " + *problem);
         written.push_back({path, role});
     };
     check(outputs.exr, "the EXR", "/film/output", true);

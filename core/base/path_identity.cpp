@@ -14,9 +14,10 @@ bool same_file(const std::string& a, const std::string& b) {
     return ca == cb;
 }
 
-std::optional<RoleOfFile> find_same_file(const std::string& path, const std::vector<RoleOfFile>& files) {
+std::optional<std::string> replaced_file_problem(const std::string& path, const std::vector<RoleOfFile>& files) {
     for (const RoleOfFile& f : files)
-        if (!f.path.empty() && same_file(path, f.path)) return f;
+        if (!f.path.empty() && same_file(path, f.path))
+            return "\"" + path + "\" is " + f.role + "; writing it would replace that";
     return std::nullopt;
 }
 

@@ -17,7 +17,8 @@ struct RoleOfFile {
     std::string path, role;
 };
 
-// The first of `files` that is the same file as `path`, if any.
-std::optional<RoleOfFile> find_same_file(const std::string& path, const std::vector<RoleOfFile>& files);
+// Why writing `path` is refused: "\"PATH\" is ROLE; writing it would replace that", for the first
+// of `files` that is the same file; nullopt when none is.
+std::optional<std::string> replaced_file_problem(const std::string& path, const std::vector<RoleOfFile>& files);
 
 }  // namespace pivol

@@ -21,6 +21,14 @@
 
 namespace pivol {
 
+std::string metadata_text(const ImageMetadata& meta, const std::string& key) {
+    const auto it = meta.find(key);
+    if (it == meta.end()) return "";
+    if (const auto* s = std::get_if<std::string>(&it->second)) return *s;
+    if (const auto* i = std::get_if<int>(&it->second)) return std::to_string(*i);
+    return std::to_string(std::get<float>(it->second));
+}
+
 namespace fs = std::filesystem;
 
 namespace {

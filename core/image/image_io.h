@@ -15,6 +15,8 @@ namespace pivol {
 
 using ImageAttribute = std::variant<std::string, int, float>;
 using ImageMetadata = std::map<std::string, ImageAttribute>;
+// The attribute `key` as text (a number as std::to_string writes it); "" when absent.
+std::string metadata_text(const ImageMetadata& metadata, const std::string& key);
 
 struct ImageLayer {
     std::string prefix;             // "" for the beauty R,G,B; "variance." gives variance.R/G/B
