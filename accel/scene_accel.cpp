@@ -242,6 +242,7 @@ struct ClearanceSearch {
     Vec3 p;             // world
     double local_size;  // max |coordinate| of p in Embree's frame
     double nearest;
+    std::optional<Vec3> point;  // where `nearest` was found, when a primitive set it
     // The search radius for a nearest distance d: d plus what Embree's float coordinates (of
     // points within d of p) may be off by, so that no primitive nearer than d is culled.
     float radius(double d) const { return float(d + 1e-5 * (local_size + d)); }
@@ -253,22 +254,24 @@ bool clearance_candidate(RTCPointQueryFunctionArguments* args) {
     const Shape& sh = search->scene->shapes[shape];
     // A shape of index 1 without interior is no boundary at all (SceneAccel::trace ignores it).
     if ((*search->region_of_shape)[shape] < 0 && sh.boundary() == BoundaryKind::index_matched) return false;
-    double d;
+    Vec3 q;
     if (sh.type == ShapeType::sphere) {
-        d = distance_to_sphere_surface(search->p, sh.center, sh.radius);
+        q = closest_point_on_sphere_surface(search->p, sh.center, sh.radius);
     } else {
         const glm::uvec3 tri = sh.mesh.triangles[args->primID];
-        d = distance_to_triangle(search->p, sh.mesh.positions[tri.x], sh.mesh.positions[tri.y],
-                                 sh.mesh.positions[tri.z]);
+        q = closest_point_on_triangle(search->p, sh.mesh.positions[tri.x], sh.mesh.positions[tri.y],
+                                      sh.mesh.positions[tri.z]);
     }
+    const double d = glm::length(search->p - q);
     if (!(d < search->nearest)) return false;
     search->nearest = d;
+    search->point = q;
     args->query->radius = search->radius(d);
     return true;
 }
 }  // namespace
 
-double SceneAccel::clearance(const Vec3& p, double cap) const {
+SceneAccel::NearestSurface SceneAccel::nearest_surface(const Vec3& p, double cap) const {
     double nearest = cap;
     for (int r : m_standalone_regions) {
         const std::optional<Bounds3> box = m_scene.media[m_scene.regions[r].medium].density().own_bounds();
@@ -277,10 +280,10 @@ double SceneAccel::clearance(const Vec3& p, double cap) const {
         const bool inside = glm::all(glm::greaterThanEqual(p, box->lo)) && glm::all(glm::lessThanEqual(p, box->hi));
         nearest = std::min(nearest, inside ? 0.0 : distance_to_box_surface(p, *box));
     }
-    if (!m_embree || !(nearest > 0.0)) return nearest;
+    if (!m_embree || !(nearest > 0.0)) return {nearest, std::nullopt};
     const Vec3 local = p - m_embree->offset;
-    ClearanceSearch search{&m_scene, &m_embree->shape_of_geometry, &m_region_of_shape,
-                           p,        max_abs_component(local),     nearest};
+    ClearanceSearch search{
+        &m_scene, &m_embree->shape_of_geometry, &m_region_of_shape, p, max_abs_component(local), nearest, std::nullopt};
     RTCPointQuery query;
     query.x = float(local.x);
     query.y = float(local.y);
@@ -291,9 +294,9 @@ double SceneAccel::clearance(const Vec3& p, double cap) const {
     rtcInitPointQueryContext(&context);
     rtcPointQuery(m_embree->scene, &query, &context, clearance_candidate, &search);
     ++thread_counters().point_queries;
-    if (!std::isfinite(search.nearest)) return search.nearest;  // no surface at all
+    if (!std::isfinite(search.nearest)) return {search.nearest, std::nullopt};  // no surface at all
     // Rays meet Embree's float copy of the surfaces, which may be nearer by as much.
-    return std::max(0.0, 2.0 * search.nearest - double(search.radius(search.nearest)));
+    return {std::max(0.0, 2.0 * search.nearest - double(search.radius(search.nearest))), search.point};
 }
 
 void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const {

@@ -83,7 +83,14 @@ public:
     // bounds itself (a grid without a shape; 0 inside such a box): no ray from p crosses a
     // boundary before it, so a path may move that far from p without tracing (volpath's walks
     // in dense media). At most `cap`.
-    double clearance(const Vec3& p, double cap) const;
+    double clearance(const Vec3& p, double cap) const { return nearest_surface(p, cap).clearance; }
+    struct NearestSurface {
+        double clearance;
+        std::optional<Vec3> point;  // the nearest point of a shape's boundary, where one set the clearance
+    };
+    // The clearance and where on a shape it was found (the direction towards the surface that
+    // volpath's zero-variance walks steer by).
+    NearestSurface nearest_surface(const Vec3& p, double cap) const;
 
     // The region that shape `shape` bounds (its interior), or -1.
     int region_of_shape(int shape) const { return m_region_of_shape[shape]; }

@@ -23,6 +23,10 @@ constexpr double k_shadow_threshold = 0.01;
 // 1, 0.5 and 0.25 are equally efficient within their noise, and a half costs less time than every
 // vertex (measured in BENCHMARKS.md, "Light segments (issue 13, targets 1 and 2)").
 constexpr double k_segment_share = 0.5;
+// The probability that a guided vertex (zero_variance_guide.h) samples its direction and free
+// path by the guide rather than classically: the defensive half of the one-sample mixture keeps
+// every weight within twice the classical one where the guide is poor.
+constexpr double k_guided_share = 0.5;
 
 // The probability of tracing a shadow ray of length `distance` from a vertex `clear` from any
 // surface of its homogeneous medium: it first crosses min(clear, distance) of it, so its largest
@@ -65,7 +69,13 @@ VolumeWalk::VolumeWalk(Parameters& p)
                                 "along a direction sampled around the light's and take that light's share at its "
                                 "collision, combined with the path's own next vertex by MIS: less variance from the "
                                 "phase function's forward peak (1.3-1.5x the efficiency on the shipped scenes); "
-                                "off: next-event estimation alone") == "on") {}
+                                "off: next-event estimation alone") == "on"),
+      m_zero_variance(p.choice("zero_variance", {"on", "off"}, "on",
+                               "on: inside homogeneous media bounded by a shape, half the scattering vertices (at "
+                               "random) sample the next direction and free path towards the nearest surface "
+                               "(Dwivedi sampling, steered by the medium's highest albedo), combined with the "
+                               "classical half by MIS; media of albedo near 1 are left alone; off: classical "
+                               "sampling everywhere") == "on") {}
 
 void VolumeWalk::prepare(const PrepareContext& context) {
     m_scene = &context.scene;
@@ -73,6 +83,14 @@ void VolumeWalk::prepare(const PrepareContext& context) {
     m_manifold_nee.reset();
     if (m_manifold_nee_on && m_scene->first_dielectric_shape() >= 0) m_manifold_nee.emplace(*m_scene, *m_accel);
     m_end_sees_shadow_rays_light = m_manifold_nee_on || m_scene->first_dielectric_shape() < 0;
+    m_guides.assign(m_scene->regions.size(), std::nullopt);
+    if (!m_zero_variance) return;
+    for (size_t r = 0; r < m_scene->regions.size(); ++r) {
+        const Medium& medium = region_medium(int(r));
+        if (m_scene->regions[r].shape < 0 || !medium.uniform()) continue;
+        ZeroVarianceGuide guide(medium.unit(), medium.phase());
+        if (!guide.inert()) m_guides[r].emplace(guide);
+    }
 }
 
 bool VolumeWalk::sample_collision(const Ray& ray, const RayPath& path, double t_from, PathWeights& w,
@@ -207,17 +225,66 @@ RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, d
     return L;
 }
 
-double VolumeWalk::clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball) const {
-    if (!m_clear_balls || !medium.uniform()) return 0.0;
+double VolumeWalk::clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball, bool for_guide) const {
+    if (!(m_clear_balls || for_guide) || !medium.uniform()) return 0.0;
     const double mean_free_path = 1.0 / medium.unit().sigma_t()[hero];
     const double moved = glm::length(x - ball.centre), left = ball.radius - moved;
-    // A ball with less than a mean free path left would mostly send the next flight to a trace.
-    if (left >= mean_free_path) return left;
-    // The distance to the nearest surface grows by at most the distance moved: near the surface
-    // a new query could not find a mean free path either.
-    if (ball.radius >= 0.0 && ball.radius + moved < mean_free_path) return std::max(left, 0.0);
-    ball = {x, m_accel->clearance(x, k_infinity)};
-    return ball.radius;
+    const double clear = [&] {
+        // A ball with less than a mean free path left would mostly send the next flight to a trace.
+        if (left >= mean_free_path) return left;
+        // The distance to the nearest surface grows by at most the distance moved: near the
+        // surface a new query could not find a mean free path either.
+        if (ball.radius >= 0.0 && ball.radius + moved < mean_free_path) return std::max(left, 0.0);
+        const SceneAccel::NearestSurface nearest = m_accel->nearest_surface(x, k_infinity);
+        ball = {x, nearest.clearance, nearest.point};
+        return ball.radius;
+    }();
+    return m_clear_balls ? clear : 0.0;
+}
+
+std::optional<Vec3> VolumeWalk::towards_surface(const Vec3& x, int region, const ClearBall& ball) const {
+    if (!m_guides[region] || !ball.surface_point) return std::nullopt;
+    const Vec3 d = *ball.surface_point - x;
+    const double len = glm::length(d);
+    if (!(len > 0.0)) return std::nullopt;
+    return d / len;
+}
+
+Vec3 VolumeWalk::sample_guided_direction(const Vec3& w_in, int region, const Vec3& to_surface, SampleStream& stream,
+                                         GuidedStep& step) const {
+    const ZeroVarianceGuide& guide = *m_guides[region];
+    step.guided = stream.next() < k_guided_share;
+    const Vec3 w = step.guided ? guide.sample_direction(w_in, to_surface, stream)
+                               : region_medium(region).phase().sample(w_in, stream).dir;
+    step.direction_ratio = guide.direction_ratio(w_in, w, to_surface);
+    step.stretched = guide.stretched_sigma_t(w, to_surface);
+    return w;
+}
+
+bool VolumeWalk::guided_flight(const Ray& ray, const GuidedStep& step, double clear, PathWeights& w,
+                               SampleStream& stream, RayPath& path, Collision& c) const {
+    const Coefficients& unit = region_medium(c.region).unit();
+    const RGB sigma_t = unit.sigma_t();
+    const double t = sample_unit_exponential(stream.next()) / (step.guided ? step.stretched : sigma_t)[w.hero];
+    // The phase function is a common factor of both techniques' densities and of the path's
+    // value: it cancels, leaving the free paths' densities, the guided one over the direction
+    // ratio's share.
+    auto collide = [&] {
+        const RGB T = exp_neg(sigma_t * t), G = exp_neg(step.stretched * t);
+        w.record(unit.sigma_s * T,
+                 (1.0 - k_guided_share) * sigma_t * T + k_guided_share * step.direction_ratio * step.stretched * G);
+        c.t = t;
+        return true;
+    };
+    if (t < clear) return collide();
+    m_accel->trace(ray, k_infinity, path);
+    const double exit =
+        !path.segments.empty() && path.segments.front().region == c.region ? path.segments.front().t1 : 0.0;
+    if (t < exit) return collide();
+    const RGB T = exp_neg(sigma_t * exit), G = exp_neg(step.stretched * exit);
+    w.record(T, (1.0 - k_guided_share) * T + k_guided_share * step.direction_ratio * G);
+    if (w.beta.is_black()) return false;
+    return sample_collision(ray, path, exit, w, stream, c);
 }
 
 bool VolumeWalk::deeper_than(const Vec3& x, double depth, ClearBall& ball) const {
@@ -225,7 +292,8 @@ bool VolumeWalk::deeper_than(const Vec3& x, double depth, ClearBall& ball) const
     const double moved = glm::length(x - ball.centre);
     if (ball.radius >= 0.0 && ball.radius - moved >= depth) return true;
     if (ball.radius >= 0.0 && ball.radius + moved < depth) return false;
-    ball = {x, m_accel->clearance(x, k_infinity)};
+    const SceneAccel::NearestSurface nearest = m_accel->nearest_surface(x, k_infinity);
+    ball = {x, nearest.clearance, nearest.point};
     return ball.radius >= depth;
 }
 
@@ -244,11 +312,15 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
     double clear = 0.0;  // > 0: the ray starts at a vertex of region c.region that far from any surface
     thread_local std::vector<Vec3> to_light;
     SegmentOrigin origin{nullptr, 0.0, &to_light};  // the last vertex's light segments, if it sent any
+    std::optional<GuidedStep> guided;               // the ray's direction was chosen by the guide's MIS
     for (int vertices = 0;;) {
         poll_stop_request();
         bool scattered = false;
         double t;
-        if (clear > 0.0 && flight_in_ball(region_medium(c.region), clear, w, stream, t)) {
+        if (guided) {
+            scattered = !w.beta.is_black() && guided_flight(ray, *guided, clear, w, stream, path, c);
+            guided.reset();
+        } else if (clear > 0.0 && flight_in_ball(region_medium(c.region), clear, w, stream, t)) {
             c.t = t;
             scattered = true;
         } else if (!w.beta.is_black()) {
@@ -279,11 +351,20 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
         if (scattered) {
             const Vec3 x = ray.at(c.t), w_out = -ray.dir;
             const Medium& medium = region_medium(c.region);
-            clear = clearance(x, medium, w.hero, ball);
+            clear = clearance(x, medium, w.hero, ball, m_guides[c.region].has_value());
             L += throughput() * next_event(x, w_out, c.region, clear, stream, origin, ray.dir);
             // Continue along a direction sampled from the phase function around the ray (the
-            // adjoint direction; phase/pdf = 1).
-            const PhaseSample ps = medium.phase().sample(ray.dir, stream);
+            // adjoint direction; phase/pdf = 1), or by the guide's mixture, whose weights the
+            // flight records. MIS weights against light segments and environment sampling stay
+            // those of the phase function's density: any partition of unity keeps the sum exact.
+            PhaseSample ps;
+            if (const std::optional<Vec3> to_surface = towards_surface(x, c.region, ball)) {
+                guided.emplace();
+                ps.dir = sample_guided_direction(ray.dir, c.region, *to_surface, stream, *guided);
+                ps.value = medium.phase().eval(ray.dir, ps.dir);
+            } else {
+                ps = medium.phase().sample(ray.dir, stream);
+            }
             origin.phase = nullptr;
             // Segments only where the vertex that the path reaches next takes its next-event
             // estimate, or a walk end its equal (their MIS partner): not past max_depth or the

@@ -42,6 +42,7 @@
 #include "integrators/interface/integrator.h"
 #include "integrators/path/manifold_nee.h"
 #include "integrators/walk/walk_end.h"
+#include "integrators/walk/zero_variance_guide.h"
 
 namespace pivol {
 
@@ -69,7 +70,15 @@ private:
     // A ball that holds no boundary (SceneAccel::clearance): a path inside it is in one region.
     struct ClearBall {
         Vec3 centre{0.0};
-        double radius = -1.0;  // none yet
+        double radius = -1.0;               // none yet
+        std::optional<Vec3> surface_point;  // the nearest surface point found from the centre
+    };
+    // The direction a zero-variance-guided vertex chose, by either technique, with what the
+    // one-sample MIS of its free path needs.
+    struct GuidedStep {
+        double direction_ratio;  // the guide's direction density over the phase function's
+        RGB stretched;           // the guide's extinction along the direction, per channel
+        bool guided;             // which technique sampled it
     };
     const Medium& region_medium(int region) const { return m_scene->media[m_scene->regions[region].medium]; }
     // Samples the next real (scattering) collision along the ray past t_from (where the flight
@@ -85,7 +94,20 @@ private:
     // How far (at least) the vertex x in `medium` is from any surface: from `ball` while it has
     // a mean free path left or while no query could find one, else from a new nearest-surface
     // query (which becomes the ball); 0 where balls are off or the medium is not homogeneous.
-    double clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball) const;
+    // With `for_guide`, the ball is kept (the surface point found) even where balls are off.
+    double clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball, bool for_guide) const;
+    // The unit direction from x towards the nearest surface that `ball` knows, where region's
+    // zero-variance guide steers a walk; nullopt where none does.
+    std::optional<Vec3> towards_surface(const Vec3& x, int region, const ClearBall& ball) const;
+    // The next direction from a scattering vertex in `region` reached along w_in, guided
+    // towards `to_surface` or from the phase function (one-sample MIS); fills `step`.
+    Vec3 sample_guided_direction(const Vec3& w_in, int region, const Vec3& to_surface, SampleStream& stream,
+                                 GuidedStep& step) const;
+    // The free flight from a guided vertex along `ray` (in region c.region, `clear` from any
+    // surface): the distance from the technique that chose the direction, the weights by both
+    // techniques' densities; then on past the region by sample_collision.
+    bool guided_flight(const Ray& ray, const GuidedStep& step, double clear, PathWeights& w, SampleStream& stream,
+                       RayPath& path, Collision& c) const;
     // Whether x is at least `depth` from every surface: from `ball` where it tells, else from a
     // new nearest-surface query (which becomes the ball). For a walk end's handover.
     bool deeper_than(const Vec3& x, double depth, ClearBall& ball) const;
@@ -123,7 +145,9 @@ private:
     bool m_clear_balls;
     bool m_manifold_nee_on;
     bool m_light_segments;
-    std::optional<ManifoldNee> m_manifold_nee;  // when on and the scene has a dielectric
+    bool m_zero_variance;
+    std::vector<std::optional<ZeroVarianceGuide>> m_guides;  // per region: homogeneous insides of shapes
+    std::optional<ManifoldNee> m_manifold_nee;               // when on and the scene has a dielectric
     // Whether a walk end's unscattered delta light is what next-event estimation sees: not with
     // manifold_nee off and a dielectric (the end's light refracts in, shadow rays' is blocked).
     bool m_end_sees_shadow_rays_light = true;
