@@ -23,7 +23,7 @@ struct DiffusionOperator {
         diag.resize(cells.unknowns());
         inv_diag.resize(cells.unknowns());
         for (size_t u = 0; u < cells.unknowns(); ++u) {
-            RGB d = sigma_a;
+            RGB d = sigma_a * cells.volume[u];
             for (int f = 0; f < k_cell_faces; ++f) {
                 if (cells.neighbours[u][f] >= 0) {
                     d += coupling;
@@ -89,7 +89,7 @@ RGB sqrt_rgb(const RGB& x) { return {std::sqrt(x.r), std::sqrt(x.g), std::sqrt(x
 
 size_t DiffusionCells::memory_bytes() const {
     return unknown_of_cell.size() * sizeof(int) +
-           unknowns() * (sizeof(cell_of_unknown[0]) + sizeof(neighbours[0]) + sizeof(surface[0]));
+           unknowns() * (sizeof(cell_of_unknown[0]) + sizeof(neighbours[0]) + sizeof(surface[0]) + sizeof(volume[0]));
 }
 
 DiffusionCells make_diffusion_cells(const CellLattice& lattice, const std::vector<char>& inside,
@@ -108,8 +108,10 @@ DiffusionCells make_diffusion_cells(const CellLattice& lattice, const std::vecto
             }
     cells.neighbours.resize(cells.unknowns());
     cells.surface.resize(cells.unknowns());
+    cells.volume.resize(cells.unknowns());
     for (size_t u = 0; u < cells.unknowns(); ++u) {
         const auto [i, j, k] = cells.cell_of_unknown[u];
+        std::array<double, 3> extent{0.0, 0.0, 0.0};  // along each axis, in cell sizes
         for (int f = 0; f < k_cell_faces; ++f) {
             std::array<int, 3> q{i, j, k};
             q[face_axis(f)] += face_sign(f);
@@ -117,7 +119,9 @@ DiffusionCells make_diffusion_cells(const CellLattice& lattice, const std::vecto
             const int v = in_lattice ? cells.unknown_of_cell[lattice.index(q[0], q[1], q[2])] : -1;
             cells.neighbours[u][f] = v;
             if (v < 0) cells.surface[u][f] = surface_crossing(i, j, k, f);
+            extent[face_axis(f)] += v < 0 ? cells.surface[u][f].distance / lattice.h : 0.5;
         }
+        cells.volume[u] = extent[0] * extent[1] * extent[2];
     }
     return cells;
 }
@@ -130,7 +134,8 @@ DiffusionSolution solve_diffusion(const DiffusionCells& cells, const RGB& D, con
     DiffusionSolution out;
     out.fluence.assign(n, RGB(0.0));
     std::vector<RGB>& x = out.fluence;
-    std::vector<RGB> r = source, z(n), p(n), Ap(n);
+    std::vector<RGB> r(n), z(n), p(n), Ap(n);
+    for (size_t u = 0; u < n; ++u) r[u] = source[u] * cells.volume[u];
     const RGB b_norm = sqrt_rgb(parallel_sum(n, [&](size_t u) { return r[u] * r[u]; }));
     if (b_norm.is_black()) return out;
     for (size_t u = 0; u < n; ++u) p[u] = z[u] = A.inv_diag[u] * r[u];

@@ -19,10 +19,11 @@
 // through the face is D phi_i / s0. (With 2AD alone the staircase would lose light through
 // every surface that is not aligned with the axes: summed over the faces a unit of tilted
 // surface has, sum_a n_a^2 D phi / (|n_a| delta + 2AD), this is D phi / (delta_n + 2AD), the
-// true flux.) Per unit volume:
+// true flux.) A cell stands for the volume V_i h^3 between its neighbours' halfway planes and
+// the surface crossings (DiffusionCells::volume). Per h^3:
 //
 //   sum_interior_faces (D/h^2)(phi_i - phi_j) + sum_surface_faces D phi_i / (h s0)
-//     + sigma_a phi_i = Q_i,
+//     + V_i sigma_a phi_i = V_i Q_i,
 //
 // a symmetric positive definite system (diagonally dominant wherever a cell touches the
 // surface or absorbs), solved by Jacobi-preconditioned conjugate gradients for the three
@@ -70,6 +71,14 @@ struct DiffusionCells {
     std::vector<std::array<int, 3>> cell_of_unknown;                 // (i, j, k) of each unknown
     std::vector<std::array<int, k_cell_faces>> neighbours;           // the unknown across each face; -1: the surface
     std::vector<std::array<SurfaceCrossing, k_cell_faces>> surface;  // across each face without a neighbour
+    // Per unknown, the volume it stands for over h^3: along each axis half a cell on each side,
+    // or on a side without a neighbour the distance to the surface crossing, so that a cell whose
+    // centre lies just inside a curved surface does not count the cube's part outside as medium,
+    // and one half a cell deeper counts the slab up to the surface that no cell covers. With the
+    // whole cube for every cell, the source under a lit surface (largest there) was overcounted
+    // or lost by up to half a cell's worth from terrace to terrace of the lattice's staircase, and
+    // a sphere seen along an axis showed concentric rings.
+    std::vector<double> volume;
 
     size_t unknowns() const { return cell_of_unknown.size(); }
     size_t memory_bytes() const;
@@ -88,9 +97,9 @@ struct DiffusionSolution {
     RGB relative_residual;  // |b - A phi| / |b| per channel at the end
 };
 
-// Solves the system above for the source density `source` (per unknown), with homogeneous
-// D and sigma_a per channel and the boundary's A, to relative residual `tolerance` (or
-// max_iterations).
+// Solves the system above for the source density `source` (per unknown; the cell's power is
+// source x volume x h^3), with homogeneous D and sigma_a per channel and the boundary's A, to
+// relative residual `tolerance` (or max_iterations).
 DiffusionSolution solve_diffusion(const DiffusionCells& cells, const RGB& D, const RGB& sigma_a,
                                   const std::vector<RGB>& source, double tolerance, int max_iterations, double A = 1.0);
 

@@ -83,8 +83,8 @@ TEST(GridDiffusion, SourcePowerLeavesOrIsAbsorbed) {
     const DiffusionSolution s = solve_diffusion(cells, D, sigma_a, Q, 1e-12, 10000);
     RGB power, absorbed;
     for (size_t u = 0; u < Q.size(); ++u) {
-        power += Q[u] * (h * h * h);
-        absorbed += sigma_a * s.fluence[u] * (h * h * h);
+        power += Q[u] * (cells.volume[u] * h * h * h);
+        absorbed += sigma_a * s.fluence[u] * (cells.volume[u] * h * h * h);
     }
     const RGB out = surface_outflow(cells, D, s.fluence);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR((out[c] + absorbed[c]) / power[c], 1.0, 1e-8) << c;
@@ -142,4 +142,66 @@ TEST(GridDiffusion, InteriorFluenceOfALitSlabMatchesTheOneDimensionalSolution) {
         EXPECT_NEAR(-f.gradient[1].z / scale, dphi_dz(depth) / scale, 0.05) << depth;
         EXPECT_LT(std::abs(f.gradient[1].x) + std::abs(f.gradient[1].y), 0.01 * scale) << depth;
     }
+}
+
+namespace {
+// A sphere of radius 10 of the slab's medium, lit along +z and seen from there, solved at
+// `resolution` cells along its diameter.
+test::PreparedScene lit_sphere() {
+    return test::prepare_scene(R"({
+      "version": 1,
+      "camera": {"type": "pinhole", "eye": [0, 0, 20], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
+      "film": {"width": 1, "height": 1, "spp": 1},
+      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
+                 "phase": "henyey_greenstein", "g": 0.8}],
+      "shapes": [{"name": "ball", "type": "sphere", "center": [0, 0, 0], "radius": 10, "interior": "m"}],
+      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
+      "integrator": {"type": "direct"}
+    })");
+}
+}  // namespace
+
+// The surface radiance of a sphere lit along its pole is a smooth function of the polar angle
+// theta. Near the pole the surface lies nearly parallel to the cells' faces, and the lattice's
+// terraces (edges at sqrt(2 R k h)) drew concentric rings: along a meridian over the first six
+// terraces, at steps of a twentieth of a cell, the radiance departed from a smooth fit (a
+// polynomial in theta^2) by 5.6 % at the default cell size while each cell counted its whole
+// cube as medium (DiffusionCells::volume). Now 2.0 %, and 0.44 % at half the cell size: what is
+// left is the discretisation's, falling as h^2.
+TEST(GridDiffusion, SphereLitAlongItsPoleHasNoRings) {
+    const auto session = lit_sphere();
+    GridDiffusionSettings settings;
+    settings.resolution = 100;  // h = 0.2: sigma'_t h = 0.3, the default cell size
+    const GridDiffusion grid(session->scene(), session->accel(), 0, settings);
+    const double R = 10.0, h = grid.cell_size();
+    std::vector<double> theta, value;
+    for (double s = 0.0; s <= 25.0 * h; s += 0.05 * h) {
+        const double t = s / R;
+        theta.push_back(t);
+        value.push_back(grid.radiance(Vec3(R * std::sin(t) * 0.6, R * std::sin(t) * 0.8, R * std::cos(t)), 1.0).g);
+    }
+    // Least squares fit a + b theta^2 + c theta^4 (normal equations).
+    double A[3][4] = {};
+    for (size_t i = 0; i < theta.size(); ++i) {
+        const double t2 = theta[i] * theta[i], basis[3] = {1.0, t2, t2 * t2};
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) A[r][c] += basis[r] * basis[c];
+            A[r][3] += basis[r] * value[i];
+        }
+    }
+    for (int p = 0; p < 3; ++p)
+        for (int r = 0; r < 3; ++r) {
+            if (r == p) continue;
+            const double f = A[r][p] / A[p][p];
+            for (int c = 0; c < 4; ++c) A[r][c] -= f * A[p][c];
+        }
+    double worst = 0.0;
+    for (size_t i = 0; i < theta.size(); ++i) {
+        const double t2 = theta[i] * theta[i];
+        const double fit = A[0][3] / A[0][0] + A[1][3] / A[1][1] * t2 + A[2][3] / A[2][2] * t2 * t2;
+        worst = std::max(worst, std::abs(value[i] - fit) / fit);
+    }
+    std::printf("radiance near the pole %.5f, largest departure from a smooth fit %.3f %%\n", value.front(),
+                100.0 * worst);
+    EXPECT_LT(worst, 0.03);
 }
