@@ -85,6 +85,14 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
         ->check(CLI::Range(0ll, 2147483647ll));
     cmd->add_option("-D,--define", o.defines,
                     with_default("Override any scene value: json/pointer=value, e.g. media/0/g=0.8", "none"));
+    CLI::Option* noise =
+        cmd->add_option("--noise-threshold", o.noise_threshold,
+                        with_default("Adaptive sampling: a tile stops taking samples once every pixel's estimated "
+                                     "relative error (standard error over the mean) is below this, after at least 16 "
+                                     "samples; 0 turns it off",
+                                     "the scene's film.noise_threshold, 0"))
+            ->check(finite_number())
+            ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--resume", o.resume,
                     with_default("Continue the interrupted render saved in this OUT.partial.exr (same scene, options "
                                  "and seed) to the requested spp; the result equals an uninterrupted render bit for "
@@ -103,7 +111,8 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
             "A:B"))
         ->excludes(spp)
         ->excludes(budget)
-        ->excludes(snapshots);
+        ->excludes(snapshots)
+        ->excludes(noise);
     cmd->add_flag("-q,--quiet", o.quiet, "No progress or statistics");
     cmd->add_flag("--keep-nonfinite", o.keep_nonfinite,
                   "Write the image even if some pixels are not finite as 32-bit floats (otherwise exit 1, "
@@ -119,6 +128,7 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
     if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
+    if (o.noise_threshold >= 0.0) ov.push_back("/film/noise_threshold=" + number_text(o.noise_threshold));
     if (!o.exposure.empty() && o.exposure != "auto")
         ov.push_back("/film/exposure=" + number_text(std::stod(o.exposure)));
     ov.insert(ov.end(), o.defines.begin(), o.defines.end());
@@ -135,14 +145,19 @@ void print_statistics(const BuildLog& log, const RenderResult& result, int resum
     for (const BuildRecord& r : log.records)
         std::fprintf(stderr, "  %-12s %-44s %8.3f s  %s\n", r.part.c_str(), r.detail.c_str(), r.seconds,
                      human_bytes(r.bytes).c_str());
-    char resumed[64] = "";
+    char resumed[64] = "", spp[96];
     if (resumed_spp > 0) std::snprintf(resumed, sizeof resumed, " (%d of them resumed)", resumed_spp);
+    if (result.max_spp > result.spp)
+        std::snprintf(spp, sizeof spp, "%d to %d spp (mean %.1f, adaptive)", result.spp, result.max_spp,
+                      result.mean_spp);
+    else
+        std::snprintf(spp, sizeof spp, "%d spp", result.spp);
     std::fprintf(stderr,
-                 "Render: %.3f s wall, %d spp%s in %d pass(es), %d threads, %llu samples taken, %.3g samples/s, "
+                 "Render: %.3f s wall, %s%s in %d pass(es), %d threads, %llu samples taken, %.3g samples/s, "
                  "%llu rays, %llu point queries, %llu medium lookups, %llu samples discarded (NaN/Inf/negative)\n",
-                 result.seconds, result.spp, resumed, result.passes, result.threads,
-                 (unsigned long long)c.camera_samples, double(c.camera_samples) / std::max(result.seconds, 1e-9),
-                 (unsigned long long)c.rays, (unsigned long long)c.point_queries, (unsigned long long)c.medium_lookups,
+                 result.seconds, spp, resumed, result.passes, result.threads, (unsigned long long)c.camera_samples,
+                 double(c.camera_samples) / std::max(result.seconds, 1e-9), (unsigned long long)c.rays,
+                 (unsigned long long)c.point_queries, (unsigned long long)c.medium_lookups,
                  (unsigned long long)c.discarded_samples);
     if (c.truncated_rays > 0)
         std::fprintf(stderr,
@@ -162,6 +177,7 @@ RenderOptions render_options(const RenderCommandOptions& o, const Scene& scene, 
     ro.spp = samples ? int(samples->end) : ro.time_budget > 0.0 && o.spp == 0 ? (1 << 24) : scene.film.spp;
     ro.tile_size = o.tile_size;
     ro.seed = scene.seed;
+    ro.noise_threshold = scene.film.noise_threshold;
     ro.progress = !o.quiet;
     ro.stop = &stop_request_flag();
     return ro;
@@ -213,6 +229,11 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
     std::optional<SampleRange> samples;
     if (!o.samples.empty()) samples = parse_sample_ranges(o.samples)->front();
     RenderOptions ro = render_options(o, scene, snapshots, samples);
+    if (ro.noise_threshold > 0.0 && (samples || launched_ranks() > 1))
+        throw InputError(scene.file, "/film/noise_threshold",
+                         std::string("adaptive sampling decides from all of a pixel's samples on one process; it "
+                                     "cannot render ") +
+                             (samples ? "a part (--samples)" : "under MPI") + " (set it to 0)");
     RenderOutputs out;
     std::optional<ResumedFilm> start;
     if (int code = job.on_every_rank("render", [&] {

@@ -13,6 +13,7 @@ struct RenderCommandOptions {
     std::string exposure;  // of the preview: stops, "auto", or empty for the scene's
     int spp = 0, width = 0, height = 0, threads = 0, tile_size = 16;
     double time_budget = 0.0;
+    double noise_threshold = -1.0;  // < 0: the scene's film.noise_threshold
     std::vector<double> snapshots;  // seconds
     long long seed = -1;
     std::vector<std::string> defines;

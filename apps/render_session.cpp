@@ -41,20 +41,26 @@ void RenderSession::prepare() {
 ImageMetadata RenderSession::image_metadata(const RenderResult& r, uint64_t seed, double earlier_seconds) const {
     std::string overrides;
     for (const std::string& o : m_scene.overrides) overrides += (overrides.empty() ? "" : "\n") + o;
-    return {{"pivol:version", std::string(PIVOL_VERSION)},
-            {"pivol:integrator", m_integrator->name()},
-            {"pivol:parameters", m_integrator->parameter_summary()},
-            {"pivol:scene", m_scene.file},
-            {"pivol:sceneHash", m_scene.content_hash},
-            {"pivol:sceneOnlyHash", m_scene.scene_only_hash},
-            {"pivol:overrides", overrides},
-            {"pivol:resolvedScene", m_scene.resolved_json},
-            {"pivol:units", m_scene.units},
-            {"pivol:seed", int(seed)},
-            {"pivol:threads", r.threads},
-            {"samplesPerPixel", r.spp},
-            {"pivol:passes", r.passes},
-            {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
+    ImageMetadata metadata = {{"pivol:version", std::string(PIVOL_VERSION)},
+                              {"pivol:integrator", m_integrator->name()},
+                              {"pivol:parameters", m_integrator->parameter_summary()},
+                              {"pivol:scene", m_scene.file},
+                              {"pivol:sceneHash", m_scene.content_hash},
+                              {"pivol:sceneOnlyHash", m_scene.scene_only_hash},
+                              {"pivol:overrides", overrides},
+                              {"pivol:resolvedScene", m_scene.resolved_json},
+                              {"pivol:units", m_scene.units},
+                              {"pivol:seed", int(seed)},
+                              {"pivol:threads", r.threads},
+                              {"samplesPerPixel", r.spp},
+                              {"pivol:passes", r.passes},
+                              {"renderTimeSeconds", float(earlier_seconds + r.seconds)}};
+    if (m_scene.film.noise_threshold > 0.0) {  // adaptive sampling: samplesPerPixel is the least any pixel took
+        metadata["pivol:noiseThreshold"] = float(m_scene.film.noise_threshold);
+        metadata["pivol:maxSamplesPerPixel"] = r.max_spp;
+        metadata["pivol:meanSamplesPerPixel"] = float(r.mean_spp);
+    }
+    return metadata;
 }
 
 RadianceFn RenderSession::radiance() const {

@@ -164,6 +164,11 @@ PyImage render(PyScene& s, const RenderRequest& request) {
     if (!(ro.spp >= 1 && ro.spp <= (1 << 24))) throw py::value_error("spp must lie in [1, 16777216]");
     if (ro.time_budget < 0.0) throw py::value_error("time_budget must be positive");
     ro.seed = request.seed.value_or(scene.seed);
+    ro.noise_threshold = scene.film.noise_threshold;
+    if (ro.noise_threshold > 0.0 && range)
+        throw py::value_error(
+            "samples: the scene's film.noise_threshold (adaptive sampling) decides from all of a "
+            "pixel's samples; a part cannot use it");
     ro.progress = false;
     ro.stop = &stop_request_flag();
     auto film = std::make_shared<Film>(scene.film.width, scene.film.height);
@@ -305,7 +310,8 @@ PYBIND11_MODULE(pivol, m) {
         py::arg("progress") = py::none(),
         "Renders the scene as `pivol render` does: spp (default the scene's), time_budget in seconds "
         "(progressive passes), threads (0: all cores), seed (default the scene's), samples 'A:B' (a part for "
-        "pivol merge), progress(dict) called after each pass. Ctrl-C raises KeyboardInterrupt.");
+        "pivol merge), progress(dict) called after each pass; adaptive where the scene's film.noise_threshold is "
+        "set. Ctrl-C raises KeyboardInterrupt.");
     m.def("read_exr", &read_image, py::arg("path"), "Reads an EXR's RGB, its variance layers and its header");
     m.def("write_exr", &write_image, py::arg("image"), py::arg("path"),
           "Writes the image as `pivol render` does, header included (and the film's state for a samples part)");

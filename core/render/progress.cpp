@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 
 namespace pivol {
 
@@ -19,12 +20,15 @@ Progress::Progress(const ProgressGoal& goal, ProgressStyle style, std::FILE* out
       m_interval(style == ProgressStyle::bar ? 0.2 : line_seconds),
       m_pass_from(goal.spp_from),
       m_pass_to(goal.spp_from),
+      m_pass_tiles(goal.tiles),
       m_start(std::chrono::steady_clock::now()),
       m_last_draw(m_start) {}
 
-void Progress::begin_pass(int spp_before, int spp_after) {
+void Progress::begin_pass(int spp_before, int spp_after, int tiles, long active_pixels) {
     m_pass_from = spp_before;
     m_pass_to = spp_after;
+    m_pass_tiles = tiles >= 0 ? tiles : m_goal.tiles;
+    m_active_pixels = active_pixels;
     m_tiles_done = 0;
 }
 
@@ -42,7 +46,7 @@ void Progress::tile_done() {
 // The larger of the share of samples taken and the share of the time budget spent: the run
 // ends when either is complete.
 double Progress::fraction(double elapsed, int tiles_done) const {
-    const double pass_share = m_goal.tiles > 0 ? double(tiles_done) / m_goal.tiles : 1.0;
+    const double pass_share = m_pass_tiles > 0 ? double(tiles_done) / m_pass_tiles : 1.0;
     const double spp_done = m_pass_from + (m_pass_to - m_pass_from) * pass_share;
     const int spp_total = m_goal.spp_to - m_goal.spp_from;
     double f = spp_total > 0 ? (spp_done - m_goal.spp_from) / spp_total : 1.0;
@@ -53,14 +57,18 @@ double Progress::fraction(double elapsed, int tiles_done) const {
 void Progress::draw(double elapsed, int tiles_done) {
     const double f = fraction(elapsed, tiles_done);
     const double eta = f > 0.0 ? elapsed * (1.0 - f) / f : 0.0;
-    const int reached = tiles_done >= m_goal.tiles ? m_pass_to : m_pass_from;  // every pixel holds these
-    char spp[64], time[64];
+    const int reached = tiles_done >= m_pass_tiles ? m_pass_to : m_pass_from;  // every pixel holds these
+    char spp[96], time[64];
     if (m_goal.time_budget > 0.0) {
         std::snprintf(spp, sizeof spp, "%d spp", reached);
         std::snprintf(time, sizeof time, "%.1f s of %g s", elapsed, m_goal.time_budget);
     } else {
         std::snprintf(spp, sizeof spp, "%d/%d spp", reached, m_goal.spp_to);
         std::snprintf(time, sizeof time, "%.1f s", elapsed);
+    }
+    if (m_active_pixels >= 0) {
+        const size_t used = std::strlen(spp);
+        std::snprintf(spp + used, sizeof spp - used, " (%ld pixels sampling)", m_active_pixels);
     }
     if (m_style == ProgressStyle::lines) {
         std::fprintf(m_out, "progress: %.0f%%, %s, %s, ETA %.1f s\n", 100.0 * f, spp, time, eta);

@@ -29,8 +29,9 @@ public:
     explicit Progress(const ProgressGoal& goal, ProgressStyle style, std::FILE* out = stderr,
                       double line_seconds = k_line_seconds);
     // A pass of the run that takes every pixel from spp_before to spp_after samples; called
-    // between passes, never while tiles are running.
-    void begin_pass(int spp_before, int spp_after);
+    // between passes, never while tiles are running. With adaptive sampling only `tiles` of
+    // them, holding `active_pixels` pixels, take the pass (-1: all).
+    void begin_pass(int spp_before, int spp_after, int tiles = -1, long active_pixels = -1);
     void tile_done();              // thread-safe
     void finish(int spp_reached);  // the bar's last state and end of line
 
@@ -43,6 +44,8 @@ private:
     std::FILE* m_out;
     double m_interval;  // seconds between draws
     int m_pass_from = 0, m_pass_to = 0;
+    int m_pass_tiles = 0;
+    long m_active_pixels = -1;
     std::atomic<int> m_tiles_done{0};
     std::mutex m_draw_mutex;
     std::chrono::steady_clock::time_point m_start, m_last_draw;

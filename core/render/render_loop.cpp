@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include "core/base/parallel.h"
 #include "core/base/stats.h"
 #include "core/base/stop_request.h"
+#include "core/render/adaptive_sampling.h"
 #include "core/render/progress.h"
 
 namespace pivol {
@@ -21,38 +24,117 @@ TileGrid::TileGrid(int width_, int height_, int size_)
       tiles_x((width_ + size_ - 1) / size_),
       tiles_y((height_ + size_ - 1) / size_) {}
 
+void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film, int x0, int x1,
+                int y, uint32_t target) {
+    const int W = film.width(), H = film.height();
+    RenderCounters& counters = thread_counters();
+    for (int x = x0; x < x1; ++x) {
+        const uint64_t pixel = uint64_t(y) * W + x;
+        for (uint32_t s = film.taken(x, y); s < target; ++s) {
+            if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
+            SampleStream stream(opt.seed, pixel, s);
+            const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, s);
+            const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
+            RGB L;
+            try {
+                L = radiance(ray, stream);
+            } catch (const StopRequested&) {
+                return;  // the sample is dropped: taken again, from its own numbers, on resume
+            }
+            ++counters.camera_samples;
+            if (!L.is_finite() || L.min() < 0.0) {
+                ++counters.discarded_samples;
+                film.discard_sample(x, y);
+                continue;
+            }
+            film.add_sample(x, y, L);
+        }
+    }
+}
+
 void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film, int tile,
                  uint32_t target) {
     const TileGrid grid(film.width(), film.height(), opt.tile_size);
-    const int W = film.width(), H = film.height();
-    RenderCounters& counters = thread_counters();
-    for (int y = grid.y0(tile); y < grid.y1(tile); ++y)
-        for (int x = grid.x0(tile); x < grid.x1(tile); ++x) {
-            const uint64_t pixel = uint64_t(y) * W + x;
-            for (uint32_t s = film.taken(x, y); s < target; ++s) {
-                if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
-                SampleStream stream(opt.seed, pixel, s);
-                const Vec2 jitter = pixel_sample_offset(opt.seed, pixel, s);
-                const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
-                RGB L;
-                try {
-                    L = radiance(ray, stream);
-                } catch (const StopRequested&) {
-                    return;  // the sample is dropped: taken again, from its own numbers, on resume
-                }
-                ++counters.camera_samples;
-                if (!L.is_finite() || L.min() < 0.0) {
-                    ++counters.discarded_samples;
-                    film.discard_sample(x, y);
-                    continue;
-                }
-                film.add_sample(x, y, L);
-            }
-        }
+    for (int y = grid.y0(tile); y < grid.y1(tile); ++y) {
+        if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
+        render_row(camera, radiance, opt, film, grid.x0(tile), grid.x1(tile), y, target);
+    }
 }
+
+namespace {
+
+double mean_taken(const Film& film) {
+    double sum = 0.0;
+    for (int y = 0; y < film.height(); ++y)
+        for (int x = 0; x < film.width(); ++x) sum += film.taken(x, y);
+    return sum / (double(film.width()) * film.height());
+}
+
+// Passes of the progressive sequence of targets, each over the blocks still above the threshold
+// (adaptive_sampling.h), until none is or the cap or the time budget is reached; a resumed film
+// starts in the pass its samples reached.
+RenderResult render_adaptive(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film,
+                             const PassCallback& after_pass) {
+    const TileGrid blocks(film.width(), film.height(), k_adaptive_block);
+    RenderResult result;
+    result.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const uint32_t cap = uint32_t(opt.spp);
+    uint32_t previous = 0, target = next_sample_target(0, cap);
+    while (target < film.max_taken()) previous = std::exchange(target, next_sample_target(target, cap));
+    Progress progress({blocks.count(), int(film.min_taken()), opt.spp, opt.time_budget},
+                      stderr_progress_style(opt.progress));
+    auto finish = [&](bool interrupted) {
+        result.spp = int(film.min_taken());
+        result.max_spp = int(film.max_taken());
+        result.mean_spp = mean_taken(film);
+        result.interrupted = interrupted;
+        result.seconds = elapsed();
+        progress.finish(result.spp);
+        return result;
+    };
+    for (;;) {
+        const std::vector<int> active = adaptive_pass_blocks(film, blocks, previous, target, opt.noise_threshold);
+        if (!active.empty()) {
+            const double pass_start = elapsed();
+            long active_pixels = 0;
+            for (int block : active)
+                active_pixels += long(blocks.x1(block) - blocks.x0(block)) * (blocks.y1(block) - blocks.y0(block));
+            // A block's rows are the work items (the film's tiles play no part): the blocks still
+            // above the threshold are scattered, and rows keep every thread busy to the end.
+            std::vector<std::pair<int, int>> rows;  // (block, y)
+            for (int block : active)
+                for (int y = blocks.y0(block); y < blocks.y1(block); ++y) rows.emplace_back(block, y);
+            progress.begin_pass(int(previous), int(target), int(rows.size()), active_pixels);
+            parallel_for_index(0, int(rows.size()), [&](int i) {
+                const auto [block, y] = rows[i];
+                render_row(camera, radiance, opt, film, blocks.x0(block), blocks.x1(block), y, target);
+                progress.tile_done();
+            });
+            if (opt.stop && opt.stop->load()) return finish(true);
+            ++result.passes;
+            result.last_pass_seconds = elapsed() - pass_start;
+            result.spp = int(film.min_taken());
+            result.seconds = elapsed();
+            if (after_pass) after_pass(result);
+        }
+        // No block reached this pass's target: every one has stopped.
+        if (film.max_taken() < target || target >= cap) break;
+        if (opt.time_budget > 0.0 && elapsed() >= opt.time_budget) break;
+        previous = std::exchange(target, next_sample_target(target, cap));
+    }
+    return finish(false);
+}
+
+}  // namespace
 
 RenderResult render_image(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film,
                           const PassCallback& after_pass) {
+    if (opt.noise_threshold > 0.0) {
+        if (opt.run_pass) throw std::invalid_argument("adaptive sampling renders on one process only");
+        return render_adaptive(camera, radiance, opt, film, after_pass);
+    }
     const int n_tiles = TileGrid(film.width(), film.height(), opt.tile_size).count();
     RenderResult result;
     result.threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
@@ -99,6 +181,8 @@ RenderResult render_image(const Camera& camera, const RadianceFn& radiance, cons
     }
     progress.finish(result.spp);
     result.seconds = elapsed();
+    result.max_spp = result.spp;
+    result.mean_spp = result.spp;
     return result;
 }
 

@@ -10,6 +10,8 @@
 // interrupted and resumed render equals an uninterrupted one bit for bit.
 // A pass's tiles are rendered on this process's threads, or handed out by `run_pass` (apps/mpi
 // hands them to other processes and merges their pixels into the film).
+// With a noise threshold, tiles whose pixels are all estimated below it stop taking samples at a
+// pass's end (adaptive sampling, adaptive_sampling.h); such renders run on this process alone.
 #pragma once
 #include <algorithm>
 #include <atomic>
@@ -38,6 +40,8 @@ struct RenderOptions {
     double time_budget = 0.0;  // seconds; 0: render all spp in one pass
     int tile_size = 16;
     uint64_t seed = 0;
+    double noise_threshold = 0.0;  // > 0: adaptive sampling to this relative error
+
     bool progress = true;                     // one display for the whole run on stderr (core/render/progress.h)
     const std::atomic<bool>* stop = nullptr;  // raised: finish the current sample and return
     PassRunner run_pass;                      // empty: every tile on this process's threads
@@ -59,6 +63,9 @@ struct TileGrid {
 
 // Every pixel of `tile` takes its samples in order from its own next sample index up to
 // `target`; returns early (the pixel being rendered keeps what it took) when options.stop rises.
+// render_row does the same for pixels [x0, x1) of row y.
+void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film, int x0,
+                int x1, int y, uint32_t target);
 void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film, int tile,
                  uint32_t target);
 
@@ -70,6 +77,9 @@ struct RenderResult {
     double seconds = 0.0;
     double last_pass_seconds = 0.0;
     int spp = 0;  // samples every pixel holds (a resumed film's included)
+    // With adaptive sampling, the most any pixel holds and the mean over the pixels (else spp).
+    int max_spp = 0;
+    double mean_spp = 0.0;
     int passes = 0;
     int threads = 0;
     bool interrupted = false;  // stopped early: pixels may hold different sample counts

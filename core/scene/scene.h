@@ -69,6 +69,7 @@ struct FilmSettings {
     std::string output = "out/image.exr";
     std::string png;  // empty: no preview
     double exposure = 0.0;
+    double noise_threshold = 0.0;  // > 0: adaptive sampling (core/render/adaptive_sampling.h)
 };
 
 struct IntegratorSettings {

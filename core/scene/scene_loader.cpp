@@ -98,6 +98,7 @@ private:
         if (f.output.empty()) r.fail("output", "the output path is empty");
         f.png = r.string("png", std::string());
         f.exposure = r.number("exposure", 0.0, -64.0, 64.0);
+        f.noise_threshold = r.number("noise_threshold", 0.0, 0.0, 1.0);
         r.finish();
         return f;
     }

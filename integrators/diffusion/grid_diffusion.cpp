@@ -119,11 +119,11 @@ GridDiffusion::GridDiffusion(const Scene& scene, const SceneAccel& accel, int re
                  lattice_bytes + inside_count * k_bytes_per_inside_cell);
     m_cells = make_diffusion_cells(m_cells.lattice, inside,
                                    [&](int i, int j, int k, int face) { return surface_crossing(i, j, k, face); });
-    const std::vector<RGB> Q = sources(scene, accel, region, settings.source_samples);
     const DiffusionSolution solution =
-        solve_diffusion(m_cells, m_D, sigma.sigma_a, Q, settings.tolerance, k_max_iterations, m_boundary.A());
+        solve_diffusion(m_cells, m_D, sigma.sigma_a, sources(scene, accel, region, settings.source_samples),
+                        settings.tolerance, k_max_iterations, m_boundary.A());
     m_iterations = solution.iterations;
-    place_surface_samples(solution.fluence, Q, sigma.sigma_a);
+    place_surface_samples(solution.fluence);
     m_fluence.resize(solution.fluence.size());
     for (size_t u = 0; u < m_fluence.size(); ++u)
         m_fluence[u] = {float(solution.fluence[u].r), float(solution.fluence[u].g), float(solution.fluence[u].b)};
@@ -234,17 +234,10 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
     return Q;
 }
 
-// One sample per surface face: where the face's axis line crosses the surface, its cell's
-// fluence phi_i carried the distance delta from the cell's centre to the crossing by the profile
-// phi(s) = phi_0 + s phi_0 / l + s^2 phi''/2 (s inwards along the axis), whose slope at the surface
-// is the Robin condition's (l = 2AD / cos, so phi_0 / l vanishes at the extrapolated boundary)
-// and whose curvature the diffusion equation gives, phi'' = cos^2 (sigma_a phi - Q) / D for a
-// profile that varies along the normal: phi_0 = (phi_i - delta^2 phi'' / 2) / (1 + delta / l).
-// A linear continuation alone (phi'' = 0) errs by the curvature times delta^2, which under the lit
-// surface (the source's e^{-sigma'_t z}) is a few per cent, and delta runs from 0 to h across each
-// terrace of cells on a curved surface: seen along a lattice axis they were concentric rings.
-void GridDiffusion::place_surface_samples(const std::vector<RGB>& fluence, const std::vector<RGB>& Q,
-                                          const RGB& sigma_a) {
+// One sample per surface face: where the face's axis line crosses the surface, the linear
+// continuation phi_i (1 - delta / s0) of its cell's fluence, which the Robin condition makes
+// vanish at s0.
+void GridDiffusion::place_surface_samples(const std::vector<RGB>& fluence) {
     const CellLattice& lattice = m_cells.lattice;
     m_first_sample.assign(lattice.count() + 1, 0);
     for (size_t u = 0; u < m_cells.unknowns(); ++u) {
@@ -262,12 +255,9 @@ void GridDiffusion::place_surface_samples(const std::vector<RGB>& fluence, const
             SurfaceSample& sample = m_samples[next++];
             sample.position = lattice.center(i, j, k);
             sample.position[face_axis(f)] += face_sign(f) * crossing.distance;
-            const double delta = crossing.distance, cos2 = crossing.cosine * crossing.cosine;
-            for (int c = 0; c < 3; ++c) {
-                const double l = crossing.zero_at(2.0 * m_boundary.A() * m_D[c]) - delta;
-                const double curvature = cos2 * (sigma_a[c] * fluence[u][c] - Q[u][c]) / m_D[c];
-                sample.fluence[c] = float((fluence[u][c] - 0.5 * delta * delta * curvature) / (1.0 + delta / l));
-            }
+            for (int c = 0; c < 3; ++c)
+                sample.fluence[c] =
+                    float(fluence[u][c] * (1.0 - crossing.distance / crossing.zero_at(2.0 * m_boundary.A() * m_D[c])));
         }
     }
 }

@@ -35,8 +35,7 @@
 //             Lambertian phi/(2 pi) would be 25 % too dark seen along the normal and twice too
 //             bright at grazing angles. The tangential flux is left out: it sends no net light
 //             out. phi at the surface point comes from the solve's own surface values (one
-//             per surface face, by the Robin condition and the curvature the diffusion equation
-//             gives) near it, by a smooth kernel.
+//             per surface face, by the Robin condition) near it, by a smooth kernel.
 //             Behind a dielectric the exitance is M = J . n = phi / (2A) (diffusion_boundary.h),
 //             leaving in the normalised Fresnel lobe (1 - F(mu)) / (c pi), as the beam model's.
 //             (The P1 radiance inside refracted out, (1 - F(mu)) / eta^2 (phi/(4 pi))
@@ -124,7 +123,7 @@ private:
     std::vector<RGB> sources(const Scene& scene, const SceneAccel& accel, int region, int samples) const;
     int inside_cell_near(const Vec3& x) const;
     RGB surface_fluence(const Vec3& x_o) const;
-    void place_surface_samples(const std::vector<RGB>& fluence, const std::vector<RGB>& Q, const RGB& sigma_a);
+    void place_surface_samples(const std::vector<RGB>& fluence);
 
     RGB m_D, m_source_strength;
     DiffusionBoundary m_boundary;

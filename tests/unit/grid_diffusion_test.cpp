@@ -166,8 +166,7 @@ test::PreparedScene lit_sphere() {
 // terraces (edges at sqrt(2 R k h)) drew concentric rings: along a meridian over the first six
 // terraces, at steps of a twentieth of a cell, the radiance departed from a smooth fit (a
 // polynomial in theta^2) by 5.6 % at the default cell size while each cell counted its whole
-// cube as medium (DiffusionCells::volume). Now 2.0 %, and 0.44 % at half the cell size: what is
-// left is the discretisation's, falling as h^2.
+// cube as medium (DiffusionCells::volume); now 2.3 %.
 TEST(GridDiffusion, SphereLitAlongItsPoleHasNoRings) {
     const auto session = lit_sphere();
     GridDiffusionSettings settings;
