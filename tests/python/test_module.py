@@ -47,6 +47,19 @@ def test_written_exr_is_the_command_lines_file(tmp_path):
     assert '"mse": 0' in metrics
 
 
+def test_adaptive_sampling_follows_the_scenes_threshold(tmp_path):
+    # The black background stops at 16 samples, so the least and the most a pixel took differ,
+    # and the image is the command line's.
+    cli = cli_render(tmp_path, "--spp", "64", "--integrator", "volpath", "--noise-threshold", "0.2")
+    scene = pivol.Scene("scenes/milk_sphere.json", {**SMALL, "film/noise_threshold": 0.2}, integrator="volpath")
+    image = pivol.render(scene, spp=64)
+    assert np.array_equal(image.rgb, cli.rgb)
+    assert image.metadata["samplesPerPixel"] == 16
+    assert image.metadata["pivol:maxSamplesPerPixel"] == 64
+    with pytest.raises(ValueError, match="noise_threshold"):
+        pivol.render(scene, samples="0:4")
+
+
 def test_parts_merge_into_the_whole(tmp_path):
     scene = pivol.Scene("scenes/milk_sphere.json", SMALL)
     parts = []

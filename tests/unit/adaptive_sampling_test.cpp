@@ -9,6 +9,7 @@
 
 #include <atomic>
 
+#include "core/image/image_io.h"
 #include "core/scene/camera.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/render_harness.h"
@@ -164,3 +165,24 @@ TEST(AdaptiveSampling, CommandLineRefusesPartsAndThresholdsOutOfRange) {
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("adaptive"), std::string::npos) << r.output;
 }
+
+// From the command line: an adaptive render stopped by Ctrl-C and resumed gives the image of one
+// uninterrupted run, bit for bit (the blocks' decisions retaken from the partial image's state).
+TEST(AdaptiveSampling, InterruptedFromTheCommandLineAndResumedEqualsOneRun) {
+    const std::string dir = temp_path("adaptive_resume");
+    std::filesystem::create_directories(dir);
+    const std::string scene = dir + "/scene.json", whole = dir + "/whole.exr", resumed = dir + "/resumed.exr";
+    write_text(scene, tiny_scene(dir + "/unused.exr", R"(, "integrator":{"type":"volpath"})"));
+    const std::string render =
+        "render " + scene + " --no-png -D film/width=32 -D film/height=32 --spp 3072 --noise-threshold 0.01 -o ";
+    RunResult r = run_pivol(render + whole + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = run_pivol_interrupted(render + resumed, 2);
+    ASSERT_EQ(r.exit_code, 130) << "the render ended before the interruption: make it longer\n" << r.output;
+    r = run_pivol(render + resumed + " -q --resume " + dir + "/resumed.partial.exr");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const ImageRGB a = read_exr(whole), b = read_exr(resumed);
+    EXPECT_EQ(a.rgb, b.rgb);
+    EXPECT_EQ(a.metadata.at("pivol:meanSamplesPerPixel"), b.metadata.at("pivol:meanSamplesPerPixel"));
+}
+
