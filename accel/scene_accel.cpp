@@ -173,7 +173,7 @@ SceneAccel::SceneAccel(const Scene& scene) : m_scene(scene), m_region_of_shape(s
 
 SceneAccel::~SceneAccel() = default;
 
-void SceneAccel::collect_crossings(const Ray& ray, std::vector<Crossing>& out, int stop_at) const {
+void SceneAccel::collect_crossings(const Ray& ray, CacheLineVector<Crossing>& out, int stop_at) const {
     out.clear();
     for (int r : m_standalone_regions) {
         double t0, t1;
@@ -299,9 +299,9 @@ SceneAccel::NearestSurface SceneAccel::nearest_surface(const Vec3& p, double cap
     return {std::max(0.0, 2.0 * search.nearest - double(search.radius(search.nearest))), search.point};
 }
 
-void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const {
+void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, CacheLineVector<SurfaceHit>& out) const {
     out.clear();
-    thread_local std::vector<Crossing> crossings;
+    thread_local CacheLineVector<Crossing> crossings;
     collect_crossings(ray, crossings);
     int last_entering = -1;  // a repeat of the same direction is one crossing reported twice
     for (const Crossing& c : crossings) {
@@ -313,7 +313,7 @@ void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, std::vector
 }
 
 std::optional<SceneAccel::SurfaceHit> SceneAccel::first_shape_hit(const Ray& ray, int shape) const {
-    thread_local std::vector<Crossing> crossings;
+    thread_local CacheLineVector<Crossing> crossings;
     collect_crossings(ray, crossings, shape);
     for (const Crossing& c : crossings)
         if (c.shape == shape && c.t > 0.0) return SurfaceHit{c.t, c.normal};
@@ -322,9 +322,9 @@ std::optional<SceneAccel::SurfaceHit> SceneAccel::first_shape_hit(const Ray& ray
 
 void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     out.clear();
-    thread_local std::vector<Crossing> crossings;
-    thread_local std::vector<int> stack;
-    thread_local std::vector<signed char> last_state;  // per region: -1 unknown, 0 outside, 1 inside
+    thread_local CacheLineVector<Crossing> crossings;
+    thread_local CacheLineVector<int> stack;
+    thread_local CacheLineVector<signed char> last_state;  // per region: -1 unknown, 0 outside, 1 inside
     collect_crossings(ray, crossings);
     if (!crossings.empty() && crossings.back().region == -2) {
         ++thread_counters().truncated_rays;  // biased: reported after the render

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/base/cache_line_vector.h"
 #include "core/scene/scene.h"
 
 namespace pivol {
@@ -25,8 +26,8 @@ struct MediumSegment {
 // ends, or a dielectric, where it reflects or refracts (the media beyond are then the next
 // ray's business).
 struct RayPath {
-    std::vector<MediumSegment> segments;  // ordered, disjoint
-    double surface_t = k_infinity;        // first opaque or dielectric surface, if any
+    CacheLineVector<MediumSegment> segments;  // ordered, disjoint
+    double surface_t = k_infinity;            // first opaque or dielectric surface, if any
     int surface_shape = -1;
     Vec3 surface_normal{0.0};           // unit, facing the ray's origin side
     bool surface_from_outside = false;  // the ray meets the surface from the shape's outside
@@ -74,7 +75,7 @@ public:
     };
     // Where the ray crosses shape `shape`'s boundary for t in (0, t_max), in order (a shared
     // edge reported twice counts once): the surface probes of the diffusion integrator.
-    void shape_hits(const Ray& ray, double t_max, int shape, std::vector<SurfaceHit>& out) const;
+    void shape_hits(const Ray& ray, double t_max, int shape, CacheLineVector<SurfaceHit>& out) const;
     // The first of them (the same as shape_hits(...).front(), found with fewer Embree queries):
     // manifold NEE's walk on a mesh, which re-traces towards the interface at every Newton step.
     std::optional<SurfaceHit> first_shape_hit(const Ray& ray, int shape) const;
@@ -108,7 +109,7 @@ private:
         Vec3 normal;
     };
     // Every crossing along the ray, or up to the first one of shape `stop_at` beyond the origin.
-    void collect_crossings(const Ray& ray, std::vector<Crossing>& out, int stop_at = -1) const;
+    void collect_crossings(const Ray& ray, CacheLineVector<Crossing>& out, int stop_at = -1) const;
 
     const Scene& m_scene;
     std::vector<int> m_region_of_shape;

@@ -124,7 +124,7 @@ RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o,
 
 // (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays: M/pi.
 RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const {
-    thread_local std::vector<SceneAccel::SurfaceHit> hits;
+    thread_local CacheLineVector<SceneAccel::SurfaceHit> hits;
     const int shape = m_scene->regions[region].shape;
     const DiffusionProfile& profile = *m_profiles[m_profile_of_region[region]];
     const DiffusionBoundary& boundary = m_boundaries[region];

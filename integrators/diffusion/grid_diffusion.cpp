@@ -144,7 +144,7 @@ void GridDiffusion::find_crossings(const SceneAccel& accel, int shape) {
         AxisLines& lines = m_lines[a];
         lines.assign(size_t(lattice.n[u]) * lattice.n[v], {});
         parallel_for_index(0, lattice.n[v], [&](int jv) {
-            thread_local std::vector<SceneAccel::SurfaceHit> hits;
+            thread_local CacheLineVector<SceneAccel::SurfaceHit> hits;
             for (int ju = 0; ju < lattice.n[u]; ++ju) {
                 std::array<int, 3> cell{0, 0, 0};
                 cell[u] = ju;

@@ -123,7 +123,7 @@ RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
 }
 
 ViewLeg DirectIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream,
-                              const std::vector<RGB>& environment_share) const {
+                              const CacheLineVector<RGB>& environment_share) const {
     RGB L, T_view(1.0);
     for (size_t i = 0; i < path.segments.size(); ++i) {
         const MediumSegment& seg = path.segments[i];

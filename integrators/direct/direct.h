@@ -40,7 +40,7 @@ public:
     // environment_share[i] the part of the environment's single scattering added along segment
     // i of the path (empty: all of it everywhere).
     ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream,
-                const std::vector<RGB>& environment_share = {}) const;
+                const CacheLineVector<RGB>& environment_share = {}) const;
 
 private:
     // Single scattering gathered along one medium segment, seen from the segment's start.

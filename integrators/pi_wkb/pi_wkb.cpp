@@ -142,8 +142,8 @@ void PiWkbIntegrator::prepare_path_integral(const PrepareContext& context) {
 void PiWkbIntegrator::path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light,
                                   double sigma_s_max, BundleScratch& scratch) const {
     RayPath& probe = scratch.probe;
-    std::vector<Vec3>& dirs = scratch.probe_dirs;
-    std::vector<double>&depths = scratch.probe_depths, &out = scratch.totals;
+    CacheLineVector<Vec3>& dirs = scratch.probe_dirs;
+    CacheLineVector<double>&depths = scratch.probe_depths, &out = scratch.totals;
     dirs.clear();
     depths.clear();
     out.clear();
@@ -189,8 +189,8 @@ double PiWkbIntegrator::probe_density_depth(int region, const Vec3& x, const Vec
 // W_i = 1/n_w, or exp(-A_i) normalised (docs/physics.md 1.7); the smallest action is subtracted
 // first, so the weights stay finite for any A.
 void PiWkbIntegrator::path_weights(BundleScratch& scratch) const {
-    const std::vector<double>& action = scratch.action;
-    std::vector<double>& W = scratch.weights;
+    const CacheLineVector<double>& action = scratch.action;
+    CacheLineVector<double>& W = scratch.weights;
     W.assign(action.size(), 1.0 / double(action.size()));
     if (!m_action_weights) return;
     const double a_min = *std::min_element(action.begin(), action.end());
@@ -320,7 +320,7 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, i
 // One bundle of paths turning from d_v towards `to_light` (light < 0: straight along d_v, for
 // the sky only), weighted by W_i and added to L_msc and to the sky's weight L_env.
 void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky,
-                                 RGB& L_msc, std::vector<SkyExit>& sky) const {
+                                 RGB& L_msc, CacheLineVector<SkyExit>& sky) const {
     const Vec3 d_v = ctx.ray.dir;
     const MppDirection fixed(d_v, to_light);
     const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind)
@@ -337,7 +337,7 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
         return;
     }
     thread_local BundleScratch scratch;
-    std::vector<PathResult>& paths = scratch.paths;
+    CacheLineVector<PathResult>& paths = scratch.paths;
     paths.clear();
     scratch.action.clear();
     path_depths(ctx.x_in, ctx.ray, ctx.region, to_light, ctx.sigma_s_max, scratch);
@@ -346,7 +346,7 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
         scratch.action.push_back(paths.back().action);
     }
     path_weights(scratch);
-    const std::vector<double>& W = scratch.weights;
+    const CacheLineVector<double>& W = scratch.weights;
     for (size_t i = 0; i < W.size(); ++i) {
         L_msc += W[i] * paths[i].msc;
         if (collect_sky && paths[i].exit.left_region)
@@ -375,7 +375,7 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
                              stream,
                              view_depth};
     RGB L_msc;
-    thread_local std::vector<SkyExit> exits;
+    thread_local CacheLineVector<SkyExit> exits;
     exits.clear();
     const bool sky = m_scene->environment != nullptr;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
@@ -432,7 +432,7 @@ RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
 }
 
 ViewLeg PiWkbIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream) const {
-    thread_local std::vector<RGB> shares;
+    thread_local CacheLineVector<RGB> shares;
     shares.clear();
     for (const MediumSegment& seg : path.segments) shares.push_back(segment_diffusion_share(seg));
     ViewLeg v = m_direct.leg(ray, path, stream, shares);

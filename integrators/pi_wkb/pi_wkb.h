@@ -70,7 +70,7 @@ private:
     RGB segment_diffusion_share(const MediumSegment& seg) const;  // of the segment's multiple scattering
     // Adds the bundle's multiple scattering to L_msc and, with collect_sky, its exits to `sky`.
     void add_bundle(const SegmentContext& ctx, int light, const Vec3& to_light, bool collect_sky, RGB& L_msc,
-                    std::vector<SkyExit>& sky) const;
+                    CacheLineVector<SkyExit>& sky) const;
     PathResult path_a(const SegmentContext& ctx, int light, MppDirectionField dir, double total) const;
     PathResult path_b(const SegmentContext& ctx, int light, MppDirectionField dir) const;
     RGB source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth, const RGB& w,
@@ -81,9 +81,9 @@ private:
     // and light): owned by add_bundle, filled by the helpers below, never allocated per ray.
     struct BundleScratch {
         RayPath probe;
-        std::vector<Vec3> probe_dirs;
-        std::vector<double> probe_depths, totals, action, weights;
-        std::vector<PathResult> paths;
+        CacheLineVector<Vec3> probe_dirs;
+        CacheLineVector<double> probe_depths, totals, action, weights;
+        CacheLineVector<PathResult> paths;
     };
     void path_weights(BundleScratch& scratch) const;  // scratch.action -> scratch.weights
     void path_depths(const Vec3& x_in, const Ray& ray, int region, const Vec3& to_light, double sigma_s_max,

@@ -9,7 +9,7 @@ SkyBoundaryTerm::SkyBoundaryTerm(const Environment& env, const PhaseFunction& si
     if (!env.is_constant()) m_p_ms.emplace(single, mode);
 }
 
-RGB SkyBoundaryTerm::lobes(const Vec3& w, const Vec3& d_v, const std::vector<SkyExit>& exits) const {
+RGB SkyBoundaryTerm::lobes(const Vec3& w, const Vec3& d_v, const CacheLineVector<SkyExit>& exits) const {
     const double cos_theta = glm::dot(w, d_v);
     RGB sum;
     for (const SkyExit& e : exits) {
@@ -23,15 +23,15 @@ RGB SkyBoundaryTerm::lobes(const Vec3& w, const Vec3& d_v, const std::vector<Sky
     return sum;
 }
 
-RGB SkyBoundaryTerm::radiance(const Vec3& d_v, const std::vector<SkyExit>& exits, SampleStream& stream) const {
+RGB SkyBoundaryTerm::radiance(const Vec3& d_v, const CacheLineVector<SkyExit>& exits, SampleStream& stream) const {
     const Environment& env = m_env;
     RGB total_weight;
     for (const SkyExit& e : exits) total_weight += e.weight;
     if (total_weight.is_black() || !m_p_ms) return total_weight * env.mean();
     // The lobe technique: pick an exit by its share of the weight, then a direction around d_v
     // from a lobe with that exit's P_MS mean cosine (at its largest depth: the broadest lobe).
-    thread_local std::vector<QuadratureLobe> lobe;  // per thread: no allocation per camera ray
-    thread_local std::vector<double> share;
+    thread_local CacheLineVector<QuadratureLobe> lobe;  // per thread: no allocation per camera ray
+    thread_local CacheLineVector<double> share;
     lobe.clear();
     share.clear();
     for (const SkyExit& e : exits) {

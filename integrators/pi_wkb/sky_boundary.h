@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/base/cache_line_vector.h"
 #include "core/scene/environment.h"
 #include "integrators/multiple_scattering/ms_phase.h"
 
@@ -33,11 +34,11 @@ struct SkyExit {
 class SkyBoundaryTerm {
 public:
     SkyBoundaryTerm(const Environment& env, const PhaseFunction& single, MsPhaseMode mode);
-    RGB radiance(const Vec3& d_v, const std::vector<SkyExit>& exits, SampleStream& stream) const;
+    RGB radiance(const Vec3& d_v, const CacheLineVector<SkyExit>& exits, SampleStream& stream) const;
 
 private:
     // sum_i W_i w_b,i P_MS(w . d_v; l_b,i) per channel.
-    RGB lobes(const Vec3& w, const Vec3& d_v, const std::vector<SkyExit>& exits) const;
+    RGB lobes(const Vec3& w, const Vec3& d_v, const CacheLineVector<SkyExit>& exits) const;
     const Environment& m_env;
     std::optional<MultipleScatteringPhase> m_p_ms;  // only for a sky that is not constant
 };

@@ -310,7 +310,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
     ClearBall ball;         // the last one found, free of surfaces (none yet)
     Collision c{};
     double clear = 0.0;  // > 0: the ray starts at a vertex of region c.region that far from any surface
-    thread_local std::vector<Vec3> to_light;
+    thread_local CacheLineVector<Vec3> to_light;
     SegmentOrigin origin{nullptr, 0.0, &to_light};  // the last vertex's light segments, if it sent any
     std::optional<GuidedStep> guided;               // the ray's direction was chosen by the guide's MIS
     for (int vertices = 0;;) {

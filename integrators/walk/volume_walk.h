@@ -117,7 +117,7 @@ private:
     struct SegmentOrigin {
         const PhaseFunction* phase = nullptr;  // null: no segments, no weights
         double direction_pdf = 0.0;
-        std::vector<Vec3>* to_light = nullptr;
+        CacheLineVector<Vec3>* to_light = nullptr;
         // The balance heuristic's weight of delta light `light`'s next-event estimate at the
         // vertex reached along `arrived` against this origin's segments (1 where it sent none).
         double partner_weight(size_t light, const Vec3& arrived) const;

@@ -185,4 +185,3 @@ TEST(AdaptiveSampling, InterruptedFromTheCommandLineAndResumedEqualsOneRun) {
     EXPECT_EQ(a.rgb, b.rgb);
     EXPECT_EQ(a.metadata.at("pivol:meanSamplesPerPixel"), b.metadata.at("pivol:meanSamplesPerPixel"));
 }
-

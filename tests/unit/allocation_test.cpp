@@ -4,6 +4,7 @@
 // more than one of 1 spp of the same scene, once the threads' scratch buffers are warm.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -39,6 +40,23 @@ void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
 void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return operator new(size, std::nothrow); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+// The aligned forms (the cache-line scratch buffers, core/base/cache_line_vector.h), counted too.
+void* operator new(std::size_t size, std::align_val_t alignment) {
+    ++g_allocations;
+    const std::size_t a = std::size_t(alignment), bytes = (std::max<std::size_t>(size, 1) + a - 1) / a * a;
+    if (void* p = std::aligned_alloc(a, bytes)) return p;
+    throw std::bad_alloc();
+}
+void* operator new(std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
+    try {
+        return operator new(size, alignment);
+    } catch (const std::bad_alloc&) {
+        return nullptr;
+    }
+}
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace pivol;
 using namespace pivol::test;

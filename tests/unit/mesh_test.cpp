@@ -229,7 +229,7 @@ TEST(Accel, FirstShapeHitIsTheFirstOfTheShapesHits) {
     const Scene s = scene_with({{mesh_shape(icosphere(2)), 0}, {sphere_shape(Vec3(0.3, 0, 0), 0.4), 1}}, 2);
     const SceneAccel accel(s);
     SampleStream rng(7);
-    std::vector<SceneAccel::SurfaceHit> hits;
+    CacheLineVector<SceneAccel::SurfaceHit> hits;
     int found = 0;
     for (int i = 0; i < 2000; ++i) {
         const Vec3 origin = (i % 2 ? 0.5 : 3.0) * sample_uniform_sphere(rng.next2());
