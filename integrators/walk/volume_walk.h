@@ -23,6 +23,12 @@
 //   bounded by e^{-sigma_t d} below 1 % is traced by Russian roulette with probability
 //   bound / 1 %. The estimator is unchanged in expectation; deep in skim milk most vertices need
 //   neither a trace nor a shadow ray.
+// - Zero-variance walks (on by default; zero_variance_guide.h, docs/physics.md 3.2): in a
+//   homogeneous medium that a shape bounds, half the scattering vertices take the next direction
+//   and free path from Dwivedi sampling towards the clear ball's nearest surface point, weighted
+//   by both techniques' densities per channel (one-sample MIS), so walks return to the surface
+//   sooner; the weights against light segments and environment sampling stay the phase
+//   function's (any partition of unity keeps their sum exact).
 // - Russian roulette on the throughput only; index-matched boundaries change the medium and
 //   nothing else (they are not vertices and never counted).
 // - Dielectric boundaries (core/scene/dielectric.h) reflect or refract by the unpolarised

@@ -47,19 +47,24 @@ double point_source_error(double h, double r) {
     return std::abs(s.fluence[at].g - expected) / expected;
 }
 
-// The slab of the tests below: sigma_a = 0.5, sigma_s = 5, g = 0.8 (sigma'_t = 1.5, 1/sigma_tr =
-// 0.77), its top face at z = 0 lit along its normal by unit irradiance.
-test::PreparedScene lit_slab() {
+// The medium of the tests below, sigma_a = 0.5, sigma_s = 5, g = 0.8 (sigma'_t = 1.5, 1/sigma_tr =
+// 0.77), filling `shape` (JSON), lit along +z by unit irradiance and seen from above.
+test::PreparedScene lit_along_z(const std::string& shape) {
     return test::prepare_scene(R"({
       "version": 1,
-      "camera": {"type": "pinhole", "eye": [0, 0, 10], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
+      "camera": {"type": "pinhole", "eye": [0, 0, 20], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
       "film": {"width": 1, "height": 1, "spp": 1},
       "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
                  "phase": "henyey_greenstein", "g": 0.8}],
-      "shapes": [{"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"}],
+      "shapes": [)" + shape + R"(],
       "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
       "integrator": {"type": "direct"}
     })");
+}
+
+// A slab whose top face is at z = 0.
+test::PreparedScene lit_slab() {
+    return lit_along_z(R"({"name": "slab", "type": "box", "min": [-6, -6, -6], "max": [6, 6, 0], "interior": "m"})");
 }
 
 }  // namespace
@@ -144,23 +149,6 @@ TEST(GridDiffusion, InteriorFluenceOfALitSlabMatchesTheOneDimensionalSolution) {
     }
 }
 
-namespace {
-// A sphere of radius 10 of the slab's medium, lit along +z and seen from there, solved at
-// `resolution` cells along its diameter.
-test::PreparedScene lit_sphere() {
-    return test::prepare_scene(R"({
-      "version": 1,
-      "camera": {"type": "pinhole", "eye": [0, 0, 20], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 30},
-      "film": {"width": 1, "height": 1, "spp": 1},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.5, 0.5, 0.5], "sigma_s": [5, 5, 5],
-                 "phase": "henyey_greenstein", "g": 0.8}],
-      "shapes": [{"name": "ball", "type": "sphere", "center": [0, 0, 0], "radius": 10, "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [1, 1, 1]}],
-      "integrator": {"type": "direct"}
-    })");
-}
-}  // namespace
-
 // The surface radiance of a sphere lit along its pole is a smooth function of the polar angle
 // theta. Near the pole the surface lies nearly parallel to the cells' faces, and the lattice's
 // terraces (edges at sqrt(2 R k h)) drew concentric rings: along a meridian over the first six
@@ -168,7 +156,9 @@ test::PreparedScene lit_sphere() {
 // polynomial in theta^2) by 5.6 % at the default cell size while each cell counted its whole
 // cube as medium (DiffusionCells::volume); now 2.3 %.
 TEST(GridDiffusion, SphereLitAlongItsPoleHasNoRings) {
-    const auto session = lit_sphere();
+    // A sphere of radius 10 of the slab's medium.
+    const auto session =
+        lit_along_z(R"({"name": "ball", "type": "sphere", "center": [0, 0, 0], "radius": 10, "interior": "m"})");
     GridDiffusionSettings settings;
     settings.resolution = 100;  // h = 0.2: sigma'_t h = 0.3, the default cell size
     const GridDiffusion grid(session->scene(), session->accel(), 0, settings);
