@@ -1,6 +1,8 @@
 // Single scattering plus a diffusion BSSRDF; see diffusion.h.
 #include "integrators/diffusion/diffusion.h"
 
+#include "integrators/path/view_segments.h"
+
 namespace pivol {
 
 DiffusionIntegrator::DiffusionIntegrator(Parameters& p) : m_direct(p), m_bssrdf(p) {}
@@ -16,13 +18,9 @@ RGB DiffusionIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     thread_local RayPath path;
     const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) {
         ViewLeg v = m_direct.leg(r, p, s);
-        RGB T_view(1.0);
-        for (const MediumSegment& seg : p.segments) {
-            if (m_bssrdf.serves(seg) && !entered_by_refraction(*m_scene, seg))
-                v.radiance += T_view * m_bssrdf.radiance(r.at(seg.t0), seg.entry_normal, -r.dir, seg.region, s);
-            T_view *= exp_neg(optical_depth(m_scene->media[m_scene->regions[seg.region].medium], r, seg.t0, seg.t1));
-            if (T_view.max() < 1e-300) break;
-        }
+        for_each_view_segment(*m_scene, r, p, [&](size_t, const MediumSegment& seg, const RGB& T_view) {
+            v.radiance += T_view * m_bssrdf.entry_radiance(r, seg, s);
+        });
         return v;
     };
     // Behind a dielectric the exitance leaves through the interface (diffusion_bssrdf.h), seen

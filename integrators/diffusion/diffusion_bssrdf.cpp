@@ -7,6 +7,7 @@
 #include "accel/scene_transmittance.h"
 #include "core/base/sampling.h"
 #include "integrators/path/environment_lighting.h"
+#include "integrators/path/specular_chain.h"
 
 namespace pivol {
 
@@ -113,6 +114,11 @@ int DiffusionBssrdf::served_region_behind(const RayPath& path) const {
 bool DiffusionBssrdf::serves_region(int region) const {
     if (m_scene->regions[region].shape < 0) return false;
     return m_grid_model ? m_grids[region] != nullptr : m_profile_of_region[region] >= 0;
+}
+
+RGB DiffusionBssrdf::entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+    if (!serves(seg) || entered_by_refraction(*m_scene, seg)) return RGB(0.0);
+    return radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
 }
 
 RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,

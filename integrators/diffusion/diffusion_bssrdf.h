@@ -62,6 +62,10 @@ public:
     // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o, outside
     // the region's boundary.
     RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;
+    // The same where `ray` enters segment `seg` of its path, seen along the ray: zero where the
+    // segment is not one it serves, or where a refracted ray entered it (its exitance was
+    // added at the interface).
+    RGB entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
 
 private:
     RGB irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream) const;

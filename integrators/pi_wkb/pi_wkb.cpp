@@ -8,6 +8,7 @@
 #include "core/base/stop_request.h"
 #include "core/scene/shape_measures.h"
 #include "integrators/multiple_scattering/ms_regime.h"
+#include "integrators/path/view_segments.h"
 
 namespace pivol {
 
@@ -436,18 +437,11 @@ ViewLeg PiWkbIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& 
     shares.clear();
     for (const MediumSegment& seg : path.segments) shares.push_back(segment_diffusion_share(seg));
     ViewLeg v = m_direct.leg(ray, path, stream, shares);
-    RGB T_view(1.0);
-    for (size_t i = 0; i < path.segments.size(); ++i) {
-        const MediumSegment& seg = path.segments[i];
-        const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+    for_each_view_segment(*m_scene, ray, path, [&](size_t i, const MediumSegment& seg, const RGB& T_view) {
         const RGB& share = shares[i];
         if (share.min() < 1.0) v.radiance += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream);
-        if (!share.is_black() && !entered_by_refraction(*m_scene, seg))
-            v.radiance +=
-                T_view * share * m_bssrdf.radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
-        T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
-        if (T_view.max() < 1e-300) break;
-    }
+        if (!share.is_black()) v.radiance += T_view * share * m_bssrdf.entry_radiance(ray, seg, stream);
+    });
     return v;
 }
 
