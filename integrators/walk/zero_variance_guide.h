@@ -9,7 +9,7 @@
 // = 1; Case and Zweifel 1967). Sampling the next free path and direction in proportion to the
 // kernel times that importance makes every path's weight nearly constant: free paths with the
 // extinction sigma_t (1 - mu / nu_0), mu the cosine towards the surface, and directions weighted
-// by the importance's angular part (Krivanek and d'Eon 2014, eqs. 9-11, 15).
+// by the importance's angular part (Krivanek and d'Eon 2014).
 //
 // Anisotropic media (docs/physics.md 3.2): kappa is the similarity-reduced problem's (transport
 // coefficient sigma_t' = sigma_t (1 - a g), reduced albedo a (1 - g)/(1 - a g)); the direction
