@@ -98,14 +98,15 @@ RenderResult render_adaptive(const Camera& camera, const RadianceFn& radiance, c
         const std::vector<int> active = adaptive_pass_blocks(film, blocks, previous, target, opt.noise_threshold);
         if (!active.empty()) {
             const double pass_start = elapsed();
-            long active_pixels = 0;
-            for (int block : active)
-                active_pixels += long(blocks.x1(block) - blocks.x0(block)) * (blocks.y1(block) - blocks.y0(block));
             // A block's rows are the work items (the film's tiles play no part): the blocks still
             // above the threshold are scattered, and rows keep every thread busy to the end.
             std::vector<std::pair<int, int>> rows;  // (block, y)
+            long active_pixels = 0;
             for (int block : active)
-                for (int y = blocks.y0(block); y < blocks.y1(block); ++y) rows.emplace_back(block, y);
+                for (int y = blocks.y0(block); y < blocks.y1(block); ++y) {
+                    rows.emplace_back(block, y);
+                    active_pixels += blocks.x1(block) - blocks.x0(block);
+                }
             progress.begin_pass(int(previous), int(target), int(rows.size()), active_pixels);
             parallel_for_index(0, int(rows.size()), [&](int i) {
                 const auto [block, y] = rows[i];

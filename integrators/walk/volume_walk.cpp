@@ -225,6 +225,11 @@ RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, d
     return L;
 }
 
+VolumeWalk::ClearBall VolumeWalk::ball_at(const Vec3& x) const {
+    const SceneAccel::NearestSurface nearest = m_accel->nearest_surface(x, k_infinity);
+    return {x, nearest.clearance, nearest.point};
+}
+
 double VolumeWalk::clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball, bool for_guide) const {
     if (!(m_clear_balls || for_guide) || !medium.uniform()) return 0.0;
     const double mean_free_path = 1.0 / medium.unit().sigma_t()[hero];
@@ -235,8 +240,7 @@ double VolumeWalk::clearance(const Vec3& x, const Medium& medium, int hero, Clea
         // The distance to the nearest surface grows by at most the distance moved: near the
         // surface a new query could not find a mean free path either.
         if (ball.radius >= 0.0 && ball.radius + moved < mean_free_path) return std::max(left, 0.0);
-        const SceneAccel::NearestSurface nearest = m_accel->nearest_surface(x, k_infinity);
-        ball = {x, nearest.clearance, nearest.point};
+        ball = ball_at(x);
         return ball.radius;
     }();
     return m_clear_balls ? clear : 0.0;
@@ -292,8 +296,7 @@ bool VolumeWalk::deeper_than(const Vec3& x, double depth, ClearBall& ball) const
     const double moved = glm::length(x - ball.centre);
     if (ball.radius >= 0.0 && ball.radius - moved >= depth) return true;
     if (ball.radius >= 0.0 && ball.radius + moved < depth) return false;
-    const SceneAccel::NearestSurface nearest = m_accel->nearest_surface(x, k_infinity);
-    ball = {x, nearest.clearance, nearest.point};
+    ball = ball_at(x);
     return ball.radius >= depth;
 }
 

@@ -100,6 +100,8 @@ private:
     // How far (at least) the vertex x in `medium` is from any surface: from `ball` while it has
     // a mean free path left or while no query could find one, else from a new nearest-surface
     // query (which becomes the ball); 0 where balls are off or the medium is not homogeneous.
+    // The ball around x that a nearest-surface query finds.
+    ClearBall ball_at(const Vec3& x) const;
     // With `for_guide`, the ball is kept (the surface point found) even where balls are off.
     double clearance(const Vec3& x, const Medium& medium, int hero, ClearBall& ball, bool for_guide) const;
     // The unit direction from x towards the nearest surface that `ball` knows, where region's
