@@ -86,11 +86,13 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     cmd->add_option("-D,--define", o.defines,
                     with_default("Override any scene value: json/pointer=value, e.g. media/0/g=0.8", "none"));
     CLI::Option* noise =
-        cmd->add_option("--noise-threshold", o.noise_threshold,
-                        with_default("Adaptive sampling: a tile stops taking samples once every pixel's estimated "
-                                     "relative error (standard error over the mean) is below this, after at least 16 "
-                                     "samples; 0 turns it off",
-                                     "the scene's film.noise_threshold, 0"))
+        cmd->add_option(
+               "--noise-threshold", o.noise_threshold,
+               with_default(
+                   "Adaptive sampling: a 4x4 block of pixels stops taking samples once every "
+                   "pixel's estimated relative error (standard error over the mean) is below this, after at least 16 "
+                   "samples; 0 turns it off",
+                   "the scene's film.noise_threshold, 0"))
             ->check(finite_number())
             ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--resume", o.resume,

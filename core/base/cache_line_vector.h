@@ -1,9 +1,9 @@
 // A vector whose buffer has cache lines of its own: for the scratch buffers that each thread
 // writes in the hot loops (a traced ray's crossings and segments, a vertex's light directions).
 // As ordinary small heap blocks, two threads' buffers came out of the allocator side by side, on
-// one cache line, which every write then bounced between the cores: two threads of one process
-// rendered `cloud_vdb` at 0.75 of two processes' speed (BENCHMARKS.md, "Two threads as good as
-// two processes"). Aligned to the line and rounded up to whole lines, no buffer shares one.
+// one cache line, which every write then bounced between the cores, and two threads of one
+// process rendered slower than two processes (BENCHMARKS.md, "Two threads as good as two
+// processes"). Aligned to the line and rounded up to whole lines, no buffer shares one.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -12,8 +12,8 @@ namespace {
 // The tilt's bound: 1 + b mu stays positive for every direction, so the guided density covers
 // the sphere, and the rejection sampler accepts at least (1 - b g)/(1 + b) of its tries.
 constexpr double k_max_tilt = 0.9;
-// Below this tilt in every channel the guide changes little (at skim milk's albedos, 0.998 once
-// reduced, directions towards the surface are 1.17 times as likely as away): not worth its cost.
+// Below this tilt the guide barely changes the walk (skim milk's albedo, near 1, stays below it):
+// not worth its cost.
 constexpr double k_inert_tilt = 0.2;
 }  // namespace
 

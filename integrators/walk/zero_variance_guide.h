@@ -22,7 +22,7 @@
 // One guide for all channels, that of the channel of highest albedo, which steers least (as
 // Blender Cycles' random walk does): a guide per hero channel sends the low-albedo channels'
 // walks to the surface so hard that the high-albedo channel, whose light comes from deep, is
-// left undersampled (twice the variance in red on a skin-like sphere: BENCHMARKS.md).
+// left undersampled (measured: BENCHMARKS.md, "Zero-variance walks").
 #pragma once
 #include "core/base/color.h"
 #include "core/base/math.h"
