@@ -27,6 +27,17 @@ std::vector<std::string> state_channel_names() {
     return names;
 }
 std::vector<std::string> error_channel_names() { return double_channel_names({"sumerr", "sumsqerr"}); }
+// The feature buffers' sums (feature_buffers.h): each value's sum and rounding error as word
+// pairs, then the count of even-indexed samples.
+std::vector<std::string> feature_channel_names() {
+    std::vector<std::string> names;
+    for (int v = 0; v < FeatureSums::k_values; ++v)
+        for (const char* part : {"sum", "err"})
+            for (const char* half : {"hi", "lo"})
+                names.push_back("state.feature" + std::to_string(v) + "." + part + "." + half);
+    names.push_back("state.evencount");
+    return names;
+}
 
 void put_double(std::vector<RawChannel>& channels, int& k, size_t i, double value) {
     const uint64_t bits = std::bit_cast<uint64_t>(value);
@@ -42,6 +53,48 @@ template <typename PerPixel>
 void for_each_pixel(int width, int height, PerPixel&& f) {
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) f(x, y, size_t(y) * width + x);
+}
+
+void append_feature_channels(const Film& film, std::vector<RawChannel>& channels) {
+    const size_t first = channels.size();
+    for (const std::string& name : feature_channel_names())
+        channels.push_back({name, std::vector<uint32_t>(size_t(film.width()) * film.height())});
+    for_each_pixel(film.width(), film.height(), [&](int x, int y, size_t i) {
+        const FeatureSums& f = film.features(x, y);
+        int k = int(first);
+        for (int v = 0; v < FeatureSums::k_values; ++v) {
+            put_double(channels, k, i, f.sum[v]);
+            put_double(channels, k, i, f.err[v]);
+        }
+        channels[k].words[i] = f.even_count;
+    });
+}
+
+void read_feature_channels(const std::string& path, Film& film) {
+    const std::vector<RawChannel> channels = read_exr_raw_channels(path, feature_channel_names());
+    for_each_pixel(film.width(), film.height(), [&](int x, int y, size_t i) {
+        FeatureSums& f = film.features(x, y);
+        int k = 0;
+        for (int v = 0; v < FeatureSums::k_values; ++v) {
+            f.sum[v] = get_double(channels, k, i);
+            f.err[v] = get_double(channels, k, i);
+        }
+        f.even_count = channels[k].words[i];
+    });
+}
+
+// A damaged or forged file's feature sums: not finite, or more even samples than samples.
+void check_feature_state(const std::string& path, const Film& film, int x, int y) {
+    const FeatureSums& f = film.features(x, y);
+    const std::string where = "\"" + path + "\": pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") ";
+    for (int v = 0; v < FeatureSums::k_values; ++v)
+        if (!std::isfinite(f.sum[v]) || !std::isfinite(f.err[v]))
+            throw std::runtime_error(where + "has a feature sum state.feature" + std::to_string(v) +
+                                     " that is not finite");
+    if (f.even_count > film.count(x, y))
+        throw std::runtime_error(where + "counts " + std::to_string(f.even_count) +
+                                 " even-indexed samples (state.evencount) of its " + std::to_string(film.count(x, y)) +
+                                 " samples");
 }
 
 std::vector<RawChannel> state_channels(const Film& film) {
@@ -60,6 +113,7 @@ std::vector<RawChannel> state_channels(const Film& film) {
         for (const RGB* v : {&p.sum_err, &p.sum_sq_err})
             for (int c = 0; c < 3; ++c) put_double(channels, k, i, (*v)[c]);
     });
+    if (film.has_features()) append_feature_channels(film, channels);
     return channels;
 }
 
@@ -117,13 +171,27 @@ void check_pixel_state(const std::string& path, const Film::Pixel& p, const std:
 
 void write_film_exr(const std::string& path, const Film& film, const ImageMetadata& metadata, bool with_state) {
     const std::vector<float> mean = film.mean_rgb(), variance = film.variance_rgb();
-    write_exr(path, film.width(), film.height(), {{"", &mean}, {"variance.", &variance}}, metadata,
+    std::vector<ImageLayer> layers = {{"", &mean}, {"variance.", &variance}};
+    FeatureImages features;
+    if (film.has_features()) {
+        features = film.feature_images();
+        const std::vector<ImageLayer> feature_layers = {{"albedo.", &features.albedo},
+                                                        {"normal.", &features.normal, "XYZ"},
+                                                        {"", &features.depth, "Z"},
+                                                        {"even.", &features.even},
+                                                        {"odd.", &features.odd},
+                                                        {"even.variance.", &features.even_variance},
+                                                        {"odd.variance.", &features.odd_variance}};
+        layers.insert(layers.end(), feature_layers.begin(), feature_layers.end());
+    }
+    write_exr(path, film.width(), film.height(), layers, metadata,
               with_state ? state_channels(film) : std::vector<RawChannel>{});
 }
 
 StoredFilm read_film_state(const std::string& path) {
     const ImageRGB image = read_exr(path);
-    StoredFilm stored{Film(image.width, image.height), image.metadata, {}};
+    const bool with_features = has_exr_channel(path, feature_channel_names().front());
+    StoredFilm stored{Film(image.width, image.height, with_features), image.metadata, {}};
     const std::vector<RawChannel> channels = read_exr_raw_channels(path, state_channel_names());
     std::vector<RawChannel> errors;
     if (has_exr_channel(path, error_channel_names().front()))
@@ -140,9 +208,11 @@ StoredFilm read_film_state(const std::string& path) {
             for (RGB* v : {&p.sum_err, &p.sum_sq_err})
                 for (int c = 0; c < 3; ++c) (*v)[c] = get_double(errors, k, i);
     });
+    if (with_features) read_feature_channels(path, stored.film);
     stored.ranges = recorded_ranges(path, stored.metadata, stored.film);
     for_each_pixel(image.width, image.height, [&](int x, int y, size_t) {
         check_pixel_state(path, stored.film.pixel(x, y), stored.ranges, x, y);
+        if (with_features) check_feature_state(path, stored.film, x, y);
     });
     return stored;
 }

@@ -10,7 +10,9 @@
 
 namespace pivol {
 
-// Writes the mean (R,G,B), the variance of the mean (variance.R/G/B) and, with
+// Writes the mean (R,G,B), the variance of the mean (variance.R/G/B), a film's feature buffers
+// (albedo.R/G/B, normal.X/Y/Z, Z, and the half images even.R/G/B, odd.R/G/B with their
+// even.variance.R/G/B, odd.variance.R/G/B) and, with
 // `with_state`, the state channels (state.*).
 void write_film_exr(const std::string& path, const Film& film, const ImageMetadata& metadata, bool with_state);
 

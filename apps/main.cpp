@@ -4,6 +4,7 @@
 
 #include "apps/command_line.h"
 #include "apps/compare_command.h"
+#include "apps/denoise_command.h"
 #include "apps/diff_command.h"
 #include "apps/merge_command.h"
 #include "apps/render_command.h"
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
     pivol::add_diff_command(app, diff);
     pivol::MergeCommandOptions merge;
     pivol::add_merge_command(app, merge);
+    pivol::DenoiseCommandOptions denoise;
+    pivol::add_denoise_command(app, denoise);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
@@ -38,5 +41,6 @@ int main(int argc, char** argv) {
     }
     if (app.got_subcommand("diff")) return pivol::run_diff_command(diff);
     if (app.got_subcommand("merge")) return pivol::run_merge_command(merge);
+    if (app.got_subcommand("denoise")) return pivol::run_denoise_command(denoise);
     return 2;
 }

@@ -10,6 +10,7 @@
 
 #include "accel/scene_accel.h"
 #include "apps/command_line.h"
+#include "apps/denoised_image.h"
 #include "apps/film_state.h"
 #include "apps/interrupt.h"
 #include "apps/render_job.h"
@@ -115,6 +116,12 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
         ->excludes(budget)
         ->excludes(snapshots)
         ->excludes(noise);
+    cmd->add_flag("--aovs", o.aovs,
+                  "Write the feature buffers in the EXR beside the colour: albedo.R/G/B, normal.X/Y/Z and Z of each "
+                  "camera ray's first hit, and the half images even.R/G/B, odd.R/G/B (film.aovs)");
+    cmd->add_flag("--denoise", o.denoise,
+                  "Also write OUT.denoised.exr (and its PNG) by NFOR, from the feature buffers (implies --aovs; "
+                  "film.denoise); OUT.exr stays the unbiased image");
     cmd->add_flag("-q,--quiet", o.quiet, "No progress or statistics");
     cmd->add_flag("--keep-nonfinite", o.keep_nonfinite,
                   "Write the image even if some pixels are not finite as 32-bit floats (otherwise exit 1, "
@@ -130,6 +137,8 @@ std::vector<std::string> collect_overrides(const RenderCommandOptions& o) {
     if (o.width > 0) ov.push_back("/film/width=" + std::to_string(o.width));
     if (o.height > 0) ov.push_back("/film/height=" + std::to_string(o.height));
     if (o.seed >= 0) ov.push_back("/seed=" + std::to_string(o.seed));
+    if (o.aovs || o.denoise) ov.push_back("/film/aovs=true");
+    if (o.denoise) ov.push_back("/film/denoise=true");
     if (o.noise_threshold >= 0.0) ov.push_back("/film/noise_threshold=" + number_text(o.noise_threshold));
     if (!o.exposure.empty() && o.exposure != "auto")
         ov.push_back("/film/exposure=" + number_text(std::stod(o.exposure)));
@@ -208,13 +217,26 @@ size_t nonfinite_pixels(const Film& film) {
     return n;
 }
 
+// The exposure of the PNG previews: the scene's, or the one that puts the unbiased image's 99th
+// percentile at white (the denoised preview uses the same, so the two compare).
+double preview_exposure(const std::string& exposure, double scene_exposure, const Film& film) {
+    return exposure == "auto" ? auto_exposure(film.mean_rgb()) : scene_exposure;
+}
+
 // A part (--samples) keeps its state for `pivol merge`.
 void write_outputs(const RenderOutputs& out, const Film& film, const ImageMetadata& meta, const std::string& exposure,
                    double scene_exposure, bool part) {
     write_film_exr(out.exr, film, meta, part);
     if (out.png.empty()) return;
-    const std::vector<float> mean = film.mean_rgb();
-    write_png(out.png, film.width(), film.height(), mean, exposure == "auto" ? auto_exposure(mean) : scene_exposure);
+    write_png(out.png, film.width(), film.height(), film.mean_rgb(), preview_exposure(exposure, scene_exposure, film));
+}
+
+void write_denoised_outputs(const RenderOutputs& out, const Film& film, const ImageMetadata& meta,
+                            const RenderCommandOptions& o, double scene_exposure) {
+    const double seconds =
+        write_denoised(denoiser_input(film),
+                       {out.denoised_exr, out.denoised_png, preview_exposure(o.exposure, scene_exposure, film)}, meta);
+    if (!o.quiet) std::fprintf(stderr, "Denoise: %.3f s (NFOR)\n", seconds);
 }
 
 // In an MPI job every rank loads and prepares the scene, and all go on only if all of them
@@ -241,7 +263,7 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
     if (int code = job.on_every_rank("render", [&] {
             if (!job.is_root()) return;
             out = resolve_render_outputs(scene, {o.output, o.png, o.no_png}, snapshots);
-            start.emplace(o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height)}
+            start.emplace(o.resume.empty() ? ResumedFilm{Film(scene.film.width, scene.film.height, scene.film.aovs)}
                                            : load_resumed_film(o.resume, scene, ro.spp, samples));
             if (samples && o.resume.empty()) start->film.start_at_sample(samples->first);
             prepare_render_outputs(scene, out, o.resume);  // the last check, as it creates folders
@@ -283,9 +305,13 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
         if (!o.keep_nonfinite) return 1;
     }
     write_outputs(out, film, meta, o.exposure, scene.film.exposure, samples.has_value());
+    if (!out.denoised_exr.empty()) write_denoised_outputs(out, film, meta, o, scene.film.exposure);
     if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);
     if (!o.quiet) print_statistics(session.log(), result, start->spp, counters, job.summary());
     std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());
+    if (!out.denoised_exr.empty())
+        std::printf("wrote %s%s%s\n", out.denoised_exr.c_str(), out.denoised_png.empty() ? "" : " and ",
+                    out.denoised_png.c_str());
     return 0;
 }
 

@@ -17,8 +17,10 @@ struct RenderCommandOptions {
     std::vector<double> snapshots;  // seconds
     long long seed = -1;
     std::vector<std::string> defines;
-    std::string resume;   // a partial image to continue
-    std::string samples;  // "A:B": render only sample indices [A, B) of every pixel
+    std::string resume;    // a partial image to continue
+    std::string samples;   // "A:B": render only sample indices [A, B) of every pixel
+    bool aovs = false;     // the feature buffers in the EXR (film.aovs)
+    bool denoise = false;  // also OUT.denoised.exr (film.denoise)
     bool quiet = false;
     bool keep_nonfinite = false;  // write an image whose pixels overflow the EXR's floats
 };

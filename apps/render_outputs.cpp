@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "apps/denoised_image.h"
 #include "apps/render_resume.h"
 #include "core/base/error.h"
 #include "core/base/number_text.h"
@@ -64,6 +65,10 @@ RenderOutputs resolve_render_outputs(const Scene& scene, const OutputRequest& re
         throw InputError(scene.file, "/film/png", "\"" + outputs.png + "\" must end in .png (the preview is a PNG)");
     for (double t : snapshot_seconds) outputs.snapshots.push_back(snapshot_path(outputs.exr, t));
     outputs.partial = partial_path(outputs.exr);
+    if (scene.film.denoise) {
+        outputs.denoised_exr = denoised_path(outputs.exr);
+        if (!outputs.png.empty()) outputs.denoised_png = denoised_path(outputs.png);
+    }
     return outputs;
 }
 
@@ -85,6 +90,8 @@ void prepare_render_outputs(const Scene& scene, const RenderOutputs& outputs, co
     check(outputs.png, "the PNG preview", "/film/png", false);
     for (const std::string& snapshot : outputs.snapshots) check(snapshot, "the snapshot", "/film/output", false);
     check(outputs.partial, "the partial image kept on interruption", "/film/output", true);
+    check(outputs.denoised_exr, "the denoised EXR", "/film/output", false);
+    check(outputs.denoised_png, "the denoised PNG", "/film/png", false);
     prepare(scene, outputs.exr, "/film/output");
     if (!outputs.png.empty()) prepare(scene, outputs.png, "/film/png");
 }

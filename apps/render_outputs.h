@@ -17,9 +17,10 @@ struct OutputRequest {
 
 struct RenderOutputs {
     std::string exr;
-    std::string png;                     // empty: no preview
-    std::vector<std::string> snapshots;  // --snapshots: OUT_<t>s.exr
-    std::string partial;                 // written if the render is interrupted: OUT.partial.exr
+    std::string png;                         // empty: no preview
+    std::vector<std::string> snapshots;      // --snapshots: OUT_<t>s.exr
+    std::string partial;                     // written if the render is interrupted: OUT.partial.exr
+    std::string denoised_exr, denoised_png;  // film.denoise: OUT.denoised.exr (and .png beside the preview)
 };
 
 // -o moves the scene's preview beside the EXR (same stem) unless --png names one; an output

@@ -62,6 +62,11 @@ ResumedFilm load_resumed_film(const std::string& path, const Scene& scene, int s
     if (stored.film.width() != scene.film.width || stored.film.height() != scene.film.height)
         throw InputError(path, "", "its resolution differs from the scene's");
     check_same_samples(path, stored, part);
+    if (stored.film.has_features() != scene.film.aovs)
+        throw InputError(path, "",
+                         std::string("was rendered ") + (scene.film.aovs ? "without" : "with") +
+                             " feature buffers; resume it " + (scene.film.aovs ? "without" : "with") +
+                             " --aovs (film.aovs " + (scene.film.aovs ? "false" : "true") + ")");
     if (stored.film.max_taken() > uint32_t(spp))
         throw InputError(path, "samplesPerPixel",
                          "already holds up to " + std::to_string(stored.film.max_taken()) +

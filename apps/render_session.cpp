@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "accel/first_hit_features.h"
 #include "core/base/parallel.h"
 #include "core/scene/scene_loader.h"
 
@@ -67,16 +68,23 @@ RadianceFn RenderSession::radiance() const {
     return [this](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); };
 }
 
+RenderOptions RenderSession::with_features(RenderOptions options, const Film& film) const {
+    if (film.has_features())
+        options.features = [this](const Ray& ray) { return first_hit_features(m_scene, *m_accel, ray); };
+    return options;
+}
+
 RenderResult RenderSession::render(const RenderOptions& options, Film& film, const PassCallback& after_pass) const {
     const Camera camera(m_scene.camera, film.width(), film.height());
-    return render_image(camera, radiance(), options, film, after_pass);
+    return render_image(camera, radiance(), with_features(options, film), film, after_pass);
 }
 
 void RenderSession::render_tiles(const RenderOptions& options, Film& film, int first_tile, int end_tile,
                                  uint32_t target) const {
     const Camera camera(m_scene.camera, film.width(), film.height());
     const RadianceFn L = radiance();
-    parallel_for_index(first_tile, end_tile, [&](int tile) { render_tile(camera, L, options, film, tile, target); });
+    const RenderOptions o = with_features(options, film);
+    parallel_for_index(first_tile, end_tile, [&](int tile) { render_tile(camera, L, o, film, tile, target); });
 }
 
 }  // namespace pivol

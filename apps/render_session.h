@@ -23,6 +23,7 @@ public:
     ~RenderSession();
 
     void prepare();  // builds what the scene needs, recording each part in log()
+    // A film made with feature buffers gets them (accel/first_hit_features.h).
     RenderResult render(const RenderOptions& options, Film& film, const PassCallback& after_pass = {}) const;
     // The tiles [first_tile, end_tile) of `film` to `target` samples on this process's threads:
     // a unit of work handed out by another process (apps/mpi).
@@ -42,6 +43,8 @@ public:
 
 private:
     RadianceFn radiance() const;
+    // `options`, with the features of the first hits for a film that keeps feature buffers.
+    RenderOptions with_features(RenderOptions options, const Film& film) const;
 
     Scene m_scene;
     std::unique_ptr<Integrator> m_integrator;

@@ -1,5 +1,6 @@
 // Packing units and results as bytes: a Unit header, then one record per pixel of its tiles,
-// tile by tile in row order. The records are raw Film::Pixel words: the ranks of one job run
+// tile by tile in row order. The records are raw Film::Pixel words (with the pixel's feature sums
+// for a film with feature buffers): the ranks of one job run
 // one binary on machines of one byte order.
 #include "apps/mpi/tile_messages.h"
 
@@ -15,7 +16,12 @@ namespace pivol {
 
 namespace {
 
-static_assert(std::is_trivially_copyable_v<Film::Pixel> && std::is_trivially_copyable_v<Unit>);
+// A pixel's record in a film with feature buffers.
+struct PixelWithFeatures {
+    Film::Pixel pixel;
+    FeatureSums features;
+};
+static_assert(std::is_trivially_copyable_v<PixelWithFeatures> && std::is_trivially_copyable_v<Unit>);
 
 template <typename PerPixel>
 void for_each_unit_pixel(const Unit& unit, const TileGrid& grid, PerPixel&& f) {
@@ -95,19 +101,24 @@ std::vector<std::byte> unit_message(const Unit& unit, const TileGrid& grid, cons
 }
 
 Unit read_unit_message(const std::vector<std::byte>& bytes, const TileGrid& grid, Film& film) {
-    return unpack<uint32_t>(bytes, grid, [&](int x, int y, uint32_t next) {
-        film.pixel(x, y) = Film::Pixel{};
-        film.pixel(x, y).taken = next;
-    });
+    return unpack<uint32_t>(bytes, grid, [&](int x, int y, uint32_t next) { film.reset_pixel(x, y, next); });
 }
 
 std::vector<std::byte> result_message(const Unit& unit, const TileGrid& grid, const Film& film) {
+    if (film.has_features())
+        return pack<PixelWithFeatures>(unit, grid, [&](int x, int y) {
+            return PixelWithFeatures{film.pixel(x, y), film.features(x, y)};
+        });
     return pack<Film::Pixel>(unit, grid, [&](int x, int y) { return film.pixel(x, y); });
 }
 
 MergedResult merge_result_message(const std::vector<std::byte>& bytes, const TileGrid& grid, Film& film) {
     const Unit unit =
-        unpack<Film::Pixel>(bytes, grid, [&](int x, int y, const Film::Pixel& p) { film.merge_pixel(x, y, p); });
+        film.has_features()
+            ? unpack<PixelWithFeatures>(
+                  bytes, grid,
+                  [&](int x, int y, const PixelWithFeatures& p) { film.merge_pixel(x, y, p.pixel, &p.features); })
+            : unpack<Film::Pixel>(bytes, grid, [&](int x, int y, const Film::Pixel& p) { film.merge_pixel(x, y, p); });
     bool complete = true;
     for_each_unit_pixel(unit, grid, [&](int x, int y) { complete = complete && film.taken(x, y) >= unit.target; });
     return {unit, complete};

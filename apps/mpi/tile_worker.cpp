@@ -19,7 +19,7 @@ public:
           m_options(options),
           m_stop(stop),
           m_messenger(messenger),
-          m_film(session.scene().film.width, session.scene().film.height),
+          m_film(session.scene().film.width, session.scene().film.height, session.scene().film.aovs),
           m_grid(m_film.width(), m_film.height(), options.tile_size) {}
 
     void run() {

@@ -156,12 +156,15 @@ void write_exr_file(const std::string& path, int width, int height, const std::v
     header.compression() = Imf::ZIP_COMPRESSION;
     const Imath::Box2i window = header.dataWindow();
     Imf::FrameBuffer frame;
-    for (const ImageLayer& layer : layers)
-        for (int c = 0; c < 3; ++c) {
-            const std::string name = layer.prefix + "RGB"[c];
+    for (const ImageLayer& layer : layers) {
+        const std::string channels = layer.channels;
+        for (size_t c = 0; c < channels.size(); ++c) {
+            const std::string name = layer.prefix + channels[c];
             header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-            frame.insert(name, Imf::Slice::Make(Imf::FLOAT, layer.rgb->data() + c, window, 3 * sizeof(float)));
+            frame.insert(
+                name, Imf::Slice::Make(Imf::FLOAT, layer.values->data() + c, window, channels.size() * sizeof(float)));
         }
+    }
     for (const RawChannel& r : raw) {
         header.channels().insert(r.name, Imf::Channel(Imf::UINT));
         frame.insert(r.name, Imf::Slice::Make(Imf::UINT, r.words.data(), window));
@@ -184,6 +187,13 @@ ImageRGB read_exr_rgb(const std::string& path, const std::string& layer) {
         img.stored_type = type_name(type);
         img.stored_as_float = type != Imf::UINT;
         return img;
+    });
+}
+
+std::vector<float> read_exr_float_channels(const std::string& path, const std::vector<std::string>& names) {
+    return read_file(path, [&](Imf::InputFile& file) {
+        for (const std::string& name : names) channel_or_throw(file, name, path);
+        return read_floats(file, names);
     });
 }
 

@@ -1,7 +1,7 @@
 // EXR files on OpenEXR: pivol's float RGB layers, its exact uint channels and header
 // attributes, and any EXR's channels as texels. OpenEXR reports damage by throwing its own
-// exceptions; everything here throws std::runtime_error instead. (read_exr_raw_channels and
-// has_exr_channel of image_io.h live in exr_file.cpp too.)
+// exceptions; everything here throws std::runtime_error instead. (read_exr_raw_channels,
+// has_exr_channel and read_exr_float_channels of image_io.h live in exr_file.cpp too.)
 #pragma once
 #include <string>
 #include <vector>

@@ -3,16 +3,16 @@
 // pixel has taken (discarded ones included), so an interrupted render can be continued exactly
 // where each pixel stopped (film_state.h stores all of it losslessly).
 //
-// Each sum is a double plus the running sum of its rounding errors (Knuth's TwoSum: the error
-// of every addition is exact), so the value read, sum + error, is the correctly rounded total
-// of the samples whatever order or grouping added them (short of the error term's own rounding,
-// some 1e-32 relative). Films of disjoint sample ranges therefore merge into the image one
-// run gives, bit for bit (`pivol merge`).
+// Each sum is exact (core/base/exact_sum.h): the correctly rounded total of the samples whatever
+// order or grouping added them, so films of disjoint sample ranges merge into the image one run
+// gives, bit for bit (`pivol merge`). A film made with feature buffers (feature_buffers.h) keeps
+// their sums beside each pixel's, and merges them the same way.
 #pragma once
 #include <cstdint>
 #include <vector>
 
 #include "core/base/color.h"
+#include "core/image/feature_buffers.h"
 
 namespace pivol {
 
@@ -26,15 +26,19 @@ public:
         bool operator==(const Pixel&) const = default;
     };
 
-    Film(int width, int height);
+    Film(int width, int height, bool with_features = false);
     // The most a width x height film needs at once, for checking before it is allocated: its
     // pixels, plus the buffers of the largest image written from it: a partial EXR, whose
     // writer holds per pixel the mean and variance (6 floats), 26 words of state
     // (film_state.cpp) and all 32 channels interleaved (image_io.cpp).
-    static uint64_t estimate_peak_bytes(int width, int height) {
-        return uint64_t(width) * height * (sizeof(Pixel) + (6 + 26 + 32) * sizeof(uint32_t));
+    // With feature buffers, their sums (and, in a partial EXR, their 41 state words and 16 floats).
+    static uint64_t estimate_peak_bytes(int width, int height, bool with_features = false) {
+        const uint64_t features = with_features ? sizeof(FeatureSums) + (41 + 16) * sizeof(uint32_t) : 0;
+        return uint64_t(width) * height * (sizeof(Pixel) + (6 + 26 + 32) * sizeof(uint32_t) + features);
     }
     void add_sample(int x, int y, const RGB& value);
+    // The same for a film with feature buffers: `features` are the sample's (first_hit_features.h).
+    void add_sample(int x, int y, const RGB& value, const PixelFeatures& features);
     // Every pixel's next sample index becomes `first` (a film of the sample range [first, ...)).
     void start_at_sample(uint32_t first);
     // Adds the samples of `other`, a film of the same size holding a disjoint sample range;
@@ -42,7 +46,8 @@ public:
     void merge(const Film& other);
     // The same for one pixel: adds `samples`, which continue this pixel's from its next sample
     // index (a tile rendered by another process, apps/mpi).
-    void merge_pixel(int x, int y, const Pixel& samples) { merge_into(m_pixels[index(x, y)], samples); }
+    // `features`: their feature sums, for a film with feature buffers.
+    void merge_pixel(int x, int y, const Pixel& samples, const FeatureSums* features = nullptr);
     void discard_sample(int x, int y) { ++m_pixels[index(x, y)].taken; }
     int width() const { return m_width; }
     int height() const { return m_height; }
@@ -56,10 +61,17 @@ public:
 
     const Pixel& pixel(int x, int y) const { return m_pixels[index(x, y)]; }
     Pixel& pixel(int x, int y) { return m_pixels[index(x, y)]; }
+    bool has_features() const { return !m_features.empty(); }
+    const FeatureSums& features(int x, int y) const { return m_features[index(x, y)]; }
+    FeatureSums& features(int x, int y) { return m_features[index(x, y)]; }
+    // A pixel with no samples, whose next sample index is `next` (a unit of tiles handed out).
+    void reset_pixel(int x, int y, uint32_t next);
 
     // Interleaved float RGB of the mean (what goes into the EXR and the PNG).
     std::vector<float> mean_rgb() const;
     std::vector<float> variance_rgb() const;
+    // The viewable feature buffers (a film with them).
+    FeatureImages feature_images() const;
     bool operator==(const Film& other) const = default;
 
 private:
@@ -68,6 +80,7 @@ private:
     std::vector<float> interleave(RGB (Film::*per_pixel)(int, int) const) const;
     int m_width, m_height;
     std::vector<Pixel> m_pixels;
+    std::vector<FeatureSums> m_features;  // empty: no feature buffers
 };
 
 }  // namespace pivol

@@ -19,8 +19,9 @@ using ImageMetadata = std::map<std::string, ImageAttribute>;
 std::string metadata_text(const ImageMetadata& metadata, const std::string& key);
 
 struct ImageLayer {
-    std::string prefix;             // "" for the beauty R,G,B; "variance." gives variance.R/G/B
-    const std::vector<float>* rgb;  // interleaved RGB, width*height*3
+    std::string prefix;                // "" for the beauty R,G,B; "variance." gives variance.R/G/B
+    const std::vector<float>* values;  // interleaved, width*height*(channels' count)
+    const char* channels = "RGB";      // one letter a channel: "XYZ" gives normal.X/Y/Z, "Z" a depth
 };
 
 // A channel of exact 32-bit words (an EXR "uint" channel), one per pixel: state that must
@@ -71,6 +72,9 @@ ImageTexels read_image_texels(const std::string& path);
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 bool has_exr_channel(const std::string& path, const std::string& name);
+// The named channels of an EXR as floats, interleaved in the order given; throws
+// std::runtime_error naming a missing one.
+std::vector<float> read_exr_float_channels(const std::string& path, const std::vector<std::string>& names);
 
 // The extension of `path` in lower case (".exr"): what decides the format of an image file.
 std::string image_extension(const std::string& path);

@@ -47,7 +47,10 @@ void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOp
                 film.discard_sample(x, y);
                 continue;
             }
-            film.add_sample(x, y, L);
+            if (film.has_features())
+                film.add_sample(x, y, L, opt.features(ray));
+            else
+                film.add_sample(x, y, L);
         }
     }
 }

@@ -35,6 +35,11 @@ struct PassTiles {
 // Returns when every tile has reached the target, or early when the stop flag is raised.
 using PassRunner = std::function<void(const PassTiles&)>;
 
+using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
+// What a camera ray first meets, for a film with feature buffers (first_hit_features.h). It
+// draws no random numbers, so the colour is the same with feature buffers as without.
+using FeatureFn = std::function<PixelFeatures(const Ray&)>;
+
 struct RenderOptions {
     int spp = 1;               // samples per pixel, or the cap with a time budget
     double time_budget = 0.0;  // seconds; 0: render all spp in one pass
@@ -45,9 +50,8 @@ struct RenderOptions {
     bool progress = true;                     // one display for the whole run on stderr (core/render/progress.h)
     const std::atomic<bool>* stop = nullptr;  // raised: finish the current sample and return
     PassRunner run_pass;                      // empty: every tile on this process's threads
+    FeatureFn features;                       // for a film with feature buffers
 };
-
-using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
 
 // Square tiles enumerated row by row, so that a tile's index is its identity (progress,
 // resume, distribution); the last row and column are cut to the image.

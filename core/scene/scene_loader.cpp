@@ -90,7 +90,11 @@ private:
         FilmSettings f;
         f.width = r.integer("width", {}, 1, k_max_dimension);
         f.height = r.integer("height", {}, 1, k_max_dimension);
-        if (const auto why = memory_shortfall(Film::estimate_peak_bytes(f.width, f.height)))
+        f.aovs = r.boolean("aovs", false);
+        f.denoise = r.boolean("denoise", false);
+        if (f.denoise && !f.aovs)
+            r.fail("denoise", "the denoiser reads the feature buffers: set film.aovs to true as well (--denoise does)");
+        if (const auto why = memory_shortfall(Film::estimate_peak_bytes(f.width, f.height, f.aovs)))
             r.fail("width",
                    "the film of " + std::to_string(f.width) + " x " + std::to_string(f.height) + " pixels " + *why);
         f.spp = r.integer("spp", 16, 1, k_max_spp);
@@ -526,7 +530,7 @@ uint64_t input_files_hash(const std::vector<std::string>& input_files) {
 // how many samples to take and where to write them, plus the bytes of every file it reads.
 std::string scene_content_hash(Json root, uint64_t inputs_hash) {
     if (root.contains("film") && root["film"].is_object())
-        for (const char* key : {"spp", "output", "png", "exposure"}) root["film"].erase(key);
+        for (const char* key : {"spp", "output", "png", "exposure", "denoise"}) root["film"].erase(key);
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)inputs_hash);
     const uint64_t hash = fnv1a(buf, fnv1a(root.dump()));
@@ -554,6 +558,8 @@ void record_provenance(Scene& s, const Json& root) {
     if (scene_only.is_object()) {
         scene_only.erase("integrator");
         scene_only.erase("seed");
+        // The feature buffers change what the file holds beside the colour, not the colour.
+        if (scene_only.contains("film") && scene_only["film"].is_object()) scene_only["film"].erase("aovs");
     }
     s.scene_only_hash = scene_content_hash(scene_only, s.inputs_hash);
     s.resolved_json = root.dump();

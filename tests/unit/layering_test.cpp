@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 const std::map<std::string, std::vector<std::string>> k_allowed = {
     {"core/base", {"core/base"}},
     {"core/image", {"core/base", "core/image"}},
+    {"core/denoise", {"core/base", "core/denoise"}},
     {"core/media", {"core/base", "core/media"}},
     {"core/scene", {"core/base", "core/image", "core/media", "core/scene"}},
     {"core/render", {"core/base", "core/image", "core/media", "core/scene", "core/render"}},

@@ -20,7 +20,7 @@ inline PreparedScene prepare_scene(const std::string& json_text, const std::stri
 }
 
 inline Film render_film(const PreparedScene& r, uint64_t seed = 0) {
-    Film film(r->scene().film.width, r->scene().film.height);
+    Film film(r->scene().film.width, r->scene().film.height, r->scene().film.aovs);
     RenderOptions o;
     o.spp = r->scene().film.spp;
     o.seed = seed;

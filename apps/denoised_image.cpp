@@ -1,0 +1,90 @@
+// Denoised outputs.
+#include "apps/denoised_image.h"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/base/error.h"
+
+namespace pivol {
+
+namespace fs = std::filesystem;
+
+std::string denoised_path(const std::string& path) {
+    const fs::path p(path);
+    return (p.parent_path() / (p.stem().string() + ".denoised" + p.extension().string())).string();
+}
+
+namespace {
+
+// The denoiser's features, 7 a pixel: albedo RGB, normal XYZ, depth.
+Planes feature_planes(const std::vector<float>& albedo, const std::vector<float>& normal,
+                      const std::vector<float>& depth, int w, int h) {
+    Planes features(w, h, 7);
+    for (size_t i = 0; i < size_t(w) * h; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            features.values[i * 7 + c] = albedo[i * 3 + c];
+            features.values[i * 7 + 3 + c] = normal[i * 3 + c];
+        }
+        features.values[i * 7 + 6] = depth[i];
+    }
+    return features;
+}
+
+}  // namespace
+
+DenoiserInput denoiser_input(const Film& film) {
+    for (int y = 0; y < film.height(); ++y)
+        for (int x = 0; x < film.width(); ++x) {
+            const uint32_t n = film.count(x, y), even = film.features(x, y).even_count;
+            if (even == 0 || even == n)
+                throw std::runtime_error("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") holds " +
+                                         std::to_string(n) +
+                                         " sample(s) of one parity: the denoiser needs an even- and an odd-indexed "
+                                         "sample in every pixel (2 samples or more)");
+        }
+    FeatureImages f = film.feature_images();
+    const int w = film.width(), h = film.height();
+    return {Planes(w, h, 3, std::move(f.even)), Planes(w, h, 3, std::move(f.odd)),
+            Planes(w, h, 3, std::move(f.even_variance)), Planes(w, h, 3, std::move(f.odd_variance)),
+            feature_planes(f.albedo, f.normal, f.depth, w, h)};
+}
+
+DenoiserInput read_denoiser_input(const std::string& path, const ImageMetadata& metadata) {
+    if (metadata.count("samplesPerPixel") && std::get_if<int>(&metadata.at("samplesPerPixel")) &&
+        std::get<int>(metadata.at("samplesPerPixel")) < 2)
+        throw InputError(path, "samplesPerPixel",
+                         "the image holds fewer than 2 samples per pixel; the denoiser needs an even- and an "
+                         "odd-indexed sample in every pixel");
+    const ImageRGB beauty = read_exr(path);
+    const int w = beauty.width, h = beauty.height;
+    auto layer = [&](const std::string& prefix, const std::string& channels, int count) {
+        std::vector<std::string> names;
+        for (const char c : channels) names.push_back(prefix + c);
+        for (const std::string& name : names)
+            if (!has_exr_channel(path, name))
+                throw InputError(path, name,
+                                 "the image has no channel " + name +
+                                     ": denoising reads the feature buffers (render it with --aovs or film.aovs)");
+        return Planes(w, h, count, read_exr_float_channels(path, names));
+    };
+    return {layer("even.", "RGB", 3), layer("odd.", "RGB", 3), layer("even.variance.", "RGB", 3),
+            layer("odd.variance.", "RGB", 3),
+            feature_planes(layer("albedo.", "RGB", 3).values, layer("normal.", "XYZ", 3).values,
+                           layer("", "Z", 1).values, w, h)};
+}
+
+double write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata) {
+    const auto start = std::chrono::steady_clock::now();
+    const Planes denoised = nfor_denoise(input);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    metadata["pivol:denoiser"] = nfor_description();
+    metadata["pivol:denoiseSeconds"] = float(seconds);
+    write_exr(outputs.exr, denoised.width, denoised.height, {{"", &denoised.values}}, metadata);
+    if (!outputs.png.empty())
+        write_png(outputs.png, denoised.width, denoised.height, denoised.values, outputs.exposure);
+    return seconds;
+}
+
+}  // namespace pivol

@@ -1,0 +1,31 @@
+// The denoised image written beside an unbiased one: OUT.denoised.exr (and its PNG), from a
+// film with feature buffers (`pivol render --denoise`) or from an EXR rendered with them
+// (`pivol denoise`), by NFOR (core/denoise/nfor.h). The unbiased image is never touched.
+#pragma once
+#include <string>
+
+#include "core/denoise/nfor.h"
+#include "core/image/film.h"
+#include "core/image/image_io.h"
+
+namespace pivol {
+
+// out/milk.exr -> out/milk.denoised.exr (the same for a .png).
+std::string denoised_path(const std::string& path);
+
+// The denoiser's input from a film with feature buffers. Throws std::runtime_error naming a
+// pixel with fewer than 2 samples (a half image would be empty there).
+DenoiserInput denoiser_input(const Film& film);
+// The same from an EXR's layers (film_state.h): throws InputError naming the file and the first
+// missing layer, or a header that records fewer than 2 samples per pixel.
+DenoiserInput read_denoiser_input(const std::string& path, const ImageMetadata& metadata);
+
+struct DenoisedOutputs {
+    std::string exr, png;   // png empty: none
+    double exposure = 0.0;  // of the PNG, in stops
+};
+// Denoises `input` and writes the outputs with `metadata`, to which it adds the denoiser
+// (pivol:denoiser) and its time (pivol:denoiseSeconds); returns that time in seconds.
+double write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata);
+
+}  // namespace pivol

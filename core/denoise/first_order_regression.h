@@ -1,0 +1,28 @@
+// Collaborative first-order regression (Bitterli, Rousselle, Moon, Iglesias-Guitian, Adler,
+// Mitchell, Jarosz and Novák 2016, "Nonlinearly weighted first-order regression for denoising
+// Monte Carlo renderings", section 4, eq. 5-7): around every pixel p, the colour of its window
+// is fitted by weighted least squares as an affine function of the pixel offset and of the
+// features' differences from p's, the weights being NL-means weights on a guide
+// (nl_means.h); the fit then predicts the colour of every pixel of the window, and each pixel's
+// result is the weighted mean of the predictions of all windows it lies in.
+#pragma once
+#include "core/denoise/nl_means.h"
+#include "core/denoise/planes.h"
+
+namespace pivol {
+
+// `image` (RGB) regressed on `features` (any channels), with weights from `guide` and its
+// `guide_variance` (RGB). Parallel over tiles, each accumulating into its own buffer, gathered
+// in tile order: the result does not depend on the number of threads.
+Planes collaborative_regression(const Planes& image, const Planes& guide, const Planes& guide_variance,
+                                const Planes& features, const NlMeansWindow& window);
+
+// The weighted least-squares coefficients beta minimising sum_i w_i |X_i beta - y_i|^2, from the
+// normal equations A beta = b (A = X^T W X, d x d, row-major; b = X^T W Y, d x 3): a Cholesky
+// factorisation of A scaled to a unit diagonal, in which a variable whose pivot falls below
+// `drop` (collinear with the ones before it, or constant over the window) is left out (its
+// coefficient 0). Exposed for its test.
+void solve_normal_equations(std::vector<double>& A, std::vector<double>& b, int d, std::vector<double>& beta,
+                            double drop = 1e-6);
+
+}  // namespace pivol

@@ -1,0 +1,82 @@
+// NFOR's passes (Bitterli et al. 2016, section 5).
+#include "core/denoise/nfor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/denoise/first_order_regression.h"
+
+namespace pivol {
+
+namespace {
+
+// The paper's parameters (section 5.2-5.4): patches of radius 3, windows of radius 9, the two
+// regression bandwidths, and the smoothing of the error and selection maps.
+constexpr int k_patch_radius = 3, k_window_radius = 9;
+constexpr float k_bandwidths[2] = {0.5f, 1.0f};
+constexpr NlMeansWindow k_map_smoothing{1, 9, 1.0f};
+
+template <typename PerValue>
+Planes combine(const Planes& a, PerValue&& f) {
+    Planes out(a.width, a.height, a.channels);
+    for (size_t i = 0; i < a.values.size(); ++i) out.values[i] = f(i);
+    return out;
+}
+
+struct HalfEstimates {
+    Planes even, odd;  // each half regressed with weights from the other
+    Planes error;      // the estimated squared error of their mean, smoothed
+};
+
+HalfEstimates regress_halves(const DenoiserInput& in, const Planes& mean, const Planes& mean_variance, float k) {
+    const NlMeansWindow window{k_patch_radius, k_window_radius, k};
+    HalfEstimates h;
+    h.even = collaborative_regression(in.even, in.odd, in.odd_variance, in.features, window);
+    h.odd = collaborative_regression(in.odd, in.even, in.even_variance, in.features, window);
+    // Each half's error against the other, whose noise is independent of it, less that noise,
+    // and less the halves' own disagreement (section 5.3).
+    const Planes noisy_error = combine(in.even, [&](size_t i) {
+        const float e = in.odd.values[i] - h.even.values[i], o = in.even.values[i] - h.odd.values[i];
+        const float residual = 0.25f * (h.even.values[i] - h.odd.values[i]) * (h.even.values[i] - h.odd.values[i]);
+        return 0.5f * ((e * e - in.odd_variance.values[i]) + (o * o - in.even_variance.values[i])) - residual;
+    });
+    h.error = nl_means_filter(noisy_error, mean, mean_variance, k_map_smoothing);
+    return h;
+}
+
+}  // namespace
+
+Planes nfor_denoise(const DenoiserInput& in) {
+    const Planes mean = combine(in.even, [&](size_t i) { return 0.5f * (in.even.values[i] + in.odd.values[i]); });
+    const Planes mean_variance =
+        combine(in.even, [&](size_t i) { return 0.25f * (in.even_variance.values[i] + in.odd_variance.values[i]); });
+    const HalfEstimates narrow = regress_halves(in, mean, mean_variance, k_bandwidths[0]);
+    const HalfEstimates wide = regress_halves(in, mean, mean_variance, k_bandwidths[1]);
+    const Planes choice = nl_means_filter(
+        combine(mean, [&](size_t i) { return narrow.error.values[i] < wide.error.values[i] ? 0.0f : 1.0f; }), mean,
+        mean_variance, k_map_smoothing);
+    auto blend = [&](const Planes& a, const Planes& b) {
+        return combine(a, [&](size_t i) { return a.values[i] + choice.values[i] * (b.values[i] - a.values[i]); });
+    };
+    const Planes even = blend(narrow.even, wide.even), odd = blend(narrow.odd, wide.odd);
+    // Second pass: the blended halves' mean, with their disagreement as its variance.
+    const Planes both = combine(even, [&](size_t i) { return 0.5f * (even.values[i] + odd.values[i]); });
+    const Planes both_variance = combine(even, [&](size_t i) {
+        const float d = even.values[i] - odd.values[i];
+        return 0.25f * d * d;
+    });
+    Planes result = collaborative_regression(both, both, both_variance, in.features,
+                                             {k_patch_radius, k_window_radius, k_bandwidths[1]});
+    for (size_t i = 0; i < result.values.size(); ++i)
+        result.values[i] = std::isfinite(result.values[i]) ? std::max(result.values[i], 0.0f) : mean.values[i];
+    return result;
+}
+
+std::string nfor_description() {
+    return "NFOR (Bitterli et al. 2016) without feature prefiltering: patch radius " + std::to_string(k_patch_radius) +
+           ", window radius " + std::to_string(k_window_radius) +
+           ", bandwidths 0.5 and 1, error maps smoothed "
+           "with NL-means (patch 1, window 9, k 1)";
+}
+
+}  // namespace pivol

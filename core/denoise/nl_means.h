@@ -1,0 +1,30 @@
+// Non-local-means weights on a noisy guide with a known per-pixel variance (Rousselle, Knaus
+// and Zwicker 2012, "Adaptive rendering with non-local means filtering", eq. 8-10): the
+// weight between pixels p and q is exp(-max(0, d^2)) with d^2 the mean over the patches of
+// radius F around them of the squared difference of the guide, less what the two pixels' noise
+// alone would give (var_p + min(var_p, var_q)), over k^2 (var_p + var_q); per channel, and the
+// largest channel's distance counts, so that an edge seen in any channel is kept.
+#pragma once
+#include <vector>
+
+#include "core/denoise/planes.h"
+
+namespace pivol {
+
+struct NlMeansWindow {
+    int patch_radius;   // F
+    int search_radius;  // R: the neighbours q = p + (dx, dy), |dx|, |dy| <= R
+    float k;            // the bandwidth: larger averages more
+};
+
+// w(p, p + (dx, dy)) for every pixel p of `rect`, row by row into `weights` (rect's size); 0
+// where p + (dx, dy) lies outside the image. `guide` and `variance` have the same channels.
+void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
+                      int patch_radius, float k, std::vector<float>& weights);
+
+// The NL-means filter of `image` (any channels) with weights from `guide` and its variance:
+// each pixel becomes the weighted mean of its window's pixels. Parallel over tiles; the result
+// does not depend on the number of threads.
+Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& variance, const NlMeansWindow& window);
+
+}  // namespace pivol

@@ -1,0 +1,49 @@
+// The denoiser's images: float planes of one or more channels, interleaved, row by row, and the
+// rectangles of pixels it works on.
+#pragma once
+#include <algorithm>
+#include <vector>
+
+namespace pivol {
+
+struct Planes {
+    int width = 0, height = 0, channels = 0;
+    std::vector<float> values;  // width*height*channels
+
+    Planes() = default;
+    Planes(int width_, int height_, int channels_)
+        : width(width_), height(height_), channels(channels_), values(size_t(width_) * height_ * channels_, 0.0f) {}
+    Planes(int width_, int height_, int channels_, std::vector<float> values_)
+        : width(width_), height(height_), channels(channels_), values(std::move(values_)) {}
+    float* at(int x, int y) { return values.data() + (size_t(y) * width + x) * channels; }
+    const float* at(int x, int y) const { return values.data() + (size_t(y) * width + x) * channels; }
+};
+
+// Pixels [x0, x1) x [y0, y1).
+struct PixelRect {
+    int x0, y0, x1, y1;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    PixelRect grown(int by) const { return {x0 - by, y0 - by, x1 + by, y1 + by}; }
+    PixelRect clipped(int w, int h) const {
+        return {std::max(x0, 0), std::max(y0, 0), std::min(x1, w), std::min(y1, h)};
+    }
+    PixelRect shifted(int dx, int dy) const { return {x0 + dx, y0 + dy, x1 + dx, y1 + dy}; }
+    PixelRect intersected(const PixelRect& o) const {
+        return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
+    }
+};
+
+// The square tiles of edge `size` that cover a width x height image, row by row: the units the
+// denoiser's passes run in parallel, each writing only its own pixels or its own buffer, so
+// their results do not depend on the number of threads.
+inline std::vector<PixelRect> denoiser_tiles(int width, int height, int size) {
+    std::vector<PixelRect> tiles;
+    for (int y = 0; y < height; y += size)
+        for (int x = 0; x < width; x += size)
+            tiles.push_back({x, y, std::min(x + size, width), std::min(y + size, height)});
+    return tiles;
+}
+
+}  // namespace pivol
