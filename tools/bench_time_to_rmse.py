@@ -9,7 +9,10 @@ MSE, and MSE(A, B) / 2 times the half's spp is the variance of one `volpath` sam
 at s samples has MSE variance / s, and its time to an MSE is its time per sample (the median
 whole-process time of --volpath-spp renders, run between the estimators' so that the host's
 drift hits all alike, divided by that spp; preparation included) times variance / MSE.
-Estimators render at --spp with each of --seeds; the table gives medians. Prints a Markdown
+Estimators render at --spp with each of --seeds; the table gives medians. An estimator whose
+ARGS hold --denoise gives two rows: its unbiased image (its time less the denoiser's, from the
+denoised image's pivol:denoiseSeconds) and its denoised one, NAME+denoise (the whole time).
+Prints a Markdown
 section (`make bench-translucent` writes its three as a marked block of BENCHMARKS.md). Needs
 oiiotool (for the reference's channel means).
 
@@ -40,6 +43,13 @@ def render(scene, out, size, seed, extra):
     w, h = size.split("x")
     return run(["render", scene, "-o", out, "-q", "-D", 'film/png=""', "--width", w, "--height", h, "--seed",
                 str(seed)] + extra)
+
+
+def header_number(image, attribute):
+    """A float attribute of an EXR's header (oiiotool --info -v)."""
+    out = subprocess.run(["oiiotool", "--info", "-v", image], check=True, capture_output=True, text=True).stdout
+    line = next(l for l in out.splitlines() if l.strip().startswith(attribute + ":"))
+    return float(line.rsplit(":", 1)[1])
 
 
 def reference(directory, scene, size, spp, defines):
@@ -89,9 +99,16 @@ def main():
         runs.append(("volpath", ["--integrator", "volpath", "--spp", str(args.volpath_spp)]))
         rows = {name: [] for name, _ in runs}
         out = os.path.join(tmp, "image.exr")
+        denoised = os.path.join(tmp, "image.denoised.exr")
+        for name, extra in runs:
+            if "--denoise" in extra:
+                rows[name + "+denoise"] = []
         for seed in args.seeds:
             for name, extra in runs:
                 t = render(args.scene, out, args.size, seed, extra + defines)
+                if "--denoise" in extra:
+                    rows[name + "+denoise"].append((t, diff_metrics(PIVOL, denoised, ref)))
+                    t -= header_number(denoised, "pivol:denoiseSeconds")
                 rows[name].append((t, diff_metrics(PIVOL, out, ref)))
     print_table(args, rows, ref_noise, sample_variance, ref_mean, ref_times)
 

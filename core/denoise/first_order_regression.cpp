@@ -62,61 +62,120 @@ struct TileAccumulation {
     std::vector<double> weight;
 };
 
-// The regressors of pixel q in the window of p: 1, the offset, the features' differences.
-void regressors(const Planes& features, int x, int y, int qx, int qy, double* row) {
-    row[0] = 1.0;
-    row[1] = qx - x;
-    row[2] = qy - y;
-    const float *fp = features.at(x, y), *fq = features.at(qx, qy);
-    for (int c = 0; c < features.channels; ++c) row[3 + c] = double(fq[c]) - fp[c];
+// One window's neighbours with a weight, column by column (so that the sums over them are
+// contiguous): their regressors (1, the offset, the features' differences from the centre's),
+// the same times their weights, their colours, and where their predictions go.
+struct WindowColumns {
+    int d = 0;
+    size_t n = 0;
+    std::vector<double> x, weighted_x;  // d columns of n
+    std::vector<double> colour;         // 3 columns of n
+    std::vector<double> weight;
+    std::vector<size_t> target;  // index into the tile's accumulation
+    void reserve(int d_, size_t capacity) {
+        d = d_;
+        x.resize(size_t(d) * capacity);
+        weighted_x.resize(size_t(d) * capacity);
+        colour.resize(3 * capacity);
+        weight.resize(capacity);
+        target.resize(capacity);
+    }
+    size_t capacity() const { return weight.size(); }
+    double* column(std::vector<double>& v, int i) { return v.data() + size_t(i) * capacity(); }
+    const double* column(const std::vector<double>& v, int i) const { return v.data() + size_t(i) * capacity(); }
+};
+
+// `weights`: per pixel of the tile, its (2R+1)^2 neighbours' weights in row order.
+void gather_window(const Planes& image, const Planes& features, const float* weights, int x, int y, int R,
+                   const PixelRect& area, WindowColumns& w) {
+    const PixelRect win = PixelRect{x, y, x + 1, y + 1}.grown(R).clipped(image.width, image.height);
+    const int side = 2 * R + 1;
+    const float* fp = features.at(x, y);
+    size_t n = 0;
+    for (int qy = win.y0; qy < win.y1; ++qy)
+        for (int qx = win.x0; qx < win.x1; ++qx) {
+            const float weight = weights[size_t(qy - y + R) * side + (qx - x + R)];
+            if (weight == 0.0f) continue;
+            w.weight[n] = weight;
+            w.column(w.x, 0)[n] = 1.0;
+            w.column(w.x, 1)[n] = qx - x;
+            w.column(w.x, 2)[n] = qy - y;
+            const float* fq = features.at(qx, qy);
+            for (int c = 0; c < features.channels; ++c) w.column(w.x, 3 + c)[n] = double(fq[c]) - fp[c];
+            const float* colour = image.at(qx, qy);
+            for (int c = 0; c < 3; ++c) w.column(w.colour, c)[n] = colour[c];
+            w.target[n] = size_t(qy - area.y0) * area.width() + (qx - area.x0);
+            ++n;
+        }
+    w.n = n;
+    for (int i = 0; i < w.d; ++i) {
+        const double* xi = w.column(w.x, i);
+        double* wxi = w.column(w.weighted_x, i);
+        for (size_t k = 0; k < n; ++k) wxi[k] = w.weight[k] * xi[k];
+    }
+}
+
+// Four partial sums: independent chains of additions, which the processor overlaps (one chain
+// waits out every addition's latency; reordering the additions is the compiler's to refuse).
+double dot(const double* a, const double* b, size_t n) {
+    double s[4] = {0.0, 0.0, 0.0, 0.0};
+    size_t k = 0;
+    for (; k + 4 <= n; k += 4)
+        for (int l = 0; l < 4; ++l) s[l] += a[k + l] * b[k + l];
+    for (; k < n; ++k) s[0] += a[k] * b[k];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+// The normal equations of the window's weighted least squares: A = X^T W X, b = X^T W Y.
+void normal_equations(const WindowColumns& w, std::vector<double>& A, std::vector<double>& b) {
+    const int d = w.d;
+    for (int i = 0; i < d; ++i) {
+        const double* wxi = w.column(w.weighted_x, i);
+        for (int j = 0; j <= i; ++j) A[size_t(i) * d + j] = A[size_t(j) * d + i] = dot(wxi, w.column(w.x, j), w.n);
+        for (int c = 0; c < 3; ++c) b[i * 3 + c] = dot(wxi, w.column(w.colour, c), w.n);
+    }
+}
+
+// Adds the fit's weighted prediction at every neighbour to the tile's accumulation.
+void accumulate_predictions(const WindowColumns& w, const std::vector<double>& beta, std::vector<double>& predicted,
+                            TileAccumulation& acc) {
+    for (int c = 0; c < 3; ++c) {
+        std::fill(predicted.begin(), predicted.begin() + w.n, 0.0);
+        for (int i = 0; i < w.d; ++i) {
+            const double* xi = w.column(w.x, i);
+            const double coefficient = beta[i * 3 + c];
+            for (size_t k = 0; k < w.n; ++k) predicted[k] += coefficient * xi[k];
+        }
+        for (size_t k = 0; k < w.n; ++k) acc.colour[w.target[k] * 3 + c] += w.weight[k] * predicted[k];
+    }
+    for (size_t k = 0; k < w.n; ++k) acc.weight[w.target[k]] += w.weight[k];
 }
 
 TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
                               const Planes& features, const NlMeansWindow& window, const PixelRect& tile) {
     const int R = window.search_radius, side = 2 * R + 1, d = 3 + features.channels;
+    const size_t neighbours = size_t(side) * side, pixels = size_t(tile.width()) * tile.height();
     const PixelRect area = tile.grown(R).clipped(image.width, image.height);
     TileAccumulation acc{area, std::vector<double>(size_t(area.width()) * area.height() * 3, 0.0),
                          std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
-    std::vector<std::vector<float>> weights(size_t(side) * side);
+    // Each offset's weights over the tile, stored per pixel so that a window's are contiguous.
+    std::vector<float> weights(pixels * neighbours), offset_weights;
     for (int dy = -R; dy <= R; ++dy)
-        for (int dx = -R; dx <= R; ++dx)
-            nl_means_weights(guide, guide_variance, tile, dx, dy, window.patch_radius, window.k,
-                             weights[size_t(dy + R) * side + (dx + R)]);
-    std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta, row(d);
+        for (int dx = -R; dx <= R; ++dx) {
+            nl_means_weights(guide, guide_variance, tile, dx, dy, window.patch_radius, window.k, offset_weights);
+            const size_t offset = size_t(dy + R) * side + (dx + R);
+            for (size_t p = 0; p < pixels; ++p) weights[p * neighbours + offset] = offset_weights[p];
+        }
+    std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta, predicted(neighbours);
+    WindowColumns columns;
+    columns.reserve(d, neighbours);
     for (int y = tile.y0; y < tile.y1; ++y)
         for (int x = tile.x0; x < tile.x1; ++x) {
-            const size_t in_tile = size_t(y - tile.y0) * tile.width() + (x - tile.x0);
-            const PixelRect win = PixelRect{x, y, x + 1, y + 1}.grown(R).clipped(image.width, image.height);
-            std::fill(A.begin(), A.end(), 0.0);
-            std::fill(b.begin(), b.end(), 0.0);
-            for (int qy = win.y0; qy < win.y1; ++qy)
-                for (int qx = win.x0; qx < win.x1; ++qx) {
-                    const float w = weights[size_t(qy - y + R) * side + (qx - x + R)][in_tile];
-                    if (w == 0.0f) continue;
-                    regressors(features, x, y, qx, qy, row.data());
-                    const float* colour = image.at(qx, qy);
-                    for (int i = 0; i < d; ++i) {
-                        const double wi = w * row[i];
-                        for (int j = 0; j <= i; ++j) A[i * d + j] += wi * row[j];
-                        for (int c = 0; c < 3; ++c) b[i * 3 + c] += wi * colour[c];
-                    }
-                }
-            for (int i = 0; i < d; ++i)
-                for (int j = 0; j < i; ++j) A[j * d + i] = A[i * d + j];
+            const size_t p = size_t(y - tile.y0) * tile.width() + (x - tile.x0);
+            gather_window(image, features, &weights[p * neighbours], x, y, R, area, columns);
+            normal_equations(columns, A, b);
             solve_normal_equations(A, b, d, beta);
-            for (int qy = win.y0; qy < win.y1; ++qy)
-                for (int qx = win.x0; qx < win.x1; ++qx) {
-                    const float w = weights[size_t(qy - y + R) * side + (qx - x + R)][in_tile];
-                    if (w == 0.0f) continue;
-                    regressors(features, x, y, qx, qy, row.data());
-                    const size_t out = size_t(qy - area.y0) * area.width() + (qx - area.x0);
-                    for (int c = 0; c < 3; ++c) {
-                        double predicted = 0.0;
-                        for (int i = 0; i < d; ++i) predicted += row[i] * beta[i * 3 + c];
-                        acc.colour[out * 3 + c] += w * predicted;
-                    }
-                    acc.weight[out] += w;
-                }
+            accumulate_predictions(columns, beta, predicted, acc);
         }
     return acc;
 }

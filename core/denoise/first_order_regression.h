@@ -1,6 +1,6 @@
 // Collaborative first-order regression (Bitterli, Rousselle, Moon, Iglesias-Guitian, Adler,
 // Mitchell, Jarosz and Novák 2016, "Nonlinearly weighted first-order regression for denoising
-// Monte Carlo renderings", section 4, eq. 5-7): around every pixel p, the colour of its window
+// Monte Carlo renderings", section 5.2; docs/physics.md 14): around every pixel p, the colour of its window
 // is fitted by weighted least squares as an affine function of the pixel offset and of the
 // features' differences from p's, the weights being NL-means weights on a guide
 // (nl_means.h); the fit then predicts the colour of every pixel of the window, and each pixel's

@@ -1,5 +1,5 @@
 // Non-local-means weights on a noisy guide with a known per-pixel variance (Rousselle, Knaus
-// and Zwicker 2012, "Adaptive rendering with non-local means filtering", eq. 8-10): the
+// and Zwicker 2012, "Adaptive rendering with non-local means filtering"; docs/physics.md 14): the
 // weight between pixels p and q is exp(-max(0, d^2)) with d^2 the mean over the patches of
 // radius F around them of the squared difference of the guide, less what the two pixels' noise
 // alone would give (var_p + min(var_p, var_q)), over k^2 (var_p + var_q); per channel, and the

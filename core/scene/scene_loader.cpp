@@ -98,6 +98,8 @@ private:
             r.fail("width",
                    "the film of " + std::to_string(f.width) + " x " + std::to_string(f.height) + " pixels " + *why);
         f.spp = r.integer("spp", 16, 1, k_max_spp);
+        if (f.denoise && f.spp < 2)
+            r.fail("spp", "the denoiser needs 2 samples per pixel or more (an even- and an odd-indexed one)");
         f.output = r.string("output", std::string("out/image.exr"));
         if (f.output.empty()) r.fail("output", "the output path is empty");
         f.png = r.string("png", std::string());
