@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <string_view>
 
 #include "apps/command_line.h"
 #include "apps/compare_page.h"
 #include "apps/compare_report.h"
 #include "apps/comparison_strip.h"
+#include "apps/denoised_image.h"
 #include "apps/film_state.h"
 #include "apps/interrupt.h"
 #include "apps/render_job.h"
@@ -36,7 +38,9 @@ void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
     cmd->add_option("scene", o.scene, "Scene file (JSON)")->required();
     cmd->add_option(
            "--integrators", o.integrators,
-           with_default("Integrators to compare, of " + joined(integrator_names()), compared_by_default_description()))
+           with_default("Integrators to compare, of " + joined(integrator_names()) +
+                            "; NAME+denoise measures NAME's images denoised (NFOR, the denoiser's time counted)",
+                        compared_by_default_description()))
         ->delimiter(',');
     cmd->add_option("--reference", o.reference,
                     with_default("Reference EXR, or 'auto': render it with volpath (cached in the output folder by "
@@ -81,6 +85,16 @@ std::vector<std::string> overrides_of(const CompareCommandOptions& o) {
 }
 
 std::string budget_name(double seconds) { return number_text(seconds) + "s"; }
+
+// "NAME+denoise": integrator NAME rendered with feature buffers, its image at each budget
+// denoised (the denoiser's time added to the budget's) and measured as a curve of its own.
+constexpr std::string_view k_denoised_suffix = "+denoise";
+bool is_denoised(const std::string& name) {
+    return name.size() > k_denoised_suffix.size() && name.ends_with(k_denoised_suffix);
+}
+std::string integrator_of(const std::string& name) {
+    return is_denoised(name) ? name.substr(0, name.size() - k_denoised_suffix.size()) : name;
+}
 
 struct Reference {
     ImageRGB image;
@@ -169,7 +183,7 @@ Reference load_reference(const CompareCommandOptions& o, const Scene& scene, con
 std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, const Scene& loaded,
                                               const std::string& name, const std::string& folder, const Reference& ref,
                                               std::vector<float>& final_image) {
-    RenderSession session(with_integrator(loaded, name));
+    RenderSession session(with_integrator(loaded, integrator_of(name)));
     const Scene& scene = session.scene();
     if (scene.film.width != ref.image.width || scene.film.height != ref.image.height)
         throw InputError(o.reference, "",
@@ -178,7 +192,7 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
                              std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height));
     if (!o.quiet) std::fprintf(stderr, "compare: %s ...\n", name.c_str());
     session.prepare();
-    Film film(scene.film.width, scene.film.height);
+    Film film(scene.film.width, scene.film.height, is_denoised(name));
     RenderOptions ro;
     ro.spp = k_max_spp;
     ro.time_budget = o.budgets.back();
@@ -187,21 +201,32 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     ro.stop = &stop_request_flag();
     std::vector<ComparisonRow> rows;
     size_t next = 0;
+    double denoising_seconds = 0.0;  // spent at earlier budgets, which the render's clock counts
     const RenderResult result = session.render(ro, film, [&](const RenderResult& r) {
         for (; next < o.budgets.size() && r.seconds >= o.budgets[next]; ++next) {
-            const std::vector<float> mean = film.mean_rgb();
-            ComparisonRow row{name,      o.budgets[next],
-                              r.seconds, session.prepare_seconds(),
-                              r.spp,     compare_images(mean, ref.image.rgb, o.epsilon),
-                              RGB(0.0),  name + "_" + budget_name(o.budgets[next]) + ".exr"};
+            const std::string image = name + "_" + budget_name(o.budgets[next]) + ".exr";
+            const ImageMetadata metadata = session.image_metadata(r, session.scene().seed);
+            double seconds = r.seconds - denoising_seconds;
+            if (is_denoised(name)) {
+                DenoisedImage denoised =
+                    write_denoised(denoiser_input(film), {folder + "/" + image, "", 0.0}, metadata);
+                final_image = std::move(denoised.image.values);
+                denoising_seconds += denoised.seconds;
+                seconds += denoised.seconds;
+            } else {
+                final_image = film.mean_rgb();
+                write_film_exr(folder + "/" + image, film, metadata, false);
+            }
+            ComparisonRow row{name,     o.budgets[next],
+                              seconds,  session.prepare_seconds(),
+                              r.spp,    compare_images(final_image, ref.image.rgb, o.epsilon),
+                              RGB(0.0), image};
             for (int c = 0; c < 3; ++c)
                 row.relative_bias[c] = ref.info.mean[c] > 0.0 ? row.metrics.mean_bias[c] / ref.info.mean[c] : 0.0;
-            write_film_exr(folder + "/" + row.image, film, session.image_metadata(r, session.scene().seed), false);
             rows.push_back(row);
         }
     });
     if (result.interrupted) throw StopRequested();
-    final_image = film.mean_rgb();
     return rows;
 }
 
@@ -226,7 +251,8 @@ int compare(const CompareCommandOptions& o, RenderJob& job) {
             // render) starts from this scene without reading its files again.
             scene.emplace(load_scene(o.scene, overrides_of(opt)));
             if (opt.integrators.empty()) opt.integrators = compared_by_default(*scene);
-            for (const std::string& name : opt.integrators) RenderSession check(with_integrator(*scene, name));
+            for (const std::string& name : opt.integrators)
+                RenderSession check(with_integrator(*scene, integrator_of(name)));
         }))
         return code;
 

@@ -70,7 +70,7 @@ int denoise(const DenoiseCommandOptions& o) {
     out.exposure = o.exposure == "auto" ? auto_exposure(image.rgb) : std::stod(o.exposure);
     ImageMetadata metadata = image.metadata;
     metadata["pivol:denoisedFrom"] = o.image;
-    const double seconds = write_denoised(input, out, metadata);
+    const double seconds = write_denoised(input, out, metadata).seconds;
     std::printf("wrote %s%s%s (%.3f s)\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str(), seconds);
     return 0;
 }

@@ -35,17 +35,23 @@ Planes feature_planes(const std::vector<float>& albedo, const std::vector<float>
 }  // namespace
 
 DenoiserInput denoiser_input(const Film& film) {
-    for (int y = 0; y < film.height(); ++y)
-        for (int x = 0; x < film.width(); ++x) {
-            const uint32_t n = film.count(x, y), even = film.features(x, y).even_count;
-            if (even == 0 || even == n)
-                throw std::runtime_error("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") holds " +
-                                         std::to_string(n) +
-                                         " sample(s) of one parity: the denoiser needs an even- and an odd-indexed "
-                                         "sample in every pixel (2 samples or more)");
-        }
     FeatureImages f = film.feature_images();
     const int w = film.width(), h = film.height();
+    // A pixel with samples of one parity only (1 sample, or a render stopped early) lends its one
+    // half to the other: the denoiser then sees no noise there and leaves it as it is.
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const uint32_t n = film.count(x, y), even = film.features(x, y).even_count;
+            if (even > 0 && even < n) continue;
+            std::vector<float>&from = even > 0 ? f.even : f.odd, &to = even > 0 ? f.odd : f.even;
+            std::vector<float>&from_variance = even > 0 ? f.even_variance : f.odd_variance,
+            &to_variance = even > 0 ? f.odd_variance : f.even_variance;
+            const size_t i = 3 * (size_t(y) * w + x);
+            for (int c = 0; c < 3; ++c) {
+                to[i + c] = from[i + c];
+                to_variance[i + c] = from_variance[i + c];
+            }
+        }
     return {Planes(w, h, 3, std::move(f.even)), Planes(w, h, 3, std::move(f.odd)),
             Planes(w, h, 3, std::move(f.even_variance)), Planes(w, h, 3, std::move(f.odd_variance)),
             feature_planes(f.albedo, f.normal, f.depth, w, h)};
@@ -75,16 +81,16 @@ DenoiserInput read_denoiser_input(const std::string& path, const ImageMetadata& 
                            layer("", "Z", 1).values, w, h)};
 }
 
-double write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata) {
+DenoisedImage write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata) {
     const auto start = std::chrono::steady_clock::now();
-    const Planes denoised = nfor_denoise(input);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    DenoisedImage denoised{nfor_denoise(input), 0.0};
+    denoised.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Planes& image = denoised.image;
     metadata["pivol:denoiser"] = nfor_description();
-    metadata["pivol:denoiseSeconds"] = float(seconds);
-    write_exr(outputs.exr, denoised.width, denoised.height, {{"", &denoised.values}}, metadata);
-    if (!outputs.png.empty())
-        write_png(outputs.png, denoised.width, denoised.height, denoised.values, outputs.exposure);
-    return seconds;
+    metadata["pivol:denoiseSeconds"] = float(denoised.seconds);
+    write_exr(outputs.exr, image.width, image.height, {{"", &image.values}}, metadata);
+    if (!outputs.png.empty()) write_png(outputs.png, image.width, image.height, image.values, outputs.exposure);
+    return denoised;
 }
 
 }  // namespace pivol

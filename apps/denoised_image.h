@@ -13,8 +13,8 @@ namespace pivol {
 // out/milk.exr -> out/milk.denoised.exr (the same for a .png).
 std::string denoised_path(const std::string& path);
 
-// The denoiser's input from a film with feature buffers. Throws std::runtime_error naming a
-// pixel with fewer than 2 samples (a half image would be empty there).
+// The denoiser's input from a film with feature buffers. A pixel whose samples are all of one
+// parity (a single one) gives that half to both, so the denoiser leaves it unchanged.
 DenoiserInput denoiser_input(const Film& film);
 // The same from an EXR's layers (film_state.h): throws InputError naming the file and the first
 // missing layer, or a header that records fewer than 2 samples per pixel.
@@ -24,8 +24,12 @@ struct DenoisedOutputs {
     std::string exr, png;   // png empty: none
     double exposure = 0.0;  // of the PNG, in stops
 };
+struct DenoisedImage {
+    Planes image;  // RGB
+    double seconds;
+};
 // Denoises `input` and writes the outputs with `metadata`, to which it adds the denoiser
-// (pivol:denoiser) and its time (pivol:denoiseSeconds); returns that time in seconds.
-double write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata);
+// (pivol:denoiser) and its time (pivol:denoiseSeconds).
+DenoisedImage write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata);
 
 }  // namespace pivol

@@ -235,7 +235,8 @@ void write_denoised_outputs(const RenderOutputs& out, const Film& film, const Im
                             const RenderCommandOptions& o, double scene_exposure) {
     const double seconds =
         write_denoised(denoiser_input(film),
-                       {out.denoised_exr, out.denoised_png, preview_exposure(o.exposure, scene_exposure, film)}, meta);
+                       {out.denoised_exr, out.denoised_png, preview_exposure(o.exposure, scene_exposure, film)}, meta)
+            .seconds;
     if (!o.quiet) std::fprintf(stderr, "Denoise: %.3f s (NFOR)\n", seconds);
 }
 

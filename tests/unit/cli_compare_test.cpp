@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "apps/compare_command.h"
+#include "core/image/image_io.h"
 #include "integrators/interface/integrator.h"
 #include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
@@ -49,4 +50,23 @@ TEST(CliCompare, ListsMcDiffusionByDefaultWhereAnObjectDiffuses) {
     const std::vector<std::string> names = compared_by_default(absorbing);
     EXPECT_EQ(std::count(names.begin(), names.end(), "mc-diffusion"), 0);
     EXPECT_EQ(std::count(names.begin(), names.end(), "volpath"), 1);
+}
+
+// NAME+denoise is a curve of its own: the same integrator's images denoised, each budget's
+// denoised EXR written with its denoiser in the header, and its time counting the denoiser's.
+TEST(CliCompare, DenoisedVariantsAreCurvesOfTheirOwn) {
+    const std::string dir = temp_path("compare_denoised"), scene = temp_path("compare_denoised.json");
+    fs::remove_all(dir);
+    write_text(scene, tiny_scene(temp_path("unused.exr")));
+    const RunResult r = run_pivol("compare " + scene + " --integrators volpath,volpath+denoise --budgets 0.05,0.1 " +
+                                  "--reference-budget 0.4 --width 24 --height 16 -q --out " + dir);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string csv = read_text(dir + "/results.csv");
+    EXPECT_NE(csv.find("\nvolpath+denoise,"), std::string::npos) << csv;
+    const ImageRGB denoised = read_exr(dir + "/volpath+denoise_0.1s.exr");
+    EXPECT_NE(std::get<std::string>(denoised.metadata.at("pivol:denoiser")).find("NFOR"), std::string::npos);
+    EXPECT_FALSE(has_exr_channel(dir + "/volpath+denoise_0.1s.exr", "variance.R"))
+        << "a denoised image has no variance";
+    EXPECT_EQ(run_pivol("compare " + scene + " --integrators nothing+denoise --budgets 0.05 -q --out " + dir).exit_code,
+              2);
 }
