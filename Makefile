@@ -15,15 +15,17 @@ build: deps
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 # Renders the default scene (skim milk sphere, paper Fig. 4 setting) with mc-diffusion, the
-# integrator for translucent objects, for DEMO_SECONDS at exposure 0 and half the scene's size.
+# integrator for translucent objects, for DEMO_SECONDS at exposure 0 and half the scene's size,
+# and writes its denoised image beside the unbiased one (--denoise).
 # The scene's own integrator stays `direct`, single scattering: the paper's comparison and the
 # benchmarks' timed render, which shows 1 % of the milk's light (scenes/README.md).
 DEMO_SECONDS ?= 40
 demo: build
 	@mkdir -p out
 	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --integrator mc-diffusion --time-budget $(DEMO_SECONDS) \
-		--width 256 --height 192 --exposure 0 -o out/milk_sphere.exr --png out/milk_sphere.png
-	@echo "Images: $(CURDIR)/out/milk_sphere.exr (linear float) and $(CURDIR)/out/milk_sphere.png (sRGB preview)"
+		--width 256 --height 192 --exposure 0 --denoise -o out/milk_sphere.exr --png out/milk_sphere.png
+	@echo "Images: $(CURDIR)/out/milk_sphere.exr (linear float, unbiased) and $(CURDIR)/out/milk_sphere.png (sRGB preview);"
+	@echo "denoised: $(CURDIR)/out/milk_sphere.denoised.exr and $(CURDIR)/out/milk_sphere.denoised.png"
 
 # Installs pivol (and its OpenImageIO module) into /usr/local/bin and the Python module where
 # /usr/bin/python3 finds it (docs/python.md); run as root.

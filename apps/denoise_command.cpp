@@ -58,7 +58,6 @@ int denoise(const DenoiseCommandOptions& o) {
     } catch (const std::exception& e) {
         throw InputError("", "", e.what());
     }
-    DenoisedOutputs out = resolve_outputs(o);
     DenoiserInput input;
     try {
         input = read_denoiser_input(o.image, image.metadata);
@@ -67,6 +66,7 @@ int denoise(const DenoiseCommandOptions& o) {
     } catch (const std::exception& e) {
         throw InputError("", "", e.what());
     }
+    DenoisedOutputs out = resolve_outputs(o);
     out.exposure = o.exposure == "auto" ? auto_exposure(image.rgb) : std::stod(o.exposure);
     ImageMetadata metadata = image.metadata;
     metadata["pivol:denoisedFrom"] = o.image;

@@ -75,6 +75,12 @@ void check_belongs(const Part& part, const Part& first) {
         throw InputError(part.path, "",
                          "is " + std::to_string(f.width()) + "x" + std::to_string(f.height()) + ", " + first.path +
                              " is " + std::to_string(g.width()) + "x" + std::to_string(g.height()));
+    if (f.has_features() != g.has_features())
+        throw InputError(
+            part.path, "",
+            f.has_features()
+                ? "holds feature buffers (state.feature*) and " + first.path + " does not: not parts of one image"
+                : "lacks the feature buffers (state.feature*) that " + first.path + " holds: not parts of one image");
     for (const char* key : k_shared_fields)
         if (metadata_text(part.stored.metadata, key) != metadata_text(first.stored.metadata, key))
             throw InputError(part.path, key,

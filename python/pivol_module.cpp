@@ -171,7 +171,7 @@ PyImage render(PyScene& s, const RenderRequest& request) {
             "pixel's samples; a part cannot use it");
     ro.progress = false;
     ro.stop = &stop_request_flag();
-    auto film = std::make_shared<Film>(scene.film.width, scene.film.height);
+    auto film = std::make_shared<Film>(scene.film.width, scene.film.height, scene.film.aovs);
     if (range) film->start_at_sample(range->first);
     std::mutex progress_mutex;
     std::optional<RenderResult> latest;  // the last pass's, not yet handed to `progress`

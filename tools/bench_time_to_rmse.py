@@ -31,6 +31,7 @@ import time
 from pivol_images import channel_means, diff_metrics
 
 PIVOL = "build/bin/pivol"  # --pivol replaces it
+BASELINE = "volpath"  # the rows of the --volpath-spp renders that time one volpath sample
 
 
 def run(args):
@@ -96,7 +97,9 @@ def main():
         sample_variance = halves_mse / 2 * (args.reference_spp // 2)
         ref_mean = channel_means(ref)
         runs = [(name, ["--spp", str(args.spp)] + shlex.split(extra)) for name, extra in args.estimator]
-        runs.append(("volpath", ["--integrator", "volpath", "--spp", str(args.volpath_spp)]))
+        if any(name in (BASELINE, BASELINE + "+denoise") for name, _ in runs):
+            ap.error(f"the estimator name {BASELINE!r} is the baseline's; name it otherwise (\"volpath 64 spp\")")
+        runs.append((BASELINE, ["--integrator", "volpath", "--spp", str(args.volpath_spp)]))
         rows = {name: [] for name, _ in runs}
         out = os.path.join(tmp, "image.exr")
         denoised = os.path.join(tmp, "image.denoised.exr")
@@ -115,7 +118,7 @@ def main():
 
 def print_table(args, rows, ref_noise, sample_variance, ref_mean, ref_times):
     med = lambda values: statistics.median(values)
-    t_sample = med([t for t, _ in rows["volpath"]]) / args.volpath_spp
+    t_sample = med([t for t, _ in rows[BASELINE]]) / args.volpath_spp
     made = f", made in {sum(ref_times):.0f} s" if ref_times else ""
     overrides = "".join(f" `-D {d}`" for d in args.defines)
     print(f"`{args.scene}`{overrides} at {args.size}. Reference: `volpath` {args.reference_spp} spp (seed 21, two "
@@ -129,7 +132,7 @@ def print_table(args, rows, ref_noise, sample_variance, ref_mean, ref_times):
         t = med([t for t, _ in estimator_rows])
         d = [m for _, m in estimator_rows]
         blocks, speckle = med([m["blocks_within_10_percent"] for m in d]), med([m["speckle_fraction"] for m in d])
-        if name == "volpath":
+        if name == BASELINE:
             print(f"| `volpath` {args.volpath_spp} spp | {t:.1f} s | | | {100 * blocks:.0f} % | {100 * speckle:.1f} % | |")
             continue
         mse = max(med([m["mse"] for m in d]) - ref_noise, 1e-300)

@@ -75,8 +75,7 @@ void Film::start_at_sample(uint32_t first) {
 
 void Film::merge(const Film& other) {
     for (size_t i = 0; i < m_pixels.size(); ++i) merge_into(m_pixels[i], other.m_pixels[i]);
-    for (size_t i = 0; i < m_features.size() && i < other.m_features.size(); ++i)
-        m_features[i].merge(other.m_features[i]);
+    for (size_t i = 0; i < m_features.size(); ++i) m_features[i].merge(other.m_features[i]);
 }
 
 void Film::merge_into(Pixel& p, const Pixel& q) {

@@ -31,9 +31,10 @@ public:
     // pixels, plus the buffers of the largest image written from it: a partial EXR, whose
     // writer holds per pixel the mean and variance (6 floats), 26 words of state
     // (film_state.cpp) and all 32 channels interleaved (image_io.cpp).
-    // With feature buffers, their sums (and, in a partial EXR, their 41 state words and 16 floats).
+    // With feature buffers, their sums too, and in the EXR their 19 floats (feature_images()),
+    // 41 words of state and those 60 channels interleaved.
     static uint64_t estimate_peak_bytes(int width, int height, bool with_features = false) {
-        const uint64_t features = with_features ? sizeof(FeatureSums) + (41 + 16) * sizeof(uint32_t) : 0;
+        const uint64_t features = with_features ? sizeof(FeatureSums) + (19 + 41 + 60) * sizeof(uint32_t) : 0;
         return uint64_t(width) * height * (sizeof(Pixel) + (6 + 26 + 32) * sizeof(uint32_t) + features);
     }
     void add_sample(int x, int y, const RGB& value);
@@ -41,8 +42,9 @@ public:
     void add_sample(int x, int y, const RGB& value, const PixelFeatures& features);
     // Every pixel's next sample index becomes `first` (a film of the sample range [first, ...)).
     void start_at_sample(uint32_t first);
-    // Adds the samples of `other`, a film of the same size holding a disjoint sample range;
-    // each pixel then stands at the later of the two next sample indices.
+    // Adds the samples of `other`, a film of the same size holding a disjoint sample range (and
+    // feature buffers if this one has them); each pixel then stands at the later of the two next
+    // sample indices.
     void merge(const Film& other);
     // The same for one pixel: adds `samples`, which continue this pixel's from its next sample
     // index (a tile rendered by another process, apps/mpi).

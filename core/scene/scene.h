@@ -71,7 +71,7 @@ struct FilmSettings {
     double exposure = 0.0;
     double noise_threshold = 0.0;  // > 0: adaptive sampling (core/render/adaptive_sampling.h)
     bool aovs = false;             // the feature buffers (core/image/feature_buffers.h)
-    bool denoise = false;          // also write OUT.denoised.exr (core/image/denoise/nfor.h)
+    bool denoise = false;          // also write OUT.denoised.exr (core/denoise/nfor.h)
 };
 
 struct IntegratorSettings {
