@@ -1,5 +1,5 @@
 // `mpiexec -n N pivol render`: the image of any number of ranks is the single process's, bit
-// for bit (one pass, progressive passes, a --samples part); an interrupted job keeps its whole
+// for bit (one pass, progressive passes, a --samples part, feature buffers); an interrupted job keeps its whole
 // state in OUT.partial.exr and resumes under another rank count to the uninterrupted image; a
 // rank that cannot load its scene, or dies, ends the job with nothing written; compare shares
 // its reference render. Registered only where pivol is built with MPI and mpiexec exists
@@ -92,6 +92,17 @@ TEST(CliMpi, AnyNumberOfRanksRendersTheSingleProcessImageBitForBit) {
     const std::string part1 = f.single("part1", "--samples 0:3");
     ASSERT_EQ(run_pivol("merge " + part1 + " " + f.out("part2") + " -o " + f.out("merged")).exit_code, 0);
     expect_same_image(f.out("merged"), whole);
+}
+
+// The feature buffers travel with the pixels: a part rendered by 3 ranks with --aovs holds the
+// single process's film state, feature sums included (Film's == compares them).
+TEST(CliMpi, FeatureBuffersAreTheSingleProcessesBitForBit) {
+    const MpiFixture f;
+    ASSERT_EQ(run_mpi(3, "render " + f.scene + f.size + " -q --aovs --samples 0:5 -o " + f.out("aovs3")).exit_code, 0);
+    const StoredFilm ranks = read_film_state(f.out("aovs3")),
+                     alone = read_film_state(f.single("aovs1", "--aovs --samples 0:5"));
+    ASSERT_TRUE(ranks.film.has_features());
+    EXPECT_TRUE(ranks.film == alone.film);
 }
 
 TEST(CliMpi, TheVdbCloudRendersAlikeOnThreeRanksOfOneThread) {

@@ -37,14 +37,20 @@ std::vector<float> constant(float value, int channels) {
     return std::vector<float>(size_t(k_size) * k_size * channels, value);
 }
 
-// Left of column k_size / 2 dark, right of it bright, in the colour and in the albedo feature.
+// Left of column k_size / 2 dark, right of it bright, in the colour and in one feature: the
+// albedo (features 0-2) or the normal (3-5), which turns from +z to +x there.
 struct Step {
     std::vector<float> truth = constant(0.2f, 3), features = constant(0.0f, 7);
-    Step() {
+    explicit Step(int first_feature = 0) {
         for (int y = 0; y < k_size; ++y)
-            for (int x = k_size / 2; x < k_size; ++x) {
+            for (int x = 0; x < k_size; ++x) {
                 const size_t i = size_t(y) * k_size + x;
-                for (int c = 0; c < 3; ++c) truth[3 * i + c] = 0.8f, features[7 * i + c] = 1.0f;
+                const bool bright = x >= k_size / 2;
+                if (first_feature == 3) features[7 * i + (bright ? 3 : 5)] = 1.0f;
+                if (!bright) continue;
+                for (int c = 0; c < 3; ++c) truth[3 * i + c] = 0.8f;
+                if (first_feature == 0)
+                    for (int c = 0; c < 3; ++c) features[7 * i + c] = 1.0f;
             }
     }
 };
@@ -75,9 +81,13 @@ TEST(Denoiser, KeepsAConstantImagesMeanWithinItsNoiseAndLowersItsVariance) {
     EXPECT_LT(variance, 0.05 * sigma * sigma / 2.0) << "the noisy mean's variance is sigma^2 / 2";
 }
 
-TEST(Denoiser, DoesNotBlurAcrossAFeatureEdge) {
-    const Step step;
-    const Planes out = nfor_denoise(noisy_halves(step.truth, step.features, 0.1f, 2));
+class DenoiserEdge : public ::testing::TestWithParam<int> {};
+
+TEST_P(DenoiserEdge, DoesNotBlurAcrossAFeatureEdge) {
+    const Step step(GetParam());
+    // Noise of the step's height: the colour alone cannot place the edge (without the feature's
+    // step the same image blurs over 7 columns), the feature must.
+    const Planes out = nfor_denoise(noisy_halves(step.truth, step.features, 0.6f, 2));
     // Along every row, the columns whose mean over the rows lies between 10 % and 90 % of the
     // step: at most 2 (the step's width), and the plateaus keep their levels.
     int transition = 0;
@@ -92,6 +102,11 @@ TEST(Denoiser, DoesNotBlurAcrossAFeatureEdge) {
     EXPECT_NEAR(out.at(4, k_size / 2)[0], 0.2, 0.05);
     EXPECT_NEAR(out.at(k_size - 5, k_size / 2)[0], 0.8, 0.05);
 }
+
+INSTANTIATE_TEST_SUITE_P(AlbedoAndNormal, DenoiserEdge, ::testing::Values(0, 3),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                             return info.param == 0 ? "Albedo" : "Normal";
+                         });
 
 TEST(Denoiser, IsFiniteOnABlackImageWithoutNoise) {
     DenoiserInput in{Planes(k_size, k_size, 3), Planes(k_size, k_size, 3), Planes(k_size, k_size, 3),
