@@ -81,14 +81,19 @@ DenoiserInput read_denoiser_input(const std::string& path, const ImageMetadata& 
                            layer("", "Z", 1).values, w, h)};
 }
 
-DenoisedImage write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata) {
+DenoisedImage denoise(const DenoiserInput& input, ImageMetadata metadata) {
     const auto start = std::chrono::steady_clock::now();
-    DenoisedImage denoised{nfor_denoise(input), 0.0};
+    DenoisedImage denoised{nfor_denoise(input), 0.0, std::move(metadata)};
     denoised.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    denoised.metadata["pivol:denoiser"] = nfor_description();
+    denoised.metadata["pivol:denoiseSeconds"] = float(denoised.seconds);
+    return denoised;
+}
+
+DenoisedImage write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata) {
+    DenoisedImage denoised = denoise(input, std::move(metadata));
     const Planes& image = denoised.image;
-    metadata["pivol:denoiser"] = nfor_description();
-    metadata["pivol:denoiseSeconds"] = float(denoised.seconds);
-    write_exr(outputs.exr, image.width, image.height, {{"", &image.values}}, metadata);
+    write_exr(outputs.exr, image.width, image.height, {{"", &image.values}}, denoised.metadata);
     if (!outputs.png.empty()) write_png(outputs.png, image.width, image.height, image.values, outputs.exposure);
     return denoised;
 }

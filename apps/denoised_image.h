@@ -27,9 +27,11 @@ struct DenoisedOutputs {
 struct DenoisedImage {
     Planes image;  // RGB
     double seconds;
+    ImageMetadata metadata;  // the unbiased image's, with pivol:denoiser and pivol:denoiseSeconds
 };
-// Denoises `input` and writes the outputs with `metadata`, to which it adds the denoiser
-// (pivol:denoiser) and its time (pivol:denoiseSeconds).
+// Denoises `input`, an image whose header is `metadata`.
+DenoisedImage denoise(const DenoiserInput& input, ImageMetadata metadata);
+// The same, and writes the outputs.
 DenoisedImage write_denoised(const DenoiserInput& input, const DenoisedOutputs& outputs, ImageMetadata metadata);
 
 }  // namespace pivol

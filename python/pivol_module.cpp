@@ -19,6 +19,7 @@
 #include <optional>
 #include <thread>
 
+#include "apps/denoised_image.h"
 #include "apps/film_state.h"
 #include "apps/metrics.h"
 #include "apps/object_metrics.h"
@@ -259,6 +260,34 @@ py::dict diff(const py::object& image, const py::object& reference, double epsil
     return d;
 }
 
+// NFOR, as `pivol denoise`: of an image rendered from a scene with film/aovs, or of an EXR
+// rendered with --aovs.
+PyImage denoise_image(const py::object& source) {
+    DenoiserInput input;
+    ImageMetadata metadata;
+    if (py::isinstance<PyImage>(source)) {
+        const PyImage& image = source.cast<const PyImage&>();
+        if (!image.film || !image.film->has_features())
+            throw py::value_error(
+                "the image has no feature buffers: render a scene with film/aovs true, or pass an EXR rendered "
+                "with --aovs");
+        input = denoiser_input(*image.film);
+        metadata = image.metadata;
+    } else {
+        const std::string path = py::str(source).cast<std::string>();
+        metadata = read_exr(path).metadata;
+        input = read_denoiser_input(path, metadata);
+    }
+    std::optional<DenoisedImage> denoised;
+    {
+        const py::gil_scoped_release release;
+        denoised.emplace(denoise(input, std::move(metadata)));
+    }
+    const Planes& image = denoised->image;
+    return {image.width,        image.height, image.values, std::vector<float>(image.values.size(), 0.0f),
+            denoised->metadata, nullptr};
+}
+
 void write_image(const PyImage& image, const std::string& path) {
     if (image.film) {
         const bool part = image.metadata.count("pivol:samples") > 0;
@@ -312,6 +341,9 @@ PYBIND11_MODULE(pivol, m) {
         "(progressive passes), threads (0: all cores), seed (default the scene's), samples 'A:B' (a part for "
         "pivol merge), progress(dict) called after each pass; adaptive where the scene's film.noise_threshold is "
         "set. Ctrl-C raises KeyboardInterrupt.");
+    m.def("denoise", &denoise_image, py::arg("image"),
+          "The image denoised by NFOR, as `pivol denoise`: an Image rendered with film/aovs true, or the path of an "
+          "EXR rendered with --aovs; its header records the denoiser");
     m.def("read_exr", &read_image, py::arg("path"), "Reads an EXR's RGB, its variance layers and its header");
     m.def("write_exr", &write_image, py::arg("image"), py::arg("path"),
           "Writes the image as `pivol render` does, header included (and the film's state for a samples part)");

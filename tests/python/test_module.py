@@ -129,3 +129,19 @@ def test_diff_gives_the_metrics_of_pivol_diff():
 
 def test_integrators_are_the_registry():
     assert {"volpath", "mc-diffusion", "direct"} <= set(pivol.integrators())
+
+
+def test_denoise_is_the_command_lines(tmp_path):
+    cli = tmp_path / "cli.exr"
+    subprocess.run([PIVOL, "render", "scenes/milk_sphere.json", "--width", "16", "--height", "12", "--no-png", "-q",
+                    "--spp", "4", "--integrator", "volpath", "--denoise", "-o", str(cli)], check=True,
+                   capture_output=True)
+    scene = pivol.Scene("scenes/milk_sphere.json", {**SMALL, "film/aovs": True}, integrator="volpath")
+    image = pivol.render(scene, spp=4)
+    denoised = pivol.denoise(image)
+    assert np.array_equal(denoised.rgb, pivol.read_exr(str(tmp_path / "cli.denoised.exr")).rgb)
+    assert "NFOR" in denoised.metadata["pivol:denoiser"]
+    # From the file the render wrote, the same; without the buffers, a clear error.
+    assert np.array_equal(pivol.denoise(str(cli)).rgb, denoised.rgb)
+    with pytest.raises(ValueError, match="feature buffers"):
+        pivol.denoise(pivol.render(pivol.Scene("scenes/milk_sphere.json", SMALL), spp=2))
