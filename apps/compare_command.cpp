@@ -178,6 +178,14 @@ Reference load_reference(const CompareCommandOptions& o, const Scene& scene, con
     return ref;
 }
 
+// `row` with the metrics of `image` against the reference.
+ComparisonRow measured_row(ComparisonRow row, const std::vector<float>& image, const Reference& ref, double epsilon) {
+    row.metrics = compare_images(image, ref.image.rgb, epsilon);
+    for (int c = 0; c < 3; ++c)
+        row.relative_bias[c] = ref.info.mean[c] > 0.0 ? row.metrics.mean_bias[c] / ref.info.mean[c] : 0.0;
+    return row;
+}
+
 // One integrator: a progressive render for the largest budget; at the end of the first pass
 // past each budget, the image is measured and written as <integrator>_<budget>.exr.
 std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, const Scene& loaded,
@@ -201,32 +209,36 @@ std::vector<ComparisonRow> compare_integrator(const CompareCommandOptions& o, co
     ro.stop = &stop_request_flag();
     std::vector<ComparisonRow> rows;
     size_t next = 0;
-    double denoising_seconds = 0.0;  // spent at earlier budgets, which the render's clock counts
+    // A denoised variant keeps each budget's denoiser input and denoises after the render, so that
+    // denoising takes none of the render's time budget; its rows add the denoiser's time.
+    struct Kept {
+        ComparisonRow row;
+        ImageMetadata metadata;
+        DenoiserInput input;
+    };
+    std::vector<Kept> kept;
     const RenderResult result = session.render(ro, film, [&](const RenderResult& r) {
         for (; next < o.budgets.size() && r.seconds >= o.budgets[next]; ++next) {
             const std::string image = name + "_" + budget_name(o.budgets[next]) + ".exr";
             const ImageMetadata metadata = session.image_metadata(r, session.scene().seed);
-            double seconds = r.seconds - denoising_seconds;
+            const ComparisonRow row{name, o.budgets[next], r.seconds, session.prepare_seconds(), r.spp,
+                                    {},   RGB(0.0),        image};
             if (is_denoised(name)) {
-                DenoisedImage denoised =
-                    write_denoised(denoiser_input(film), {folder + "/" + image, "", 0.0}, metadata);
-                final_image = std::move(denoised.image.values);
-                denoising_seconds += denoised.seconds;
-                seconds += denoised.seconds;
-            } else {
-                final_image = film.mean_rgb();
-                write_film_exr(folder + "/" + image, film, metadata, false);
+                kept.push_back({row, metadata, denoiser_input(film)});
+                continue;
             }
-            ComparisonRow row{name,     o.budgets[next],
-                              seconds,  session.prepare_seconds(),
-                              r.spp,    compare_images(final_image, ref.image.rgb, o.epsilon),
-                              RGB(0.0), image};
-            for (int c = 0; c < 3; ++c)
-                row.relative_bias[c] = ref.info.mean[c] > 0.0 ? row.metrics.mean_bias[c] / ref.info.mean[c] : 0.0;
-            rows.push_back(row);
+            final_image = film.mean_rgb();
+            write_film_exr(folder + "/" + image, film, metadata, false);
+            rows.push_back(measured_row(row, final_image, ref, o.epsilon));
         }
     });
     if (result.interrupted) throw StopRequested();
+    for (Kept& k : kept) {
+        DenoisedImage denoised = write_denoised(k.input, {folder + "/" + k.row.image, "", 0.0}, k.metadata);
+        final_image = std::move(denoised.image.values);
+        k.row.render_seconds += denoised.seconds;
+        rows.push_back(measured_row(k.row, final_image, ref, o.epsilon));
+    }
     return rows;
 }
 

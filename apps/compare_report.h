@@ -14,7 +14,7 @@ namespace pivol {
 struct ComparisonRow {
     std::string integrator;
     double budget = 0.0;           // seconds asked for
-    double render_seconds = 0.0;   // of the progressive render when the image was taken
+    double render_seconds = 0.0;   // of the progressive render when the image was taken (and its denoising)
     double prepare_seconds = 0.0;  // BVH, caches and tables before the first sample
     int spp = 0;
     ImageMetrics metrics;

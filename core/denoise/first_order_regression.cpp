@@ -137,18 +137,17 @@ void normal_equations(const WindowColumns& w, std::vector<double>& A, std::vecto
 }
 
 // Adds the fit's weighted prediction at every neighbour to the tile's accumulation.
-void accumulate_predictions(const WindowColumns& w, const std::vector<double>& beta, std::vector<double>& predicted,
-                            TileAccumulation& acc) {
-    for (int c = 0; c < 3; ++c) {
-        std::fill(predicted.begin(), predicted.begin() + w.n, 0.0);
+void accumulate_predictions(const WindowColumns& w, const std::vector<double>& beta, TileAccumulation& acc) {
+    for (size_t k = 0; k < w.n; ++k) {
+        double predicted[3] = {0.0, 0.0, 0.0};
         for (int i = 0; i < w.d; ++i) {
-            const double* xi = w.column(w.x, i);
-            const double coefficient = beta[i * 3 + c];
-            for (size_t k = 0; k < w.n; ++k) predicted[k] += coefficient * xi[k];
+            const double x = w.column(w.x, i)[k];
+            for (int c = 0; c < 3; ++c) predicted[c] += x * beta[i * 3 + c];
         }
-        for (size_t k = 0; k < w.n; ++k) acc.colour[w.target[k] * 3 + c] += w.weight[k] * predicted[k];
+        const size_t out = w.target[k];
+        for (int c = 0; c < 3; ++c) acc.colour[out * 3 + c] += w.weight[k] * predicted[c];
+        acc.weight[out] += w.weight[k];
     }
-    for (size_t k = 0; k < w.n; ++k) acc.weight[w.target[k]] += w.weight[k];
 }
 
 TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
@@ -166,7 +165,7 @@ TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Pl
             const size_t offset = size_t(dy + R) * side + (dx + R);
             for (size_t p = 0; p < pixels; ++p) weights[p * neighbours + offset] = offset_weights[p];
         }
-    std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta, predicted(neighbours);
+    std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta;
     WindowColumns columns;
     columns.reserve(d, neighbours);
     for (int y = tile.y0; y < tile.y1; ++y)
@@ -175,7 +174,7 @@ TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Pl
             gather_window(image, features, &weights[p * neighbours], x, y, R, area, columns);
             normal_equations(columns, A, b);
             solve_normal_equations(A, b, d, beta);
-            accumulate_predictions(columns, beta, predicted, acc);
+            accumulate_predictions(columns, beta, acc);
         }
     return acc;
 }
