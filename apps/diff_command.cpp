@@ -104,11 +104,13 @@ void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m, const Obj
         std::printf(
             "{\"mse\": %s, \"rmse\": %s, \"rel_mse\": %s, \"mae\": %s, \"epsilon\": %g, "
             "\"mean_bias\": [%s, %s, %s], \"object_pixels\": %zu, \"speckle_fraction\": %s, "
+            "\"interior_pixels\": %zu, \"interior_speckle_fraction\": %s, "
             "\"object_blocks\": %zu, \"blocks_within_10_percent\": %s",
             json_number(m.mse).c_str(), json_number(m.rmse).c_str(), json_number(m.rel_mse).c_str(),
             json_number(m.mae).c_str(), m.epsilon, json_number(m.mean_bias.r).c_str(),
             json_number(m.mean_bias.g).c_str(), json_number(m.mean_bias.b).c_str(), object.object_pixels,
-            json_number(object.speckle_fraction).c_str(), object.blocks,
+            json_number(object.speckle_fraction).c_str(), object.interior_pixels,
+            json_number(object.interior_speckle_fraction).c_str(), object.blocks,
             json_number(object.blocks_within_10_percent).c_str());
         if (o.tolerance)
             std::printf(", \"tolerance\": %.9g, \"within_tolerance\": %s", *o.tolerance,
@@ -118,11 +120,12 @@ void print_metrics(const DiffCommandOptions& o, const ImageMetrics& m, const Obj
         std::printf(
             "MSE      %.6g\nRMSE     %.6g\nrelMSE   %.6g  (epsilon %g)\nMAE      %.6g\n"
             "bias     %.6g %.6g %.6g  (mean image - reference, R G B)\n"
-            "speckle  %.4g %%  of %zu object pixels (off their 3x3 median by more than 50 %%)\n"
+            "speckle  %.4g %%  of %zu object pixels (off their 3x3 median by more than 50 %%); %.4g %% of the "
+            "%zu inside it\n"
             "blocks   %.4g %%  of %zu 8x8 object blocks within 10 %% of the reference\n",
             m.mse, m.rmse, m.rel_mse, m.epsilon, m.mae, m.mean_bias.r, m.mean_bias.g, m.mean_bias.b,
-            100.0 * object.speckle_fraction, object.object_pixels, 100.0 * object.blocks_within_10_percent,
-            object.blocks);
+            100.0 * object.speckle_fraction, object.object_pixels, 100.0 * object.interior_speckle_fraction,
+            object.interior_pixels, 100.0 * object.blocks_within_10_percent, object.blocks);
     }
 }
 

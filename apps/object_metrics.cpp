@@ -63,16 +63,15 @@ std::vector<bool> object_mask(const std::vector<double>& reference_luminance, in
 // reference against itself: BENCHMARKS.md, "Speckle: the outline no longer counts (issue 11)").
 // Inside, the reference is not asked,
 // so its own noise does not count.
-double speckle_fraction(const std::vector<double>& y, const std::vector<double>& reference_y,
-                        const std::vector<bool>& mask, int width, int height, size_t& object_pixels) {
-    size_t speckles = 0;
-    object_pixels = 0;
+void count_speckles(const std::vector<double>& y, const std::vector<double>& reference_y, const std::vector<bool>& mask,
+                    int width, int height, ObjectMetrics& m) {
+    size_t speckles = 0, interior_speckles = 0;
     std::vector<double> scratch;
     for (int py = 0; py < height; ++py)
         for (int px = 0; px < width; ++px) {
             const size_t i = size_t(py) * width + px;
             if (!mask[i]) continue;
-            ++object_pixels;
+            ++m.object_pixels;
             double median = 0.0, reference_median = 0.0;
             const size_t neighbours = neighbourhood_median(y, mask, width, height, px, py, scratch, median);
             if (neighbours < 5) continue;
@@ -81,9 +80,15 @@ double speckle_fraction(const std::vector<double>& y, const std::vector<double>&
                 neighbourhood_median(reference_y, mask, width, height, px, py, scratch, reference_median);
                 if (reference_median > 0.0) expected *= reference_y[i] / reference_median;
             }
-            if (std::abs(y[i] - expected) > 0.5 * median) ++speckles;
+            const bool speckle = std::abs(y[i] - expected) > 0.5 * median;
+            speckles += speckle;
+            if (neighbours == 9) {
+                ++m.interior_pixels;
+                interior_speckles += speckle;
+            }
         }
-    return object_pixels > 0 ? double(speckles) / double(object_pixels) : 0.0;
+    m.speckle_fraction = m.object_pixels > 0 ? double(speckles) / double(m.object_pixels) : 0.0;
+    m.interior_speckle_fraction = m.interior_pixels > 0 ? double(interior_speckles) / double(m.interior_pixels) : 0.0;
 }
 
 }  // namespace
@@ -95,7 +100,7 @@ ObjectMetrics object_metrics(const std::vector<float>& image, const std::vector<
     const std::vector<double> reference_y = luminances(reference);
     const std::vector<bool> mask = object_mask(reference_y, width, height);
     ObjectMetrics m;
-    m.speckle_fraction = speckle_fraction(luminances(image), reference_y, mask, width, height, m.object_pixels);
+    count_speckles(luminances(image), reference_y, mask, width, height, m);
     size_t within = 0;
     for (int by = 0; by + 8 <= height; by += 8)
         for (int bx = 0; bx + 8 <= width; bx += 8) {

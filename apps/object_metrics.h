@@ -17,6 +17,11 @@ struct ObjectMetrics {
     // the neighbourhood leaves the object) from that median times the reference pixel's own
     // ratio to its neighbours' median, so a silhouette's partly covered pixels are none.
     double speckle_fraction = 0.0;
+    // The same over the interior alone (pixels whose 3x3 neighbourhood lies wholly in the object),
+    // where the reference is not asked: the outline's expectation carries the reference's own
+    // noise, which a reference of a few hundred samples per pixel makes most of the count.
+    size_t interior_pixels = 0;
+    double interior_speckle_fraction = 0.0;
     // Of the 8x8 blocks that lie wholly in the object, those whose mean is within 10 % of the
     // reference's block mean in every channel.
     size_t blocks = 0;

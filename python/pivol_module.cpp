@@ -255,6 +255,8 @@ py::dict diff(const py::object& image, const py::object& reference, double epsil
     d["mean_bias"] = py::make_tuple(m.mean_bias.r, m.mean_bias.g, m.mean_bias.b);
     d["object_pixels"] = object.object_pixels;
     d["speckle_fraction"] = object.speckle_fraction;
+    d["interior_pixels"] = object.interior_pixels;
+    d["interior_speckle_fraction"] = object.interior_speckle_fraction;
     d["object_blocks"] = object.blocks;
     d["blocks_within_10_percent"] = object.blocks_within_10_percent;
     return d;

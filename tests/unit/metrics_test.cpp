@@ -75,7 +75,9 @@ TEST(ObjectMetrics, CountsIsolatedPixelsAndBlocksOffTheReference) {
     while (disk_coverage(x_quarter, y_quarter) < 0.2 || disk_coverage(x_quarter, y_quarter) > 0.4)
         if (++x_quarter == 64) x_quarter = 0, ++y_quarter;
     for (int c = 0; c < 3; ++c) outline[3 * (size_t(y_quarter) * 64 + x_quarter) + c] = float(1.0 + x_quarter / 64.0);
-    EXPECT_NEAR(object_metrics(outline, reference, 64, 64).speckle_fraction, 1.0 / double(same.object_pixels), 1e-12);
+    const ObjectMetrics o = object_metrics(outline, reference, 64, 64);
+    EXPECT_NEAR(o.speckle_fraction, 1.0 / double(same.object_pixels), 1e-12);
+    EXPECT_EQ(o.interior_speckle_fraction, 0.0) << "an outline pixel is not in the interior";
 
     std::vector<float> holed = reference;  // a reference's black noise pixel is object, not a hole in it
     for (int c = 0; c < 3; ++c) holed[3 * (size_t(40) * 64 + 30) + c] = 0.0f;
@@ -86,6 +88,8 @@ TEST(ObjectMetrics, CountsIsolatedPixelsAndBlocksOffTheReference) {
     speckled[3 * (size_t(32) * 64 + 25)] = 10.0f;                                     // a bright one
     const ObjectMetrics s = object_metrics(speckled, reference, 64, 64);
     EXPECT_NEAR(s.speckle_fraction, 4.0 / double(s.object_pixels), 1e-12);
+    EXPECT_NEAR(s.interior_speckle_fraction, 4.0 / double(s.interior_pixels), 1e-12);
+    EXPECT_LT(s.interior_pixels, s.object_pixels);
 
     std::vector<float> brighter = reference;  // one block wholly inside the disk, 20 % too bright
     for (int y = 24; y < 32; ++y)
