@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/base/number_text.h"
 #include "core/denoise/first_order_regression.h"
 
 namespace pivol {
@@ -74,9 +75,10 @@ Planes nfor_denoise(const DenoiserInput& in) {
 
 std::string nfor_description() {
     return "NFOR (Bitterli et al. 2016) without feature prefiltering: patch radius " + std::to_string(k_patch_radius) +
-           ", window radius " + std::to_string(k_window_radius) +
-           ", bandwidths 0.5 and 1, error maps smoothed "
-           "with NL-means (patch 1, window 9, k 1)";
+           ", window radius " + std::to_string(k_window_radius) + ", bandwidths " + number_text(k_bandwidths[0]) +
+           " and " + number_text(k_bandwidths[1]) + ", error maps smoothed with NL-means (patch " +
+           std::to_string(k_map_smoothing.patch_radius) + ", window " + std::to_string(k_map_smoothing.search_radius) +
+           ", k " + number_text(k_map_smoothing.k) + ")";
 }
 
 }  // namespace pivol
