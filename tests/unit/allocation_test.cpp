@@ -1,7 +1,7 @@
-// No integrator allocates per camera sample: allocation on the per-sample path is a shared hot
-// spot (the allocator's locks and caches) that keeps threads from scaling. Counted here by
-// replacing the global operator new for this test binary: a render of 4 spp must allocate no
-// more than one of 1 spp of the same scene, once the threads' scratch buffers are warm.
+// No integrator (nor the feature buffers' first hit) allocates per camera sample: allocation on the per-sample path is
+// a shared hot spot (the allocator's locks and caches) that keeps threads from scaling. Counted here by replacing the
+// global operator new for this test binary: a render of 4 spp must allocate no more than one of 1 spp of the same
+// scene, once the threads' scratch buffers are warm.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,7 +63,7 @@ using namespace pivol::test;
 
 namespace {
 uint64_t allocations_of_render(const PreparedScene& session, int spp) {
-    Film film(session->scene().film.width, session->scene().film.height);
+    Film film(session->scene().film.width, session->scene().film.height, session->scene().film.aovs);
     RenderOptions o;
     o.spp = spp;
     o.progress = false;
@@ -83,6 +83,7 @@ TEST(Allocation, NoIntegratorAllocatesPerSample) {
                  {"cloud_sky.json", "mc-raymarch", {}},
                  {"cloud_sky.json", "volpath", {}},
                  {"skin_torus.json", "volpath", {}},
+                 {"skin_torus.json", "volpath", {"film/aovs=true"}},                // the feature buffers' first hits
                  {"skin_torus.json", "hybrid", {"integrator/grid_resolution=32"}},  // a quick solve
                  {"skin_torus.json", "mc-diffusion", {"integrator/grid_resolution=32"}},
                  {"milk_glass.json", "volpath", {}},
