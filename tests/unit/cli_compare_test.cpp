@@ -31,16 +31,30 @@ TEST(CliCompare, AwkwardPathsAndTinyImages) {
     EXPECT_EQ(read_text(dir + "/report.md").find("No plot"), std::string::npos);
 }
 
+namespace {
+
+// `pivol compare` of the tiny scene, written as NAME.json, into the folder NAME (emptied first),
+// with `args`; the folder and the scene file.
+struct TinyCompare {
+    std::string dir, scene;
+    RunResult result;
+};
+TinyCompare compare_tiny(const std::string& name, const std::string& args) {
+    TinyCompare c{temp_path(name), temp_path(name + ".json"), {}};
+    fs::remove_all(c.dir);
+    write_text(c.scene, tiny_scene(temp_path("unused.exr")));
+    c.result = run_pivol("compare " + c.scene + " " + args + " -q --out " + c.dir);
+    return c;
+}
+
+}  // namespace
+
 // Without --integrators compare measures the answer for translucent objects, mc-diffusion, where
 // an object diffuses, and leaves it out where it would be volpath again (nothing scatters).
 TEST(CliCompare, ListsMcDiffusionByDefaultWhereAnObjectDiffuses) {
-    const std::string dir = temp_path("compare_default"), scene = temp_path("compare_default.json");
-    fs::remove_all(dir);
-    write_text(scene, tiny_scene(temp_path("unused.exr")));
-    const RunResult r = run_pivol("compare " + scene + " --budgets 0.05 --reference-budget 0.2 --width 4 --height 3 " +
-                                  "-q --out " + dir);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    const std::string csv = read_text(dir + "/results.csv");
+    const TinyCompare c = compare_tiny("compare_default", "--budgets 0.05 --reference-budget 0.2 --width 4 --height 3");
+    ASSERT_EQ(c.result.exit_code, 0) << c.result.output;
+    const std::string csv = read_text(c.dir + "/results.csv");
     for (const char* name : {"direct", "pi-wkb", "hybrid", "mc-diffusion", "volpath", "mc-raymarch"})
         EXPECT_NE(csv.find(std::string("\n") + name + ","), std::string::npos) << name << " missing:\n" << csv;
 
@@ -55,18 +69,15 @@ TEST(CliCompare, ListsMcDiffusionByDefaultWhereAnObjectDiffuses) {
 // NAME+denoise is a curve of its own: the same integrator's images denoised, each budget's
 // denoised EXR written with its denoiser in the header, and its time counting the denoiser's.
 TEST(CliCompare, DenoisedVariantsAreCurvesOfTheirOwn) {
-    const std::string dir = temp_path("compare_denoised"), scene = temp_path("compare_denoised.json");
-    fs::remove_all(dir);
-    write_text(scene, tiny_scene(temp_path("unused.exr")));
-    const RunResult r = run_pivol("compare " + scene + " --integrators volpath,volpath+denoise --budgets 0.05,0.1 " +
-                                  "--reference-budget 0.4 --width 24 --height 16 -q --out " + dir);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    const std::string csv = read_text(dir + "/results.csv");
-    EXPECT_NE(csv.find("\nvolpath+denoise,"), std::string::npos) << csv;
-    const ImageRGB denoised = read_exr(dir + "/volpath+denoise_0.1s.exr");
+    const TinyCompare c = compare_tiny("compare_denoised",
+                                       "--integrators volpath,volpath+denoise --budgets 0.05,0.1 "
+                                       "--reference-budget 0.4 --width 24 --height 16");
+    ASSERT_EQ(c.result.exit_code, 0) << c.result.output;
+    const std::string csv = read_text(c.dir + "/results.csv");
+    EXPECT_NE(csv.find("\nvolpath+denoise,0.1,"), std::string::npos) << "the last budget's row\n" << csv;
+    const ImageRGB denoised = read_exr(c.dir + "/volpath+denoise_0.1s.exr");
     EXPECT_NE(std::get<std::string>(denoised.metadata.at("pivol:denoiser")).find("NFOR"), std::string::npos);
-    EXPECT_FALSE(has_exr_channel(dir + "/volpath+denoise_0.1s.exr", "variance.R"))
+    EXPECT_FALSE(has_exr_channel(c.dir + "/volpath+denoise_0.1s.exr", "variance.R"))
         << "a denoised image has no variance";
-    EXPECT_EQ(run_pivol("compare " + scene + " --integrators nothing+denoise --budgets 0.05 -q --out " + dir).exit_code,
-              2);
+    EXPECT_EQ(compare_tiny("compare_denoised", "--integrators nothing+denoise --budgets 0.05").result.exit_code, 2);
 }
