@@ -81,6 +81,8 @@ fuzz: build
 	@$(BUILD_DIR)/bin/make_vdb_seeds build-fuzz/corpus_vdb > /dev/null
 	@cp scenes/cloud.vdb scenes/stress/grids/*.vdb build-fuzz/corpus_vdb/
 	@cp scenes/sky_preetham.exr build-fuzz/corpus_exr/
+	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --width 8 --height 6 --samples 0:2 --aovs --no-png -q \
+		-o build-fuzz/corpus_exr/feature_buffers_part.exr > /dev/null
 	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --width 8 --height 6 --spp 1 -q -o build-fuzz/corpus_exr/film.exr
 	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --width 8 --height 6 --samples 2:4 -q --no-png \
 	  -o build-fuzz/corpus_exr/part.exr

@@ -2,7 +2,7 @@
 // regressions (tests/unit/fuzz_regressions_test.cpp): a scene must parse or fail with
 // InputError; a mesh must load, weld and be analysed, or fail with std::runtime_error; a VDB
 // file's grid "density" must load or fail with InputError; an EXR file must be read (as texels,
-// as RGB and as pivol's film state) or fail with std::runtime_error.
+// as RGB, as pivol's film state and as the denoiser's input) or fail with std::runtime_error.
 // Anything else (a crash, a hang, another exception, a sanitizer report) is a bug.
 #pragma once
 #include <unistd.h>
@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "apps/denoised_image.h"
 #include "apps/film_state.h"
 #include "core/base/memory_budget.h"
 #include "core/image/image_io.h"
@@ -53,16 +54,21 @@ inline void load_untrusted_vdb(const std::string& bytes) {
     });
 }
 
-// What an environment map, `pivol diff`, `merge` and `--resume` read of an EXR: the map, the
-// variance layer, and the film state with its validation.
+// What an environment map, `pivol diff`, `merge`, `--resume` and `pivol denoise` read of an
+// EXR: the map, the variance layer, the film state with its validation, and the denoiser's
+// layers (an InputError where one is missing).
 inline void read_untrusted_exr(const std::string& bytes) {
     load_from_capped_file(bytes, ".exr", [](const std::string& path) {
         try {
             load_environment_map(path, 1.0, "fuzz.json", "/lights/0/file");
         } catch (const InputError&) {  // most EXRs are no map; the film state is read on
         }
-        read_exr(path, "variance.");
+        const ImageRGB variance = read_exr(path, "variance.");
         if (has_exr_channel(path, "state.count")) read_film_state(path);
+        try {
+            read_denoiser_input(path, variance.metadata);
+        } catch (const InputError&) {  // most EXRs hold no feature buffers
+        }
     });
 }
 
