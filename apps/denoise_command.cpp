@@ -60,7 +60,7 @@ int denoise(const DenoiseCommandOptions& o) {
     }
     DenoiserInput input;
     try {
-        input = read_denoiser_input(o.image, image.metadata);
+        input = read_denoiser_input(o.image, image);
     } catch (const InputError&) {
         throw;
     } catch (const std::exception& e) {

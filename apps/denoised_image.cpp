@@ -57,14 +57,14 @@ DenoiserInput denoiser_input(const Film& film) {
             feature_planes(f.albedo, f.normal, f.depth, w, h)};
 }
 
-DenoiserInput read_denoiser_input(const std::string& path, const ImageMetadata& metadata) {
+DenoiserInput read_denoiser_input(const std::string& path, const ImageRGB& image) {
+    const ImageMetadata& metadata = image.metadata;
     if (metadata.count("samplesPerPixel") && std::get_if<int>(&metadata.at("samplesPerPixel")) &&
         std::get<int>(metadata.at("samplesPerPixel")) < 2)
         throw InputError(path, "samplesPerPixel",
                          "the image holds fewer than 2 samples per pixel; the denoiser needs an even- and an "
                          "odd-indexed sample in every pixel");
-    const ImageRGB beauty = read_exr(path);
-    const int w = beauty.width, h = beauty.height;
+    const int w = image.width, h = image.height;
     auto layer = [&](const std::string& prefix, const std::string& channels, int count) {
         std::vector<std::string> names;
         for (const char c : channels) names.push_back(prefix + c);

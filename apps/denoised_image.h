@@ -16,9 +16,10 @@ std::string denoised_path(const std::string& path);
 // The denoiser's input from a film with feature buffers. A pixel whose samples are all of one
 // parity (a single one) gives that half to both, so the denoiser leaves it unchanged.
 DenoiserInput denoiser_input(const Film& film);
-// The same from an EXR's layers (film_state.h): throws InputError naming the file and the first
-// missing layer, or a header that records fewer than 2 samples per pixel.
-DenoiserInput read_denoiser_input(const std::string& path, const ImageMetadata& metadata);
+// The same from an EXR's layers (film_state.h), `image` being what read_exr gave of it (its size
+// and header): throws InputError naming the file and the first missing layer, or a header that
+// records fewer than 2 samples per pixel.
+DenoiserInput read_denoiser_input(const std::string& path, const ImageRGB& image);
 
 struct DenoisedOutputs {
     std::string exr, png;   // png empty: none

@@ -217,27 +217,20 @@ size_t nonfinite_pixels(const Film& film) {
     return n;
 }
 
-// The exposure of the PNG previews: the scene's, or the one that puts the unbiased image's 99th
-// percentile at white (the denoised preview uses the same, so the two compare).
-double preview_exposure(const std::string& exposure, double scene_exposure, const Film& film) {
-    return exposure == "auto" ? auto_exposure(film.mean_rgb()) : scene_exposure;
-}
-
-// A part (--samples) keeps its state for `pivol merge`.
+// A part (--samples) keeps its state for `pivol merge`. The previews' exposure is the scene's,
+// or with "auto" the one that puts the unbiased image's 99th percentile at white; the denoised
+// preview takes the same, so that the two compare.
 void write_outputs(const RenderOutputs& out, const Film& film, const ImageMetadata& meta, const std::string& exposure,
-                   double scene_exposure, bool part) {
+                   double scene_exposure, bool part, bool quiet) {
     write_film_exr(out.exr, film, meta, part);
-    if (out.png.empty()) return;
-    write_png(out.png, film.width(), film.height(), film.mean_rgb(), preview_exposure(exposure, scene_exposure, film));
-}
-
-void write_denoised_outputs(const RenderOutputs& out, const Film& film, const ImageMetadata& meta,
-                            const RenderCommandOptions& o, double scene_exposure) {
+    const std::vector<float> mean =
+        out.png.empty() && out.denoised_png.empty() ? std::vector<float>{} : film.mean_rgb();
+    const double stops = exposure == "auto" && !mean.empty() ? auto_exposure(mean) : scene_exposure;
+    if (!out.png.empty()) write_png(out.png, film.width(), film.height(), mean, stops);
+    if (out.denoised_exr.empty()) return;
     const double seconds =
-        write_denoised(denoiser_input(film),
-                       {out.denoised_exr, out.denoised_png, preview_exposure(o.exposure, scene_exposure, film)}, meta)
-            .seconds;
-    if (!o.quiet) std::fprintf(stderr, "Denoise: %.3f s (NFOR)\n", seconds);
+        write_denoised(denoiser_input(film), {out.denoised_exr, out.denoised_png, stops}, meta).seconds;
+    if (!quiet) std::fprintf(stderr, "Denoise: %.3f s (NFOR)\n", seconds);
 }
 
 // In an MPI job every rank loads and prepares the scene, and all go on only if all of them
@@ -305,8 +298,7 @@ int render(const RenderCommandOptions& o, RenderJob& job) {
                                       : "; nothing was written (--keep-nonfinite writes it anyway)");
         if (!o.keep_nonfinite) return 1;
     }
-    write_outputs(out, film, meta, o.exposure, scene.film.exposure, samples.has_value());
-    if (!out.denoised_exr.empty()) write_denoised_outputs(out, film, meta, o, scene.film.exposure);
+    write_outputs(out, film, meta, o.exposure, scene.film.exposure, samples.has_value(), o.quiet);
     if (!o.resume.empty()) remove_resumed_partial(o.resume, out.exr);
     if (!o.quiet) print_statistics(session.log(), result, start->spp, counters, job.summary());
     std::printf("wrote %s%s%s\n", out.exr.c_str(), out.png.empty() ? "" : " and ", out.png.c_str());

@@ -277,8 +277,9 @@ PyImage denoise_image(const py::object& source) {
         metadata = image.metadata;
     } else {
         const std::string path = py::str(source).cast<std::string>();
-        metadata = read_exr(path).metadata;
-        input = read_denoiser_input(path, metadata);
+        const ImageRGB image = read_exr(path);
+        input = read_denoiser_input(path, image);
+        metadata = image.metadata;
     }
     std::optional<DenoisedImage> denoised;
     {

@@ -159,9 +159,11 @@ TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Pl
                          std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
     // Each offset's weights over the tile, stored per pixel so that a window's are contiguous.
     std::vector<float> weights(pixels * neighbours), offset_weights;
+    std::vector<double> distance_sums;
     for (int dy = -R; dy <= R; ++dy)
         for (int dx = -R; dx <= R; ++dx) {
-            nl_means_weights(guide, guide_variance, tile, dx, dy, window.patch_radius, window.k, offset_weights);
+            nl_means_weights(guide, guide_variance, tile, dx, dy, window.patch_radius, window.k, offset_weights,
+                             distance_sums);
             const size_t offset = size_t(dy + R) * side + (dx + R);
             for (size_t p = 0; p < pixels; ++p) weights[p * neighbours + offset] = offset_weights[p];
         }
@@ -183,10 +185,10 @@ TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Pl
 
 Planes collaborative_regression(const Planes& image, const Planes& guide, const Planes& guide_variance,
                                 const Planes& features, const NlMeansWindow& window) {
-    const std::vector<PixelRect> tiles = denoiser_tiles(image.width, image.height, 32);
-    std::vector<TileAccumulation> parts(tiles.size());
-    parallel_for_index(0, int(tiles.size()), [&](int t) {
-        parts[t] = regress_tile(image, guide, guide_variance, features, window, tiles[t]);
+    const TileGrid tiles(image.width, image.height, k_denoiser_tile);
+    std::vector<TileAccumulation> parts(tiles.count());
+    parallel_for_index(0, tiles.count(), [&](int t) {
+        parts[t] = regress_tile(image, guide, guide_variance, features, window, tile_rect(tiles, t));
     });
     std::vector<double> colour(size_t(image.width) * image.height * 3, 0.0),
         weight(size_t(image.width) * image.height, 0.0);

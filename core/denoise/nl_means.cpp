@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/base/parallel.h"
 
@@ -15,11 +16,11 @@ constexpr float k_distance_clamp = 1e4f;  // beyond it the weight is 0 in float 
 constexpr int k_max_channels = 8;
 
 // Summed-area tables of each channel's distance over `region`, one row and column of zeros
-// first, so that a box's sum is four lookups.
+// first, so that a box's sum is four lookups; `sums` is the caller's, reused offset after offset.
 struct DistanceTables {
     PixelRect region;
-    int channels = 0;
-    std::vector<double> sums;  // (width + 1) * (height + 1) * channels
+    int channels;
+    std::vector<double>& sums;  // (width + 1) * (height + 1) * channels
     double box(const PixelRect& b, int c) const {
         const int w = region.width() + 1;
         auto at = [&](int x, int y) { return sums[(size_t(y - region.y0) * w + (x - region.x0)) * channels + c]; };
@@ -29,7 +30,6 @@ struct DistanceTables {
 
 void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy, float k, DistanceTables& t) {
     const int C = guide.channels, w = t.region.width() + 1, h = t.region.height() + 1;
-    t.channels = C;
     t.sums.assign(size_t(w) * h * C, 0.0);
     for (int y = t.region.y0; y < t.region.y1; ++y) {
         double row[k_max_channels] = {};
@@ -52,13 +52,13 @@ void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, i
 }  // namespace
 
 void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
-                      int patch_radius, float k, std::vector<float>& weights) {
+                      int patch_radius, float k, std::vector<float>& weights, std::vector<double>& distance_sums) {
     const int W = guide.width, H = guide.height;
+    if (guide.channels > k_max_channels) throw std::invalid_argument("an NL-means guide of more than 8 channels");
     weights.assign(size_t(rect.width()) * rect.height(), 0.0f);
     // Pixels u with u and u + (dx, dy) both in the image: where distances exist.
     const PixelRect valid = PixelRect{0, 0, W, H}.intersected(PixelRect{0, 0, W, H}.shifted(-dx, -dy));
-    DistanceTables tables;
-    tables.region = rect.grown(patch_radius).intersected(valid);
+    DistanceTables tables{rect.grown(patch_radius).intersected(valid), guide.channels, distance_sums};
     if (tables.region.empty()) return;
     fill_distance_tables(guide, variance, dx, dy, k, tables);
     const PixelRect centres = rect.intersected(valid);
@@ -75,14 +75,15 @@ void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRe
 Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& variance, const NlMeansWindow& window) {
     const int R = window.search_radius;
     Planes result(image.width, image.height, image.channels);
-    const std::vector<PixelRect> tiles = denoiser_tiles(image.width, image.height, 32);
-    parallel_for_index(0, int(tiles.size()), [&](int t) {
-        const PixelRect& tile = tiles[t];
+    const TileGrid tiles(image.width, image.height, k_denoiser_tile);
+    parallel_for_index(0, tiles.count(), [&](int t) {
+        const PixelRect tile = tile_rect(tiles, t);
         std::vector<float> weights, total(size_t(tile.width()) * tile.height(), 0.0f);
+        std::vector<double> distance_sums;
         std::vector<double> sums(total.size() * image.channels, 0.0);
         for (int dy = -R; dy <= R; ++dy)
             for (int dx = -R; dx <= R; ++dx) {
-                nl_means_weights(guide, variance, tile, dx, dy, window.patch_radius, window.k, weights);
+                nl_means_weights(guide, variance, tile, dx, dy, window.patch_radius, window.k, weights, distance_sums);
                 for (int y = tile.y0; y < tile.y1; ++y)
                     for (int x = tile.x0; x < tile.x1; ++x) {
                         const size_t i = size_t(y - tile.y0) * tile.width() + (x - tile.x0);

@@ -18,9 +18,10 @@ struct NlMeansWindow {
 };
 
 // w(p, p + (dx, dy)) for every pixel p of `rect`, row by row into `weights` (rect's size); 0
-// where p + (dx, dy) lies outside the image. `guide` and `variance` have the same channels.
+// where p + (dx, dy) lies outside the image. `guide` and `variance` have the same channels, at
+// most 8; `distance_sums` is scratch, kept by the caller from one offset to the next.
 void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
-                      int patch_radius, float k, std::vector<float>& weights);
+                      int patch_radius, float k, std::vector<float>& weights, std::vector<double>& distance_sums);
 
 // The NL-means filter of `image` (any channels) with weights from `guide` and its variance:
 // each pixel becomes the weighted mean of its window's pixels. Parallel over tiles; the result

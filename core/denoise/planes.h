@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/base/tile_grid.h"
+
 namespace pivol {
 
 struct Planes {
@@ -35,15 +37,12 @@ struct PixelRect {
     }
 };
 
-// The square tiles of edge `size` that cover a width x height image, row by row: the units the
-// denoiser's passes run in parallel, each writing only its own pixels or its own buffer, so
-// their results do not depend on the number of threads.
-inline std::vector<PixelRect> denoiser_tiles(int width, int height, int size) {
-    std::vector<PixelRect> tiles;
-    for (int y = 0; y < height; y += size)
-        for (int x = 0; x < width; x += size)
-            tiles.push_back({x, y, std::min(x + size, width), std::min(y + size, height)});
-    return tiles;
+// Tile `tile` of `grid` as a rectangle. The denoiser's passes run over the tiles of edge
+// k_denoiser_tile in parallel, each writing only its own pixels or its own buffer, so their
+// results do not depend on the number of threads.
+constexpr int k_denoiser_tile = 32;
+inline PixelRect tile_rect(const TileGrid& grid, int tile) {
+    return {grid.x0(tile), grid.y0(tile), grid.x1(tile), grid.y1(tile)};
 }
 
 }  // namespace pivol

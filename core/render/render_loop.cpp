@@ -17,13 +17,6 @@
 
 namespace pivol {
 
-TileGrid::TileGrid(int width_, int height_, int size_)
-    : width(width_),
-      height(height_),
-      size(size_),
-      tiles_x((width_ + size_ - 1) / size_),
-      tiles_y((height_ + size_ - 1) / size_) {}
-
 void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film, int x0, int x1,
                 int y, uint32_t target) {
     const int W = film.width(), H = film.height();

@@ -19,6 +19,7 @@
 
 #include "core/base/function_ref.h"
 #include "core/base/rng.h"
+#include "core/base/tile_grid.h"
 #include "core/image/film.h"
 #include "core/scene/camera.h"
 
@@ -51,18 +52,6 @@ struct RenderOptions {
     const std::atomic<bool>* stop = nullptr;  // raised: finish the current sample and return
     PassRunner run_pass;                      // empty: every tile on this process's threads
     FeatureFn features;                       // for a film with feature buffers
-};
-
-// Square tiles enumerated row by row, so that a tile's index is its identity (progress,
-// resume, distribution); the last row and column are cut to the image.
-struct TileGrid {
-    int width, height, size, tiles_x, tiles_y;
-    TileGrid(int width, int height, int size);
-    int count() const { return tiles_x * tiles_y; }
-    int x0(int tile) const { return (tile % tiles_x) * size; }
-    int y0(int tile) const { return (tile / tiles_x) * size; }
-    int x1(int tile) const { return std::min(x0(tile) + size, width); }
-    int y1(int tile) const { return std::min(y0(tile) + size, height); }
 };
 
 // Every pixel of `tile` takes its samples in order from its own next sample index up to

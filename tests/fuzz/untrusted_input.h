@@ -66,7 +66,7 @@ inline void read_untrusted_exr(const std::string& bytes) {
         const ImageRGB variance = read_exr(path, "variance.");
         if (has_exr_channel(path, "state.count")) read_film_state(path);
         try {
-            read_denoiser_input(path, variance.metadata);
+            read_denoiser_input(path, variance);
         } catch (const InputError&) {  // most EXRs hold no feature buffers
         }
     });
