@@ -35,6 +35,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)          # EXR files (core/image/exr_file.cpp)
 find_package(PNG REQUIRED)                     # PNG files (core/image/png_file.cpp)
+find_package(ZLIB REQUIRED)                    # gzipped pbrt-v4 scenes (core/scene/pbrt/pbrt_tokenizer.cpp)
 find_package(OpenImageIO CONFIG REQUIRED)      # only in the module libpivol_oiio.so (below)
 # Debian's OpenImageIO target names /usr/include/opencv4, which libopenimageio-dev does not
 # install; drop it so that generation does not fail.
@@ -73,7 +74,7 @@ add_library(pivol_core STATIC ${PIVOL_CORE_SOURCES})
 target_include_directories(pivol_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(pivol_core PUBLIC GLM_FORCE_XYZW_ONLY PIVOL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pivol_core PUBLIC glm::glm TBB::tbb nlohmann_json::nlohmann_json
-                      PRIVATE OpenEXR::OpenEXR PNG::PNG ${CMAKE_DL_LIBS} OpenVDB::openvdb tinyobjloader::tinyobjloader)
+                      PRIVATE OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB ${CMAKE_DL_LIBS} OpenVDB::openvdb tinyobjloader::tinyobjloader)
 
 # Everything pivol still does with OpenImageIO (images in formats other than EXR and PNG, the
 # comparison strip's colour map and text), in a module that pivol dlopen()s only when needed:

@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
     CLI::App* cmd =
         app.add_subcommand("compare", "Error against time of several integrators on one scene, as a report");
-    cmd->add_option("scene", o.scene, "Scene file (JSON)")->required();
+    cmd->add_option("scene", o.scene, "Scene file: JSON or pbrt-v4 .pbrt")->required();
     cmd->add_option(
            "--integrators", o.integrators,
            with_default("Integrators to compare, of " + joined(integrator_names()) +

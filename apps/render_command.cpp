@@ -42,7 +42,8 @@ std::string integrator_parameters_help() {
 void add_render_command(CLI::App& app, RenderCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to a linear EXR (and optional PNG preview)");
     cmd->footer(integrator_parameters_help());
-    cmd->add_option("scene", o.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
+    cmd->add_option("scene", o.scene, "Scene file: JSON (docs/scene-format.md) or pbrt-v4 .pbrt (docs/pbrt-scenes.md)")
+        ->required();
     cmd->add_option("-o,--output", o.output,
                     with_default("Output EXR, or a .png: that preview with the EXR beside it; the scene's PNG "
                                  "preview moves beside it",

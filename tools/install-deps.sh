@@ -6,7 +6,7 @@
 set -euo pipefail
 packages=(
   cmake make g++ pkg-config
-  libembree-dev libtbb-dev libopenexr-dev libpng-dev libopenimageio-dev openimageio-tools
+  libembree-dev libtbb-dev libopenexr-dev libpng-dev zlib1g-dev libopenimageio-dev openimageio-tools
   libopenvdb-dev libboost-iostreams-dev libglm-dev
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -10,9 +10,13 @@ namespace pivol {
 class InputError : public std::runtime_error {
 public:
     InputError(std::string file, std::string pointer, const std::string& message)
-        : std::runtime_error(format(file, pointer, message)), m_file(std::move(file)), m_pointer(std::move(pointer)) {}
+        : std::runtime_error(format(file, pointer, message)),
+          m_file(std::move(file)),
+          m_pointer(std::move(pointer)),
+          m_message(message) {}
     const std::string& file() const { return m_file; }
     const std::string& pointer() const { return m_pointer; }
+    const std::string& message() const { return m_message; }
 
 private:
     static std::string format(const std::string& file, const std::string& pointer, const std::string& message) {
@@ -20,7 +24,7 @@ private:
         if (!pointer.empty()) s += pointer + ": ";
         return s + message;
     }
-    std::string m_file, m_pointer;
+    std::string m_file, m_pointer, m_message;
 };
 
 }  // namespace pivol

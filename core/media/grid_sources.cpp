@@ -167,36 +167,45 @@ double value_noise(const Vec3& p, uint64_t seed) {
 }
 }  // namespace
 
+std::shared_ptr<const DensityGrid> dense_density_in_box(glm::ivec3 n, const Bounds3& box, const Mat4& world_from_box,
+                                                        DenseVoxelValue value, const std::string& what) {
+    const glm::ivec3 padded = n + 2;
+    // Filled densely, then stored in bricks like any grid.
+    check_memory(what + " (" + std::to_string(padded.x) + " x " + std::to_string(padded.y) + " x " +
+                     std::to_string(padded.z) + " voxels)",
+                 uint64_t(padded.x) * uint64_t(padded.y) * uint64_t(padded.z) * sizeof(float));
+    std::vector<float> values(size_t(padded.x) * padded.y * padded.z, 0.0f);
+    for (int k = 0; k < n.z; ++k)
+        for (int j = 0; j < n.y; ++j)
+            for (int i = 0; i < n.x; ++i)
+                values[(size_t(k + 1) * padded.y + (j + 1)) * padded.x + (i + 1)] = value(i, j, k);
+    // Voxel centres sit at box.lo + (i + 0.5) * size / n; padded index 0 is one voxel outside.
+    const Vec3 voxel = box.extent() / Vec3(n);
+    Mat4 m = glm::translate(world_from_box, box.lo + voxel * 0.5 - voxel);
+    m = glm::scale(m, voxel);
+    return std::make_shared<DensityGrid>(padded, values, m);
+}
+
 std::shared_ptr<const DensityGrid> bake_noise_density(const NoiseParams& p) {
     const int n = p.resolution;
-    const int padded = n + 2;
-    // Noise fills its box: baked densely, then stored in bricks like any grid.
-    check_memory("the baked noise grid (" + std::to_string(padded) + "^3 voxels)",
-                 uint64_t(padded) * padded * padded * sizeof(float));
-    std::vector<float> values(size_t(padded) * padded * padded, 0.0f);
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const Vec3 u = (Vec3(i, j, k) + 0.5) / double(n);  // in [0,1]^3
-                double fbm = 0.0, amplitude = 1.0, total = 0.0, freq = p.frequency;
-                for (int o = 0; o < p.octaves; ++o) {
-                    fbm += amplitude * value_noise(u * freq, mix64(p.seed + uint64_t(o)));
-                    total += amplitude;
-                    amplitude *= 0.5;
-                    freq *= 2.0;
-                }
-                fbm /= total;
-                const Vec3 c = 2.0 * u - 1.0;
-                const double base = 1.0 - glm::length(c) / 0.8;
-                double d = std::clamp((base + 0.9 * (fbm - 1.0 + p.coverage)) * p.sharpness, 0.0, 1.0);
-                if (max_abs_component(c) > 0.9) d = 0.0;
-                values[(size_t(k + 1) * padded + (j + 1)) * padded + (i + 1)] = float(d);
+    return dense_density_in_box(
+        glm::ivec3(n), p.box, Mat4(1.0),
+        [&](int i, int j, int k) {
+            const Vec3 u = (Vec3(i, j, k) + 0.5) / double(n);  // in [0,1]^3
+            double fbm = 0.0, amplitude = 1.0, total = 0.0, freq = p.frequency;
+            for (int o = 0; o < p.octaves; ++o) {
+                fbm += amplitude * value_noise(u * freq, mix64(p.seed + uint64_t(o)));
+                total += amplitude;
+                amplitude *= 0.5;
+                freq *= 2.0;
             }
-    // Voxel centres sit at box.lo + (i + 0.5) * size / n; padded index 0 is one voxel outside.
-    const Vec3 voxel = p.box.extent() / double(n);
-    Mat4 m = glm::translate(Mat4(1.0), p.box.lo + voxel * 0.5 - voxel);
-    m = glm::scale(m, voxel);
-    return std::make_shared<DensityGrid>(glm::ivec3(padded), values, m);
+            fbm /= total;
+            const Vec3 c = 2.0 * u - 1.0;
+            const double base = 1.0 - glm::length(c) / 0.8;
+            const double d = std::clamp((base + 0.9 * (fbm - 1.0 + p.coverage)) * p.sharpness, 0.0, 1.0);
+            return max_abs_component(c) > 0.9 ? 0.0f : float(d);
+        },
+        "the baked noise grid");
 }
 
 }  // namespace pivol

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "core/base/function_ref.h"
 #include "core/media/density_grid.h"
 
 namespace pivol {
@@ -19,6 +20,16 @@ enum class BadVoxelPolicy { reject, clamp };
 std::shared_ptr<const DensityGrid> load_vdb_density(const std::string& path, const std::string& grid_name,
                                                     const Mat4& world_from_grid, BadVoxelPolicy policy,
                                                     const std::string& scene_file, const std::string& pointer);
+
+// The density of voxel (i, j, k) of a dense grid.
+using DenseVoxelValue = FunctionRef<float(int i, int j, int k)>;
+
+// A dense grid of n voxels filling `box` in its own space, voxel centres at
+// box.lo + (i + 0.5) size / n and zero beyond them (as pbrt-v4's "uniformgrid" medium places its
+// samples, and the baked noise), placed in the world by `world_from_box`. `what` names it in
+// the memory check's message.
+std::shared_ptr<const DensityGrid> dense_density_in_box(glm::ivec3 n, const Bounds3& box, const Mat4& world_from_box,
+                                                        DenseVoxelValue value, const std::string& what);
 
 struct NoiseParams {
     Bounds3 box{Vec3(-1.0), Vec3(1.0)};  // world box the cloud fills

@@ -8,6 +8,7 @@ Camera::Camera(const CameraSettings& settings, int width, int height)
     m_forward = glm::normalize(settings.look_at - settings.eye);
     m_right = glm::normalize(glm::cross(m_forward, settings.up));
     m_up = glm::cross(m_right, m_forward);
+    if (settings.mirror_x) m_right = -m_right;
     m_tan_half_fov = std::tan(0.5 * settings.fov_y_deg * k_pi / 180.0);
 }
 

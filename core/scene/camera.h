@@ -12,6 +12,9 @@ struct CameraSettings {
     Vec3 eye{0, 0, 0}, look_at{0, 0, -1}, up{0, 1, 0};
     double fov_y_deg = 45.0;   // pinhole
     double view_height = 1.0;  // orthographic: height of the film in scene units
+    // The image's x axis reversed, as a left-handed camera space (pbrt's without a mirroring
+    // Scale) shows the scene.
+    bool mirror_x = false;
 };
 
 class Camera {

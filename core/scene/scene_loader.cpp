@@ -19,6 +19,7 @@
 #include "core/media/grid_sources.h"
 #include "core/media/measured_media.h"
 #include "core/media/slab_reflectance.h"
+#include "core/scene/pbrt/pbrt_scene_reader.h"
 
 namespace pivol {
 
@@ -119,6 +120,7 @@ private:
         c.eye = within_reach(r, "eye", r.vec3("eye"));
         c.look_at = within_reach(r, "look_at", r.vec3("look_at"));
         c.up = r.unit_vec3("up", Vec3(0, 1, 0));
+        c.mirror_x = r.boolean("mirror_x", false);
         const Vec3 forward = c.look_at - c.eye;
         if (!(glm::length(forward) > 0.0)) r.fail("look_at", "look_at equals eye; the view direction is undefined");
         if (glm::length(glm::cross(glm::normalize(forward), c.up)) < 1e-9)
@@ -220,7 +222,17 @@ private:
         return text;
     }
 
+    // The object's "transform", or the identity without one.
+    Mat4 optional_transform(JsonReader& r) {
+        if (!r.has("transform")) return Mat4(1.0);
+        JsonReader t = r.object("transform");
+        const Mat4 xf = parse_transform_object(t);
+        t.finish();
+        return xf;
+    }
+
     Mat4 parse_transform_object(JsonReader& r) {
+        if (r.has("matrix")) return parse_matrix(r);
         Mat4 m(1.0);
         const Vec3 t = r.vec3("translate", Vec3(0.0));
         Vec3 scale(1.0);
@@ -233,6 +245,26 @@ private:
         m = glm::translate(m, t);
         if (r.has("rotate")) m = m * Mat4(parse_rotation(r, "rotate"));
         return glm::scale(m, scale);
+    }
+
+    // "matrix": 16 numbers, the rows of an affine 4 x 4 matrix (the last row 0 0 0 1), instead
+    // of translate, rotate and scale.
+    Mat4 parse_matrix(JsonReader& r) {
+        for (const char* key : {"translate", "rotate", "scale"})
+            if (r.has(key)) r.fail(key, "give either \"matrix\" or translate, rotate and scale, not both");
+        const Json& rows = r.raw("matrix");
+        if (!rows.is_array() || rows.size() != 16 ||
+            !std::all_of(rows.begin(), rows.end(), [](const Json& v) { return v.is_number(); }))
+            r.fail("matrix", "expected 16 numbers, the matrix's rows one after another");
+        Mat4 m;
+        for (int row = 0; row < 4; ++row)
+            for (int col = 0; col < 4; ++col) m[col][row] = rows[size_t(row * 4 + col)].get<double>();
+        for (int col = 0; col < 4; ++col)
+            if (!is_finite(Vec3(m[col])) || !std::isfinite(m[col][3])) r.fail("matrix", "the numbers must be finite");
+        if (m[0][3] != 0.0 || m[1][3] != 0.0 || m[2][3] != 0.0 || m[3][3] != 1.0)
+            r.fail("matrix", "the last row must be 0 0 0 1 (affine)");
+        if (!(std::abs(glm::determinant(Mat3(m))) > 1e-300)) r.fail("matrix", "the matrix is singular");
+        return m;
     }
 
     // [axis_x, axis_y, axis_z, degrees]: a right-handed rotation about the axis (any length).
@@ -252,7 +284,7 @@ private:
         const std::string name = r.string("name");
         for (const auto& m : earlier)
             if (m.name() == name) r.fail("name", "a medium named \"" + name + "\" is already defined");
-        const std::string type = r.choice("type", {"homogeneous", "vdb", "noise"});
+        const std::string type = r.choice("type", {"homogeneous", "vdb", "noise", "grid"});
         PhaseFunction phase = parse_phase(r);
         if (type == "homogeneous") {
             const Coefficients sigma = parse_coefficients(r, phase);
@@ -272,16 +304,15 @@ private:
             const BadVoxelPolicy policy = r.choice("bad_voxels", {"reject", "clamp"}, std::string("reject")) == "clamp"
                                               ? BadVoxelPolicy::clamp
                                               : BadVoxelPolicy::reject;
-            Mat4 xf(1.0);
-            if (r.has("transform")) {
-                JsonReader t = r.object("transform");
-                xf = parse_transform_object(t);
-                t.finish();
-            }
+            const Mat4 xf = optional_transform(r);
             r.finish();
             grid = load_vdb_density(resolve(file), grid_name, xf, policy, m_file, r.pointer("file"));
             within_reach(r, r.has("transform") ? "transform" : "file", grid->world_aabb(), "the grid's box");
             source = "vdb " + file + ":" + grid_name;
+        } else if (type == "grid") {
+            grid = parse_dense_grid(r);
+            source = "grid of " + std::to_string(grid->dims().x - 2) + " x " + std::to_string(grid->dims().y - 2) +
+                     " x " + std::to_string(grid->dims().z - 2) + " voxels";
         } else {
             NoiseParams p;
             p.box.lo = r.vec3("box_min", Vec3(-1.0));
@@ -302,6 +333,39 @@ private:
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         return Medium(name, phase, sigma, std::make_shared<GridDensity>(std::move(grid), source, seconds));
+    }
+
+    // A "grid" medium's voxels, given in the scene as pbrt-v4's "uniformgrid" gives them:
+    // "resolution" [nx, ny, nz], "density" (nx ny nz numbers, x fastest), filling the box
+    // "box_min" to "box_max" (voxel centres half a voxel inside it) placed by "transform".
+    std::shared_ptr<const DensityGrid> parse_dense_grid(JsonReader& r) {
+        const Json& resolution = r.raw("resolution");
+        glm::ivec3 n;
+        if (!resolution.is_array() || resolution.size() != 3) r.fail("resolution", "expected [nx, ny, nz]");
+        for (int a = 0; a < 3; ++a) {
+            if (!resolution[a].is_number_integer() || resolution[a].get<long>() < 1 || resolution[a].get<long>() > 4096)
+                r.fail("resolution", "each count must be an integer in [1, 4096]");
+            n[a] = resolution[a].get<int>();
+        }
+        const Json& density = r.raw("density");
+        const uint64_t voxels = uint64_t(n.x) * uint64_t(n.y) * uint64_t(n.z);
+        if (!density.is_array() || density.size() != voxels)
+            r.fail("density", "expected " + std::to_string(voxels) + " numbers (nx ny nz), got " +
+                                  (density.is_array() ? std::to_string(density.size()) : std::string("no array")));
+        for (size_t i = 0; i < density.size(); ++i)
+            if (!density[i].is_number() || !(density[i].get<double>() >= 0.0) ||
+                !std::isfinite(density[i].get<double>()))
+                r.fail("density", "entry " + std::to_string(i) + " is not a finite, non-negative number");
+        Bounds3 box{r.vec3("box_min", Vec3(0.0)), r.vec3("box_max", Vec3(1.0))};
+        if (!(box.hi.x > box.lo.x && box.hi.y > box.lo.y && box.hi.z > box.lo.z))
+            r.fail("box_max", "box_max must exceed box_min on every axis");
+        const Mat4 xf = optional_transform(r);
+        r.finish();
+        std::shared_ptr<const DensityGrid> grid = dense_density_in_box(
+            n, box, xf, [&](int i, int j, int k) { return density[(size_t(k) * n.y + j) * n.x + i].get<float>(); },
+            m_file + ": " + r.pointer("density"));
+        within_reach(r, r.has("transform") ? "transform" : "box_max", grid->world_aabb(), "the grid's box");
+        return grid;
     }
 
     int find_medium(JsonReader& r, const std::string& key, const std::vector<Medium>& media) {
@@ -373,22 +437,25 @@ private:
             s.mesh = make_box_mesh(lo, hi);
         } else {
             s.type = ShapeType::mesh;
-            const std::string file = r.string("file");
-            s.mesh = load_mesh(resolve(file), m_file, r.pointer("file"));
+            const bool inline_mesh = r.has("vertices") || r.has("triangles");
+            if (inline_mesh && r.has("file"))
+                r.fail("file", "give the mesh either as a \"file\" or as \"vertices\" and \"triangles\", not both");
+            const std::string mesh_key = inline_mesh ? "vertices" : "file";
+            const std::string mesh_name =
+                inline_mesh ? "the mesh of " + r.pointer("vertices") : "mesh \"" + r.string("file") + "\"";
+            s.mesh =
+                inline_mesh ? parse_inline_mesh(r) : load_mesh(resolve(r.string("file")), m_file, r.pointer("file"));
             if (r.has("transform")) {
-                JsonReader t = r.object("transform");
-                const Mat4 xf = parse_transform_object(t);
-                t.finish();
+                const Mat4 xf = optional_transform(r);
                 for (Vec3& p : s.mesh.positions) p = transform_point(xf, p);
             }
             for (const Vec3& p : s.mesh.positions) s.bounds.expand(p);
             // Before the boundary's checks, which are meaningless where floats cannot resolve it.
-            within_reach(r, r.has("transform") ? "transform" : "file", s.bounds, "the shape's bounding box");
+            within_reach(r, r.has("transform") ? "transform" : mesh_key, s.bounds, "the shape's bounding box");
             // A medium's or a dielectric's inside must be closed, and its normals face outwards
             // so that a crossing tells entering from leaving.
             if (s.interior_medium >= 0 || s.boundary() == BoundaryKind::dielectric)
-                prepare_medium_boundary(s.mesh, m_file, r.pointer("file"),
-                                        s.type == ShapeType::mesh ? "mesh \"" + r.string("file") + "\"" : "the box",
+                prepare_medium_boundary(s.mesh, m_file, r.pointer(mesh_key), mesh_name,
                                         s.interior_medium >= 0 ? "a medium" : "a dielectric");
         }
         if (s.type == ShapeType::box) {
@@ -400,6 +467,49 @@ private:
             r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
         r.finish();
         return s;
+    }
+
+    // "vertices" (x, y, z of each vertex, one after another) and "triangles" (three vertex
+    // indices each, counted from 0), as a pbrt-v4 "trianglemesh" gives them.
+    TriangleMesh parse_inline_mesh(JsonReader& r) {
+        const std::vector<double> xyz = number_list(r, "vertices", 3);
+        const std::vector<double> corners = number_list(r, "triangles", 3);
+        TriangleMesh mesh;
+        for (size_t i = 0; i < xyz.size(); i += 3) mesh.positions.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+        for (size_t i = 0; i < corners.size(); i += 3) {
+            glm::uvec3 t;
+            for (int c = 0; c < 3; ++c) {
+                const double index = corners[i + c];
+                if (!(index >= 0.0 && index < double(mesh.positions.size()) && index == std::floor(index)))
+                    r.fail("triangles", "entry " + std::to_string(i + c) + " (" + number_text(index) +
+                                            ") is not the index of one of the " +
+                                            std::to_string(mesh.positions.size()) + " vertices");
+                t[c] = unsigned(index);
+            }
+            mesh.triangles.push_back(t);
+        }
+        if (mesh.triangles.empty()) r.fail("triangles", "the mesh has no triangles");
+        try {
+            validate_mesh(mesh);
+        } catch (const std::runtime_error& e) {
+            r.fail("vertices", e.what());
+        }
+        return mesh;
+    }
+
+    // A non-empty array of finite numbers whose length is a multiple of `group`.
+    static std::vector<double> number_list(JsonReader& r, const std::string& key, size_t group) {
+        const Json& list = r.raw(key);
+        if (!list.is_array() || list.empty() || list.size() % group != 0)
+            r.fail(key, "expected a non-empty array of numbers, " + std::to_string(group) + " per entry");
+        std::vector<double> numbers;
+        numbers.reserve(list.size());
+        for (size_t i = 0; i < list.size(); ++i) {
+            if (!list[i].is_number() || !std::isfinite(list[i].get<double>()))
+                r.fail(key, "entry " + std::to_string(i) + " is not a finite number");
+            numbers.push_back(list[i].get<double>());
+        }
+        return numbers;
     }
 
     void parse_light(JsonReader& r, Scene& s) {
@@ -592,7 +702,29 @@ Scene with_integrator(const Scene& scene, const std::string& integrator) {
     return s;
 }
 
+namespace {
+
+// A pbrt-v4 scene, translated (pbrt_scene_reader.h) and loaded as the JSON scene it becomes. An
+// error in that JSON names the pbrt directive it came from.
+Scene load_pbrt_scene(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& integrator) {
+    const PbrtTranslation t = translate_pbrt_scene(path, integrator);
+    for (const std::string& warning : t.warnings) std::fprintf(stderr, "pivol: warning: %s\n", warning.c_str());
+    try {
+        return parse_scene(t.scene.dump(), path, overrides, integrator);
+    } catch (const InputError& e) {
+        if (e.file() != path) throw;
+        for (const auto& [pointer, origin] : t.origins)
+            if (e.pointer() == pointer || e.pointer().rfind(pointer + "/", 0) == 0)
+                throw InputError("", "", origin + " (pivol's " + e.pointer() + "): " + e.message());
+        throw;
+    }
+}
+
+}  // namespace
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator) {
+    if (is_pbrt_scene_path(path)) return load_pbrt_scene(path, overrides, integrator);
     if (const auto problem = input_file_problem(path)) throw InputError(path, "", "the scene file " + *problem);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the scene file");

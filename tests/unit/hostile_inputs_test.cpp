@@ -141,6 +141,13 @@ Invocation prepare(const Json& c, const fs::path& dir) {
                                 exr + R"("}, "lights":[{"type":"environment","file":")" + map + R"("}]})");
         return {"render " + scene + extra, map, exr};
     }
+    if (kind == "pbrt") {  // a pbrt-v4 scene, with the files it includes
+        const Json files = c.value("files", Json::object());
+        for (const auto& [name, file] : files.items())
+            write(name, file.is_string() ? file.get<std::string>() : damaged_bytes(file));
+        const std::string pbrt = write("scene.pbrt", damaged_bytes(c));
+        return {"render " + pbrt + " -o " + exr + extra, c.value("names", std::string("scene.pbrt")), exr};
+    }
     if (kind == "scene") {
         write("scene.json", c.value("tiny_scene", false) ? test::tiny_scene(exr, c.value("scene_extra", std::string()))
                                                          : damaged_bytes(c));

@@ -229,6 +229,24 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
           "/shapes/1={\"type\":\"sphere\",\"radius\":0.5,\"material\":{\"type\":\"dielectric\",\"ior\":1.5}}"},
          "/shapes/1/material: dielectric shape 1's bounding box overlaps dielectric shape 0's; nested or "
          "intersecting dielectrics are not supported"},
+        {"inline mesh index past its vertices",
+         {"/shapes/0={\"type\":\"mesh\",\"vertices\":[0,0,0,1,0,0,0,1,0],\"triangles\":[0,1,3],\"interior\":\"m\"}"},
+         "/shapes/0/triangles: entry 2 (3) is not the index of one of the 3 vertices"},
+        {"inline mesh and a file",
+         {"/shapes/0={\"type\":\"mesh\",\"file\":\"a.obj\",\"vertices\":[0,0,0],\"triangles\":[0,0,0]}"},
+         "/shapes/0/file: give the mesh either as a \"file\" or as \"vertices\" and \"triangles\", not both"},
+        {"projective matrix",
+         {"/media/0={\"name\":\"m\",\"type\":\"grid\",\"resolution\":[1,1,1],\"density\":[1],\"sigma_a\":1,"
+          "\"sigma_s\":1,\"transform\":{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1]}}"},
+         "/media/0/transform/matrix: the last row must be 0 0 0 1 (affine)"},
+        {"grid of the wrong size",
+         {"/media/0={\"name\":\"m\",\"type\":\"grid\",\"resolution\":[2,1,1],\"density\":[1],\"sigma_a\":1,"
+          "\"sigma_s\":1}"},
+         "/media/0/density: expected 2 numbers (nx ny nz), got 1"},
+        {"negative grid density",
+         {"/media/0={\"name\":\"m\",\"type\":\"grid\",\"resolution\":[2,1,1],\"density\":[1,-1],\"sigma_a\":1,"
+          "\"sigma_s\":1}"},
+         "/media/0/density: entry 1 is not a finite, non-negative number"},
         {"override without parent", {"/nothing/here=1"}, "/nothing/here: override target's parent does not exist"},
         {"override without =", {"film/spp"}, "is not of the form path=value"},
         {"bad version", {"/version=2"}, "/version: value 2 is out of range [1, 1]"},
@@ -242,6 +260,19 @@ TEST(SceneJson, EveryDocumentedErrorNamesFilePointerAndProblem) {
         EXPECT_NE(msg.find(c.expected), std::string::npos) << c.name << ": got \"" << msg << "\"";
         EXPECT_EQ(msg.rfind("test.json: ", 0), 0u) << c.name << ": " << msg;
     }
+}
+
+TEST(SceneJson, InlineMeshesAndMatricesPlaceTheTriangles) {
+    // A tetrahedron given inline, turned by a matrix (rows: x -> y, y -> -x) and moved by +2 in z.
+    const Scene s = parse_scene(k_base, "test.json",
+                                {"/shapes/0={\"type\":\"mesh\",\"vertices\":[0,0,0,1,0,0,0,1,0,0,0,1],"
+                                 "\"triangles\":[0,2,1,0,1,3,0,3,2,1,2,3],\"interior\":\"m\","
+                                 "\"transform\":{\"matrix\":[0,-1,0,0,1,0,0,0,0,0,1,2,0,0,0,1]}}"});
+    ASSERT_EQ(s.shapes[0].mesh.triangles.size(), 4u);
+    EXPECT_NEAR(s.shapes[0].bounds.lo.x, -1.0, 1e-12);
+    EXPECT_NEAR(s.shapes[0].bounds.hi.y, 1.0, 1e-12);
+    EXPECT_NEAR(s.shapes[0].bounds.lo.z, 2.0, 1e-12);
+    EXPECT_NEAR(s.shapes[0].bounds.hi.z, 3.0, 1e-12);
 }
 
 TEST(SceneJson, ParsesDielectricMaterials) {
