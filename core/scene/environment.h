@@ -1,5 +1,5 @@
 // The environment: the radiance arriving from infinitely far away along every direction that
-// leaves the scene, uniform or an equirectangular (latitude-longitude) map, with what every
+// leaves the scene, uniform or a map (equirectangular, or pbrt-v4's equal-area square), with what every
 // integrator needs from it (radiance along a direction, importance sampling, its pdf, the mean).
 //
 // Map convention (docs/scene-format.md, "environment"): texel column u = phi / (2 pi) from the
@@ -29,10 +29,16 @@ struct EnvironmentSample {
     double pdf;
 };
 
-// Radiance texels of an equirectangular map, row by row from the top (theta = 0), scaled.
+// How a map's texels cover the sphere: latitude-longitude (the convention above), or pbrt-v4's
+// equal-area octahedral square (equal_area_sphere.h: column u, row v from the top, the
+// square's centre looking along map +z).
+enum class MapProjection { equirectangular, equal_area };
+
+// Radiance texels of a map, row by row from the top, scaled.
 struct EnvironmentMap {
     int width = 0, height = 0;
     std::vector<RGB> texels;
+    MapProjection projection = MapProjection::equirectangular;
 };
 
 class Environment {
@@ -58,6 +64,8 @@ private:
         int x, y;
     };
     Texel texel_towards(const Vec3& world_dir) const;
+    // The map-space direction of the point `within` ([0, 1)^2) of a texel, uniform in its solid angle.
+    Vec3 direction_in_texel(int column, int row, const Vec2& within) const;
     double texel_solid_angle(int row) const;
     double cos_theta_edge(int row) const { return std::cos(k_pi * row / m_map.height); }
 
@@ -68,10 +76,11 @@ private:
     bool m_constant = true;
 };
 
-// Reads an equirectangular map file and checks it (a float image, twice as wide as tall, 1, 3 or
-// 4 channels, every texel finite and non-negative); every problem is an InputError naming
-// scene_file, `pointer` (the "file" field) and the map.
+// Reads a map file and checks it (a float image, twice as wide as tall for an equirectangular
+// map, square for an equal-area one, 1, 3 or 4 channels, every texel finite and non-negative);
+// every problem is an InputError naming scene_file, `pointer` (the "file" field) and the map.
 EnvironmentMap load_environment_map(const std::string& path, double scale, const std::string& scene_file,
-                                    const std::string& pointer);
+                                    const std::string& pointer,
+                                    MapProjection projection = MapProjection::equirectangular);
 
 }  // namespace pivol

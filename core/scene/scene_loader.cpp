@@ -529,7 +529,7 @@ private:
     // A uniform `radiance`, or a map `file` with its `scale` and `rotation` (environment.h).
     std::shared_ptr<const Environment> parse_environment(JsonReader& r) {
         if (!r.has("file")) {
-            for (const char* key : {"scale", "rotation"})
+            for (const char* key : {"scale", "rotation", "projection"})
                 if (r.has(key))
                     r.fail(key, "applies to a map (\"file\"); a uniform sky is given by \"radiance\" alone");
             return std::make_shared<Environment>(light_value(r, "radiance"));
@@ -540,8 +540,12 @@ private:
         if (scale > k_max_light_value)
             r.fail("scale", "is above " + number_text(k_max_light_value) + ", the most a light may give");
         const Mat3 rotation = r.has("rotation") ? parse_rotation(r, "rotation") : Mat3(1.0);
-        return std::make_shared<Environment>(load_environment_map(resolve(file), scale, m_file, r.pointer("file")),
-                                             rotation);
+        const MapProjection projection =
+            r.choice("projection", {"equirectangular", "equal_area"}, std::string("equirectangular")) == "equal_area"
+                ? MapProjection::equal_area
+                : MapProjection::equirectangular;
+        return std::make_shared<Environment>(
+            load_environment_map(resolve(file), scale, m_file, r.pointer("file"), projection), rotation);
     }
 
     // Positions beyond k_max_coordinate (scene.h) are refused, naming `key`.

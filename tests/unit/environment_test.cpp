@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/base/rng.h"
+#include "core/scene/equal_area_sphere.h"
 #include "tests/unit/chi2.h"
 
 using namespace pivol;
@@ -176,4 +177,53 @@ TEST(Environment, AxisConvention) {
     const Environment turned(cap, rotation(Vec3(0, 0, 1), 90.0));
     EXPECT_GT(turned.radiance(glm::normalize(Vec3(-1, 0.01, 0.01))).r, 0.0);
     EXPECT_EQ(turned.radiance(Vec3(0, 1, 0)).r, 0.0);
+}
+
+TEST(EqualAreaMapping, RoundTripsAndCoversTheSphereEvenly) {
+    SampleStream stream(5);
+    for (int i = 0; i < 10000; ++i) {
+        const Vec2 p = stream.next2();
+        const Vec3 d = equal_area_square_to_sphere(p);
+        ASSERT_NEAR(glm::length(d), 1.0, 1e-12);
+        const Vec2 back = equal_area_sphere_to_square(d);
+        ASSERT_NEAR(glm::length(back - p), 0.0, 1e-9) << p.x << " " << p.y;
+    }
+    // The square's centre is +z, its corners -z, the middle of its right edge +x.
+    EXPECT_NEAR(equal_area_square_to_sphere({0.5, 0.5}).z, 1.0, 1e-15);
+    EXPECT_NEAR(equal_area_square_to_sphere({0.0, 0.0}).z, -1.0, 1e-15);
+    EXPECT_NEAR(equal_area_square_to_sphere({1.0, 0.5}).x, 1.0, 1e-15);
+}
+
+namespace {
+// smooth_sky's radiance laid out on an n x n equal-area square.
+EnvironmentMap smooth_equal_area_sky(int n) {
+    EnvironmentMap map{n, n, std::vector<RGB>(size_t(n) * n), MapProjection::equal_area};
+    const Vec3 sun = glm::normalize(Vec3(0.3, 0.6, -0.5));
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const Vec3 d = equal_area_square_to_sphere({(x + 0.5) / n, (y + 0.5) / n});
+            const double glow = std::exp(4.0 * (glm::dot(d, sun) - 1.0));
+            map.texels[size_t(y) * n + x] = RGB(0.1 + 2.0 * glow, 0.2 + 1.5 * glow, 0.4 + glow) * (1.2 - 0.5 * d.z);
+        }
+    return map;
+}
+}  // namespace
+
+TEST(Environment, EqualAreaMapsSampleTheirOwnPdfAndIntegrateToTheirMean) {
+    const Mat3 r = rotation(Vec3(0.2, 1, 0.4), 31.0);
+    const Environment env(smooth_equal_area_sky(48), r);
+    EXPECT_NEAR(sphere_integral([&](const Vec3& d) { return env.pdf(d); }), 1.0, 2e-3);
+    const double mean_g = sphere_integral([&](const Vec3& d) { return env.radiance(d).g; }) / (4 * k_pi);
+    EXPECT_NEAR(env.mean().g, mean_g, 2e-3 * mean_g);
+    SampleStream stream(13);
+    int mismatches = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const EnvironmentSample s = env.sample(stream.next2());
+        if (std::abs(s.pdf - env.pdf(s.dir)) > 1e-9 * s.pdf || !(s.radiance == env.radiance(s.dir))) ++mismatches;
+    }
+    EXPECT_LE(mismatches, 20);
+    const test::Chi2Result chi2 = test::chi2_direction_test([&](int) { return env.sample(stream.next2()).dir; },
+                                                            [&](const Vec3& d) { return env.pdf(d); },
+                                                            r * glm::normalize(Vec3(0.3, 0.6, -0.5)), 200000);
+    EXPECT_GT(chi2.p_value, 0.001) << chi2.table;
 }

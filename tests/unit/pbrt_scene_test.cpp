@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/base/error.h"
+#include "core/image/image_io.h"
 #include "core/media/grid_sources.h"
 #include "core/scene/pbrt/pbrt_scene_reader.h"
 #include "core/scene/pbrt/pbrt_spectra.h"
@@ -354,4 +355,36 @@ TEST(PbrtScene, ShippedPbrtScenesRenderAsTheirJsonTwins) {
         ++twins;
     }
     EXPECT_GE(twins, 1);
+}
+
+// pbrt-v4's image infinite light: an equal-area square in the light's space, turned into the
+// world by the transform at the directive (here +z, the square's centre, to world +y).
+TEST(PbrtScene, ImageInfiniteLightsAreEqualAreaMapsInTheLightsSpace) {
+    const int n = 16;
+    std::vector<float> texels(size_t(n) * n * 3, 0.0f);
+    for (int y = n / 2 - 1; y <= n / 2; ++y)
+        for (int x = n / 2 - 1; x <= n / 2; ++x)
+            for (int c = 0; c < 3; ++c) texels[(size_t(y) * n + x) * 3 + c] = 4.0f;
+    const std::string map = test::temp_path("zenith.exr");
+    write_exr(map, n, n, {ImageLayer{"", &texels}}, {});
+    const PbrtTranslation t = translate(
+        "Camera \"perspective\"\nWorldBegin\nAttributeBegin\nRotate -90 1 0 0\nLightSource \"infinite\" \"string "
+        "filename\" \"zenith.exr\" \"float scale\" 2\nAttributeEnd\n",
+        "sky.pbrt");
+    const Json& light = t.scene["lights"][0];
+    EXPECT_EQ(light["projection"], "equal_area");
+    EXPECT_EQ(light["scale"].get<double>(), 2.0);
+    const Scene s = parse_scene(t.scene.dump(), test::temp_path("sky.pbrt"));
+    EXPECT_EQ(s.environment->radiance(Vec3(0, 1, 0)), RGB(8.0));
+    EXPECT_EQ(s.environment->radiance(Vec3(0, -1, 0)), RGB(0.0));
+    EXPECT_EQ(s.environment->radiance(Vec3(0, 0, 1)), RGB(0.0));
+
+    const std::vector<float> wide(size_t(2 * n) * n * 3, 1.0f);
+    write_exr(test::temp_path("wide.exr"), 2 * n, n, {ImageLayer{"", &wide}}, {});
+    const std::string pbrt = test::temp_path("wide_sky.pbrt");
+    test::write_text(pbrt, std::string(k_header) +
+                               "Camera \"perspective\"\nWorldBegin\nLightSource \"infinite\" \"string filename\" "
+                               "\"wide.exr\"\n");
+    EXPECT_NE(message_of([&] { load_scene(pbrt); }).find("is 32 x 16 texels; an equal-area (octahedral) map is square"),
+              std::string::npos);
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <glm/gtc/quaternion.hpp>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -17,6 +18,8 @@
 #include "core/base/nearest_name.h"
 #include "core/base/number_text.h"
 #include "core/media/measured_media.h"
+#include "core/scene/environment.h"
+#include "core/scene/equal_area_sphere.h"
 #include "core/scene/pbrt/pbrt_parameters.h"
 #include "core/scene/pbrt/pbrt_tokenizer.h"
 
@@ -784,9 +787,9 @@ private:
             light = Json{{"type", "point"},
                          {"position", vec_json(Vec3(m_state.ctm * glm::dvec4(from, 1.0)))},
                          {"intensity", rgb_json(I * scale * (power > 0.0 ? power / (4.0 * k_pi) : 1.0))}};
+        } else if (type == "infinite" && p.has("filename")) {
+            light = image_infinite_light(p, scale);
         } else if (type == "infinite") {
-            if (p.has("filename"))
-                p.fail("filename", "pivol reads no pbrt-v4 (equal-area) environment images yet; give a constant \"L\"");
             // UniformInfiniteLight: "illuminance" is that of an upward surface, pi L.
             const double illuminance = p.one_float("illuminance", -1.0);
             const RGB L = p.spectrum("L", SpectrumRole::emission).value_or(RGB(1.0));
@@ -799,6 +802,55 @@ private:
         m_origins.emplace_back("/lights/" + std::to_string(m_lights.size()),
                                p.where().file + ": " + p.where().text() + ": " + p.directive());
         m_lights.push_back(std::move(light));
+    }
+
+    // ImageInfiniteLight (lights.cpp): an equal-area square map in the light's space, its RGB
+    // texels as radiance times `scale`; "illuminance" sets that of a surface facing the map's
+    // +z, which pbrt-v4 computes from the texels' luminance over that hemisphere.
+    Json image_infinite_light(PbrtParameters& p, double scale) {
+        if (p.has("L")) p.fail("L", "give either \"L\" or an image \"filename\", not both");
+        if (p.has("portal")) p.fail("portal", "pivol samples the whole map (no portals)");
+        const std::string name = p.one_string("filename", "");
+        const fs::path file =
+            fs::path(name).is_absolute() ? fs::path(name) : fs::path(p.where().file).parent_path() / name;
+        const double illuminance = p.one_float("illuminance", -1.0);
+        if (illuminance > 0.0) scale *= illuminance / upper_hemisphere_illuminance(file.string(), p);
+        if (!(scale > 0.0)) p.fail("scale", "must be positive for an image map");
+        Json light = Json{{"type", "environment"},
+                          {"file", file.lexically_relative(m_dir).string()},
+                          {"projection", "equal_area"},
+                          {"scale", scale}};
+        if (const std::optional<Json> rotation = axis_angle(Mat3(m_state.ctm), p)) light["rotation"] = *rotation;
+        return light;
+    }
+
+    static double upper_hemisphere_illuminance(const std::string& path, const PbrtParameters& p) {
+        const EnvironmentMap map = load_environment_map(path, 1.0, p.where().file, "", MapProjection::equal_area);
+        double sum = 0.0;
+        for (int y = 0; y < map.height; ++y)
+            for (int x = 0; x < map.width; ++x) {
+                const Vec3 w = equal_area_square_to_sphere({(x + 0.5) / map.width, (y + 0.5) / map.height});
+                if (w.z > 0.0) sum += map.texels[size_t(y) * map.width + x].luminance() * w.z;
+            }
+        const double illuminance = sum * 4.0 * k_pi / (double(map.width) * map.height);
+        if (!(illuminance > 0.0)) p.fail("illuminance", "the map is black over its upper hemisphere");
+        return illuminance;
+    }
+
+    // The rotation part of `m` as pivol's [axis x, y, z, degrees], nothing for none; a mirror or
+    // a shear is refused.
+    static std::optional<Json> axis_angle(const Mat3& m, const PbrtParameters& p) {
+        const Mat3 r = m / glm::length(m[0]);
+        bool rotation = glm::determinant(r) > 0.0;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) rotation = rotation && std::abs(glm::dot(r[i], r[j]) - (i == j)) < 1e-9;
+        if (!rotation)
+            p.fail_here("the map's transform mirrors, shears or scales unequally; pivol turns maps by rotations only");
+        const glm::dquat q = glm::quat_cast(r);
+        const double degrees = glm::degrees(glm::angle(q));
+        if (degrees < 1e-12) return std::nullopt;
+        const Vec3 axis = glm::axis(q);
+        return Json::array({axis.x, axis.y, axis.z, degrees});
     }
 
     // --- shapes --------------------------------------------------------------------------------
