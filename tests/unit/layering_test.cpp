@@ -1,4 +1,4 @@
-// The architecture of the README, enforced: each folder includes only itself and the layers
+// The architecture of docs/architecture.md, enforced: each folder includes only itself and the layers
 // below it (core/base <- core/image, core/denoise, core/media <- core/scene <- core/render <- accel <-
 // integrators <- apps), so that, for example, no medium learns about scenes or integrators.
 // Inside integrators/ the sub-folders are layers too, in the order of k_integrator_layers: a loop
