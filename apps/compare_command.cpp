@@ -70,6 +70,9 @@ void add_compare_command(CLI::App& app, CompareCommandOptions& o) {
     cmd->add_option("-D,--define", o.defines, with_default("Override any scene value: json/pointer=value", "none"));
     add_max_memory_option(*cmd);
     cmd->add_flag("-q,--quiet", o.quiet, "No progress output");
+    cmd->add_flag("--lenient", o.lenient,
+                  "A pbrt-v4 scene: skip each directive of a feature pivol does not render, and ignore each parameter "
+                  "it does not read, with a warning for each (docs/pbrt-scenes.md)");
 }
 
 namespace {
@@ -261,7 +264,7 @@ int compare(const CompareCommandOptions& o, RenderJob& job) {
                 throw InputError(folder, "", "cannot create the output folder: " + ec.message());
             // Loaded once: every integrator's session (and each one's check, here, before any
             // render) starts from this scene without reading its files again.
-            scene.emplace(load_scene(o.scene, overrides_of(opt)));
+            scene.emplace(load_scene(o.scene, overrides_of(opt), "", o.lenient));
             if (opt.integrators.empty()) opt.integrators = compared_by_default(*scene);
             for (const std::string& name : opt.integrators)
                 RenderSession check(with_integrator(*scene, integrator_of(name)));

@@ -19,6 +19,7 @@ struct CompareCommandOptions {
     std::string exposure = "auto";  // of the strip's previews: stops, or auto from the reference
     std::vector<std::string> defines;
     bool quiet = false;
+    bool lenient = false;  // a pbrt-v4 scene: skip what pivol does not render, with warnings
 };
 
 void add_compare_command(CLI::App& app, CompareCommandOptions& options);

@@ -22,6 +22,7 @@
 #include "core/base/stats.h"
 #include "core/base/stop_request.h"
 #include "core/image/image_io.h"
+#include "core/scene/scene_loader.h"
 
 namespace pivol {
 
@@ -124,6 +125,9 @@ void add_render_command(CLI::App& app, RenderCommandOptions& o) {
                   "Also write OUT.denoised.exr (and its PNG) by NFOR, from the feature buffers (implies --aovs; "
                   "film.denoise); OUT.exr stays the unbiased image");
     cmd->add_flag("-q,--quiet", o.quiet, "No progress or statistics");
+    cmd->add_flag("--lenient", o.lenient,
+                  "A pbrt-v4 scene: skip each directive of a feature pivol does not render, and ignore each parameter "
+                  "it does not read, with a warning for each (docs/pbrt-scenes.md)");
     cmd->add_flag("--keep-nonfinite", o.keep_nonfinite,
                   "Write the image even if some pixels are not finite as 32-bit floats (otherwise exit 1, "
                   "writing nothing)");
@@ -239,7 +243,8 @@ void write_outputs(const RenderOutputs& out, const Film& film, const ImageMetada
 // writes; the others render what it hands out.
 int render(const RenderCommandOptions& o, RenderJob& job) {
     std::optional<RenderSession> loaded;
-    if (int code = job.on_every_rank("render", [&] { loaded.emplace(o.scene, collect_overrides(o), o.integrator); }))
+    if (int code = job.on_every_rank(
+            "render", [&] { loaded.emplace(load_scene(o.scene, collect_overrides(o), o.integrator, o.lenient)); }))
         return code;
     RenderSession& session = *loaded;
     const Scene& scene = session.scene();

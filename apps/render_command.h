@@ -22,6 +22,7 @@ struct RenderCommandOptions {
     bool aovs = false;     // the feature buffers in the EXR (film.aovs)
     bool denoise = false;  // also OUT.denoised.exr (film.denoise)
     bool quiet = false;
+    bool lenient = false;         // a pbrt-v4 scene: skip what pivol does not render, with warnings
     bool keep_nonfinite = false;  // write an image whose pixels overflow the EXR's floats
 };
 

@@ -710,9 +710,9 @@ namespace {
 
 // A pbrt-v4 scene, translated (pbrt_scene_reader.h) and loaded as the JSON scene it becomes. An
 // error in that JSON names the pbrt directive it came from.
-Scene load_pbrt_scene(const std::string& path, const std::vector<std::string>& overrides,
-                      const std::string& integrator) {
-    const PbrtTranslation t = translate_pbrt_scene(path, integrator);
+Scene load_pbrt_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator,
+                      bool lenient) {
+    const PbrtTranslation t = translate_pbrt_scene(path, integrator, lenient);
     for (const std::string& warning : t.warnings) std::fprintf(stderr, "pivol: warning: %s\n", warning.c_str());
     try {
         return parse_scene(t.scene.dump(), path, overrides, integrator);
@@ -727,8 +727,9 @@ Scene load_pbrt_scene(const std::string& path, const std::vector<std::string>& o
 
 }  // namespace
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator) {
-    if (is_pbrt_scene_path(path)) return load_pbrt_scene(path, overrides, integrator);
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator,
+                 bool pbrt_lenient) {
+    if (is_pbrt_scene_path(path)) return load_pbrt_scene(path, overrides, integrator, pbrt_lenient);
     if (const auto problem = input_file_problem(path)) throw InputError(path, "", "the scene file " + *problem);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the scene file");

@@ -388,3 +388,40 @@ TEST(PbrtScene, ImageInfiniteLightsAreEqualAreaMapsInTheLightsSpace) {
     EXPECT_NE(message_of([&] { load_scene(pbrt); }).find("is 32 x 16 texels; an equal-area (octahedral) map is square"),
               std::string::npos);
 }
+
+// --lenient: a feature pivol does not render is skipped (a directive) or ignored (a
+// parameter), each with a warning naming its place; a mistake in the file is still an error.
+TEST(PbrtScene, LenientReadingSkipsWhatPivolDoesNotRenderWithAWarningEach) {
+    const std::string text = std::string(k_header) + R"(Camera "perspective" "float lensradius" 0.1
+WorldBegin
+AreaLightSource "diffuse" "rgb L" [1 1 1]
+ObjectBegin "thing"
+  Shape "sphere" "float radius" 100
+ObjectEnd
+MakeNamedMedium "m" "string type" "homogeneous" "float fancy" 3
+Material "conductor"
+MediumInterface "m" ""
+Material "interface"
+Shape "sphere" "float radius" 5
+Shape "disk"
+)";
+    const std::string path = test::temp_path("lenient.pbrt");
+    test::write_text(path, text);
+    EXPECT_NE(message_of([&] { translate_pbrt_scene(path, ""); })
+                  .find("line 4, column 22: Camera \"perspective\": \"float lensradius\" pivol's cameras are pinholes "
+                        "(no depth of field) (--lenient ignores it)"),
+              std::string::npos);
+    const PbrtTranslation t = translate_pbrt_scene(path, "", true);
+    ASSERT_EQ(t.scene["shapes"].size(), 1u);  // not the object's sphere, not the disk
+    EXPECT_EQ(t.scene["shapes"][0]["radius"].get<double>(), 5.0);
+    std::string warnings;
+    for (const std::string& w : t.warnings) warnings += w + "\n";
+    for (const char* expected : {"line 4, column 22: Camera \"perspective\": \"float lensradius\"",
+                                 "line 6, column 1: AreaLightSource", "line 7, column 1: ObjectBegin",
+                                 "line 10, column 49: MakeNamedMedium \"m\": parameter \"float fancy\" ignored",
+                                 "line 11, column 1: Material \"conductor\"", "line 15, column 1: Shape \"disk\""})
+        EXPECT_NE(warnings.find(expected), std::string::npos) << expected << " in\n" << warnings;
+    test::write_text(path, text + "Shape \"sphere\" \"float radius\" [1 2]\n");
+    EXPECT_NE(message_of([&] { translate_pbrt_scene(path, "", true); }).find("expected 1 value, got 2"),
+              std::string::npos);
+}

@@ -30,8 +30,12 @@ std::optional<TabulatedSpectrum> named_illuminant(const std::string& name) {
 
 }  // namespace
 
-PbrtParameters::PbrtParameters(std::vector<PbrtParameter> list, std::string directive, PbrtLocation where)
-    : m_list(std::move(list)), m_directive(std::move(directive)), m_where(std::move(where)) {
+PbrtParameters::PbrtParameters(std::vector<PbrtParameter> list, std::string directive, PbrtLocation where,
+                               std::vector<std::string>* lenient_warnings)
+    : m_list(std::move(list)),
+      m_directive(std::move(directive)),
+      m_where(std::move(where)),
+      m_lenient_warnings(lenient_warnings) {
     for (size_t i = 0; i < m_list.size(); ++i)
         for (size_t j = 0; j < i; ++j)
             if (m_list[i].name == m_list[j].name)
@@ -128,9 +132,11 @@ std::vector<Vec3> PbrtParameters::point3s(const std::string& name) {
 }
 
 std::optional<RGB> PbrtParameters::spectrum(const std::string& name, SpectrumRole role) {
-    if (const PbrtParameter* t = find(name, {"texture"}))
-        fail(name, "is the texture \"" + (t->strings.empty() ? std::string() : t->strings[0]) +
-                       "\"; pivol reads no textures yet: give an rgb or spectrum value");
+    if (const PbrtParameter* t = find(name, {"texture"})) {
+        tolerate(name, "is the texture \"" + (t->strings.empty() ? std::string() : t->strings[0]) +
+                           "\"; pivol reads no textures yet: give an rgb or spectrum value");
+        return std::nullopt;
+    }
     PbrtParameter* p = find(name, k_spectrum_types);
     if (!p) return std::nullopt;
     if (p->type == "rgb" || p->type == "color") {
@@ -148,9 +154,10 @@ std::optional<RGB> PbrtParameters::spectrum(const std::string& name, SpectrumRol
         if (spectrum_name == "stdillum-D65" && role == SpectrumRole::emission) return RGB(1.0);  // sRGB's white
         const std::optional<TabulatedSpectrum> known = named_illuminant(spectrum_name);
         if (!known)
-            fail(name, "the named spectrum \"" + spectrum_name +
-                           "\" is not one pivol knows (stdillum-D65 for lights, stdillum-A, stdillum-E; a spectrum "
-                           "file is not read: give its wavelength-value pairs)");
+            unsupported(name,
+                        "the named spectrum \"" + spectrum_name +
+                            "\" is not one pivol knows (stdillum-D65 for lights, stdillum-A, stdillum-E; a spectrum "
+                            "file is not read: give its wavelength-value pairs)");
         s = *known;
     } else {
         if (p->numbers.size() < 4 || p->numbers.size() % 2 != 0)
@@ -170,11 +177,12 @@ std::optional<RGB> PbrtParameters::spectrum(const std::string& name, SpectrumRol
 double PbrtParameters::index_of_refraction(const std::string& name, double fallback) {
     if (PbrtParameter* p = find(name, {"spectrum"})) {
         if (p->strings.empty())
-            fail(name, "pivol renders one index of refraction for all wavelengths: give a float or a named glass");
+            unsupported(name,
+                        "pivol renders one index of refraction for all wavelengths: give a float or a named glass");
         const std::string& glass = single(name, *p, 1).strings.at(0);
         if (const std::optional<double> ior = named_glass_ior(glass)) return *ior;
-        fail(name, "the named spectrum \"" + glass + "\" is not a glass pivol knows (" + joined(named_glass_names()) +
-                       "); give a float");
+        unsupported(name, "the named spectrum \"" + glass + "\" is not a glass pivol knows (" +
+                              joined(named_glass_names()) + "); give a float");
     }
     return one_float(name, fallback);
 }
@@ -189,12 +197,18 @@ bool PbrtParameters::ignore(const std::string& name) {
 }
 
 void PbrtParameters::finish() const {
-    for (const PbrtParameter& p : m_list)
-        if (!p.used)
-            throw InputError(m_where.file, "",
-                             p.where.text() + ": " + m_directive + ": parameter \"" + p.type + " " + p.name +
-                                 "\" is not one pivol reads here (misspelt, of another type, or a feature of "
-                                 "pbrt-v4 that pivol does not render)");
+    for (const PbrtParameter& p : m_list) {
+        if (p.used) continue;
+        const std::string what = p.where.text() + ": " + m_directive + ": parameter \"" + p.type + " " + p.name + "\"";
+        if (m_lenient_warnings) {
+            m_lenient_warnings->push_back(m_where.file + ": " + what + " ignored (--lenient)");
+            continue;
+        }
+        throw InputError(m_where.file, "",
+                         what +
+                             " is not one pivol reads here (misspelt, of another type, or a feature of pbrt-v4 "
+                             "that pivol does not render; --lenient ignores it)");
+    }
 }
 
 void PbrtParameters::fail(const std::string& name, const std::string& message) const {
@@ -207,6 +221,30 @@ void PbrtParameters::fail(const std::string& name, const std::string& message) c
 
 void PbrtParameters::fail_here(const std::string& message) const {
     throw InputError(m_where.file, "", m_where.text() + ": " + m_directive + ": " + message);
+}
+
+void PbrtParameters::unsupported(const std::string& name, const std::string& message) const {
+    try {
+        fail(name, message);
+    } catch (const InputError& e) {
+        throw PbrtUnsupported(e.file(), "", e.message());
+    }
+}
+
+void PbrtParameters::tolerate(const std::string& name, const std::string& message) {
+    if (!m_lenient_warnings) {
+        if (name.empty()) unsupported_here(message + " (--lenient ignores it)");
+        unsupported(name, message + " (--lenient ignores it)");
+    }
+    ignore(name);
+    const PbrtParameter* p = find_any(name);
+    m_lenient_warnings->push_back(m_where.file + ": " + (p ? p->where : m_where).text() + ": " + m_directive + ": " +
+                                  (p ? "\"" + p->type + " " + name + "\" " : std::string()) + message +
+                                  "; ignored (--lenient)");
+}
+
+void PbrtParameters::unsupported_here(const std::string& message) const {
+    throw PbrtUnsupported(m_where.file, "", m_where.text() + ": " + m_directive + ": " + message);
 }
 
 }  // namespace pivol

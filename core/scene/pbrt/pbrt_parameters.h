@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/base/color.h"
+#include "core/base/error.h"
 #include "core/base/math.h"
 #include "core/scene/pbrt/pbrt_tokenizer.h"
 
@@ -24,10 +25,19 @@ struct PbrtParameter {
 // What a colour parameter stands for, which decides how a spectrum becomes RGB (pbrt_spectra.h).
 enum class SpectrumRole { emission, coefficient };
 
+// A feature of pbrt-v4 that pivol does not render (as against a mistake in the file): an error,
+// or under --lenient a warning and the directive skipped.
+class PbrtUnsupported : public InputError {
+public:
+    using InputError::InputError;
+};
+
 class PbrtParameters {
 public:
-    // `directive` names the directive in messages (`Shape "sphere"`).
-    PbrtParameters(std::vector<PbrtParameter> list, std::string directive, PbrtLocation where);
+    // `directive` names the directive in messages (`Shape "sphere"`). With `lenient_warnings`,
+    // a parameter nothing read is a warning added there instead of an error.
+    PbrtParameters(std::vector<PbrtParameter> list, std::string directive, PbrtLocation where,
+                   std::vector<std::string>* lenient_warnings = nullptr);
 
     bool has(const std::string& name) const;
     double one_float(const std::string& name, double fallback);
@@ -50,6 +60,12 @@ public:
     void finish() const;
     [[noreturn]] void fail(const std::string& name, const std::string& message) const;
     [[noreturn]] void fail_here(const std::string& message) const;
+    // A feature pivol does without where it is given: under --lenient a warning, else it throws
+    // PbrtUnsupported. `name` may be empty (the directive as a whole).
+    void tolerate(const std::string& name, const std::string& message);
+    // Throw PbrtUnsupported.
+    [[noreturn]] void unsupported(const std::string& name, const std::string& message) const;
+    [[noreturn]] void unsupported_here(const std::string& message) const;
     const std::string& directive() const { return m_directive; }
     const PbrtLocation& where() const { return m_where; }
 
@@ -61,6 +77,7 @@ private:
     std::vector<PbrtParameter> m_list;
     std::string m_directive;
     PbrtLocation m_where;
+    std::vector<std::string>* m_lenient_warnings;
 };
 
 }  // namespace pivol

@@ -68,8 +68,8 @@ struct GraphicsState {
 
 class PbrtSceneReader {
 public:
-    PbrtSceneReader(std::string path, std::string integrator)
-        : m_path(std::move(path)), m_integrator_override(std::move(integrator)) {
+    PbrtSceneReader(std::string path, std::string integrator, bool lenient)
+        : m_path(std::move(path)), m_integrator_override(std::move(integrator)), m_lenient(lenient) {
         m_dir = fs::path(m_path).parent_path();
     }
 
@@ -122,6 +122,9 @@ private:
 
     [[noreturn]] static void fail(const PbrtToken& at, const std::string& message) {
         throw InputError(at.where.file, "", at.where.text() + ": " + at.text + ": " + message);
+    }
+    [[noreturn]] static void unsupported(const PbrtToken& at, const std::string& message) {
+        throw PbrtUnsupported(at.where.file, "", at.where.text() + ": " + at.text + ": " + message);
     }
 
     void warn(const PbrtLocation& where, const std::string& directive, const std::string& message) {
@@ -177,7 +180,7 @@ private:
     }
 
     // The "type name" value pairs after a directive's own arguments.
-    static PbrtParameters parameters(PbrtTokenizer& tokens, const std::string& directive, const PbrtLocation& where) {
+    PbrtParameters parameters(PbrtTokenizer& tokens, const std::string& directive, const PbrtLocation& where) {
         std::vector<PbrtParameter> list;
         while (tokens.peek() && tokens.peek()->kind == Kind::string) {
             const PbrtToken declaration = *tokens.next();
@@ -197,7 +200,7 @@ private:
             read_values(tokens, p, directive);
             list.push_back(std::move(p));
         }
-        return PbrtParameters(std::move(list), directive, where);
+        return PbrtParameters(std::move(list), directive, where, m_lenient ? &m_warnings : nullptr);
     }
 
     static void read_values(PbrtTokenizer& tokens, PbrtParameter& p, const std::string& directive) {
@@ -278,14 +281,28 @@ private:
             {"Shape", &PbrtSceneReader::shape},
         };
         const auto it = k_handlers.find(d.text);
-        if (it != k_handlers.end()) return (this->*it->second)(tokens, d);
+        if (it != k_handlers.end()) {
+            try {
+                (this->*it->second)(tokens, d);
+            } catch (const PbrtUnsupported& e) {
+                if (!m_lenient) throw PbrtUnsupported(e.file(), "", e.message() + " (--lenient skips it)");
+                skip_arguments(tokens);
+                m_warnings.push_back(e.file() + ": " + e.message() + "; skipped (--lenient)");
+            }
+            return;
+        }
         static const std::map<std::string, std::string> k_unsupported = {
             {"AreaLightSource", "pivol has no area lights"},    {"ObjectBegin", "pivol has no object instancing"},
             {"ObjectEnd", "pivol has no object instancing"},    {"ObjectInstance", "pivol has no object instancing"},
             {"Attribute", "pivol reads no attribute defaults"}, {"TransformTimes", "pivol renders no motion blur"},
             {"MakeNamedCamera", "pivol renders one camera"}};
         const auto why = k_unsupported.find(d.text);
-        if (why != k_unsupported.end()) fail(d, "not supported: " + why->second);
+        if (why != k_unsupported.end()) {
+            if (!m_lenient) fail(d, "not supported: " + why->second + " (--lenient skips it)");
+            warn(d.where, d.text, "not supported: " + why->second + "; skipped (--lenient)");
+            if (d.text == "ObjectBegin") return skip_object(tokens, d);
+            return skip_arguments(tokens);
+        }
         std::vector<std::string> names;
         for (const auto& [name, handler] : k_handlers) names.push_back(name);
         const std::vector<std::string> near = nearest_names(d.text, names, 3);
@@ -294,7 +311,19 @@ private:
         fail(d, "unknown directive" + (hint.empty() ? std::string() : "; did you mean " + hint + "?"));
     }
 
-    void no_parameters(PbrtTokenizer& tokens, const PbrtToken& d) { parameters(tokens, d.text, d.where).finish(); }
+    // The rest of a skipped directive: every token up to the next directive's name.
+    static void skip_arguments(PbrtTokenizer& tokens) {
+        while (tokens.peek() &&
+               !(tokens.peek()->kind == Kind::word && tokens.peek()->text != "true" && tokens.peek()->text != "false"))
+            tokens.next();
+    }
+
+    // An object's definition, skipped whole: up to its ObjectEnd.
+    static void skip_object(PbrtTokenizer& tokens, const PbrtToken& begin) {
+        while (const std::optional<PbrtToken> t = tokens.next())
+            if (t->kind == Kind::word && t->text == "ObjectEnd") return;
+        fail(begin, "has no ObjectEnd");
+    }
 
     void attribute_begin(PbrtTokenizer&, const PbrtToken&) { m_stack.push_back(m_state); }
     void attribute_end(PbrtTokenizer&, const PbrtToken& d) {
@@ -348,7 +377,7 @@ private:
         for (int col = 0; col < 4; ++col)
             for (int row = 0; row < 4; ++row) m[col][row] = v[size_t(col * 4 + row)];
         if (m[0][3] != 0.0 || m[1][3] != 0.0 || m[2][3] != 0.0 || m[3][3] != 1.0)
-            fail(d, "a projective matrix (its last row is not 0 0 0 1) is not supported");
+            unsupported(d, "a projective matrix (its last row is not 0 0 0 1) is not supported");
         if (!(std::abs(glm::determinant(Mat3(m))) > 0.0)) fail(d, "the matrix is singular");
         return m;
     }
@@ -369,7 +398,7 @@ private:
     void reverse_orientation(PbrtTokenizer&, const PbrtToken&) {}
     void active_transform(PbrtTokenizer& tokens, const PbrtToken& d) {
         const PbrtToken which = next_token(tokens, d, "All, StartTime or EndTime");
-        if (which.text != "All") fail(d, "\"" + which.text + "\": pivol renders no motion blur (only All)");
+        if (which.text != "All") unsupported(d, "\"" + which.text + "\": pivol renders no motion blur (only All)");
     }
 
     void include(PbrtTokenizer& tokens, const PbrtToken& d) {
@@ -400,7 +429,7 @@ private:
         before_world(d);
         const std::string type = string_arg(tokens, d);
         PbrtParameters p = parameters(tokens, "Film \"" + type + "\"", d.where);
-        if (type != "rgb") p.fail_here("pivol writes RGB images: only Film \"rgb\" is read");
+        if (type != "rgb") p.tolerate("", "pivol writes RGB images (as Film \"rgb\")");
         m_width = p.one_int("xresolution", 1280);
         m_height = p.one_int("yresolution", 720);
         m_film = Json{{"width", m_width}, {"height", m_height}, {"output", p.one_string("filename", "pbrt.exr")}};
@@ -409,16 +438,17 @@ private:
             const std::vector<long> bounds = p.ints("pixelbounds");
             if (!(crop.empty() || crop == std::vector<double>{0, 1, 0, 1}) ||
                 !(bounds.empty() || bounds == std::vector<long>{0, m_width, 0, m_height}))
-                p.fail_here("pivol renders the whole image: a cropwindow or pixelbounds is not supported");
+                p.tolerate("", "pivol renders the whole image: a cropwindow or pixelbounds is not supported");
         }
         m_iso = p.one_float("iso", 100.0);
         if (!(m_iso > 0.0)) p.fail("iso", "must be positive");
         if (p.one_float("whitebalance", 0.0) != 0.0)
-            p.fail("whitebalance", "pivol applies no white balance (pbrt-v4's default for the cie1931 sensor is 0)");
+            p.tolerate("whitebalance",
+                       "pivol applies no white balance (pbrt-v4's default for the cie1931 sensor is 0)");
         if (p.one_string("sensor", "cie1931") != "cie1931")
-            p.fail("sensor", "pivol writes CIE 1931 colour: only the \"cie1931\" sensor is read");
+            p.tolerate("sensor", "pivol writes CIE 1931 colour: only the \"cie1931\" sensor is read");
         if (std::isfinite(p.one_float("maxcomponentvalue", k_infinity)))
-            p.fail("maxcomponentvalue", "pivol does not clamp samples (it would bias the image)");
+            p.tolerate("maxcomponentvalue", "pivol does not clamp samples (it would bias the image)");
         p.ignore("savefp16");  // pivol writes float EXRs either way
         p.ignore("diagonal");  // only pbrt's "realistic" camera uses it
         p.finish();
@@ -432,14 +462,14 @@ private:
         m_coordinate_systems["camera"] = glm::inverse(m_state.ctm);
         PbrtParameters p = parameters(tokens, "Camera \"" + m_camera_type + "\"", d.where);
         if (m_camera_type != "perspective" && m_camera_type != "orthographic")
-            p.fail_here("pivol's cameras are \"perspective\" and \"orthographic\"");
+            p.tolerate("", "pivol's cameras are \"perspective\" and \"orthographic\" (rendered as perspective)");
         if (!m_state.outside.empty())
-            p.fail_here("the camera is inside the medium \"" + m_state.outside +
-                        "\" (MediumInterface before Camera); pivol's camera sits in empty space");
+            p.tolerate("", "the camera is inside the medium \"" + m_state.outside +
+                               "\" (MediumInterface before Camera); pivol's camera sits in empty space");
         m_fov = p.one_float("fov", 90.0);
         if (!(m_fov > 0.0 && m_fov < 180.0)) p.fail("fov", "must lie in (0, 180) degrees");
         if (p.one_float("lensradius", 0.0) != 0.0)
-            p.fail("lensradius", "pivol's cameras are pinholes (no depth of field)");
+            p.tolerate("lensradius", "pivol's cameras are pinholes (no depth of field)");
         p.ignore("focaldistance");  // of a lens, which a pinhole does not have
         m_exposure_time = p.one_float("shutterclose", 1.0) - p.one_float("shutteropen", 0.0);
         if (!(m_exposure_time > 0.0)) p.fail("shutterclose", "must come after shutteropen");
@@ -452,8 +482,13 @@ private:
     // The camera, once the film's size is known (pbrt-v4 allows Camera before Film).
     void finish_camera(const PbrtToken& d) {
         const double aspect = double(m_width) / double(m_height);
+        // Under --lenient the camera keeps the whole film.
+        const auto refuse = [&](const std::string& message) {
+            if (!m_lenient) unsupported(d, message);
+            warn(m_camera_where, "Camera", message + "; rendered with the whole film (--lenient)");
+        };
         if (m_frame_aspect && std::abs(*m_frame_aspect - aspect) > 1e-6 * aspect)
-            fail(d, "the Camera's frameaspectratio differs from the film's: pivol's pixels are square");
+            refuse("the Camera's frameaspectratio differs from the film's: pivol's pixels are square");
         const std::vector<double> default_window = aspect >= 1.0
                                                        ? std::vector<double>{-aspect, aspect, -1.0, 1.0}
                                                        : std::vector<double>{-1.0, 1.0, -1.0 / aspect, 1.0 / aspect};
@@ -461,7 +496,7 @@ private:
             bool same = m_screen_window->size() == 4;
             for (size_t i = 0; same && i < 4; ++i)
                 same = std::abs((*m_screen_window)[i] - default_window[i]) <= 1e-6 * std::abs(default_window[i]);
-            if (!same) fail(d, "the Camera's screenwindow is not the whole film's: pivol does not render one");
+            if (!same) refuse("the Camera's screenwindow is not the whole film's: pivol does not render one");
         }
         const Mat4 world_from_camera = glm::inverse(m_camera_from_world);
         const Vec3 eye(world_from_camera * glm::dvec4(0, 0, 0, 1));
@@ -521,14 +556,15 @@ private:
         PbrtParameters p = parameters(tokens, "Integrator \"" + type + "\"", d.where);
         if (type != "volpath") {
             if (m_integrator_override.empty())
-                p.fail_here("pivol renders pbrt-v4's \"volpath\"; choose one of pivol's integrators with --integrator");
+                p.unsupported_here(
+                    "pivol renders pbrt-v4's \"volpath\"; choose one of pivol's integrators with --integrator");
             m_integrator = Json();
             return;
         }
         const int max_depth = p.one_int("maxdepth", 5);
         if (max_depth < 0) p.fail("maxdepth", "must not be negative");
         if (p.one_bool("regularize", false))
-            p.fail("regularize", "pivol does not regularise paths (it would bias the image)");
+            p.tolerate("regularize", "pivol does not regularise paths (it would bias the image)");
         p.ignore("lightsampler");  // which light a sample picks changes the noise, not the image
         p.finish();
         m_integrator = Json{{"type", "volpath"}, {"max_depth", max_depth}};
@@ -547,7 +583,7 @@ private:
 
     void color_space(PbrtTokenizer& tokens, const PbrtToken& d) {
         const std::string name = string_arg(tokens, d);
-        if (name != "srgb") fail(d, "\"" + name + "\": pivol renders in linear sRGB only");
+        if (name != "srgb") unsupported(d, "\"" + name + "\": pivol renders in linear sRGB only");
     }
 
     void option(PbrtTokenizer& tokens, const PbrtToken& d) {
@@ -573,13 +609,14 @@ private:
         } else if (type == "uniformgrid") {
             read_uniform_grid(p, m);
         } else if (type == "nanovdb") {
-            p.fail("type", "\"nanovdb\": pivol reads no NanoVDB files; docs/pbrt-scenes.md says how to convert one");
+            p.unsupported("type",
+                          "\"nanovdb\": pivol reads no NanoVDB files; docs/pbrt-scenes.md says how to convert one");
         } else {
-            p.fail("type", "\"" + type + "\": pivol reads \"homogeneous\" and \"uniformgrid\" media");
+            p.unsupported("type", "\"" + type + "\": pivol reads \"homogeneous\" and \"uniformgrid\" media");
         }
         read_scattering(p, m, "sigma_a", "sigma_s", "preset", true);
         const std::optional<RGB> emission = p.spectrum("Le", SpectrumRole::emission);
-        if (emission && emission->max() > 0.0) p.fail("Le", "pivol's media do not emit light");
+        if (emission && emission->max() > 0.0) p.tolerate("Le", "pivol's media do not emit light");
         p.ignore("Lescale");
         p.finish();
         m_named_media[name] = MediumSpec{m, p.where().file + ": " + p.where().text() + ": " + p.directive()};
@@ -601,8 +638,8 @@ private:
                 const std::vector<std::string> near = nearest_names(preset_name, names, 3);
                 std::string list;
                 for (const std::string& n : near.empty() ? names : near) list += (list.empty() ? "" : ", ") + n;
-                p.fail(preset, "\"" + preset_name + "\" is not a measured medium pivol knows (" +
-                                   (near.empty() ? "they are " : "nearest: ") + list + ")");
+                p.unsupported(preset, "\"" + preset_name + "\" is not a measured medium pivol knows (" +
+                                          (near.empty() ? "they are " : "nearest: ") + list + ")");
             }
             sigma_a = measured->sigma_a;
             sigma_s = measured->reduced_sigma_s;
@@ -647,7 +684,7 @@ private:
         if (density.size() != size_t(nx) * size_t(ny) * size_t(nz))
             p.fail("density", "has " + std::to_string(density.size()) +
                                   " values where nx ny nz = " + std::to_string(size_t(nx) * size_t(ny) * size_t(nz)));
-        if (p.has("temperature")) p.fail("temperature", "pivol's media do not emit light");
+        if (p.has("temperature")) p.tolerate("temperature", "pivol's media do not emit light");
         m["type"] = "grid";
         m["resolution"] = Json::array({nx, ny, nz});
         m["density"] = std::move(density);
@@ -662,14 +699,18 @@ private:
             tokens.peek() && tokens.peek()->kind == Kind::string && tokens.peek()->text.find(' ') == std::string::npos
                 ? tokens.next()->text
                 : m_state.inside;
-        for (const std::string* name : {&m_state.inside, &m_state.outside})
-            if (!name->empty() && !m_named_media.count(*name)) fail(d, "no medium named \"" + *name + "\"");
+        for (std::string* name : {&m_state.inside, &m_state.outside}) {
+            if (name->empty() || m_named_media.count(*name)) continue;
+            if (!m_lenient) fail(d, "no medium named \"" + *name + "\"");
+            warn(d.where, d.text, "no medium named \"" + *name + "\" (one skipped?): none there (--lenient)");
+            name->clear();
+        }
     }
 
     std::shared_ptr<MaterialSpec> read_material(const std::string& type, PbrtParameters& p) {
         auto spec = std::make_shared<MaterialSpec>();
         for (const char* k : {"displacement", "normalmap"})
-            if (p.has(k)) p.fail(k, "pivol's surfaces have no displacement or normal maps");
+            if (p.has(k)) p.tolerate(k, "pivol's surfaces have no displacement or normal maps");
         if (type == "interface") {
             spec->kind = MaterialSpec::Kind::interface;
         } else if (type == "dielectric") {
@@ -685,7 +726,7 @@ private:
             read_subsurface_medium(p, spec->subsurface_medium);
             smooth_only(p);
         } else {
-            p.fail_here("pivol's materials are \"interface\", \"dielectric\", \"diffuse\" and \"subsurface\"");
+            p.unsupported_here("pivol's materials are \"interface\", \"dielectric\", \"diffuse\" and \"subsurface\"");
         }
         if (!(spec->ior > 0.0)) p.fail("eta", "must be positive");
         p.finish();
@@ -720,7 +761,7 @@ private:
 
     static void smooth_only(PbrtParameters& p) {
         for (const char* k : {"roughness", "uroughness", "vroughness"})
-            if (p.one_float(k, 0.0) != 0.0) p.fail(k, "pivol's dielectric surfaces are smooth (roughness 0)");
+            if (p.one_float(k, 0.0) != 0.0) p.tolerate(k, "pivol's dielectric surfaces are smooth (roughness 0)");
         p.ignore("remaproughness");
     }
 
@@ -796,7 +837,7 @@ private:
             light = Json{{"type", "environment"},
                          {"radiance", rgb_json(L * scale * (illuminance > 0.0 ? illuminance / k_pi : 1.0))}};
         } else {
-            p.fail_here("pivol's lights are \"distant\", \"point\" and \"infinite\"");
+            p.unsupported_here("pivol's lights are \"distant\", \"point\" and \"infinite\"");
         }
         p.finish();
         m_origins.emplace_back("/lights/" + std::to_string(m_lights.size()),
@@ -809,7 +850,7 @@ private:
     // +z, which pbrt-v4 computes from the texels' luminance over that hemisphere.
     Json image_infinite_light(PbrtParameters& p, double scale) {
         if (p.has("L")) p.fail("L", "give either \"L\" or an image \"filename\", not both");
-        if (p.has("portal")) p.fail("portal", "pivol samples the whole map (no portals)");
+        if (p.has("portal")) p.tolerate("portal", "pivol samples the whole map (no portals)");
         const std::string name = p.one_string("filename", "");
         const fs::path file =
             fs::path(name).is_absolute() ? fs::path(name) : fs::path(p.where().file).parent_path() / name;
@@ -845,7 +886,8 @@ private:
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) rotation = rotation && std::abs(glm::dot(r[i], r[j]) - (i == j)) < 1e-9;
         if (!rotation)
-            p.fail_here("the map's transform mirrors, shears or scales unequally; pivol turns maps by rotations only");
+            p.unsupported_here(
+                "the map's transform mirrors, shears or scales unequally; pivol turns maps by rotations only");
         const glm::dquat q = glm::quat_cast(r);
         const double degrees = glm::degrees(glm::angle(q));
         if (degrees < 1e-12) return std::nullopt;
@@ -859,7 +901,7 @@ private:
         in_world(d);
         const std::string type = string_arg(tokens, d);
         PbrtParameters p = parameters(tokens, "Shape \"" + type + "\"", d.where);
-        if (p.has("alpha")) p.fail("alpha", "pivol's surfaces are not cut out (no alpha)");
+        if (p.has("alpha")) p.tolerate("alpha", "pivol's surfaces are not cut out (no alpha)");
         Json s;
         if (type == "sphere") {
             s = sphere(p);
@@ -868,7 +910,7 @@ private:
         } else if (type == "plymesh") {
             s = ply_mesh(p);
         } else {
-            p.fail_here("pivol's shapes are \"sphere\", \"trianglemesh\" and \"plymesh\"");
+            p.unsupported_here("pivol's shapes are \"sphere\", \"trianglemesh\" and \"plymesh\"");
         }
         p.finish();
         if (!apply_surface(s, p)) return;
@@ -881,13 +923,13 @@ private:
         const double radius = p.one_float("radius", 1.0);
         if (p.one_float("zmin", -radius) != -radius || p.one_float("zmax", radius) != radius ||
             p.one_float("phimax", 360.0) != 360.0)
-            p.fail_here("pivol's spheres are whole (no zmin, zmax or phimax)");
+            p.unsupported_here("pivol's spheres are whole (no zmin, zmax or phimax)");
         const Mat3 linear(m_state.ctm);
         const double s = glm::length(linear[0]);
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j)
                 if (std::abs(glm::dot(linear[i], linear[j]) - (i == j ? s * s : 0.0)) > 1e-9 * s * s)
-                    p.fail_here(
+                    p.unsupported_here(
                         "the sphere's transform scales unequally or shears (an ellipsoid); pivol's spheres "
                         "allow a rotation, a translation and a uniform scale");
         return Json{{"type", "sphere"},
@@ -918,7 +960,7 @@ private:
     Json ply_mesh(PbrtParameters& p) const {
         const std::string file = p.one_string("filename", "");
         if (file.empty()) p.fail_here("needs a \"string filename\"");
-        if (p.has("displacement") || p.has("edgelength")) p.fail_here("pivol's meshes are not displaced");
+        if (p.has("displacement") || p.has("edgelength")) p.unsupported_here("pivol's meshes are not displaced");
         const fs::path in_scene =
             fs::path(file).is_absolute() ? fs::path(file) : fs::path(p.where().file).parent_path() / file;
         Json s = Json{{"type", "mesh"}, {"file", fs::path(in_scene).lexically_relative(m_dir).string()}};
@@ -947,8 +989,8 @@ private:
                 return true;
             case MaterialSpec::Kind::diffuse:
                 if (!inside.empty())
-                    p.fail_here("an opaque \"diffuse\" surface cannot bound the medium \"" + inside +
-                                "\" in pivol: use Material \"interface\" or \"dielectric\"");
+                    p.unsupported_here("an opaque \"diffuse\" surface cannot bound the medium \"" + inside +
+                                       "\" in pivol: use Material \"interface\" or \"dielectric\"");
                 s["material"] = Json{{"type", "diffuse"}, {"reflectance", rgb_json(m.reflectance)}};
                 return true;
             case MaterialSpec::Kind::subsurface:
@@ -982,6 +1024,7 @@ private:
     }
 
     std::string m_path, m_integrator_override;
+    bool m_lenient;
     fs::path m_dir;
     std::vector<std::string> m_include_stack;
     bool m_world_begun = false;
@@ -1010,8 +1053,8 @@ private:
 
 }  // namespace
 
-PbrtTranslation translate_pbrt_scene(const std::string& path, const std::string& integrator) {
-    return PbrtSceneReader(path, integrator).read();
+PbrtTranslation translate_pbrt_scene(const std::string& path, const std::string& integrator, bool lenient) {
+    return PbrtSceneReader(path, integrator, lenient).read();
 }
 
 bool is_pbrt_scene_path(const std::string& path) {

@@ -21,8 +21,10 @@ struct PbrtTranslation {
 
 // Reads `path` and the files it includes. `integrator` is the integrator the command line
 // asks for (empty: the scene's own), so a pbrt integrator pivol lacks is no error then.
-// Throws InputError naming the file, line and column.
-PbrtTranslation translate_pbrt_scene(const std::string& path, const std::string& integrator);
+// Throws InputError naming the file, line and column. `lenient`: a directive of a feature pivol
+// does not render is skipped, and a parameter it does not read ignored, each with a warning
+// (a mistake in the file is still an error).
+PbrtTranslation translate_pbrt_scene(const std::string& path, const std::string& integrator, bool lenient = false);
 
 // Whether `path` names a pbrt-v4 scene (".pbrt", ".pbrt.gz") rather than a JSON one.
 bool is_pbrt_scene_path(const std::string& path);
