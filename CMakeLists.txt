@@ -154,7 +154,7 @@ target_link_libraries(make_vdb_seeds PRIVATE OpenVDB::openvdb)
 if(PIVOL_FUZZ)
   # Coverage instrumentation for the libraries too, or the fuzzer is blind to them.
   target_compile_options(pivol_core PRIVATE -fsanitize=fuzzer-no-link)
-  foreach(target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb fuzz_exr)
+  foreach(target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb fuzz_exr fuzz_pbrt)
     add_executable(${target} tests/fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

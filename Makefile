@@ -72,9 +72,10 @@ fuzz: build
 	@PIVOL_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" tools/install-deps.sh
 	@CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIVOL_FUZZ=ON \
 	  -DPIVOL_BUILD_TESTS=OFF -DPIVOL_SANITIZE=address,undefined > /dev/null
-	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb fuzz_exr
+	@cmake --build build-fuzz -j $(JOBS) --target fuzz_scene fuzz_ply fuzz_obj fuzz_vdb fuzz_exr fuzz_pbrt
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target make_vdb_seeds
-	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/corpus_vdb build-fuzz/corpus_exr build-fuzz/crashes
+	@mkdir -p build-fuzz/corpus_scene build-fuzz/corpus_ply build-fuzz/corpus_obj build-fuzz/corpus_vdb build-fuzz/corpus_exr build-fuzz/corpus_pbrt build-fuzz/crashes
+	@cp scenes/*.pbrt build-fuzz/corpus_pbrt/
 	@cp scenes/*.json scenes/tests/*.json scenes/stress/*.json tests/fuzz/regressions/*.json build-fuzz/corpus_scene/
 	@cp scenes/tests/*.ply tests/fuzz/regressions/*.ply build-fuzz/corpus_ply/
 	@cp scenes/tests/*.obj tests/fuzz/regressions/*.obj build-fuzz/corpus_obj/
@@ -90,6 +91,7 @@ fuzz: build
 	@build-fuzz/bin/fuzz_ply build-fuzz/corpus_ply $(FUZZ_FLAGS)
 	@build-fuzz/bin/fuzz_obj build-fuzz/corpus_obj $(FUZZ_FLAGS)
 	@build-fuzz/bin/fuzz_exr build-fuzz/corpus_exr $(FUZZ_FLAGS)
+	@build-fuzz/bin/fuzz_pbrt build-fuzz/corpus_pbrt $(FUZZ_FLAGS)
 	@# OpenVDB aborts under ASan on sizes read from damaged data (each found file is kept and
 	@# replayed by the release build, where it is a clean exit 2) and leaks the nodes it made when
 	@# a damaged topology throws: fork mode goes on past such findings, leaks are not reported.

@@ -48,7 +48,7 @@ PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, co
     const Vec3 outward = path.surface_from_outside ? path.surface_normal : -path.surface_normal;
     RGB albedo(1.0);
     if (shape.boundary() == BoundaryKind::opaque) {
-        albedo = shape.diffuse().reflectance;
+        albedo = shape.diffuse().reflectance_at(path.surface_uv);
     } else if (const int region = accel.region_of_shape(path.surface_shape); region >= 0 && path.surface_from_outside) {
         albedo = single_scattering_albedo(scene.media[scene.regions[region].medium]);
     }

@@ -221,7 +221,8 @@ void SceneAccel::collect_crossings(const Ray& ray, CacheLineVector<Crossing>& ou
         const double len = glm::length(n);
         if (len > 0.0) {
             n /= len;
-            out.push_back({t, m_region_of_shape[shape], shape, glm::dot(n, ray.dir) < 0.0, n});
+            out.push_back(
+                {t, m_region_of_shape[shape], shape, glm::dot(n, ray.dir) < 0.0, n, rh.hit.primID, rh.hit.u, rh.hit.v});
             if (shape == stop_at && t > 0.0) return;
         }
         // Keep going past opaque surfaces too: an exit beyond one still tells that the
@@ -376,6 +377,8 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
             out.surface_shape = c.shape;
             out.surface_normal = glm::dot(c.normal, ray.dir) < 0.0 ? c.normal : -c.normal;
             out.surface_from_outside = c.entering;
+            const Shape& shape = m_scene.shapes[c.shape];
+            if (shape.textured()) out.surface_uv = shape.uv_at(ray.at(c.t), c.triangle, c.b1, c.b2);
             return;
         }
         if (c.entering)

@@ -30,6 +30,7 @@ struct RayPath {
     double surface_t = k_infinity;            // first opaque or dielectric surface, if any
     int surface_shape = -1;
     Vec3 surface_normal{0.0};           // unit, facing the ray's origin side
+    Vec2 surface_uv{0.0};               // texture coordinates there, of a textured surface only
     bool surface_from_outside = false;  // the ray meets the surface from the shape's outside
 
     // The surface hit, moved off the surface towards the ray's side so that rays leaving it
@@ -107,6 +108,8 @@ private:
         int shape;
         bool entering;
         Vec3 normal;
+        unsigned triangle = 0;  // of a mesh, with the hit's barycentric coordinates
+        float b1 = 0.0f, b2 = 0.0f;
     };
     // Every crossing along the ray, or up to the first one of shape `stop_at` beyond the origin.
     void collect_crossings(const Ray& ray, CacheLineVector<Crossing>& out, int stop_at = -1) const;

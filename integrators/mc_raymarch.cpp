@@ -93,7 +93,7 @@ ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth
     }
     if (ends_on_dielectric(*m_scene, path)) return {L, T_view};  // the next leg's business
     if (path.surface_shape >= 0)                                 // diffuse surfaces: direct lighting only, no recursion
-        return {L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance *
+        return {L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv) *
                         diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
                                                m_lights.shadow_method(), stream),
                 T_view};

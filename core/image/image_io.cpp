@@ -12,9 +12,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 
 #include "core/base/atomic_file.h"
+#include "core/base/input_file.h"
 #include "core/image/exr_file.h"
 #include "core/image/oiio_module.h"
 #include "core/image/png_file.h"
@@ -143,6 +145,29 @@ ImageRGB read_exr(const std::string& path, const std::string& layer) {
     for (size_t px = 0; px < size_t(texels.width) * texels.height; ++px)
         for (int c = 0; c < 3; ++c) img.rgb[px * 3 + c] = texels.values[px * texels.channels + channel[c]];
     return img;
+}
+
+// The texel's R, G, B channels in the file: by name where the file names them, else the first
+// three; a single channel is grey.
+std::vector<int> rgb_channel_indices(const ImageTexels& img) {
+    if (img.channels == 1) return {0, 0, 0};
+    std::vector<int> channels;
+    for (const char* name : {"R", "G", "B"}) {
+        const auto it = std::find(img.channel_names.begin(), img.channel_names.end(), name);
+        channels.push_back(it == img.channel_names.end() ? -1 : int(it - img.channel_names.begin()));
+    }
+    if (std::count(channels.begin(), channels.end(), -1) > 0) return {0, 1, 2};
+    return channels;
+}
+
+ImageTexels read_input_image(const std::string& path, const std::function<void(const std::string&)>& fail) {
+    if (const auto problem = input_file_problem(path)) fail(*problem);
+    try {
+        return read_image_texels(path);
+    } catch (const std::runtime_error& e) {
+        fail(std::string("cannot be read as an image: ") + e.what());
+    }
+    throw std::logic_error("read_input_image: fail() returned");
 }
 
 ImageTexels read_image_texels(const std::string& path) {

@@ -6,6 +6,7 @@
 // write never clobbers an existing image.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <variant>
@@ -69,6 +70,12 @@ struct ImageTexels {
 };
 // Throws std::runtime_error when the file cannot be read.
 ImageTexels read_image_texels(const std::string& path);
+// The same for an image a scene reads: a file that is missing, not a regular file or unreadable
+// is handed to `fail` ("does not exist", "cannot be read as an image: ..."), which throws.
+ImageTexels read_input_image(const std::string& path, const std::function<void(const std::string&)>& fail);
+// Which channels of `img` are R, G, B: by name where the file names them, else the first three;
+// a single channel is grey.
+std::vector<int> rgb_channel_indices(const ImageTexels& img);
 // Reads the named raw channels exactly; throws std::runtime_error naming a missing one.
 std::vector<RawChannel> read_exr_raw_channels(const std::string& path, const std::vector<std::string>& names);
 bool has_exr_channel(const std::string& path, const std::string& name);

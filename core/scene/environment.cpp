@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "core/base/error.h"
-#include "core/base/input_file.h"
 #include "core/base/memory_budget.h"
 #include "core/base/number_text.h"
 #include "core/base/sampling.h"
@@ -91,19 +90,6 @@ double Environment::pdf(const Vec3& dir) const {
 
 namespace {
 
-// The texel's R, G, B channels in the file: by name where the file names them, else the first
-// three; a single channel is grey.
-std::vector<int> rgb_channels(const ImageTexels& img) {
-    if (img.channels == 1) return {0, 0, 0};
-    std::vector<int> channels;
-    for (const char* name : {"R", "G", "B"}) {
-        const auto it = std::find(img.channel_names.begin(), img.channel_names.end(), name);
-        channels.push_back(it == img.channel_names.end() ? -1 : int(it - img.channel_names.begin()));
-    }
-    if (std::count(channels.begin(), channels.end(), -1) > 0) return {0, 1, 2};
-    return channels;
-}
-
 // What is wrong with the image as an environment map, or nothing.
 std::optional<std::string> map_shape_problem(const ImageTexels& img, MapProjection projection) {
     if (!img.stored_as_float)
@@ -129,19 +115,13 @@ EnvironmentMap load_environment_map(const std::string& path, double scale, const
     auto fail = [&](const std::string& problem) {
         throw InputError(scene_file, pointer, "environment map \"" + path + "\" " + problem);
     };
-    if (const auto problem = input_file_problem(path)) fail(*problem);
-    ImageTexels img;
-    try {
-        img = read_image_texels(path);
-    } catch (const std::runtime_error& e) {
-        fail(std::string("cannot be read as an image: ") + e.what());
-    }
+    const ImageTexels img = read_input_image(path, fail);
     if (const auto problem = map_shape_problem(img, projection)) fail(*problem);
     // The texels, the sampling distribution (cdfs) and the weights that build it.
     const uint64_t texels = uint64_t(img.width) * img.height;
     if (const auto why = memory_shortfall(texels * (sizeof(RGB) + 3 * sizeof(double))))
         fail("of " + std::to_string(img.width) + " x " + std::to_string(img.height) + " texels " + *why);
-    const std::vector<int> channel = rgb_channels(img);
+    const std::vector<int> channel = rgb_channel_indices(img);
     EnvironmentMap map{img.width, img.height, std::vector<RGB>(texels), projection};
     for (uint64_t i = 0; i < texels; ++i)
         for (int c = 0; c < 3; ++c) {

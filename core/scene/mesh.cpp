@@ -37,6 +37,12 @@ void validate_mesh(const TriangleMesh& mesh) {
                 throw std::runtime_error("a face refers to a vertex that does not exist");
     for (size_t i = 0; i < mesh.positions.size(); ++i)
         if (!is_finite(mesh.positions[i])) throw std::runtime_error("vertex " + std::to_string(i) + " is not finite");
+    if (mesh.has_uvs() && mesh.corner_uvs.size() != mesh.triangles.size())
+        throw std::runtime_error("the texture coordinates do not cover every triangle");
+    for (const auto& corners : mesh.corner_uvs)
+        for (const Vec2& uv : corners)
+            if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+                throw std::runtime_error("a texture coordinate is not finite");
 }
 
 void weld_vertices(TriangleMesh& mesh) {
@@ -50,12 +56,17 @@ void weld_vertices(TriangleMesh& mesh) {
         remap[i] = it->second;
     }
     std::vector<glm::uvec3> tris;
-    for (const auto& t : mesh.triangles) {
+    std::vector<std::array<Vec2, 3>> uvs;
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const glm::uvec3& t = mesh.triangles[i];
         const glm::uvec3 r(remap[t.x], remap[t.y], remap[t.z]);
-        if (r.x != r.y && r.y != r.z && r.z != r.x) tris.push_back(r);
+        if (r.x == r.y || r.y == r.z || r.z == r.x) continue;
+        tris.push_back(r);
+        if (mesh.has_uvs()) uvs.push_back(mesh.corner_uvs[i]);
     }
     mesh.positions = std::move(welded);
     mesh.triangles = std::move(tris);
+    mesh.corner_uvs = std::move(uvs);
 }
 
 MeshTopology analyse_topology(const TriangleMesh& mesh) {
@@ -129,8 +140,10 @@ void prepare_medium_boundary(TriangleMesh& mesh, const std::string& scene_file, 
                          mesh_name + ": its triangles are not consistently oriented: " +
                              std::to_string(topo.misoriented_edges.size()) + " edges, e.g. " +
                              list_edges(mesh, topo.misoriented_edges));
-    if (signed_volume(mesh) < 0.0)  // inverted normals: turn every triangle
+    if (signed_volume(mesh) < 0.0) {  // inverted normals: turn every triangle
         for (auto& t : mesh.triangles) std::swap(t.y, t.z);
+        for (auto& c : mesh.corner_uvs) std::swap(c[1], c[2]);
+    }
 }
 
 TriangleMesh make_box_mesh(const Vec3& lo, const Vec3& hi) {

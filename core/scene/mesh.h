@@ -2,6 +2,7 @@
 // bounding a medium must pass (every edge shared by exactly two triangles, consistently
 // oriented), so that rays can never leak through the boundary.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,15 @@ namespace pivol {
 struct TriangleMesh {
     std::vector<Vec3> positions;
     std::vector<glm::uvec3> triangles;
+    // Texture coordinates at each triangle's corners, in the triangles' order (so that welding
+    // vertices along a seam keeps both sides' coordinates), or empty: the mesh has none.
+    std::vector<std::array<Vec2, 3>> corner_uvs;
+    bool has_uvs() const { return !corner_uvs.empty(); }
+    // The coordinates at barycentric (b1, b2) of triangle `t` (corner 0 has weight 1 - b1 - b2).
+    Vec2 uv_at(size_t t, double b1, double b2) const {
+        const std::array<Vec2, 3>& c = corner_uvs[t];
+        return (1.0 - b1 - b2) * c[0] + b1 * c[1] + b2 * c[2];
+    }
 };
 
 // OBJ (tinyobjloader) or PLY (ASCII or binary, our reader), chosen by the file extension.

@@ -63,17 +63,29 @@ TriangleMesh read_obj(std::istream& in) {
     TriangleMesh mesh;
     const auto& v = reader.GetAttrib().vertices;
     for (size_t i = 0; i + 2 < v.size(); i += 3) mesh.positions.emplace_back(v[i], v[i + 1], v[i + 2]);
+    const auto& vt = reader.GetAttrib().texcoords;
+    // Texture coordinates when every corner has them ("f v/vt"); none when some corner lacks one.
+    bool every_corner_textured = !vt.empty();
     for (const auto& shape : reader.GetShapes()) {
         const auto& idx = shape.mesh.indices;
         for (size_t i = 0; i + 2 < idx.size(); i += 3) {
             glm::uvec3 t;
+            std::array<Vec2, 3> uv;
             for (int k = 0; k < 3; ++k) {
                 if (idx[i + k].vertex_index < 0) throw std::runtime_error("a face has an invalid vertex index");
                 t[k] = unsigned(idx[i + k].vertex_index);
+                const int j = idx[i + k].texcoord_index;
+                if (j < 0 || size_t(2 * j + 1) >= vt.size()) {
+                    every_corner_textured = false;
+                    continue;
+                }
+                uv[k] = Vec2(vt[2 * size_t(j)], vt[2 * size_t(j) + 1]);
             }
             mesh.triangles.push_back(t);
+            mesh.corner_uvs.push_back(uv);
         }
     }
+    if (!every_corner_textured) mesh.corner_uvs.clear();
     validate_mesh(mesh);
     return mesh;
 }
@@ -228,10 +240,22 @@ TriangleMesh read_ply(std::istream& in) {
     check_element_counts(in, elements, format);
     PlyValueReader reader(in, format);
     TriangleMesh mesh;
+    // Per-vertex texture coordinates, under any of the names PLY writers use.
+    const auto is_u = [](const std::string& n) { return n == "u" || n == "s" || n == "texture_u" || n == "texture_s"; };
+    const auto is_v = [](const std::string& n) { return n == "v" || n == "t" || n == "texture_v" || n == "texture_t"; };
+    bool has_u = false, has_v = false;
+    for (const PlyElement& e : elements)
+        for (const PlyProperty& prop : e.properties)
+            if (e.name == "vertex" && prop.count_type.empty()) {
+                has_u = has_u || is_u(prop.name);
+                has_v = has_v || is_v(prop.name);
+            }
+    std::vector<Vec2> vertex_uvs;
     for (const PlyElement& e : elements) {
         if (e.properties.empty()) continue;  // nothing stored: skip without looping over the count
         for (size_t i = 0; i < e.count; ++i) {
             Vec3 p(0.0);
+            Vec2 uv(0.0);
             for (const PlyProperty& prop : e.properties) {
                 if (!prop.count_type.empty()) {
                     const double n = reader.read(prop.count_type);
@@ -258,11 +282,22 @@ TriangleMesh read_ply(std::istream& in) {
                         p.y = v;
                     else if (prop.name == "z")
                         p.z = v;
+                    else if (is_u(prop.name))
+                        uv.x = v;
+                    else if (is_v(prop.name))
+                        uv.y = v;
                 }
             }
-            if (e.name == "vertex") mesh.positions.push_back(p);
+            if (e.name == "vertex") {
+                mesh.positions.push_back(p);
+                vertex_uvs.push_back(uv);
+            }
         }
     }
+    if (has_u && has_v)
+        for (const glm::uvec3& t : mesh.triangles)
+            if (std::max({t.x, t.y, t.z}) < vertex_uvs.size())  // else validate_mesh names the face
+                mesh.corner_uvs.push_back({vertex_uvs[t.x], vertex_uvs[t.y], vertex_uvs[t.z]});
     validate_mesh(mesh);
     return mesh;
 }

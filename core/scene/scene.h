@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/base/json_reader.h"
+#include "core/image/image_texture.h"
 #include "core/media/medium.h"
 #include "core/scene/camera.h"
 #include "core/scene/environment.h"
@@ -15,9 +16,12 @@
 
 namespace pivol {
 
-// An opaque Lambertian surface.
+// An opaque Lambertian surface: a constant reflectance, or a texture over the shape's texture
+// coordinates.
 struct DiffuseMaterial {
     RGB reflectance;
+    std::shared_ptr<const ImageTexture> texture;
+    RGB reflectance_at(const Vec2& uv) const { return texture ? texture->lookup(uv) : reflectance; }
 };
 
 // A smooth refractive interface (core/scene/dielectric.h); ior is the inside's index of
@@ -43,7 +47,8 @@ struct Shape {
     TriangleMesh mesh;  // mesh and box shapes
     Vec3 center{0.0};   // sphere
     double radius = 1.0;
-    int interior_medium = -1;                                                    // index into Scene::media, or -1
+    Mat3 sphere_rotation{1.0};  // sphere: its own axes in the world, for its texture coordinates
+    int interior_medium = -1;   // index into Scene::media, or -1
     std::variant<std::monostate, DiffuseMaterial, DielectricMaterial> material;  // monostate: index-matched
     Bounds3 bounds;
 
@@ -53,6 +58,18 @@ struct Shape {
                                                                       : BoundaryKind::index_matched;
     }
     const DiffuseMaterial& diffuse() const { return std::get<DiffuseMaterial>(material); }
+    bool textured() const { return boundary() == BoundaryKind::opaque && diffuse().texture; }
+    // Texture coordinates at point p of the surface, on triangle `triangle` at barycentric
+    // (b1, b2) of a mesh. A sphere's are pbrt-v4's: u = phi / 2 pi about its +z, v = 1 - theta / pi
+    // from +z.
+    Vec2 uv_at(const Vec3& p, unsigned triangle, double b1, double b2) const {
+        if (type != ShapeType::sphere) return mesh.uv_at(triangle, b1, b2);
+        const Vec3 d = glm::transpose(sphere_rotation) * (p - center);
+        double phi = std::atan2(d.y, d.x);
+        if (phi < 0.0) phi += 2.0 * k_pi;
+        const double theta = std::acos(std::clamp(d.z / glm::length(d), -1.0, 1.0));
+        return {phi / (2.0 * k_pi), 1.0 - theta / k_pi};
+    }
     const DielectricMaterial& dielectric() const { return std::get<DielectricMaterial>(material); }
 };
 

@@ -389,15 +389,36 @@ private:
             if (ior == 1.0) return std::monostate{};
             return DielectricMaterial{ior};
         }
-        const RGB reflectance = m.rgb("reflectance", RGB(0.5));
-        for (int c = 0; c < 3; ++c)
-            if (reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
+        DiffuseMaterial diffuse{RGB(0.5), nullptr};
+        if (m.has("reflectance") && m.json()["reflectance"].is_object()) {
+            JsonReader t = m.object("reflectance");
+            diffuse.texture = parse_texture(t);
+            if (diffuse.texture->max_value().max() > 1.0)
+                t.fail("file", "the texture's reflectance exceeds 1 (" +
+                                   number_text(diffuse.texture->max_value().max()) + "); scale it below 1");
+        } else {
+            diffuse.reflectance = m.rgb("reflectance", RGB(0.5));
+            for (int c = 0; c < 3; ++c)
+                if (diffuse.reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
+        }
         m.finish();
         if (has_interior)
             shape.fail("material",
                        "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
                        "boundary index-matched");
-        return DiffuseMaterial{reflectance};
+        return diffuse;
+    }
+
+    // {"texture": FILE, "wrap": "repeat" | "clamp", "scale": s}: an image over the shape's
+    // texture coordinates (image_texture.h).
+    std::shared_ptr<const ImageTexture> parse_texture(JsonReader& t) {
+        const std::string file = t.string("texture");
+        const TextureWrap wrap = t.choice("wrap", {"repeat", "clamp"}, std::string("repeat")) == "clamp"
+                                     ? TextureWrap::clamp
+                                     : TextureWrap::repeat;
+        const double scale = t.number("scale", 1.0, 0.0, 1e12);
+        t.finish();
+        return load_image_texture(resolve(file), wrap, scale, m_file, t.pointer("texture"));
     }
 
     // Dielectrics may not nest or overlap: the ior at a crossing would then depend on the
@@ -429,6 +450,7 @@ private:
             s.type = ShapeType::sphere;
             s.center = r.vec3("center", Vec3(0.0));
             s.radius = r.positive("radius");
+            if (r.has("rotation")) s.sphere_rotation = parse_rotation(r, "rotation");
             s.bounds = {s.center - Vec3(s.radius), s.center + Vec3(s.radius)};
         } else if (type == "box") {
             s.type = ShapeType::box;
@@ -463,6 +485,11 @@ private:
         }
         if (s.type != ShapeType::mesh)
             within_reach(r, type == "sphere" ? "center" : "max", s.bounds, "the shape's bounding box");
+        if (s.textured() && s.type != ShapeType::sphere && !s.mesh.has_uvs())
+            r.fail("material", "the texture needs texture coordinates, and " +
+                                   (s.type == ShapeType::box ? std::string("a box has none")
+                                    : r.has("file") ? "mesh \"" + r.string("file") + "\" has none (OBJ vt, PLY u v)"
+                                                    : std::string("the mesh gives no \"uvs\"")));
         if (s.interior_medium < 0 && s.boundary() == BoundaryKind::index_matched && !r.has("material"))
             r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
         r.finish();
@@ -489,6 +516,15 @@ private:
             mesh.triangles.push_back(t);
         }
         if (mesh.triangles.empty()) r.fail("triangles", "the mesh has no triangles");
+        if (r.has("uvs")) {
+            const std::vector<double> uvs = number_list(r, "uvs", 2);
+            if (uvs.size() != 2 * mesh.positions.size())
+                r.fail("uvs", "expected 2 numbers per vertex, " + std::to_string(2 * mesh.positions.size()) +
+                                  " in all, got " + std::to_string(uvs.size()));
+            for (const glm::uvec3& t : mesh.triangles)
+                mesh.corner_uvs.push_back({Vec2(uvs[2 * t.x], uvs[2 * t.x + 1]), Vec2(uvs[2 * t.y], uvs[2 * t.y + 1]),
+                                           Vec2(uvs[2 * t.z], uvs[2 * t.z + 1])});
+        }
         try {
             validate_mesh(mesh);
         } catch (const std::runtime_error& e) {

@@ -107,7 +107,7 @@ RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, 
 }
 
 RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
-    const RGB albedo = m_scene->shapes[path.surface_shape].diffuse().reflectance;
+    const RGB albedo = m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
     const Vec3 n = path.surface_normal, p = path.surface_point(ray);
     RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream);
     // (albedo / pi) cos integrated against the environment: albedo times its cosine-lobe average.

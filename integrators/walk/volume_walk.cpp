@@ -389,7 +389,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
         } else {  // an opaque diffuse surface: its cosine lobe takes the phase function's place
             origin.phase = nullptr;
             const Vec3 n = path.surface_normal, p = path.surface_point(ray);
-            w.beta *= m_scene->shapes[path.surface_shape].diffuse().reflectance;
+            w.beta *= m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
             L += throughput() *
                  diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream);
             const CosineLobe lobe(n);

@@ -2,7 +2,8 @@
 // regressions (tests/unit/fuzz_regressions_test.cpp): a scene must parse or fail with
 // InputError; a mesh must load, weld and be analysed, or fail with std::runtime_error; a VDB
 // file's grid "density" must load or fail with InputError; an EXR file must be read (as texels,
-// as RGB, as pivol's film state and as the denoiser's input) or fail with std::runtime_error.
+// as RGB, as pivol's film state and as the denoiser's input) or fail with std::runtime_error; a
+// pbrt-v4 scene must translate and load or fail with InputError.
 // Anything else (a crash, a hang, another exception, a sanitizer report) is a bug.
 #pragma once
 #include <unistd.h>
@@ -24,7 +25,7 @@
 
 namespace pivol::fuzz {
 
-enum class InputKind { scene, ply, obj, vdb, exr };
+enum class InputKind { scene, ply, obj, vdb, exr, pbrt };
 
 // OpenVDB and OpenEXR read files only, so the bytes go to a file of this process's own first.
 // Buffers beyond 1 GiB (a damaged bounding box or data window) are refused as a user's
@@ -72,8 +73,18 @@ inline void read_untrusted_exr(const std::string& bytes) {
     });
 }
 
+// A pbrt-v4 scene file: read and translated, its includes resolved beside it, then loaded as
+// the JSON scene it becomes.
+inline void read_untrusted_pbrt(const std::string& bytes) {
+    load_from_capped_file(bytes, ".pbrt", [](const std::string& path) { load_scene(path); });
+}
+
 inline void process_untrusted(InputKind kind, const std::string& bytes) {
     try {
+        if (kind == InputKind::pbrt) {
+            read_untrusted_pbrt(bytes);
+            return;
+        }
         if (kind == InputKind::scene) {
             parse_scene(bytes, "fuzz.json");
             return;

@@ -33,11 +33,12 @@ TEST(FuzzRegressions, EveryKeptInputFailsCleanly) {
         std::stringstream ss;
         ss << in.rdbuf();
         const std::string ext = e.path().extension().string();
-        const fuzz::InputKind kind = ext == ".ply"   ? fuzz::InputKind::ply
-                                     : ext == ".obj" ? fuzz::InputKind::obj
-                                     : ext == ".vdb" ? fuzz::InputKind::vdb
-                                     : ext == ".exr" ? fuzz::InputKind::exr
-                                                     : fuzz::InputKind::scene;
+        const fuzz::InputKind kind = ext == ".ply"    ? fuzz::InputKind::ply
+                                     : ext == ".obj"  ? fuzz::InputKind::obj
+                                     : ext == ".vdb"  ? fuzz::InputKind::vdb
+                                     : ext == ".exr"  ? fuzz::InputKind::exr
+                                     : ext == ".pbrt" ? fuzz::InputKind::pbrt
+                                                      : fuzz::InputKind::scene;
         fuzz::process_untrusted(kind, ss.str());
         ++replayed;
     }

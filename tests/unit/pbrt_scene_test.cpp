@@ -425,3 +425,39 @@ Shape "disk"
     EXPECT_NE(message_of([&] { translate_pbrt_scene(path, "", true); }).find("expected 1 value, got 2"),
               std::string::npos);
 }
+
+// A pbrt-v4 "imagemap" texture as a diffuse reflectance over a trianglemesh's "uv": each pixel
+// shows its texel's reflectance, the image's top the texture's top (pbrt-v4 flips v as pivol).
+TEST(PbrtScene, ImagemapTexturesColourDiffuseSurfacesByTheirUvs) {
+    std::vector<float> rgb(16 * 16 * 3);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x)
+            for (int c = 0; c < 3; ++c) rgb[(y * 16 + x) * 3 + c] = 0.1f + 0.2f * float((x >= 8) + 2 * (y >= 8));
+    write_exr(test::temp_path("pbrt_quadrants.exr"), 16, 16, {ImageLayer{"", &rgb}}, {});
+    const PbrtTranslation t = translate(R"(Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+Sampler "zsobol" "integer pixelsamples" 4
+PixelFilter "box"
+Integrator "volpath" "integer maxdepth" 1
+Scale -1 1 1
+LookAt 0 0 5  0 0 0  0 1 0
+Camera "orthographic"
+WorldBegin
+LightSource "distant" "point3 from" [0 0 1] "point3 to" [0 0 0] "float scale" 3.141592653589793
+Texture "quadrants" "spectrum" "imagemap" "string filename" "pbrt_quadrants.exr" "string wrap" "clamp"
+Material "diffuse" "texture reflectance" "quadrants"
+Shape "trianglemesh" "point3 P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] "integer indices" [0 1 2  0 2 3]
+    "point2 uv" [0 0  1 0  1 1  0 1]
+)",
+                                        "textured.pbrt", true);
+    auto session = std::make_unique<RenderSession>(parse_scene(t.scene.dump(), test::temp_path("textured.pbrt")));
+    session->prepare();
+    const Film f = test::render_film(session);
+    EXPECT_NEAR(f.mean(2, 2).g, 0.1, 1e-5);
+    EXPECT_NEAR(f.mean(13, 2).g, 0.3, 1e-5);
+    EXPECT_NEAR(f.mean(2, 13).g, 0.5, 1e-5);
+    EXPECT_NEAR(f.mean(13, 13).g, 0.7, 1e-5);
+    EXPECT_NE(error_of("Camera \"perspective\"\nWorldBegin\nTexture \"c\" \"spectrum\" \"checkerboard\"\n"
+                       "Material \"diffuse\" \"texture reflectance\" \"c\"\n")
+                  .find("pivol reads \"spectrum\" \"imagemap\" textures only"),
+              std::string::npos);
+}

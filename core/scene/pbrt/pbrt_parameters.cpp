@@ -131,6 +131,20 @@ std::vector<Vec3> PbrtParameters::point3s(const std::string& name) {
     return points;
 }
 
+std::vector<double> PbrtParameters::point2s(const std::string& name) {
+    PbrtParameter* p = find(name, {"point2", "float"});
+    if (!p) return {};
+    if (!p->strings.empty() || p->numbers.size() % 2 != 0)
+        fail(name, "expected numbers, two per point, got " + std::to_string(p->numbers.size()));
+    return p->numbers;
+}
+
+std::optional<std::string> PbrtParameters::texture(const std::string& name) {
+    PbrtParameter* p = find(name, {"texture"});
+    if (!p) return std::nullopt;
+    return single(name, *p, 1).strings.at(0);
+}
+
 std::optional<RGB> PbrtParameters::spectrum(const std::string& name, SpectrumRole role) {
     if (const PbrtParameter* t = find(name, {"texture"})) {
         tolerate(name, "is the texture \"" + (t->strings.empty() ? std::string() : t->strings[0]) +

@@ -48,6 +48,9 @@ public:
     std::vector<double> floats(const std::string& name);
     std::vector<long> ints(const std::string& name);
     std::vector<Vec3> point3s(const std::string& name);
+    std::vector<double> point2s(const std::string& name);  // "point2" (and "float"): two numbers each
+    // The texture a parameter names ("texture reflectance" "checks"), or nothing.
+    std::optional<std::string> texture(const std::string& name);
     // "rgb", "spectrum" (wavelength-value pairs, or a named spectrum) or "blackbody"; a
     // "texture" of that name is an error (pivol reads no textures yet).
     std::optional<RGB> spectrum(const std::string& name, SpectrumRole role);

@@ -50,14 +50,20 @@ struct MaterialSpec {
     Kind kind = Kind::diffuse;
     double ior = 1.0;
     RGB reflectance{0.5};
-    Json subsurface_medium;   // the medium a subsurface material holds inside its surface
-    std::string medium_name;  // its name once a shape used it
+    Json reflectance_texture;  // a diffuse material's texture (pivol's {"texture": ...}), or null
+    Json subsurface_medium;    // the medium a subsurface material holds inside its surface
+    std::string medium_name;   // its name once a shape used it
 };
 
 struct MediumSpec {
     Json json;
     std::string origin;
     bool emitted = false;
+};
+
+struct TextureSpec {
+    Json json;            // pivol's {"texture": FILE, "wrap": ..., "scale": ...}
+    std::string refusal;  // why a material cannot use it, if it cannot
 };
 
 struct GraphicsState {
@@ -707,6 +713,13 @@ private:
         }
     }
 
+    Json texture_json(const std::string& name, PbrtParameters& p, const std::string& parameter) const {
+        const auto it = m_textures.find(name);
+        if (it == m_textures.end()) p.fail(parameter, "names the texture \"" + name + "\", which is not defined");
+        if (!it->second.refusal.empty()) p.unsupported(parameter, "is " + it->second.refusal);
+        return it->second.json;
+    }
+
     std::shared_ptr<MaterialSpec> read_material(const std::string& type, PbrtParameters& p) {
         auto spec = std::make_shared<MaterialSpec>();
         for (const char* k : {"displacement", "normalmap"})
@@ -719,7 +732,10 @@ private:
             smooth_only(p);
         } else if (type == "diffuse") {
             spec->kind = MaterialSpec::Kind::diffuse;
-            spec->reflectance = p.spectrum("reflectance", SpectrumRole::coefficient).value_or(RGB(0.5));
+            if (const std::optional<std::string> texture = p.texture("reflectance"))
+                spec->reflectance_texture = texture_json(*texture, p, "reflectance");
+            else
+                spec->reflectance = p.spectrum("reflectance", SpectrumRole::coefficient).value_or(RGB(0.5));
         } else if (type == "subsurface") {
             spec->kind = MaterialSpec::Kind::subsurface;
             spec->ior = p.index_of_refraction("eta", 1.33);
@@ -789,12 +805,45 @@ private:
 
     // Textures are read (so a scene that defines one it does not use renders), but a material
     // that uses one is refused where its parameter is read.
+    // pbrt-v4's "imagemap" (textures.cpp) as pivol's image texture: the file, "wrap" (repeat or
+    // clamp), "scale", with (u, v) mapping; 8-bit images are sRGB-encoded, as pbrt-v4 reads them
+    // by default. Other textures are read, and refused where a material uses them.
     void texture(PbrtTokenizer& tokens, const PbrtToken& d) {
         const std::string name = string_arg(tokens, d);
-        string_arg(tokens, d);  // the texture's value type ("spectrum", "float")
-        string_arg(tokens, d);  // its class ("imagemap", ...)
+        const std::string value_type = string_arg(tokens, d);
+        const std::string texture_class = string_arg(tokens, d);
         PbrtParameters p = parameters(tokens, "Texture \"" + name + "\"", d.where);
-        warn(d.where, "Texture \"" + name + "\"", "pivol reads no textures yet; a material that uses it is an error");
+        TextureSpec& spec = m_textures[name];
+        spec = TextureSpec{};
+        if (texture_class != "imagemap" || value_type != "spectrum") {
+            spec.refusal = "a \"" + value_type + "\" \"" + texture_class +
+                           "\" texture: pivol reads \"spectrum\" \"imagemap\" textures only";
+            p.finish();
+            return;
+        }
+        const std::string file = p.one_string("filename", "");
+        if (file.empty()) p.fail("filename", "is missing");
+        const std::string wrap = p.one_string("wrap", "repeat");
+        if (wrap != "repeat" && wrap != "clamp")
+            p.unsupported("wrap", "\"" + wrap + "\": pivol wraps textures by \"repeat\" or \"clamp\"");
+        if (p.one_bool("invert", false)) p.unsupported("invert", "pivol does not invert textures");
+        if (p.one_string("mapping", "uv") != "uv") p.unsupported("mapping", "pivol maps textures by (u, v) only");
+        for (const char* k : {"uscale", "vscale"})
+            if (p.one_float(k, 1.0) != 1.0) p.unsupported(k, "pivol maps (u, v) unscaled");
+        for (const char* k : {"udelta", "vdelta"})
+            if (p.one_float(k, 0.0) != 0.0) p.unsupported(k, "pivol maps (u, v) unshifted");
+        const std::string encoding = p.one_string("encoding", "sRGB");
+        if (encoding != "sRGB") p.unsupported("encoding", "pivol decodes 8-bit textures as sRGB only");
+        const std::string filter = p.one_string("filter", "bilinear");
+        if (filter != "bilinear")
+            warn(p.where(), p.directive(), "pivol filters textures bilinearly, not \"" + filter + "\"");
+        p.ignore("maxanisotropy");
+        const fs::path in_scene =
+            fs::path(file).is_absolute() ? fs::path(file) : fs::path(p.where().file).parent_path() / file;
+        spec.json = Json{{"texture", in_scene.lexically_relative(m_dir).string()},
+                         {"wrap", wrap},
+                         {"scale", p.one_float("scale", 1.0)}};
+        p.finish();
     }
 
     // --- lights --------------------------------------------------------------------------------
@@ -932,9 +981,13 @@ private:
                     p.unsupported_here(
                         "the sphere's transform scales unequally or shears (an ellipsoid); pivol's spheres "
                         "allow a rotation, a translation and a uniform scale");
-        return Json{{"type", "sphere"},
+        Json sphere{{"type", "sphere"},
                     {"center", vec_json(Vec3(m_state.ctm * glm::dvec4(0, 0, 0, 1)))},
                     {"radius", std::abs(radius) * s}};
+        // Its texture coordinates turn with it.
+        if (!m_state.material->reflectance_texture.is_null())
+            if (const std::optional<Json> rotation = axis_angle(linear, p)) sphere["rotation"] = *rotation;
+        return sphere;
     }
 
     Json triangle_mesh(PbrtParameters& p) {
@@ -946,7 +999,11 @@ private:
             p.fail("indices", "needs three vertex indices per triangle (" + std::to_string(indices.size()) + " given)");
         if (p.ignore("N"))
             warn(p.where(), p.directive(), "pivol shades with each triangle's own normal; \"N\" is not read");
-        for (const char* k : {"uv", "S", "faceIndices"}) p.ignore(k);  // of textures and shading, which pivol lacks
+        for (const char* k : {"S", "faceIndices"}) p.ignore(k);  // of shading, which pivol lacks
+        const std::vector<double> uvs = p.point2s("uv");
+        if (!uvs.empty() && uvs.size() != 2 * positions.size())
+            p.fail("uv", "has " + std::to_string(uvs.size() / 2) + " points for " + std::to_string(positions.size()) +
+                             " vertices");
         Json vertices = Json::array();
         for (const Vec3& v : positions) {
             const Vec3 w(m_state.ctm * glm::dvec4(v, 1.0));
@@ -954,7 +1011,9 @@ private:
             vertices.push_back(w.y);
             vertices.push_back(w.z);
         }
-        return Json{{"type", "mesh"}, {"vertices", std::move(vertices)}, {"triangles", std::move(indices)}};
+        Json mesh{{"type", "mesh"}, {"vertices", std::move(vertices)}, {"triangles", std::move(indices)}};
+        if (!uvs.empty()) mesh["uvs"] = uvs;
+        return mesh;
     }
 
     Json ply_mesh(PbrtParameters& p) const {
@@ -991,7 +1050,9 @@ private:
                 if (!inside.empty())
                     p.unsupported_here("an opaque \"diffuse\" surface cannot bound the medium \"" + inside +
                                        "\" in pivol: use Material \"interface\" or \"dielectric\"");
-                s["material"] = Json{{"type", "diffuse"}, {"reflectance", rgb_json(m.reflectance)}};
+                s["material"] = Json{
+                    {"type", "diffuse"},
+                    {"reflectance", m.reflectance_texture.is_null() ? rgb_json(m.reflectance) : m.reflectance_texture}};
                 return true;
             case MaterialSpec::Kind::subsurface:
                 s["interior"] = subsurface_medium(*m_state.material, p);
@@ -1034,6 +1095,7 @@ private:
     std::map<std::string, Mat4> m_coordinate_systems;
     std::map<std::string, std::shared_ptr<MaterialSpec>> m_named_materials;
     std::map<std::string, MediumSpec> m_named_media;
+    std::map<std::string, TextureSpec> m_textures;
 
     // Options (before WorldBegin), with pbrt-v4's defaults.
     int m_width = 1280, m_height = 720, m_spp = 16, m_seed = 0;
