@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 #include "core/base/error.h"
 #include "core/base/number_text.h"
@@ -28,7 +29,76 @@ std::optional<TabulatedSpectrum> named_illuminant(const std::string& name) {
     return std::nullopt;
 }
 
+const std::vector<std::string>& parameter_types() {
+    static const std::vector<std::string> k_types = {"integer", "float",  "point2", "vector2",  "point3",   "vector3",
+                                                     "normal3", "normal", "point",  "vector",   "bool",     "string",
+                                                     "texture", "rgb",    "color",  "spectrum", "blackbody"};
+    return k_types;
+}
+
+void read_values(PbrtTokenizer& tokens, PbrtParameter& p, const std::string& directive) {
+    auto value = [&](const PbrtToken& t) {
+        if (t.kind == PbrtToken::Kind::number)
+            p.numbers.push_back(pbrt_number(t, directive));
+        else if (t.kind == PbrtToken::Kind::string ||
+                 (t.kind == PbrtToken::Kind::word && (t.text == "true" || t.text == "false")))
+            p.strings.push_back(t.text);
+        else
+            throw InputError(t.where.file, "",
+                             t.where.text() + ": " + directive + ": \"" + t.text + "\" is not a value of \"" + p.type +
+                                 " " + p.name + "\"");
+    };
+    const std::optional<PbrtToken> first = tokens.next();
+    if (!first)
+        throw InputError(p.where.file, "",
+                         p.where.text() + ": " + directive + ": \"" + p.type + " " + p.name +
+                             "\" has no value before the end of the file");
+    if (first->kind != PbrtToken::Kind::open_bracket) {
+        value(*first);
+    } else {
+        while (true) {
+            const std::optional<PbrtToken> t = tokens.next();
+            if (!t)
+                throw InputError(
+                    p.where.file, "",
+                    p.where.text() + ": " + directive + ": the values of \"" + p.name + "\" have no closing ]");
+            if (t->kind == PbrtToken::Kind::close_bracket) break;
+            value(*t);
+        }
+    }
+    const bool numeric = p.type != "bool" && p.type != "string" && p.type != "texture" && p.type != "spectrum";
+    if ((numeric && !p.strings.empty()) || (!numeric && p.type != "spectrum" && !p.numbers.empty()) ||
+        (!p.numbers.empty() && !p.strings.empty()))
+        throw InputError(p.where.file, "",
+                         p.where.text() + ": " + directive + ": the values of \"" + p.type + " " + p.name +
+                             "\" are not all of its type");
+}
+
 }  // namespace
+
+PbrtParameters read_parameter_list(PbrtTokenizer& tokens, const std::string& directive, const PbrtLocation& where,
+                                   std::vector<std::string>* lenient_warnings) {
+    std::vector<PbrtParameter> list;
+    while (tokens.peek() && tokens.peek()->kind == PbrtToken::Kind::string) {
+        const PbrtToken declaration = *tokens.next();
+        PbrtParameter p;
+        p.where = declaration.where;
+        std::istringstream words(declaration.text);
+        std::string extra;
+        words >> p.type >> p.name >> extra;
+        if (p.name.empty() || !extra.empty())
+            throw InputError(where.file, "",
+                             p.where.text() + ": " + directive + ": expected a parameter \"type name\", got \"" +
+                                 declaration.text + "\"");
+        const auto& types = parameter_types();
+        if (std::find(types.begin(), types.end(), p.type) == types.end())
+            throw InputError(where.file, "",
+                             p.where.text() + ": " + directive + ": unknown parameter type \"" + p.type + "\"");
+        read_values(tokens, p, directive);
+        list.push_back(std::move(p));
+    }
+    return PbrtParameters(std::move(list), directive, where, lenient_warnings);
+}
 
 PbrtParameters::PbrtParameters(std::vector<PbrtParameter> list, std::string directive, PbrtLocation where,
                                std::vector<std::string>* lenient_warnings)

@@ -83,4 +83,10 @@ private:
     std::vector<std::string>* m_lenient_warnings;
 };
 
+// The "type name" value pairs that follow a directive's own arguments in `tokens`, read up to
+// the next directive. Throws InputError for an unknown type, a value not of it, or a list
+// without its closing bracket.
+PbrtParameters read_parameter_list(PbrtTokenizer& tokens, const std::string& directive, const PbrtLocation& where,
+                                   std::vector<std::string>* lenient_warnings);
+
 }  // namespace pivol

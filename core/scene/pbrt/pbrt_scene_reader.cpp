@@ -6,11 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <functional>
-#include <glm/gtc/quaternion.hpp>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "core/base/color.h"
 #include "core/base/error.h"
@@ -18,8 +15,8 @@
 #include "core/base/nearest_name.h"
 #include "core/base/number_text.h"
 #include "core/media/measured_media.h"
-#include "core/scene/environment.h"
-#include "core/scene/equal_area_sphere.h"
+#include "core/scene/pbrt/pbrt_json.h"
+#include "core/scene/pbrt/pbrt_lights.h"
 #include "core/scene/pbrt/pbrt_parameters.h"
 #include "core/scene/pbrt/pbrt_tokenizer.h"
 
@@ -29,9 +26,6 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 namespace {
-
-Json rgb_json(const RGB& c) { return Json::array({c[0], c[1], c[2]}); }
-Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 // A matrix's rows, the form of pivol's "transform": {"matrix": [...]}.
 Json matrix_json(const Mat4& m) {
@@ -152,22 +146,13 @@ private:
         return t.text;
     }
 
-    static double to_number(const PbrtToken& t, const std::string& directive) {
-        char* end = nullptr;
-        const double v = std::strtod(t.text.c_str(), &end);
-        if (t.kind != Kind::number || end != t.text.c_str() + t.text.size() || !std::isfinite(v))
-            throw InputError(t.where.file, "",
-                             t.where.text() + ": " + directive + ": \"" + t.text + "\" is not a finite number");
-        return v;
-    }
-
     // `count` numbers, bare or in brackets ("Transform [ ... ]").
     static std::vector<double> numbers_arg(PbrtTokenizer& tokens, const PbrtToken& directive, size_t count) {
         const bool bracketed = tokens.peek() && tokens.peek()->kind == Kind::open_bracket;
         if (bracketed) tokens.next();
         std::vector<double> v;
         for (size_t i = 0; i < count; ++i)
-            v.push_back(to_number(next_token(tokens, directive, std::to_string(count) + " numbers"), directive.text));
+            v.push_back(pbrt_number(next_token(tokens, directive, std::to_string(count) + " numbers"), directive.text));
         if (bracketed) {
             const PbrtToken close = next_token(tokens, directive, "]");
             if (close.kind != Kind::close_bracket)
@@ -178,72 +163,9 @@ private:
         return v;
     }
 
-    static const std::vector<std::string>& parameter_types() {
-        static const std::vector<std::string> k_types = {
-            "integer", "float", "point2", "vector2", "point3", "vector3", "normal3",  "normal",   "point",
-            "vector",  "bool",  "string", "texture", "rgb",    "color",   "spectrum", "blackbody"};
-        return k_types;
-    }
-
     // The "type name" value pairs after a directive's own arguments.
     PbrtParameters parameters(PbrtTokenizer& tokens, const std::string& directive, const PbrtLocation& where) {
-        std::vector<PbrtParameter> list;
-        while (tokens.peek() && tokens.peek()->kind == Kind::string) {
-            const PbrtToken declaration = *tokens.next();
-            PbrtParameter p;
-            p.where = declaration.where;
-            std::istringstream words(declaration.text);
-            std::string extra;
-            words >> p.type >> p.name >> extra;
-            if (p.name.empty() || !extra.empty())
-                throw InputError(where.file, "",
-                                 p.where.text() + ": " + directive + ": expected a parameter \"type name\", got \"" +
-                                     declaration.text + "\"");
-            const auto& types = parameter_types();
-            if (std::find(types.begin(), types.end(), p.type) == types.end())
-                throw InputError(where.file, "",
-                                 p.where.text() + ": " + directive + ": unknown parameter type \"" + p.type + "\"");
-            read_values(tokens, p, directive);
-            list.push_back(std::move(p));
-        }
-        return PbrtParameters(std::move(list), directive, where, m_lenient ? &m_warnings : nullptr);
-    }
-
-    static void read_values(PbrtTokenizer& tokens, PbrtParameter& p, const std::string& directive) {
-        auto value = [&](const PbrtToken& t) {
-            if (t.kind == Kind::number)
-                p.numbers.push_back(to_number(t, directive));
-            else if (t.kind == Kind::string || (t.kind == Kind::word && (t.text == "true" || t.text == "false")))
-                p.strings.push_back(t.text);
-            else
-                throw InputError(t.where.file, "",
-                                 t.where.text() + ": " + directive + ": \"" + t.text + "\" is not a value of \"" +
-                                     p.type + " " + p.name + "\"");
-        };
-        const std::optional<PbrtToken> first = tokens.next();
-        if (!first)
-            throw InputError(p.where.file, "",
-                             p.where.text() + ": " + directive + ": \"" + p.type + " " + p.name +
-                                 "\" has no value before the end of the file");
-        if (first->kind != Kind::open_bracket) {
-            value(*first);
-        } else {
-            while (true) {
-                const std::optional<PbrtToken> t = tokens.next();
-                if (!t)
-                    throw InputError(
-                        p.where.file, "",
-                        p.where.text() + ": " + directive + ": the values of \"" + p.name + "\" have no closing ]");
-                if (t->kind == Kind::close_bracket) break;
-                value(*t);
-            }
-        }
-        const bool numeric = p.type != "bool" && p.type != "string" && p.type != "texture" && p.type != "spectrum";
-        if ((numeric && !p.strings.empty()) || (!numeric && p.type != "spectrum" && !p.numbers.empty()) ||
-            (!p.numbers.empty() && !p.strings.empty()))
-            throw InputError(p.where.file, "",
-                             p.where.text() + ": " + directive + ": the values of \"" + p.type + " " + p.name +
-                                 "\" are not all of its type");
+        return read_parameter_list(tokens, directive, where, m_lenient ? &m_warnings : nullptr);
     }
 
     // --- directives --------------------------------------------------------------------------
@@ -856,92 +778,11 @@ private:
         in_world(d);
         const std::string type = string_arg(tokens, d);
         PbrtParameters p = parameters(tokens, "LightSource \"" + type + "\"", d.where);
-        const double scale = p.one_float("scale", 1.0) * imaging_ratio();
-        if (!(scale >= 0.0)) p.fail("scale", "must not be negative");
-        Json light;
-        if (type == "distant") {
-            // lights.cpp, DistantLight::Create: L at luminance 1, times scale, times "illuminance".
-            const Vec3 from = p.one_point3("from").value_or(Vec3(0.0)), to = p.one_point3("to").value_or(Vec3(0, 0, 1));
-            const Vec3 to_light = Vec3(m_state.ctm * glm::dvec4(from - to, 0.0));
-            if (!(glm::length(to_light) > 0.0)) p.fail("to", "\"from\" and \"to\" are the same point");
-            const double illuminance = p.one_float("illuminance", -1.0);
-            const RGB L = p.spectrum("L", SpectrumRole::emission).value_or(RGB(1.0));
-            light = Json{{"type", "directional"},
-                         {"to_light", vec_json(to_light)},
-                         {"irradiance", rgb_json(L * scale * (illuminance > 0.0 ? illuminance : 1.0))}};
-        } else if (type == "point") {
-            // PointLight::Create: I at luminance 1, times scale, times "power" / (4 pi).
-            const Vec3 from = p.one_point3("from").value_or(Vec3(0.0));
-            const double power = p.one_float("power", -1.0);
-            const RGB I = p.spectrum("I", SpectrumRole::emission).value_or(RGB(1.0));
-            light = Json{{"type", "point"},
-                         {"position", vec_json(Vec3(m_state.ctm * glm::dvec4(from, 1.0)))},
-                         {"intensity", rgb_json(I * scale * (power > 0.0 ? power / (4.0 * k_pi) : 1.0))}};
-        } else if (type == "infinite" && p.has("filename")) {
-            light = image_infinite_light(p, scale);
-        } else if (type == "infinite") {
-            // UniformInfiniteLight: "illuminance" is that of an upward surface, pi L.
-            const double illuminance = p.one_float("illuminance", -1.0);
-            const RGB L = p.spectrum("L", SpectrumRole::emission).value_or(RGB(1.0));
-            light = Json{{"type", "environment"},
-                         {"radiance", rgb_json(L * scale * (illuminance > 0.0 ? illuminance / k_pi : 1.0))}};
-        } else {
-            p.unsupported_here("pivol's lights are \"distant\", \"point\" and \"infinite\"");
-        }
+        Json light = pbrt_light(type, p, m_state.ctm, imaging_ratio(), m_dir);
         p.finish();
         m_origins.emplace_back("/lights/" + std::to_string(m_lights.size()),
                                p.where().file + ": " + p.where().text() + ": " + p.directive());
         m_lights.push_back(std::move(light));
-    }
-
-    // ImageInfiniteLight (lights.cpp): an equal-area square map in the light's space, its RGB
-    // texels as radiance times `scale`; "illuminance" sets that of a surface facing the map's
-    // +z, which pbrt-v4 computes from the texels' luminance over that hemisphere.
-    Json image_infinite_light(PbrtParameters& p, double scale) {
-        if (p.has("L")) p.fail("L", "give either \"L\" or an image \"filename\", not both");
-        if (p.has("portal")) p.tolerate("portal", "pivol samples the whole map (no portals)");
-        const std::string name = p.one_string("filename", "");
-        const fs::path file =
-            fs::path(name).is_absolute() ? fs::path(name) : fs::path(p.where().file).parent_path() / name;
-        const double illuminance = p.one_float("illuminance", -1.0);
-        if (illuminance > 0.0) scale *= illuminance / upper_hemisphere_illuminance(file.string(), p);
-        if (!(scale > 0.0)) p.fail("scale", "must be positive for an image map");
-        Json light = Json{{"type", "environment"},
-                          {"file", file.lexically_relative(m_dir).string()},
-                          {"projection", "equal_area"},
-                          {"scale", scale}};
-        if (const std::optional<Json> rotation = axis_angle(Mat3(m_state.ctm), p)) light["rotation"] = *rotation;
-        return light;
-    }
-
-    static double upper_hemisphere_illuminance(const std::string& path, const PbrtParameters& p) {
-        const EnvironmentMap map = load_environment_map(path, 1.0, p.where().file, "", MapProjection::equal_area);
-        double sum = 0.0;
-        for (int y = 0; y < map.height; ++y)
-            for (int x = 0; x < map.width; ++x) {
-                const Vec3 w = equal_area_square_to_sphere({(x + 0.5) / map.width, (y + 0.5) / map.height});
-                if (w.z > 0.0) sum += map.texels[size_t(y) * map.width + x].luminance() * w.z;
-            }
-        const double illuminance = sum * 4.0 * k_pi / (double(map.width) * map.height);
-        if (!(illuminance > 0.0)) p.fail("illuminance", "the map is black over its upper hemisphere");
-        return illuminance;
-    }
-
-    // The rotation part of `m` as pivol's [axis x, y, z, degrees], nothing for none; a mirror or
-    // a shear is refused.
-    static std::optional<Json> axis_angle(const Mat3& m, const PbrtParameters& p) {
-        const Mat3 r = m / glm::length(m[0]);
-        bool rotation = glm::determinant(r) > 0.0;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) rotation = rotation && std::abs(glm::dot(r[i], r[j]) - (i == j)) < 1e-9;
-        if (!rotation)
-            p.unsupported_here(
-                "the map's transform mirrors, shears or scales unequally; pivol turns maps by rotations only");
-        const glm::dquat q = glm::quat_cast(r);
-        const double degrees = glm::degrees(glm::angle(q));
-        if (degrees < 1e-12) return std::nullopt;
-        const Vec3 axis = glm::axis(q);
-        return Json::array({axis.x, axis.y, axis.z, degrees});
     }
 
     // --- shapes --------------------------------------------------------------------------------
@@ -986,7 +827,7 @@ private:
                     {"radius", std::abs(radius) * s}};
         // Its texture coordinates turn with it.
         if (!m_state.material->reflectance_texture.is_null())
-            if (const std::optional<Json> rotation = axis_angle(linear, p)) sphere["rotation"] = *rotation;
+            if (const std::optional<Json> rotation = rotation_json(linear, p)) sphere["rotation"] = *rotation;
         return sphere;
     }
 

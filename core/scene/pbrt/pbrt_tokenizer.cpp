@@ -4,6 +4,8 @@
 #include <zlib.h>
 
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -101,6 +103,15 @@ PbrtToken PbrtTokenizer::scan_string(PbrtLocation where) {
         text += k_to[which];
     }
     return PbrtToken{PbrtToken::Kind::string, text, where};
+}
+
+double pbrt_number(const PbrtToken& t, const std::string& directive) {
+    char* end = nullptr;
+    const double v = std::strtod(t.text.c_str(), &end);
+    if (t.kind != PbrtToken::Kind::number || end != t.text.c_str() + t.text.size() || !std::isfinite(v))
+        throw InputError(t.where.file, "",
+                         t.where.text() + ": " + directive + ": \"" + t.text + "\" is not a finite number");
+    return v;
 }
 
 namespace {

@@ -45,6 +45,9 @@ private:
     std::optional<std::optional<PbrtToken>> m_peeked;
 };
 
+// A number token's value; an InputError naming `directive` for a token that is not a finite number.
+double pbrt_number(const PbrtToken& t, const std::string& directive);
+
 // The bytes of a scene file, gunzipped when they start with gzip's magic number (pbrt-v4
 // reads `.pbrt.gz` files so). Throws InputError naming `path` when it cannot be read.
 std::string read_pbrt_file(const std::string& path);
