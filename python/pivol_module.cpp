@@ -79,7 +79,7 @@ std::vector<std::string> override_list(const py::object& overrides) {
     return list;
 }
 
-PyScene load(const py::object& source, const py::object& overrides, const std::string& integrator) {
+PyScene load(const py::object& source, const py::object& overrides, const std::string& integrator, bool lenient) {
     const std::vector<std::string> list = override_list(overrides);
     PyScene s;
     if (py::isinstance<py::dict>(source)) {
@@ -88,7 +88,8 @@ PyScene load(const py::object& source, const py::object& overrides, const std::s
         const std::string file = (std::filesystem::current_path() / "<dict>").string();
         s.session = std::make_unique<RenderSession>(parse_scene(text, file, list, integrator));
     } else {
-        s.session = std::make_unique<RenderSession>(py::str(source).cast<std::string>(), list, integrator);
+        s.session =
+            std::make_unique<RenderSession>(load_scene(py::str(source).cast<std::string>(), list, integrator, lenient));
     }
     return s;
 }
@@ -317,8 +318,10 @@ PYBIND11_MODULE(pivol, m) {
 
     py::class_<PyScene>(m, "Scene", "A scene loaded and checked, ready to render")
         .def(py::init(&load), py::arg("source"), py::arg("overrides") = py::none(), py::arg("integrator") = "",
+             py::arg("lenient") = false,
              "Loads a scene file (a path) or a scene given as a dict; overrides as -D takes them: a dict of JSON "
-             "pointers to values, or a list of 'pointer=value' strings; integrator replaces the scene's")
+             "pointers to values, or a list of 'pointer=value' strings; integrator replaces the scene's; a pbrt-v4 "
+             "file (.pbrt) is translated first, lenient as --lenient")
         .def_property_readonly("width", [](const PyScene& s) { return s.session->scene().film.width; })
         .def_property_readonly("height", [](const PyScene& s) { return s.session->scene().film.height; })
         .def_property_readonly("integrator", [](const PyScene& s) { return s.session->integrator().name(); })

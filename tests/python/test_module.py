@@ -145,3 +145,14 @@ def test_denoise_is_the_command_lines(tmp_path):
     assert np.array_equal(pivol.denoise(str(cli)).rgb, denoised.rgb)
     with pytest.raises(ValueError, match="feature buffers"):
         pivol.denoise(pivol.render(pivol.Scene("scenes/milk_sphere.json", SMALL), spp=2))
+
+
+def test_a_pbrt_scene_renders_as_its_json_twin_and_lenient_skips_what_pivol_lacks(tmp_path):
+    twin = pivol.render(pivol.Scene("scenes/milk_sphere.json", SMALL, integrator="volpath"), spp=2)
+    image = pivol.render(pivol.Scene("scenes/milk_sphere.pbrt", SMALL), spp=2)
+    assert np.allclose(image.rgb, twin.rgb, rtol=1e-5, atol=1e-7)
+    unsupported = tmp_path / "area.pbrt"
+    unsupported.write_text(open("scenes/milk_sphere.pbrt").read() + 'AreaLightSource "diffuse" "rgb L" [1 1 1]\n')
+    with pytest.raises(pivol.SceneError, match="no area lights"):
+        pivol.Scene(str(unsupported), SMALL)
+    assert pivol.Scene(str(unsupported), SMALL, lenient=True).width == 16

@@ -213,7 +213,11 @@ private:
             try {
                 (this->*it->second)(tokens, d);
             } catch (const PbrtUnsupported& e) {
-                if (!m_lenient) throw PbrtUnsupported(e.file(), "", e.message() + " (--lenient skips it)");
+                if (!m_lenient)
+                    throw PbrtUnsupported(
+                        e.file(), "",
+                        e.message() +
+                            (e.message().find("--lenient") == std::string::npos ? " (--lenient skips it)" : ""));
                 skip_arguments(tokens);
                 m_warnings.push_back(e.file() + ": " + e.message() + "; skipped (--lenient)");
             }
