@@ -2,10 +2,13 @@
 #include "core/scene/mesh.h"
 
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 #include "core/base/error.h"
+#include "core/base/gzip.h"
 #include "core/base/input_file.h"
 
 namespace pivol {
@@ -13,15 +16,24 @@ namespace pivol {
 TriangleMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& pointer) {
     if (const auto problem = input_file_problem(path))
         throw InputError(scene_file, pointer, "mesh file \"" + path + "\" " + *problem);
-    const std::string ext = std::filesystem::path(path).extension().string();
+    // A gzipped mesh (".ply.gz", as pbrt-v4 scenes ship them) is named by the extension before.
+    const std::filesystem::path file(path);
+    const bool gzipped = file.extension() == ".gz" || file.extension() == ".GZ";
+    const std::string ext = (gzipped ? file.stem() : file).extension().string();
     try {
         TriangleMesh mesh;
-        if (ext == ".obj" || ext == ".OBJ")
-            mesh = load_obj(path);
-        else if (ext == ".ply" || ext == ".PLY")
-            mesh = load_ply(path);
-        else
-            throw std::runtime_error("unknown mesh format \"" + ext + "\"; expected .obj or .ply");
+        const bool obj = ext == ".obj" || ext == ".OBJ", ply = ext == ".ply" || ext == ".PLY";
+        if (!obj && !ply)
+            throw std::runtime_error("unknown mesh format \"" + ext + "\"; expected .obj or .ply (or either .gz)");
+        if (gzipped) {
+            std::ifstream in(path, std::ios::binary);
+            std::stringstream bytes;
+            bytes << in.rdbuf();
+            std::istringstream text(gunzip(bytes.str()));
+            mesh = obj ? read_obj(text) : read_ply(text);
+        } else {
+            mesh = obj ? load_obj(path) : load_ply(path);
+        }
         if (mesh.triangles.empty()) throw std::runtime_error("the mesh has no triangles");
         return mesh;
     } catch (const std::exception& e) {

@@ -1,12 +1,14 @@
 // Meshes: readers, welding, closedness, orientation; boundary intervals along rays, with no
 // leaks through shared edges and vertices.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include "accel/scene_accel.h"
 #include "core/base/error.h"
 #include "core/base/rng.h"
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
+#include "tests/unit/cli_harness.h"
 #include "tests/unit/test_scenes.h"
 
 using namespace pivol;
@@ -245,4 +247,30 @@ TEST(Accel, FirstShapeHitIsTheFirstOfTheShapesHits) {
         }
     }
     EXPECT_GT(found, 1000);
+}
+
+// pbrt-v4 scenes ship meshes gzipped: a ".ply.gz" loads as its ".ply", and a damaged one is an
+// error naming it.
+TEST(Mesh, GzippedMeshesLoadAsTheirPlainFiles) {
+    const std::string ply =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const std::string plain = test::temp_path("tri.ply"), packed = test::temp_path("tri.ply.gz");
+    test::write_text(plain, ply);
+    gzFile gz = gzopen(packed.c_str(), "wb");
+    gzwrite(gz, ply.data(), unsigned(ply.size()));
+    gzclose(gz);
+    const TriangleMesh a = load_mesh(plain, "s.json", "/shapes/0/file"),
+                       b = load_mesh(packed, "s.json", "/shapes/0/file");
+    ASSERT_EQ(b.triangles.size(), 1u);
+    EXPECT_EQ(a.positions, b.positions);
+    std::string bytes = test::read_text(packed);
+    test::write_text(packed, bytes.substr(0, bytes.size() / 2));
+    try {
+        load_mesh(packed, "s.json", "/shapes/0/file");
+        FAIL() << "a truncated .ply.gz loaded";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("tri.ply.gz\": the gzip data is damaged or cut short"), std::string::npos)
+            << e.what();
+    }
 }

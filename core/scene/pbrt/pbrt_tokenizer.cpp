@@ -1,8 +1,6 @@
 // Tokens of pbrt-v4 scene files, and reading (gzipped) scene files.
 #include "core/scene/pbrt/pbrt_tokenizer.h"
 
-#include <zlib.h>
-
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -10,8 +8,8 @@
 #include <sstream>
 
 #include "core/base/error.h"
+#include "core/base/gzip.h"
 #include "core/base/input_file.h"
-#include "core/base/memory_budget.h"
 
 namespace pivol {
 
@@ -114,47 +112,6 @@ double pbrt_number(const PbrtToken& t, const std::string& directive) {
     return v;
 }
 
-namespace {
-
-bool gzipped(const std::string& bytes) {
-    return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
-           static_cast<unsigned char>(bytes[1]) == 0x8b;
-}
-
-std::string gunzip(const std::string& bytes, const std::string& path) {
-    z_stream z{};
-    if (inflateInit2(&z, 15 + 32) != Z_OK) throw InputError(path, "", "cannot start decompressing the gzip file");
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-    z.avail_in = uInt(bytes.size());
-    std::string text;
-    char buffer[1 << 16];
-    int status = Z_OK;
-    // A small file may inflate without end (a "gzip bomb"): refused before memory runs out.
-    const uint64_t limit = memory_available() / 2;
-    while (status == Z_OK) {
-        z.next_out = reinterpret_cast<Bytef*>(buffer);
-        z.avail_out = sizeof buffer;
-        status = inflate(&z, Z_NO_FLUSH);
-        text.append(buffer, sizeof buffer - z.avail_out);
-        if (status == Z_BUF_ERROR && z.avail_in == 0) break;
-        if (text.size() > limit) {
-            inflateEnd(&z);
-            throw InputError(
-                path, "",
-                "the gzip data inflates to more than " + std::to_string(limit) + " bytes, half the memory available");
-        }
-    }
-    const std::string message = z.msg ? z.msg : "";
-    inflateEnd(&z);
-    if (status != Z_STREAM_END)
-        throw InputError(path, "",
-                         "the gzip data is damaged or cut short" + (message.empty() ? "" : " (" + message + ")") +
-                             " after " + std::to_string(text.size()) + " bytes of text");
-    return text;
-}
-
-}  // namespace
-
 std::string read_pbrt_file(const std::string& path) {
     if (const auto problem = input_file_problem(path)) throw InputError(path, "", "the scene file " + *problem);
     std::ifstream in(path, std::ios::binary);
@@ -162,7 +119,12 @@ std::string read_pbrt_file(const std::string& path) {
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string bytes = ss.str();
-    return gzipped(bytes) ? gunzip(bytes, path) : bytes;
+    if (!is_gzip(bytes)) return bytes;
+    try {
+        return gunzip(bytes);
+    } catch (const std::runtime_error& e) {
+        throw InputError(path, "", e.what());
+    }
 }
 
 }  // namespace pivol
