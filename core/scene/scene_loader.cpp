@@ -2,6 +2,7 @@
 // docs/scene-format.md; every error names the file and the JSON pointer of the value.
 #include "core/scene/scene_loader.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -394,8 +395,8 @@ private:
             JsonReader t = m.object("reflectance");
             diffuse.texture = parse_texture(t);
             if (diffuse.texture->max_value().max() > 1.0)
-                t.fail("file", "the texture's reflectance exceeds 1 (" +
-                                   number_text(diffuse.texture->max_value().max()) + "); scale it below 1");
+                t.fail("texture", "the texture's reflectance exceeds 1 (" +
+                                      number_text(diffuse.texture->max_value().max()) + "); scale it below 1");
         } else {
             diffuse.reflectance = m.rgb("reflectance", RGB(0.5));
             for (int c = 0; c < 3; ++c)
@@ -678,16 +679,40 @@ uint64_t input_files_hash(const std::vector<std::string>& input_files) {
     return hash;
 }
 
-// What the image depends on: the scene after overrides, less the film settings that only say
-// how many samples to take and where to write them, plus the bytes of every file it reads.
-std::string scene_content_hash(Json root, uint64_t inputs_hash) {
-    if (root.contains("film") && root["film"].is_object())
-        for (const char* key : {"spp", "output", "png", "exposure", "denoise"}) root["film"].erase(key);
+// fnv1a of a scene's text and the bytes of the files it reads, as 16 hex digits.
+std::string scene_hash_text(const std::string& scene_text, uint64_t inputs_hash) {
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)inputs_hash);
-    const uint64_t hash = fnv1a(buf, fnv1a(root.dump()));
+    const uint64_t hash = fnv1a(buf, fnv1a(scene_text));
     std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)hash);
     return buf;
+}
+
+// The compact text root.dump() writes for the object `members` (each member's own text, in
+// key order), less the members `dropped`, with `film` in place of the film's.
+std::string object_text(const std::map<std::string, std::string>& members, const std::string& film,
+                        std::initializer_list<const char*> dropped) {
+    std::string text = "{";
+    for (const auto& [key, value] : members) {
+        if (std::find(dropped.begin(), dropped.end(), key) != dropped.end()) continue;
+        if (text.size() > 1) text += ',';
+        text += Json(key).dump() + ':' + (key == "film" ? film : value);
+    }
+    return text + '}';
+}
+
+// A copy of `j` for people to read, with every array of more than 1,000 numbers (an inline mesh
+// or grid) replaced by a note of its length.
+Json abbreviated(const Json& j) {
+    if (j.is_array() && j.size() > 1000 && j[0].is_number()) return "<" + std::to_string(j.size()) + " numbers>";
+    if (!j.is_structured()) return j;
+    Json out = j.is_array() ? Json::array() : Json::object();
+    for (auto it = j.begin(); it != j.end(); ++it)
+        if (j.is_array())
+            out.push_back(abbreviated(*it));
+        else
+            out[it.key()] = abbreviated(*it);
+    return out;
 }
 
 // The scene file's JSON with the command line applied: a different integrator first (which
@@ -703,33 +728,53 @@ Json resolved_root(Json root, const std::vector<std::string>& overrides, const s
     return root;
 }
 
-// The hashes and the resolved JSON that every image header records.
+// The hashes and the resolved JSON that every image header records. What the image depends on
+// (sceneHash) is the scene after overrides, less the film settings that only say how many
+// samples to take and where to write them, plus the bytes of every file it reads; the scene
+// alone (sceneOnlyHash) is that less the integrator, the seed and the feature buffers' switch,
+// which change what the file holds beside the colour, not the colour. Each member of the scene
+// is written out once for both: a pbrt scene's inline grid is millions of numbers.
 void record_provenance(Scene& s, const Json& root) {
-    s.content_hash = scene_content_hash(root, s.inputs_hash);
-    Json scene_only = root;
-    if (scene_only.is_object()) {
-        scene_only.erase("integrator");
-        scene_only.erase("seed");
-        // The feature buffers change what the file holds beside the colour, not the colour.
-        if (scene_only.contains("film") && scene_only["film"].is_object()) scene_only["film"].erase("aovs");
-    }
-    s.scene_only_hash = scene_content_hash(scene_only, s.inputs_hash);
-    s.resolved_json = root.dump();
+    std::map<std::string, std::string> members;
+    for (const auto& [key, value] : root.items()) members[key] = key == "film" ? std::string() : value.dump();
+    const auto film_without = [&](std::initializer_list<const char*> keys) {
+        if (!root.contains("film") || !root["film"].is_object()) return root.value("film", Json()).dump();
+        Json film = root["film"];
+        for (const char* key : keys) film.erase(key);
+        return film.dump();
+    };
+    s.content_hash = scene_hash_text(
+        object_text(members, film_without({"spp", "output", "png", "exposure", "denoise"}), {}), s.inputs_hash);
+    s.scene_only_hash =
+        scene_hash_text(object_text(members, film_without({"spp", "output", "png", "exposure", "denoise", "aovs"}),
+                                    {"integrator", "seed"}),
+                        s.inputs_hash);
+    s.resolved_json = abbreviated(root).dump();
+}
+
+}  // namespace
+
+namespace {
+
+// The scene `source` (its JSON, and that JSON's text for with_integrator) with the command line
+// applied. Moved, not copied, until the parser has accepted it: a deep copy of a hostile,
+// deeply nested file would recurse as deep as the file does.
+Scene parse_scene_json(Json source, std::string source_text, const std::string& file,
+                       const std::vector<std::string>& overrides, const std::string& integrator) {
+    const Json root = resolved_root(std::move(source), overrides, integrator, file);
+    Scene s = SceneParser(root, file).parse();
+    s.source_json = std::move(source_text);
+    s.overrides = overrides;
+    s.inputs_hash = input_files_hash(s.input_files);
+    record_provenance(s, root);
+    return s;
 }
 
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                   const std::string& integrator) {
-    // Moved, not copied, until the parser has accepted it: a deep copy of a hostile, deeply
-    // nested file would recurse as deep as the file does.
-    const Json root = resolved_root(parse_json_text(text, file), overrides, integrator, file);
-    Scene s = SceneParser(root, file).parse();
-    s.source_json = text;
-    s.overrides = overrides;
-    s.inputs_hash = input_files_hash(s.input_files);
-    record_provenance(s, root);
-    return s;
+    return parse_scene_json(parse_json_text(text, file), text, file, overrides, integrator);
 }
 
 Scene with_integrator(const Scene& scene, const std::string& integrator) {
@@ -748,10 +793,11 @@ namespace {
 // error in that JSON names the pbrt directive it came from.
 Scene load_pbrt_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& integrator,
                       bool lenient) {
-    const PbrtTranslation t = translate_pbrt_scene(path, integrator, lenient);
+    PbrtTranslation t = translate_pbrt_scene(path, integrator, lenient);
     for (const std::string& warning : t.warnings) std::fprintf(stderr, "pivol: warning: %s\n", warning.c_str());
     try {
-        return parse_scene(t.scene.dump(), path, overrides, integrator);
+        std::string text = t.scene.dump();
+        return parse_scene_json(std::move(t.scene), std::move(text), path, overrides, integrator);
     } catch (const InputError& e) {
         if (e.file() != path) throw;
         for (const auto& [pointer, origin] : t.origins)

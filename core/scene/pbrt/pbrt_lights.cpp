@@ -34,12 +34,12 @@ Json image_infinite_light(PbrtParameters& p, double scale, const Mat4& world_fro
     if (p.has("L")) p.fail("L", "give either \"L\" or an image \"filename\", not both");
     if (p.has("portal")) p.tolerate("portal", "pivol samples the whole map (no portals)");
     const std::string name = p.one_string("filename", "");
-    const fs::path file = fs::path(name).is_absolute() ? fs::path(name) : fs::path(p.where().file).parent_path() / name;
     const double illuminance = p.one_float("illuminance", -1.0);
-    if (illuminance > 0.0) scale *= illuminance / upper_hemisphere_illuminance(file.string(), p);
+    if (illuminance > 0.0)
+        scale *= illuminance / upper_hemisphere_illuminance(named_file(name, p.where().file).string(), p);
     if (!(scale > 0.0)) p.fail("scale", "must be positive for an image map");
     Json light = Json{{"type", "environment"},
-                      {"file", file.lexically_relative(scene_dir).string()},
+                      {"file", scene_json_path(name, p.where().file, scene_dir)},
                       {"projection", "equal_area"},
                       {"scale", scale}};
     if (const std::optional<Json> rotation = rotation_json(Mat3(world_from_light), p)) light["rotation"] = *rotation;

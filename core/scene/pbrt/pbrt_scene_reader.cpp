@@ -81,12 +81,12 @@ public:
         t.scene = Json::object();
         t.scene["version"] = 1;
         t.scene["seed"] = m_seed;
-        t.scene["camera"] = m_camera;
-        t.scene["film"] = m_film;
-        t.scene["media"] = m_media;
-        t.scene["shapes"] = m_shapes;
-        t.scene["lights"] = m_lights;
-        if (!m_integrator.is_null()) t.scene["integrator"] = m_integrator;
+        t.scene["camera"] = std::move(m_camera);
+        t.scene["film"] = std::move(m_film);
+        t.scene["media"] = std::move(m_media);
+        t.scene["shapes"] = std::move(m_shapes);
+        t.scene["lights"] = std::move(m_lights);
+        if (!m_integrator.is_null()) t.scene["integrator"] = std::move(m_integrator);
         if (!m_filter_given)
             m_warnings.push_back(
                 m_path + ": pbrt-v4's default pixel filter is a Gaussian; pivol filters with a box of one pixel");
@@ -335,8 +335,7 @@ private:
 
     void include(PbrtTokenizer& tokens, const PbrtToken& d) {
         const std::string name = string_arg(tokens, d);
-        const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : fs::path(d.where.file).parent_path() / name;
-        run_file(p.string(), &d.where, name);
+        run_file(named_file(name, d.where.file).string(), &d.where, name);
     }
 
     void world_begin(PbrtTokenizer&, const PbrtToken& d) {
@@ -551,7 +550,7 @@ private:
         if (emission && emission->max() > 0.0) p.tolerate("Le", "pivol's media do not emit light");
         p.ignore("Lescale");
         p.finish();
-        m_named_media[name] = MediumSpec{m, p.where().file + ": " + p.where().text() + ": " + p.directive()};
+        m_named_media[name] = MediumSpec{std::move(m), p.where().file + ": " + p.where().text() + ": " + p.directive()};
     }
 
     // sigma_a and sigma_s (pbrt-v4's defaults 1 and 1), or a measured preset, times "scale";
@@ -764,9 +763,7 @@ private:
         if (filter != "bilinear")
             warn(p.where(), p.directive(), "pivol filters textures bilinearly, not \"" + filter + "\"");
         p.ignore("maxanisotropy");
-        const fs::path in_scene =
-            fs::path(file).is_absolute() ? fs::path(file) : fs::path(p.where().file).parent_path() / file;
-        spec.json = Json{{"texture", in_scene.lexically_relative(m_dir).string()},
+        spec.json = Json{{"texture", scene_json_path(file, p.where().file, m_dir)},
                          {"wrap", wrap},
                          {"scale", p.one_float("scale", 1.0)}};
         p.finish();
@@ -865,9 +862,7 @@ private:
         const std::string file = p.one_string("filename", "");
         if (file.empty()) p.fail_here("needs a \"string filename\"");
         if (p.has("displacement") || p.has("edgelength")) p.unsupported_here("pivol's meshes are not displaced");
-        const fs::path in_scene =
-            fs::path(file).is_absolute() ? fs::path(file) : fs::path(p.where().file).parent_path() / file;
-        Json s = Json{{"type", "mesh"}, {"file", fs::path(in_scene).lexically_relative(m_dir).string()}};
+        Json s = Json{{"type", "mesh"}, {"file", scene_json_path(file, p.where().file, m_dir)}};
         if (!is_identity(m_state.ctm)) s["transform"] = Json{{"matrix", matrix_json(m_state.ctm)}};
         return s;
     }
@@ -911,7 +906,7 @@ private:
         MediumSpec& spec = m_named_media.at(name);
         if (!spec.emitted) {
             m_origins.emplace_back("/media/" + std::to_string(m_media.size()), spec.origin);
-            m_media.push_back(spec.json);
+            m_media.push_back(std::move(spec.json));  // not needed again: emitted once
             spec.emitted = true;
         }
         return name;
