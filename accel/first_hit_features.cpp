@@ -7,8 +7,9 @@ namespace pivol {
 
 namespace {
 
-RGB single_scattering_albedo(const Medium& medium) {
-    const Coefficients& c = medium.unit();
+// Where the path entered a textured medium, the albedo it takes there (medium.h).
+RGB single_scattering_albedo(const Medium& medium, const std::optional<RGB>& entry) {
+    const Coefficients c = medium.unit_for(entry);
     RGB albedo;
     for (int i = 0; i < 3; ++i) albedo[i] = c.sigma_t()[i] > 0.0 ? c.sigma_s[i] / c.sigma_t()[i] : 0.0;
     return albedo;
@@ -41,7 +42,7 @@ PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, co
         const Vec3 normal = s.entry_shape >= 0 ? s.entry_normal
                             : s.t0 > 0.0       ? box_face_normal(region.bounds, ray.at(s.t0))
                                                : Vec3(0.0);  // the camera is inside
-        return {single_scattering_albedo(scene.media[region.medium]), normal, s.t0};
+        return {single_scattering_albedo(scene.media[region.medium], entry_albedo(scene, s)), normal, s.t0};
     }
     if (path.surface_shape < 0) return {};
     const Shape& shape = scene.shapes[path.surface_shape];
@@ -50,7 +51,9 @@ PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, co
     if (shape.boundary() == BoundaryKind::opaque) {
         albedo = shape.diffuse().reflectance_at(path.surface_uv);
     } else if (const int region = accel.region_of_shape(path.surface_shape); region >= 0 && path.surface_from_outside) {
-        albedo = single_scattering_albedo(scene.media[scene.regions[region].medium]);
+        const Medium& medium = scene.media[scene.regions[region].medium];
+        albedo = single_scattering_albedo(
+            medium, medium.textured() ? std::optional<RGB>(medium.albedo_at(path.surface_uv)) : std::nullopt);
     }
     return {albedo, outward, path.surface_t};
 }

@@ -364,8 +364,10 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
         if (stack.empty() || !(t_end > t_prev)) return;
         const int region = stack.back();
         const bool entered = start && start->entering && start->region == region && start->shape >= 0;
-        out.segments.push_back(
-            {t_prev, t_end, region, entered ? start->shape : -1, entered ? start->normal : Vec3(0.0)});
+        MediumSegment& seg = out.segments.emplace_back(
+            MediumSegment{t_prev, t_end, region, entered ? start->shape : -1, entered ? start->normal : Vec3(0.0)});
+        if (entered && m_scene.shapes[start->shape].interior_textured)
+            seg.entry_uv = m_scene.shapes[start->shape].uv_at(ray.at(start->t), start->triangle, start->b1, start->b2);
     };
     for (const Crossing& c : crossings) {
         if (c.t >= t_max) break;

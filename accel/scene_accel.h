@@ -20,7 +20,18 @@ struct MediumSegment {
     // its outward normal there (the diffusion integrator's exit point); else -1.
     int entry_shape = -1;
     Vec3 entry_normal{0.0};
+    Vec2 entry_uv{0.0};  // the texture coordinates there, where the region's medium is textured
 };
+
+// The albedo a path takes in `seg` (medium.h): the texture's at the segment's start where its
+// medium is textured and the ray enters it there; none otherwise.
+inline std::optional<RGB> entry_albedo(const Scene& scene, const MediumSegment& seg) {
+    const MediumRegion& region = scene.regions[seg.region];
+    if (seg.entry_shape < 0 || seg.entry_shape != region.shape) return std::nullopt;
+    const Medium& medium = scene.media[region.medium];
+    if (!medium.textured()) return std::nullopt;
+    return medium.albedo_at(seg.entry_uv);
+}
 
 // What a ray meets up to its first surface that is not index-matched: an opaque one, where it
 // ends, or a dielectric, where it reflects or refracts (the media beyond are then the next

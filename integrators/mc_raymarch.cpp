@@ -36,7 +36,7 @@ void McRaymarchIntegrator::prepare(const PrepareContext& context) {
 }
 
 RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int depth_left,
-                                 SampleStream& stream) const {
+                                 const std::optional<RGB>& albedo, SampleStream& stream) const {
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     const Vec3 w_out = -dir;
     RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
@@ -49,28 +49,34 @@ RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int
     RGB sum;
     for (int j = 0; j < m_directions; ++j) {
         if (m_phase_sampling) {
-            sum += march(Ray{x, phase.sample(dir, stream).dir}, depth_left - 1, stream);
+            sum += march(Ray{x, phase.sample(dir, stream).dir}, depth_left - 1, albedo, stream);
         } else {
             const Vec3 d = sample_uniform_sphere(stream.next2());
-            sum += march(Ray{x, d}, depth_left - 1, stream) * (phase.eval(-d, w_out) / uniform_sphere_pdf());
+            sum += march(Ray{x, d}, depth_left - 1, albedo, stream) * (phase.eval(-d, w_out) / uniform_sphere_pdf());
         }
     }
     return L + sum / double(m_directions);
 }
 
-RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, SampleStream& stream) const {
+RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, const std::optional<RGB>& albedo,
+                                SampleStream& stream) const {
     // One path per recursion depth, kept by the thread: no allocation per ray once warm (a
     // deque, so that growing it leaves the outer calls' paths where they are).
     thread_local std::deque<RayPath> paths_by_depth;
     if (paths_by_depth.size() <= size_t(depth_left)) paths_by_depth.resize(depth_left + 1);
-    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, depth_left, s); };
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) {
+        return leg(r, p, depth_left, albedo, s);
+    };
     return trace_through_dielectrics(*m_scene, *m_accel, ray, paths_by_depth[depth_left], stream, along);
 }
 
-ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth_left, SampleStream& stream) const {
+ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth_left,
+                                  const std::optional<RGB>& path_albedo, SampleStream& stream) const {
     RGB L, T_view(1.0);
+    std::optional<RGB> albedo = path_albedo;
     for (const MediumSegment& seg : path.segments) {
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
+        if (const std::optional<RGB> entered = entry_albedo(*m_scene, seg)) albedo = entered;
         if (!medium.scatters()) {
             T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
             continue;
@@ -86,8 +92,9 @@ ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth
             t_prev = t;
             if (T_view.max() < 1e-8) return {L, RGB(0.0)};  // nothing further is visible
             const Vec3 x = ray.at(t);
-            const RGB sigma_s = medium.at(x).sigma_s;
-            if (!sigma_s.is_black()) L += T_view * sigma_s * h * gather(x, seg.region, ray.dir, depth_left, stream);
+            const RGB sigma_s = medium.unit_for(albedo).sigma_s * medium.density_at(x);
+            if (!sigma_s.is_black())
+                L += T_view * sigma_s * h * gather(x, seg.region, ray.dir, depth_left, albedo, stream);
         }
         T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
     }

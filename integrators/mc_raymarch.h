@@ -17,6 +17,8 @@
 //
 // Parameters: docs/integrators.md (written from the declarations in the constructor).
 #pragma once
+#include <optional>
+
 #include "integrators/interface/integrator.h"
 #include "integrators/light_cache/light_transmittance.h"
 #include "integrators/path/specular_chain.h"
@@ -28,14 +30,19 @@ public:
     explicit McRaymarchIntegrator(Parameters& params);
     std::string name() const override { return "mc-raymarch"; }
     void prepare(const PrepareContext& context) override;
-    RGB radiance(const Ray& ray, SampleStream& stream) const override { return march(ray, m_depth, stream); }
+    RGB radiance(const Ray& ray, SampleStream& stream) const override {
+        return march(ray, m_depth, std::nullopt, stream);
+    }
 
 private:
     // Radiance along a ray through any dielectrics (specular_chain.h), gathering `depth_left`
-    // more levels at each step of each straight leg.
-    RGB march(const Ray& ray, int depth_left, SampleStream& stream) const;
-    ViewLeg leg(const Ray& ray, const RayPath& path, int depth_left, SampleStream& stream) const;
-    RGB gather(const Vec3& x, int region, const Vec3& dir, int depth_left, SampleStream& stream) const;
+    // more levels at each step of each straight leg. `albedo` is the one the path took where it
+    // last entered a textured medium (core/media/medium.h), until it enters one again.
+    RGB march(const Ray& ray, int depth_left, const std::optional<RGB>& albedo, SampleStream& stream) const;
+    ViewLeg leg(const Ray& ray, const RayPath& path, int depth_left, const std::optional<RGB>& albedo,
+                SampleStream& stream) const;
+    RGB gather(const Vec3& x, int region, const Vec3& dir, int depth_left, const std::optional<RGB>& albedo,
+               SampleStream& stream) const;
 
     LightTransmittance m_lights;
     double m_dx;

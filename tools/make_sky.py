@@ -14,7 +14,8 @@ L = albedo (E_sky + E_sun sin(elevation)) / pi, E_sky the map's own horizontal i
 channel, the sun taken as white.
 
 Map convention (docs/scene-format.md): +y is up (the top row), the left edge looks along +z,
-the centre column along -z. Texels hold luminance-weighted RGB in kcd/m^2 (the model's unit)
+the centre column along -z. With --equal-area, pbrt-v4's square layout instead (for a scene
+that pbrt-v4 reads too), its +z turned to this +y. Texels hold luminance-weighted RGB in kcd/m^2 (the model's unit)
 times --scale. The tool also prints an estimate of the sun's direct-normal illuminance, from
 the IES clear-sky formula E = 127.5 klux * exp(-0.21 m) (m = 1 / sin(elevation), the air mass;
 IES Lighting Handbook), and the scale that puts the sky in units where that sun has E = pi (the
@@ -73,6 +74,29 @@ def sky_map(width, sun, turbidity):
     phi = (np.arange(width) + 0.5) / width * 2.0 * math.pi
     theta, phi = np.meshgrid(theta, phi, indexing="ij")
     d = np.stack([-np.sin(theta) * np.sin(phi), np.cos(theta), np.sin(theta) * np.cos(phi)], axis=-1)
+    return sky_radiance(d, theta, sun, turbidity), theta
+
+
+def equal_area_directions(size):
+    """The centre directions of a size x size equal-area octahedral map (Clarberg 2008, as pbrt-v4
+    stores its maps and core/scene/equal_area_sphere.h reads them; row 0 is v = 0) in pbrt's light
+    space, +z up, turned so that +z is this tool's +y: the light's "Rotate -90 1 0 0" in pbrt,
+    "rotation": [1, 0, 0, -90] in pivol."""
+    c = (np.arange(size) + 0.5) / size * 2.0 - 1.0
+    v, u = np.meshgrid(c, c, indexing="ij")
+    up, vp = np.abs(u), np.abs(v)
+    signed_distance = 1.0 - (up + vp)
+    r = 1.0 - np.abs(signed_distance)
+    phi = np.where(r == 0.0, 1.0, (vp - up) / np.where(r == 0.0, 1.0, r) + 1.0) * math.pi / 4.0
+    z = np.copysign(1.0 - r * r, signed_distance)
+    planar = r * np.sqrt(np.maximum(0.0, 2.0 - r * r))
+    x, y = np.copysign(np.cos(phi), u) * planar, np.copysign(np.sin(phi), v) * planar
+    return np.stack([x, z, -y], axis=-1)  # rotated by -90 degrees about x: (x, y, z) -> (x, z, -y)
+
+
+def sky_radiance(d, theta, sun, turbidity):
+    """The model's RGB along the unit directions d (... x 3, +y up) at zenith angles theta; zero
+    below the horizon."""
     theta_s = math.acos(sun[1])
     gamma = np.arccos(np.clip(d @ sun, -1.0, 1.0))
     above = theta < 0.5 * math.pi
@@ -84,7 +108,7 @@ def sky_map(width, sun, turbidity):
     y = yc_z * perez(th, gamma, cyc) / perez(0.0, theta_s, cyc)
     rgb = np.maximum(xyY_to_rec709(x, y, Y), 0.0)  # out-of-gamut blues clipped at zero
     rgb[~above] = 0.0
-    return rgb, theta
+    return rgb
 
 
 def horizontal_irradiance(rgb, theta):
@@ -111,6 +135,8 @@ def main():
     p.add_argument("--scale", type=float, default=1.0, help="multiplies every texel (kcd/m^2 at 1)")
     p.add_argument("--ground-albedo", type=float, default=0.2, help="albedo of the ground below the horizon")
     p.add_argument("--half", action="store_true", help="store half floats (default float)")
+    p.add_argument("--equal-area", action="store_true",
+                   help="write a width/2 x width/2 equal-area octahedral map (pbrt-v4's layout) instead")
     a = p.parse_args()
     sun = np.array(a.sun) / np.linalg.norm(a.sun)
     if not (sun[1] > 0.0):
@@ -124,9 +150,14 @@ def main():
     rgb, theta = sky_map(a.width, sun, a.turbidity)
     e_sun = direct_normal_illuminance(sun)
     ground = a.ground_albedo * (horizontal_irradiance(rgb, theta) + e_sun * sun[1]) / math.pi
-    rgb[theta >= 0.5 * math.pi] = ground
+    if a.equal_area:
+        d = equal_area_directions(a.width // 2)
+        rgb = sky_radiance(d, np.arccos(np.clip(d[..., 1], -1.0, 1.0)), sun, a.turbidity)
+        rgb[d[..., 1] <= 0.0] = ground
+    else:
+        rgb[theta >= 0.5 * math.pi] = ground
     rgb = np.ascontiguousarray(rgb * a.scale, dtype=np.float32)
-    spec = oiio.ImageSpec(a.width, a.width // 2, 3, "half" if a.half else "float")
+    spec = oiio.ImageSpec(rgb.shape[1], rgb.shape[0], 3, "half" if a.half else "float")
     spec.attribute("compression", "zip")
     spec.attribute("pivol:sky", f"Preetham 1999, turbidity {a.turbidity}, sun {sun.tolist()}, "
                    f"ground albedo {a.ground_albedo}, scale {a.scale}")

@@ -11,9 +11,12 @@
 namespace pivol {
 
 ImageTexture::ImageTexture(int width, int height, std::vector<RGB> texels, TextureWrap wrap)
-    : m_width(width), m_height(height), m_texels(std::move(texels)), m_wrap(wrap) {
+    : m_width(width), m_height(height), m_texels(std::move(texels)), m_wrap(wrap), m_min(k_infinity) {
     for (const RGB& t : m_texels)
-        for (int c = 0; c < 3; ++c) m_max[c] = std::max(m_max[c], t[c]);
+        for (int c = 0; c < 3; ++c) {
+            m_max[c] = std::max(m_max[c], t[c]);
+            m_min[c] = std::min(m_min[c], t[c]);
+        }
 }
 
 const RGB& ImageTexture::texel(int x, int y) const {
@@ -40,6 +43,18 @@ RGB ImageTexture::lookup(const Vec2& uv) const {
         m_wrap == TextureWrap::repeat ? wrap_index(fy, m_height) : int(std::clamp(fy, -1.0, double(m_height)));
     return texel(x0, y0) * ((1 - tx) * (1 - ty)) + texel(x0 + 1, y0) * (tx * (1 - ty)) +
            texel(x0, y0 + 1) * ((1 - tx) * ty) + texel(x0 + 1, y0 + 1) * (tx * ty);
+}
+
+std::shared_ptr<const ImageTexture> ImageTexture::mapped(FunctionRef<RGB(const RGB&)> f) const {
+    std::vector<RGB> texels(m_texels.size());
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = f(m_texels[i]);
+    return std::make_shared<ImageTexture>(m_width, m_height, std::move(texels), m_wrap);
+}
+
+RGB ImageTexture::mean() const {
+    RGB sum;
+    for (const RGB& t : m_texels) sum += t;
+    return sum / double(m_texels.size());
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/base/color.h"
+#include "core/base/function_ref.h"
 #include "core/base/math.h"
 
 namespace pivol {
@@ -21,9 +22,14 @@ public:
     ImageTexture(int width, int height, std::vector<RGB> texels, TextureWrap wrap);
 
     RGB lookup(const Vec2& uv) const;
+    // The same texture with every texel mapped by f (a reflectance texture turned into albedos).
+    std::shared_ptr<const ImageTexture> mapped(FunctionRef<RGB(const RGB&)> f) const;
+    // The texels' mean.
+    RGB mean() const;
     int width() const { return m_width; }
     int height() const { return m_height; }
     RGB max_value() const { return m_max; }
+    RGB min_value() const { return m_min; }
 
 private:
     const RGB& texel(int x, int y) const;
@@ -31,7 +37,7 @@ private:
     int m_width, m_height;
     std::vector<RGB> m_texels;
     TextureWrap m_wrap;
-    RGB m_max;
+    RGB m_max, m_min;
 };
 
 // Reads an image file as a texture (1 channel: grey; 3 or 4: R, G, B, an alpha ignored), times

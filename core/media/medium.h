@@ -2,11 +2,20 @@
 // density field (core/media/density_field.h), sigma(x) = sigma_unit * density(x). A homogeneous
 // medium is one whose field is 1 everywhere; a grid medium scales its per-channel coefficients
 // by one voxel grid. Integrators ask the medium and its field, never which kind it is.
+//
+// A medium may take its single-scattering albedo from a texture over the texture coordinates of
+// the surface where a path enters it (docs/physics.md 4.7): a textured translucent object, as
+// production random-walk subsurface scattering renders it. Its extinction stays sigma_t
+// everywhere (so transmittance, majorants and free flights do not change); a path's albedo is
+// fixed where it enters, and one that did not enter through the surface (it started inside) takes
+// the texture's mean, which unit() holds.
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/base/color.h"
+#include "core/image/image_texture.h"
 #include "core/media/density_field.h"
 #include "core/media/phase.h"
 
@@ -19,8 +28,13 @@ struct Coefficients {
 
 class Medium {
 public:
-    Medium(std::string name, PhaseFunction phase, Coefficients unit, std::shared_ptr<const DensityField> density)
-        : m_name(std::move(name)), m_phase(phase), m_unit(unit), m_density(std::move(density)) {}
+    Medium(std::string name, PhaseFunction phase, Coefficients unit, std::shared_ptr<const DensityField> density,
+           std::shared_ptr<const ImageTexture> albedo_texture = nullptr)
+        : m_name(std::move(name)),
+          m_phase(phase),
+          m_unit(unit),
+          m_density(std::move(density)),
+          m_albedo_texture(std::move(albedo_texture)) {}
 
     const std::string& name() const { return m_name; }
     const PhaseFunction& phase() const { return m_phase; }
@@ -37,6 +51,18 @@ public:
         const double d = m_density->at(p);
         return {m_unit.sigma_a * d, m_unit.sigma_s * d};
     }
+    // Whether the albedo comes from a texture at the entry point.
+    bool textured() const { return m_albedo_texture != nullptr; }
+    // The single-scattering albedo a path takes that enters at texture coordinates uv.
+    RGB albedo_at(const Vec2& uv) const { return m_albedo_texture->lookup(uv); }
+    const ImageTexture& albedo_texture() const { return *m_albedo_texture; }
+    // unit() for a path of this albedo (none: the medium's own, for a path that did not enter a
+    // textured medium through its surface).
+    Coefficients unit_for(const std::optional<RGB>& albedo) const {
+        if (!albedo || !textured()) return m_unit;
+        const RGB sigma_t = m_unit.sigma_t();
+        return {sigma_t * (RGB(1.0) - *albedo), sigma_t * *albedo};
+    }
     bool scatters() const { return max_sigma_s().max() > 0.0; }
     RGB max_sigma_s() const { return m_unit.sigma_s * m_density->max_value(); }
 
@@ -45,6 +71,7 @@ private:
     PhaseFunction m_phase;
     Coefficients m_unit;
     std::shared_ptr<const DensityField> m_density;
+    std::shared_ptr<const ImageTexture> m_albedo_texture;  // single-scattering albedos; null: unit()'s
 };
 
 }  // namespace pivol

@@ -57,6 +57,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,7 @@
 #include <vector>
 
 #include "core/base/math.h"
+#include "core/base/parallel.h"
 
 namespace pivol {
 
@@ -450,6 +452,29 @@ double albedo_for_diffuse_reflectance(double reflectance, double g) {
         fb = f(b);
     }
     return std::clamp(1.0 - b * b, 0.0, 1.0);
+}
+
+DiffuseReflectanceInverse::DiffuseReflectanceInverse(double g) : m_reflectance(129) {
+    check_g(g);
+    const HalfSpace half_space(g, k_slab_quadrature_points);
+    const int n = int(m_reflectance.size());
+    parallel_for_index(0, n, [&](int i) {
+        const double x = double(i) / (n - 1);
+        m_reflectance[i] = i == n - 1 ? 0.0 : half_space.solve(1.0 - x * x).diffuse;
+    });
+}
+
+double DiffuseReflectanceInverse::albedo(double reflectance) const {
+    if (!(reflectance >= 0.0 && reflectance < 1.0))
+        throw std::invalid_argument("slab reflectance: diffuse reflectance must lie in [0, 1), got " +
+                                    std::to_string(reflectance));
+    if (reflectance >= m_reflectance.front()) return 1.0;
+    // The first table point at or below the reflectance (the table decreases).
+    const auto below = std::lower_bound(m_reflectance.begin(), m_reflectance.end(), reflectance, std::greater<>());
+    const size_t i = size_t(below - m_reflectance.begin());
+    const double r0 = m_reflectance[i - 1], r1 = m_reflectance[i];
+    const double x = (double(i - 1) + (r0 - reflectance) / (r0 - r1)) / double(m_reflectance.size() - 1);
+    return std::clamp(1.0 - x * x, 0.0, 1.0);
 }
 
 }  // namespace pivol

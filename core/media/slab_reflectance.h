@@ -9,6 +9,7 @@
 // Optical-Thermal Response of Laser-Irradiated Tissue, ch. 5; van de Hulst 1980, Multiple Light
 // Scattering, vol. 1). Method and conventions: slab_reflectance.cpp.
 #pragma once
+#include <vector>
 
 namespace pivol {
 
@@ -39,5 +40,18 @@ double semi_infinite_normal_reflectance(double albedo, double g);
 // outside (-1, 1)); a reflectance so close to 1 that the computed R(1, g), whose thickness is
 // capped, is not above it gives albedo 1.
 double albedo_for_diffuse_reflectance(double reflectance, double g);
+
+// albedo_for_diffuse_reflectance for many reflectances of one g (a texture's texels): the forward
+// map tabulated once on 129 points of x = sqrt(1 - albedo), in which it is smooth, and inverted
+// by linear interpolation in x (within 1e-4 in albedo of the exact inverse: tests).
+class DiffuseReflectanceInverse {
+public:
+    explicit DiffuseReflectanceInverse(double g);  // throws std::invalid_argument for g outside (-1, 1)
+    // The albedo for a reflectance in [0, 1) (throws otherwise); 1 above the table's R(1, g).
+    double albedo(double reflectance) const;
+
+private:
+    std::vector<double> m_reflectance;  // at x_i = i / (size - 1): decreasing from R(1, g) to 0
+};
 
 }  // namespace pivol

@@ -13,6 +13,7 @@
 #include "core/scene/environment.h"
 #include "core/scene/light.h"
 #include "core/scene/mesh.h"
+#include "core/scene/rough_dielectric.h"
 
 namespace pivol {
 
@@ -24,10 +25,14 @@ struct DiffuseMaterial {
     RGB reflectance_at(const Vec2& uv) const { return texture ? texture->lookup(uv) : reflectance; }
 };
 
-// A smooth refractive interface (core/scene/dielectric.h); ior is the inside's index of
-// refraction over the outside's.
+// A refractive interface; ior is the inside's index of refraction over the outside's. Smooth
+// (core/scene/dielectric.h) at roughness 0, else rough (core/scene/rough_dielectric.h: GGX of
+// alpha = roughness^2).
 struct DielectricMaterial {
     double ior;
+    double roughness = 0.0;
+    bool rough() const { return roughness > 0.0; }
+    RoughDielectric microfacets() const { return RoughDielectric(ggx_alpha(roughness), ior); }
 };
 
 // What a shape's boundary does to light: nothing (index-matched), stop it (opaque) or reflect
@@ -47,8 +52,9 @@ struct Shape {
     TriangleMesh mesh;  // mesh and box shapes
     Vec3 center{0.0};   // sphere
     double radius = 1.0;
-    Mat3 sphere_rotation{1.0};  // sphere: its own axes in the world, for its texture coordinates
-    int interior_medium = -1;   // index into Scene::media, or -1
+    Mat3 sphere_rotation{1.0};       // sphere: its own axes in the world, for its texture coordinates
+    int interior_medium = -1;        // index into Scene::media, or -1
+    bool interior_textured = false;  // the interior medium takes its albedo from a texture (medium.h)
     std::variant<std::monostate, DiffuseMaterial, DielectricMaterial> material;  // monostate: index-matched
     Bounds3 bounds;
 
@@ -58,7 +64,9 @@ struct Shape {
                                                                       : BoundaryKind::index_matched;
     }
     const DiffuseMaterial& diffuse() const { return std::get<DiffuseMaterial>(material); }
-    bool textured() const { return boundary() == BoundaryKind::opaque && diffuse().texture; }
+    // Whether a hit on it needs texture coordinates: a textured diffuse surface, or the boundary of
+    // a textured medium.
+    bool textured() const { return interior_textured || (boundary() == BoundaryKind::opaque && diffuse().texture); }
     // Texture coordinates at point p of the surface, on triangle `triangle` at barycentric
     // (b1, b2) of a mesh. A sphere's are pbrt-v4's: u = phi / 2 pi about its +z, v = 1 - theta / pi
     // from +z.

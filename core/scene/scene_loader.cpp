@@ -183,10 +183,9 @@ private:
     // The single-scattering albedo whose semi-infinite medium reflects `reflectance` of diffuse
     // light (slab_reflectance.h), per channel, and sigma_t = 1 / mfp.
     Coefficients coefficients_from_reflectance(JsonReader& r, const PhaseFunction& phase) {
-        if (std::holds_alternative<GaussianPhase>(phase.kind()))
-            r.fail("reflectance",
-                   "reflectance and mfp are inverted for Henyey-Greenstein scattering: use the "
-                   "isotropic or henyey_greenstein phase function, or give sigma_a and sigma_s");
+        check_invertible(r, phase);
+        if (r.json()["reflectance"].is_object())
+            r.fail("reflectance", "a reflectance texture needs a homogeneous medium (a grid's albedo varies already)");
         const RGB reflectance = r.rgb("reflectance"), mfp = r.rgb("mfp");
         RGB albedo;
         for (int c = 0; c < 3; ++c) {
@@ -199,6 +198,37 @@ private:
         }
         const RGB sigma_t = RGB(1.0) / mfp;
         return {sigma_t * (RGB(1.0) - albedo), sigma_t * albedo};
+    }
+
+    void check_invertible(JsonReader& r, const PhaseFunction& phase) {
+        if (std::holds_alternative<GaussianPhase>(phase.kind()))
+            r.fail("reflectance",
+                   "reflectance and mfp are inverted for Henyey-Greenstein scattering: use the "
+                   "isotropic or henyey_greenstein phase function, or give sigma_a and sigma_s");
+    }
+
+    // A reflectance texture and mfp: every texel inverted as coefficients_from_reflectance
+    // inverts one colour (through a table of the forward map, slab_reflectance.h), into the
+    // texture of single-scattering albedos that paths take where they enter (medium.h); the
+    // coefficients are those of the texels' mean albedo.
+    std::pair<Coefficients, std::shared_ptr<const ImageTexture>> textured_appearance(JsonReader& r,
+                                                                                     const PhaseFunction& phase) {
+        check_invertible(r, phase);
+        if (!r.has("mfp")) r.fail("reflectance", "a reflectance texture needs \"mfp\" beside it");
+        JsonReader t = r.object("reflectance");
+        const std::shared_ptr<const ImageTexture> reflectance = parse_texture(t);
+        if (!(reflectance->max_value().max() < 1.0))
+            t.fail("texture", "the texture's reflectance reaches " + number_text(reflectance->max_value().max()) +
+                                  "; reflectance must lie in [0, 1): scale it below 1");
+        const RGB mfp = r.rgb("mfp");
+        for (int c = 0; c < 3; ++c)
+            if (!(mfp[c] > 0.0)) r.fail("mfp", "the mean free path must be positive");
+        const DiffuseReflectanceInverse inverse(phase.mean_cosine());
+        std::shared_ptr<const ImageTexture> albedos = reflectance->mapped([&](const RGB& texel) {
+            return RGB(inverse.albedo(texel[0]), inverse.albedo(texel[1]), inverse.albedo(texel[2]));
+        });
+        const RGB sigma_t = RGB(1.0) / mfp, mean = albedos->mean();
+        return {Coefficients{sigma_t * (RGB(1.0) - mean), sigma_t * mean}, std::move(albedos)};
     }
 
     // A medium of measured_media.h: its reduced scattering de-reduced with the phase function's
@@ -288,6 +318,11 @@ private:
         const std::string type = r.choice("type", {"homogeneous", "vdb", "noise", "grid"});
         PhaseFunction phase = parse_phase(r);
         if (type == "homogeneous") {
+            if (r.has("reflectance") && r.json()["reflectance"].is_object()) {
+                auto [sigma, albedos] = textured_appearance(r, phase);
+                r.finish();
+                return Medium(name, phase, sigma, std::make_shared<ConstantDensity>(), std::move(albedos));
+            }
             const Coefficients sigma = parse_coefficients(r, phase);
             r.finish();
             return Medium(name, phase, sigma, std::make_shared<ConstantDensity>());
@@ -386,9 +421,10 @@ private:
         const std::string type = m.choice("type", {"diffuse", "dielectric"});
         if (type == "dielectric") {
             const double ior = m.positive("ior");  // finite: every number read is
+            const double roughness = m.number("roughness", 0.0, 0.0, 1.0);
             m.finish();
             if (ior == 1.0) return std::monostate{};
-            return DielectricMaterial{ior};
+            return DielectricMaterial{ior, roughness};
         }
         DiffuseMaterial diffuse{RGB(0.5), nullptr};
         if (m.has("reflectance") && m.json()["reflectance"].is_object()) {
@@ -446,6 +482,7 @@ private:
         s.name = r.string("name", std::string());
         const std::string type = r.choice("type", {"sphere", "mesh", "box"});
         if (r.has("interior")) s.interior_medium = find_medium(r, "interior", media);
+        s.interior_textured = s.interior_medium >= 0 && media[s.interior_medium].textured();
         if (r.has("material")) s.material = parse_material(r, s.interior_medium >= 0);
         if (type == "sphere") {
             s.type = ShapeType::sphere;
@@ -487,10 +524,14 @@ private:
         if (s.type != ShapeType::mesh)
             within_reach(r, type == "sphere" ? "center" : "max", s.bounds, "the shape's bounding box");
         if (s.textured() && s.type != ShapeType::sphere && !s.mesh.has_uvs())
-            r.fail("material", "the texture needs texture coordinates, and " +
-                                   (s.type == ShapeType::box ? std::string("a box has none")
-                                    : r.has("file") ? "mesh \"" + r.string("file") + "\" has none (OBJ vt, PLY u v)"
-                                                    : std::string("the mesh gives no \"uvs\"")));
+            r.fail(
+                s.interior_textured ? "interior" : "material",
+                (s.interior_textured ? "medium \"" + media[s.interior_medium].name() +
+                                           "\" takes its albedo from a texture, which needs texture coordinates, and "
+                                     : std::string("the texture needs texture coordinates, and ")) +
+                    (s.type == ShapeType::box ? std::string("a box has none")
+                     : r.has("file")          ? "mesh \"" + r.string("file") + "\" has none (OBJ vt, PLY u v)"
+                                              : std::string("the mesh gives no \"uvs\"")));
         if (s.interior_medium < 0 && s.boundary() == BoundaryKind::index_matched && !r.has("material"))
             r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
         r.finish();

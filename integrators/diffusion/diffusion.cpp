@@ -28,7 +28,7 @@ RGB DiffusionIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
     const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s) {
         const int region = m_bssrdf.served_region_behind(p);
         if (region < 0) return RGB(0.0);
-        return m_bssrdf.radiance(r.at(p.surface_t), p.surface_normal, -r.dir, region, s);
+        return m_bssrdf.radiance_behind(r, p, region, s);
     };
     return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);
 }

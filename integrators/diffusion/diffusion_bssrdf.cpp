@@ -62,41 +62,45 @@ void DiffusionBssrdf::prepare(const PrepareContext& context, TransmittanceMethod
     for (size_t i = 0; i < scene.regions.size(); ++i) m_boundaries.push_back(region_boundary(scene, int(i)));
     m_profiles.clear();
     m_grids.clear();
-    if (m_grid_model)
-        prepare_grids(context, wanted);
-    else
-        prepare_profiles(context, wanted);
+    m_grids.resize(scene.regions.size());
+    if (m_grid_model) prepare_grids(context, wanted);
+    prepare_profiles(context, wanted);
 }
 
-// One profile per medium and boundary index that a region with a shape needs.
+// One set of profiles per medium and boundary index that a region with a shape needs and no
+// grid serves (with the grid model: textured media).
 void DiffusionBssrdf::prepare_profiles(const PrepareContext& context, const std::vector<bool>& wanted) {
     const auto& [scene, accel, log] = context;
     const auto start = std::chrono::steady_clock::now();
     size_t bytes = 0;
+    int levels = 0;
     std::vector<std::pair<int, double>> built;  // (medium, eta) of each profile
     m_profile_of_region.assign(scene.regions.size(), -1);
     for (size_t i = 0; i < scene.regions.size(); ++i) {
         const MediumRegion& r = scene.regions[i];
         const Medium& m = scene.media[r.medium];
         // Homogeneous, scattering media only: the profile assumes constant coefficients.
-        if (r.shape < 0 || !m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[r.medium])) continue;
+        if (r.shape < 0 || !m.uniform() || !m.scatters() || (!wanted.empty() && !wanted[r.medium]) || m_grids[i])
+            continue;
         const std::pair<int, double> key{r.medium, m_boundaries[i].eta};
         const auto same = std::find(built.begin(), built.end(), key);
         m_profile_of_region[i] = int(same - built.begin());
         if (same != built.end()) continue;
         built.push_back(key);
-        m_profiles.push_back(std::make_unique<DiffusionProfile>(m.unit(), m.phase(), m_boundaries[i]));
+        m_profiles.push_back(std::make_unique<AlbedoProfiles>(m, m_boundaries[i]));
         bytes += m_profiles.back()->memory_bytes();
+        levels += m_profiles.back()->levels();
     }
     if (!built.empty())
-        log.add("diffusion", "photon beam diffusion profiles, " + std::to_string(built.size()) + " medium(s)",
+        log.add("diffusion",
+                "photon beam diffusion profiles, " + std::to_string(built.size()) + " medium(s), " +
+                    std::to_string(levels) + " albedo level(s)",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), bytes);
 }
 
 // One solve per region that a wanted, uniform, scattering medium fills inside its own shape.
 void DiffusionBssrdf::prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted) {
     const Scene& scene = context.scene;
-    m_grids.resize(scene.regions.size());
     for (size_t i = 0; i < scene.regions.size(); ++i)
         if (grid_diffusion_serves(scene, int(i)) && (wanted.empty() || wanted[scene.regions[i].medium]))
             m_grids[i] = GridDiffusion::build(context, int(i), m_grid_settings);
@@ -113,26 +117,34 @@ int DiffusionBssrdf::served_region_behind(const RayPath& path) const {
 
 bool DiffusionBssrdf::serves_region(int region) const {
     if (m_scene->regions[region].shape < 0) return false;
-    return m_grid_model ? m_grids[region] != nullptr : m_profile_of_region[region] >= 0;
+    return m_grids[region] != nullptr || m_profile_of_region[region] >= 0;
 }
 
 RGB DiffusionBssrdf::entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
     if (!serves(seg) || entered_by_refraction(*m_scene, seg)) return RGB(0.0);
-    return radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, stream);
+    return radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, entry_albedo(*m_scene, seg), stream);
+}
+
+RGB DiffusionBssrdf::radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream) const {
+    const Medium& medium = m_scene->media[m_scene->regions[region].medium];
+    const std::optional<RGB> albedo =
+        medium.textured() ? std::optional<RGB>(medium.albedo_at(path.surface_uv)) : std::nullopt;
+    return radiance(ray.at(path.surface_t), path.surface_normal, -ray.dir, region, albedo, stream);
 }
 
 RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,
-                              SampleStream& stream) const {
+                              const std::optional<RGB>& albedo, SampleStream& stream) const {
     const double mu = std::abs(glm::dot(n_o, w_o));
-    return m_grid_model ? m_grids[region]->radiance(x_o, mu)
-                        : beam_radiance(x_o, n_o, region, stream) * m_boundaries[region].exit_weight(mu);
+    return m_grids[region] ? m_grids[region]->radiance(x_o, mu)
+                           : beam_radiance(x_o, n_o, region, albedo, stream) * m_boundaries[region].exit_weight(mu);
 }
 
 // (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays: M/pi.
-RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const {
+RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, const std::optional<RGB>& albedo,
+                                   SampleStream& stream) const {
     thread_local CacheLineVector<SceneAccel::SurfaceHit> hits;
     const int shape = m_scene->regions[region].shape;
-    const DiffusionProfile& profile = *m_profiles[m_profile_of_region[region]];
+    const BlendedProfile profile = m_profiles[m_profile_of_region[region]]->at(albedo);
     const DiffusionBoundary& boundary = m_boundaries[region];
     const Frame frame = Frame::from_normal(n_o);
     const Vec3 axes[3] = {frame.n, frame.s, frame.t};

@@ -31,12 +31,16 @@
 // sums all three axes and channels (one-sample MIS). E(x_i) is the delta lights' irradiance
 // through shadow rays (whatever lies between, the object itself included) plus the environment's,
 // by one cosine-sampled direction.
+//
+// A textured medium (core/media/medium.h) gets the beam model with either setting (a grid solve
+// holds one albedo): its profile at x_o is that of the albedo there (albedo_profiles.h), as a
+// random walk takes the albedo of the point where the view ray enters.
 #pragma once
 #include <memory>
 #include <vector>
 
 #include "core/media/transmittance.h"
-#include "integrators/diffusion/diffusion_profile.h"
+#include "integrators/diffusion/albedo_profiles.h"
 #include "integrators/diffusion/grid_diffusion.h"
 #include "integrators/interface/parameters.h"
 #include "integrators/interface/prepare_context.h"
@@ -60,8 +64,11 @@ public:
     // The region behind the surface that `path` ends on, where it has a model for it; else -1.
     int served_region_behind(const RayPath& path) const;
     // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o, outside
-    // the region's boundary.
-    RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, SampleStream& stream) const;
+    // the region's boundary; `albedo` is a textured medium's there (entry_albedo).
+    RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, const std::optional<RGB>& albedo,
+                 SampleStream& stream) const;
+    // The same at the dielectric surface that `path` ends on, seen along `ray` from outside.
+    RGB radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream) const;
     // The same where `ray` enters segment `seg` of its path, seen along the ray: zero where the
     // segment is not one it serves, or where a refracted ray entered it (its exitance was
     // added at the interface).
@@ -69,7 +76,8 @@ public:
 
 private:
     RGB irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream) const;
-    RGB beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, SampleStream& stream) const;
+    RGB beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, const std::optional<RGB>& albedo,
+                      SampleStream& stream) const;
     void prepare_profiles(const PrepareContext& context, const std::vector<bool>& wanted);
     void prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted);
 
@@ -79,10 +87,10 @@ private:
     TransmittanceMethod m_shadow_method = TransmittanceMethod::quadrature;
     const Scene* m_scene = nullptr;
     const SceneAccel* m_accel = nullptr;
-    std::vector<DiffusionBoundary> m_boundaries;                // per region
-    std::vector<std::unique_ptr<DiffusionProfile>> m_profiles;  // beam model: one per medium and boundary
-    std::vector<int> m_profile_of_region;                       // into m_profiles; -1: not diffused
-    std::vector<std::unique_ptr<GridDiffusion>> m_grids;        // grid model: per region; null: not diffused
+    std::vector<DiffusionBoundary> m_boundaries;              // per region
+    std::vector<std::unique_ptr<AlbedoProfiles>> m_profiles;  // beam model: one per medium and boundary
+    std::vector<int> m_profile_of_region;                     // into m_profiles; -1: not by the beam model
+    std::vector<std::unique_ptr<GridDiffusion>> m_grids;      // grid model: per region; null: not by a grid
 };
 
 }  // namespace pivol

@@ -66,7 +66,7 @@ double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A) 
 bool grid_diffusion_serves(const Scene& scene, int region) {
     const MediumRegion& r = scene.regions[region];
     const Medium& m = scene.media[r.medium];
-    return r.shape >= 0 && m.uniform() && m.scatters() && max_abs_component(r.bounds.extent()) > 0.0;
+    return r.shape >= 0 && m.uniform() && !m.textured() && m.scatters() && max_abs_component(r.bounds.extent()) > 0.0;
 }
 
 std::unique_ptr<GridDiffusion> GridDiffusion::build(const PrepareContext& context, int region,

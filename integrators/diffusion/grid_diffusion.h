@@ -79,7 +79,8 @@ struct GridDiffusionSettings {
 double half_space_reflectance(double sigma_a, double sigma_s_reduced, double A = 1.0);
 
 // Whether the region can have a solve: a uniform, scattering medium filling its own shape, with
-// a volume to solve over.
+// a volume to solve over. Not a textured medium (medium.h): one solve holds one albedo, and a
+// texture gives each path its own.
 bool grid_diffusion_serves(const Scene& scene, int region);
 
 class GridDiffusion {

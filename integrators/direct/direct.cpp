@@ -50,7 +50,7 @@ RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, co
 RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share,
                                           SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-    const Coefficients& sigma = medium.unit();  // the density is 1 everywhere
+    const Coefficients sigma = medium.unit_for(entry_albedo(*m_scene, seg));  // the density is 1 everywhere
     if (sigma.sigma_s.is_black()) return RGB(0.0);
     const RGB sigma_t = sigma.sigma_t();
     const double length = seg.t1 - seg.t0;

@@ -180,8 +180,9 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
         a.irradiance *= path_transmittance(m_scene, shadow, path, m_method, stream);
         return a;
     }
-    const bool leaves_dielectric =
-        !path.surface_from_outside && m_scene.shapes[path.surface_shape].boundary() == BoundaryKind::dielectric;
+    const Shape& shape = m_scene.shapes[path.surface_shape];
+    const bool leaves_dielectric = !path.surface_from_outside && shape.boundary() == BoundaryKind::dielectric &&
+                                   (m_rough == RoughInterfaces::as_smooth || !shape.dielectric().rough());
     if (!leaves_dielectric) return {a.to_light, a.distance, RGB(0.0)};
     return refracted_arrival(x, a.to_light, path.surface_shape, light, stream);
 }

@@ -64,11 +64,19 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
 // dielectric boundary on the refracted path.
 // Deep inside a dense medium the caller plays the whole arrival by Russian roulette, as any
 // shadow ray (volpath's clear balls): the refracted path is no shorter than the straight line.
+//
+// A rough interface (core/scene/rough_dielectric.h) is crossed by its macro surface's refracted
+// path (as_smooth: the integrators that light a dielectric's inside through the view ray's legs,
+// an approximation docs/physics.md section 11.1 states), or blocks the light (block: volpath,
+// which samples the light at the interface instead, rough_interface.h).
+enum class RoughInterfaces { as_smooth, block };
+
 class ManifoldNee {
 public:
     ManifoldNee(const Scene& scene, const SceneAccel& accel,
-                TransmittanceMethod method = TransmittanceMethod::ratio_tracking)
-        : m_scene(scene), m_accel(accel), m_method(method) {}
+                TransmittanceMethod method = TransmittanceMethod::ratio_tracking,
+                RoughInterfaces rough = RoughInterfaces::as_smooth)
+        : m_scene(scene), m_accel(accel), m_method(method), m_rough(rough) {}
     // to_light: the direction at x along which the light arrives; irradiance includes the
     // media's transmittance (by `method`).
     LightArrival arrival(const Vec3& x, const Light& light, SampleStream& stream) const;
@@ -80,6 +88,7 @@ private:
     const Scene& m_scene;
     const SceneAccel& m_accel;
     TransmittanceMethod m_method;
+    RoughInterfaces m_rough;
 };
 
 }  // namespace pivol

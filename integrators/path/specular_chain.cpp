@@ -2,6 +2,7 @@
 #include "integrators/path/specular_chain.h"
 
 #include "core/scene/dielectric.h"
+#include "integrators/path/rough_interface.h"
 
 namespace pivol {
 
@@ -18,25 +19,35 @@ bool survives_leg(int crossings, const RGB& T_leg, RGB& beta, SampleStream& stre
     return true;
 }
 
-// Marks the first segment of a leg that starts by refraction into `shape` as entering it there.
-void mark_refracted_entry(const Scene& scene, int shape, const Vec3& outward_normal, RayPath& path) {
+// Marks the first segment of a leg that starts by refraction into `shape` as entering it there
+// (at texture coordinates uv).
+void mark_refracted_entry(const Scene& scene, int shape, const Vec3& outward_normal, const Vec2& uv, RayPath& path) {
     if (path.segments.empty()) return;
     MediumSegment& first = path.segments.front();
     if (first.t0 > 0.0 || scene.regions[first.region].shape != shape) return;
     first.entry_shape = shape;
     first.entry_normal = outward_normal;
+    first.entry_uv = uv;
 }
 }  // namespace
 
-Ray cross_interface(const Scene& scene, const Ray& ray, const RayPath& path, RGB& beta, double u) {
-    const double ior = scene.shapes[path.surface_shape].dielectric().ior;
-    const double eta = path.surface_from_outside ? ior : 1.0 / ior;  // beyond over here
-    const DielectricSample s = sample_dielectric(ray.dir, path.surface_normal, eta, u);
-    if (!s.refracted) return Ray{path.surface_point(ray), s.dir};
+InterfaceCrossing cross_interface(const Scene& scene, const Ray& ray, const RayPath& path, RGB& beta,
+                                  SampleStream& stream) {
+    const DielectricMaterial& material = scene.shapes[path.surface_shape].dielectric();
+    if (material.rough()) {
+        const RoughInterfaceFrame frame(ray, path);
+        const RoughDielectric::Sample s = material.microfacets().sample(frame.wo, stream.next(), stream.next2());
+        beta *= s.value;
+        const Vec3 dir = frame.to_world(s.wi);
+        return {Ray{s.refracted ? path.surface_point_beyond(ray) : path.surface_point(ray), dir}, s.pdf};
+    }
+    const double eta = path.surface_from_outside ? material.ior : 1.0 / material.ior;  // beyond over here
+    const DielectricSample s = sample_dielectric(ray.dir, path.surface_normal, eta, stream.next());
+    if (!s.refracted) return {Ray{path.surface_point(ray), s.dir}, 0.0};
     // The radiance here is (n_here / n_beyond)^2 times (1 - F) times the radiance beyond, and
     // 1 - F is the probability of this branch. The factors cancel on a path that enters and leaves.
     beta *= 1.0 / (eta * eta);
-    return Ray{path.surface_point_beyond(ray), s.dir};
+    return {Ray{path.surface_point_beyond(ray), s.dir}, 0.0};
 }
 
 EnvironmentPath follow_to_environment(const Scene& scene, const SceneAccel& accel, const Ray& ray,
@@ -61,7 +72,7 @@ EnvironmentPath follow_to_environment(const Scene& scene, const SceneAccel& acce
             out.throughput = RGB(0.0);
             return out;
         }
-        r = cross_interface(scene, r, path, out.throughput, stream.next());
+        r = cross_interface(scene, r, path, out.throughput, stream).ray;
         out.crossed_interface = true;
     }
 }
@@ -78,12 +89,16 @@ RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const
         beta *= v.transmittance;
         if (beta.is_black() || !survives_leg(crossings, v.transmittance, beta, stream)) return L;
         if (path.surface_from_outside) L += beta * at_interface(r, path, stream);
+        if (scene.shapes[path.surface_shape].dielectric().rough())
+            L += beta *
+                 rough_interface_delta_lighting(scene, accel, r, path, TransmittanceMethod::ratio_tracking, stream);
         const Vec3 n = path.surface_normal;  // facing the side the ray comes from
         const int shape = path.surface_shape;
         const bool entering = path.surface_from_outside;
-        r = cross_interface(scene, r, path, beta, stream.next());
+        const Vec2 uv = path.surface_uv;
+        r = cross_interface(scene, r, path, beta, stream).ray;
         accel.trace(r, k_infinity, path);
-        if (entering && glm::dot(r.dir, n) < 0.0) mark_refracted_entry(scene, shape, n, path);
+        if (entering && glm::dot(r.dir, n) < 0.0) mark_refracted_entry(scene, shape, n, uv, path);
     }
 }
 

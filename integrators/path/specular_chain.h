@@ -5,11 +5,14 @@
 // whole tree of specular branches, one branch per sample.
 //
 // - cross_interface: one such choice, with the radiance factor of refraction (Veach 1997,
-//   sec. 5.2: radiance over n^2 is conserved). volpath's paths cross interfaces with it.
+//   sec. 5.2: radiance over n^2 is conserved); at a rough interface one direction sampled from
+//   its microfacet BSDF. volpath's paths cross interfaces with it.
 // - follow_to_environment: a ray from a point, through any chain of interfaces, to where it
 //   leaves the scene: the environment seen along a sampled direction from inside a dielectric.
 // - trace_through_dielectrics: a camera ray's chain of straight legs, each handed to the
 //   integrator that gathers light along it (direct, mc-raymarch, pi-wkb, diffusion).
+// At a rough interface the chain also takes each delta light's reflection or transmission there
+// (rough_interface.h): the highlight a rough surface shows, which its sampled branch cannot find.
 // After its first leg a chain goes on by Russian roulette on each leg's transmittance, and it
 // ends after k_max_interface_crossings (a ray trapped by total internal reflection in clear
 // glass); the light it would still have found is lost, which no shipped scene comes near.
@@ -32,10 +35,17 @@ inline bool entered_by_refraction(const Scene& scene, const MediumSegment& seg) 
     return seg.entry_shape >= 0 && scene.shapes[seg.entry_shape].boundary() == BoundaryKind::dielectric;
 }
 
-// The next ray of `ray`, whose traced path ends on a dielectric: reflected or refracted by the
-// Fresnel probability (u uniform in [0, 1)); a refraction multiplies beta by the radiance
-// factor (n_here / n_beyond)^2.
-Ray cross_interface(const Scene& scene, const Ray& ray, const RayPath& path, RGB& beta, double u);
+// The next ray of `ray`, whose traced path ends on a dielectric. Smooth: reflected or refracted
+// by the Fresnel probability (one number of the stream); a refraction multiplies beta by the
+// radiance factor (n_here / n_beyond)^2; pdf 0 (a delta choice). Rough: a direction sampled from
+// the microfacet BSDF (core/scene/rough_dielectric.h), beta times f |cos| / pdf (the radiance
+// factor included; 0 where the sample fails), and that pdf, for multiple importance sampling.
+struct InterfaceCrossing {
+    Ray ray;
+    double pdf;
+};
+InterfaceCrossing cross_interface(const Scene& scene, const Ray& ray, const RayPath& path, RGB& beta,
+                                  SampleStream& stream);
 
 struct EnvironmentPath {
     RGB throughput;          // transmittance times the radiance factors; 0 where an opaque surface blocks it

@@ -359,7 +359,7 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const MsAngularTable* table = m_tables[m_scene->regions[seg.region].medium].get();
     if (!table) return RGB(0.0);
-    const Coefficients unit = medium.unit();
+    const Coefficients unit = medium.unit_for(entry_albedo(*m_scene, seg));
     // Nothing on the view ray to scatter: no multiple scattering reaches the camera from here
     // (SegmentContext::w), and the march through an empty stretch of a grid's box is skipped.
     const double view_depth = medium.density().integral(ray, seg.t0, seg.t1);
@@ -427,7 +427,7 @@ RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
         if (m_ms == MsModel::wkb) return RGB(0.0);  // no diffusion model was prepared
         const int region = m_bssrdf.served_region_behind(p);
         if (region < 0 || m_diffusion_share[region].is_black()) return RGB(0.0);
-        return m_diffusion_share[region] * m_bssrdf.radiance(r.at(p.surface_t), p.surface_normal, -r.dir, region, s);
+        return m_diffusion_share[region] * m_bssrdf.radiance_behind(r, p, region, s);
     };
     return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);
 }

@@ -1,12 +1,15 @@
 // Unbiased volumetric random walks; see volume_walk.h for the estimator.
 #include "integrators/walk/volume_walk.h"
 
+#include <algorithm>
+
 #include "core/base/sampling.h"
 #include "core/base/stats.h"
 #include "core/base/stop_request.h"
 #include "core/media/tracking.h"
 #include "integrators/light_cache/light_transmittance.h"
 #include "integrators/path/environment_lighting.h"
+#include "integrators/path/rough_interface.h"
 #include "integrators/path/specular_chain.h"
 
 namespace pivol {
@@ -81,8 +84,14 @@ void VolumeWalk::prepare(const PrepareContext& context) {
     m_scene = &context.scene;
     m_accel = &context.accel;
     m_manifold_nee.reset();
-    if (m_manifold_nee_on && m_scene->first_dielectric_shape() >= 0) m_manifold_nee.emplace(*m_scene, *m_accel);
-    m_end_sees_shadow_rays_light = m_manifold_nee_on || m_scene->first_dielectric_shape() < 0;
+    if (m_manifold_nee_on && m_scene->first_dielectric_shape() >= 0)
+        m_manifold_nee.emplace(*m_scene, *m_accel, TransmittanceMethod::ratio_tracking, RoughInterfaces::block);
+    // A walk end's light refracts in through every interface (manifold NEE's as_smooth rule);
+    // shadow rays' is blocked by a rough one, or by every one with manifold_nee off.
+    const bool rough = std::any_of(m_scene->shapes.begin(), m_scene->shapes.end(), [](const Shape& s) {
+        return s.boundary() == BoundaryKind::dielectric && s.dielectric().rough();
+    });
+    m_end_sees_shadow_rays_light = (m_manifold_nee_on && !rough) || m_scene->first_dielectric_shape() < 0;
     m_guides.assign(m_scene->regions.size(), std::nullopt);
     if (!m_zero_variance) return;
     for (size_t r = 0; r < m_scene->regions.size(); ++r) {
@@ -99,7 +108,9 @@ bool VolumeWalk::sample_collision(const Ray& ray, const RayPath& path, double t_
     for (const MediumSegment& seg : path.segments) {
         if (seg.t1 <= t_from) continue;
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
-        const Coefficients& unit = medium.unit();
+        if (seg.t0 >= t_from)
+            if (const std::optional<RGB> albedo = entry_albedo(*m_scene, seg)) w.albedo = albedo;
+        const Coefficients unit = medium.unit_for(w.albedo);
         const RGB unit_sigma_t = unit.sigma_t();
         bool collided = false;
         auto collide = [&](double t, const RGB& f, const RGB& pdf) {
@@ -144,11 +155,12 @@ bool VolumeWalk::sample_collision(const Ray& ray, const RayPath& path, double t_
 
 bool VolumeWalk::flight_in_ball(const Medium& medium, double clear, PathWeights& w, SampleStream& stream,
                                 double& t) const {
-    const RGB sigma_t = medium.unit().sigma_t();
+    const Coefficients unit = medium.unit_for(w.albedo);
+    const RGB sigma_t = unit.sigma_t();
     t = sample_unit_exponential(stream.next()) / sigma_t[w.hero];
     if (t < clear) {
         const RGB T = exp_neg(sigma_t * t);
-        w.record(medium.unit().sigma_s * T, sigma_t * T);
+        w.record(unit.sigma_s * T, sigma_t * T);
         return true;
     }
     const RGB T = exp_neg(sigma_t * clear);
@@ -267,7 +279,7 @@ Vec3 VolumeWalk::sample_guided_direction(const Vec3& w_in, int region, const Vec
 
 bool VolumeWalk::guided_flight(const Ray& ray, const GuidedStep& step, double clear, PathWeights& w,
                                SampleStream& stream, RayPath& path, Collision& c) const {
-    const Coefficients& unit = region_medium(c.region).unit();
+    const Coefficients unit = region_medium(c.region).unit_for(w.albedo);
     const RGB sigma_t = unit.sigma_t();
     const double t = sample_unit_exponential(stream.next()) / (step.guided ? step.stretched : sigma_t)[w.hero];
     // The phase function is a common factor of both techniques' densities and of the path's
@@ -306,7 +318,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
     // Spectral MIS (Wilkie et al. 2014; Miller et al. 2019): distances are sampled with one
     // "hero" channel per path; the path's value per channel is beta / mean(ratio), the one-
     // sample balance heuristic over the three channels' path densities.
-    PathWeights w{RGB(1.0), RGB(1.0), std::min(2, int(stream.next() * 3.0))};
+    PathWeights w{RGB(1.0), RGB(1.0), std::min(2, int(stream.next() * 3.0)), std::nullopt};
     auto throughput = [&w] { return w.beta / w.ratio.mean(); };
     Ray ray = camera_ray;
     double lobe_pdf = 0.0;  // > 0: the ray was sampled from a lobe, so escaping is MIS-weighted
@@ -380,12 +392,24 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             }
             ray = Ray{x, ps.dir};
             lobe_pdf = ps.value;
-        } else if (m_scene->shapes[path.surface_shape].boundary() == BoundaryKind::dielectric) {
+        } else if (const Shape& shape = m_scene->shapes[path.surface_shape];
+                   shape.boundary() == BoundaryKind::dielectric) {
             origin.phase = nullptr;
-            ray = cross_interface(*m_scene, ray, path, w.beta, stream.next());
-            // A specular vertex has no light-sampling half: whatever the next ray reaches
-            // (the environment, after any chain of them) counts in full.
-            lobe_pdf = 0.0;
+            // A rough interface is a vertex with light sampling (rough_interface.h); a smooth one
+            // has none: whatever the next ray reaches (the environment, after any chain of them)
+            // counts in full there (its pdf 0).
+            if (shape.dielectric().rough()) {
+                L += throughput() * rough_interface_delta_lighting(*m_scene, *m_accel, ray, path,
+                                                                   TransmittanceMethod::ratio_tracking, stream);
+                L += throughput() * rough_interface_environment_half(*m_scene, *m_accel, ray, path,
+                                                                     TransmittanceMethod::ratio_tracking, stream);
+            }
+            const InterfaceCrossing next = cross_interface(*m_scene, ray, path, w.beta, stream);
+            if (shape.interior_textured && path.surface_from_outside &&
+                glm::dot(next.ray.dir, path.surface_normal) < 0.0)
+                w.albedo = m_scene->media[shape.interior_medium].albedo_at(path.surface_uv);  // refracted in
+            ray = next.ray;
+            lobe_pdf = next.pdf;
         } else {  // an opaque diffuse surface: its cosine lobe takes the phase function's place
             origin.phase = nullptr;
             const Vec3 n = path.surface_normal, p = path.surface_point(ray);

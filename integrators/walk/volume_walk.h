@@ -29,6 +29,10 @@
 //   by both techniques' densities per channel (one-sample MIS), so walks return to the surface
 //   sooner; the weights against light segments and environment sampling stay the phase
 //   function's (any partition of unity keeps their sum exact).
+// - Textured media (medium.h): a walk takes the albedo at the surface point where it enters
+//   (through an index-matched boundary or by refraction) for every collision until it enters
+//   again; the zero-variance guide stays that of the medium's mean albedo, a sampling choice
+//   whose weights hold for any albedo.
 // - Russian roulette on the throughput only; index-matched boundaries change the medium and
 //   nothing else (they are not vertices and never counted).
 // - Dielectric boundaries (core/scene/dielectric.h) reflect or refract by the unpolarised
@@ -67,6 +71,8 @@ private:
     struct PathWeights {
         RGB beta, ratio;
         int hero;
+        // The albedo taken where the path last entered a textured medium (medium.h); none yet.
+        std::optional<RGB> albedo;
         // Records a sampled event whose per-channel density is pdf and value f.
         void record(const RGB& f, const RGB& pdf) {
             beta *= f / pdf[hero];

@@ -52,7 +52,7 @@ struct Chi2Result {
 // `sample` returns a unit direction; `pdf` its solid-angle density. Axis: the lobe's axis.
 inline Chi2Result chi2_direction_test(const std::function<Vec3(int)>& sample,
                                       const std::function<double(const Vec3&)>& pdf, const Vec3& axis, int n_samples,
-                                      int theta_bins = 40, int phi_bins = 8) {
+                                      int theta_bins = 40, int phi_bins = 8, int phi_steps = 4) {
     const Frame frame = Frame::from_normal(axis);
     auto theta_edge = [&](int i) {
         const double f = double(i) / theta_bins;
@@ -76,15 +76,15 @@ inline Chi2Result chi2_direction_test(const std::function<Vec3(int)>& sample,
             const double p0 = 2 * k_pi * p / phi_bins, p1 = 2 * k_pi * (p + 1) / phi_bins;
             double sum = 0.0;
             for (int a = 0; a <= 2 * sub; ++a)
-                for (int b = 0; b <= 4; ++b) {
-                    const double th = t0 + (t1 - t0) * a / (2 * sub), ph = p0 + (p1 - p0) * b / 4;
+                for (int b = 0; b <= phi_steps; ++b) {
+                    const double th = t0 + (t1 - t0) * a / (2 * sub), ph = p0 + (p1 - p0) * b / phi_steps;
                     const double wa = (a == 0 || a == 2 * sub) ? 1 : (a % 2 ? 4 : 2);
-                    const double wb = (b == 0 || b == 4) ? 1 : (b % 2 ? 4 : 2);
+                    const double wb = (b == 0 || b == phi_steps) ? 1 : (b % 2 ? 4 : 2);
                     const Vec3 d =
                         frame.to_world({std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
                     sum += wa * wb * pdf(d) * std::sin(th);
                 }
-            expected[t * phi_bins + p] = sum * (t1 - t0) / (6 * sub) * (p1 - p0) / 12 * n_samples;
+            expected[t * phi_bins + p] = sum * (t1 - t0) / (6 * sub) * (p1 - p0) / (3 * phi_steps) * n_samples;
         }
     // Pool cells (in order) until each pooled cell expects at least 5 samples.
     double chi2 = 0.0, acc_o = 0.0, acc_e = 0.0;

@@ -258,7 +258,7 @@ TEST(DiffusionDielectric, WhiteFurnaceNeverGainsEnergy) {
                 double sum = 0.0, sum2 = 0.0;
                 SampleStream stream(11);
                 for (int i = 0; i < n; ++i) {
-                    const double L = bssrdf.radiance(x_o, n_o, n_o, 0, stream).g;
+                    const double L = bssrdf.radiance(x_o, n_o, n_o, 0, std::nullopt, stream).g;
                     sum += L;
                     sum2 += L * L;
                 }
@@ -291,7 +291,7 @@ TEST(DiffusionDielectric, BeamLitSlabTransmitsAndLeavesThroughFresnel) {
             double sum = 0.0, sum2 = 0.0;
             SampleStream stream(5);
             for (int i = 0; i < n; ++i) {
-                const double L = bssrdf.radiance(Vec3(0.0), n_o, w_o, 0, stream).g;
+                const double L = bssrdf.radiance(Vec3(0.0), n_o, w_o, 0, std::nullopt, stream).g;
                 sum += L;
                 sum2 += L * L;
             }

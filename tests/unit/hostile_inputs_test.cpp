@@ -110,6 +110,10 @@ Invocation prepare(const Json& c, const fs::path& dir) {
         std::ofstream((dir / name).string(), std::ios::binary) << bytes;
         return (dir / name).string();
     };
+    // The files a scene or pbrt case reads besides itself (textures, included files).
+    const Json files = c.value("files", Json::object());
+    for (const auto& [name, file] : files.items())
+        write(name, file.is_string() ? file.get<std::string>() : damaged_bytes(file));
     if (kind == "command") return prepare_command(c, dir);
     if (kind == "vdb") {
         write("damaged.vdb", damaged_bytes(c));
@@ -141,10 +145,7 @@ Invocation prepare(const Json& c, const fs::path& dir) {
                                 exr + R"("}, "lights":[{"type":"environment","file":")" + map + R"("}]})");
         return {"render " + scene + extra, map, exr};
     }
-    if (kind == "pbrt") {  // a pbrt-v4 scene, with the files it includes
-        const Json files = c.value("files", Json::object());
-        for (const auto& [name, file] : files.items())
-            write(name, file.is_string() ? file.get<std::string>() : damaged_bytes(file));
+    if (kind == "pbrt") {  // a pbrt-v4 scene
         const std::string pbrt = write("scene.pbrt", damaged_bytes(c));
         return {"render " + pbrt + " -o " + exr + extra, c.value("names", std::string("scene.pbrt")), exr};
     }

@@ -1,5 +1,5 @@
 // The architecture of docs/architecture.md, enforced: each folder includes only itself and the layers
-// below it (core/base <- core/image, core/denoise, core/media <- core/scene <- core/render <- accel <-
+// below it (core/base <- core/image <- core/media <- core/scene <- core/render <- accel <-
 // integrators <- apps), so that, for example, no medium learns about scenes or integrators.
 // Inside integrators/ the sub-folders are layers too, in the order of k_integrator_layers: a loop
 // between two of them (pi-wkb and the diffusion family once included each other) breaks it.
@@ -22,7 +22,7 @@ const std::map<std::string, std::vector<std::string>> k_allowed = {
     {"core/base", {"core/base"}},
     {"core/image", {"core/base", "core/image"}},
     {"core/denoise", {"core/base", "core/denoise"}},
-    {"core/media", {"core/base", "core/media"}},
+    {"core/media", {"core/base", "core/image", "core/media"}},
     {"core/scene", {"core/base", "core/image", "core/media", "core/scene"}},
     {"core/render", {"core/base", "core/image", "core/media", "core/scene", "core/render"}},
     {"accel", {"core", "accel"}},

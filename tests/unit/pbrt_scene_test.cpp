@@ -200,6 +200,25 @@ Shape "sphere"
     EXPECT_EQ(t.scene["shapes"][1]["material"]["ior"].get<double>(), 1.33);  // pbrt-v4's default eta
 }
 
+// pbrt-v4's roughness r is GGX alpha = sqrt(r) (remaproughness, its default) or r; pivol's
+// roughness is sqrt(alpha).
+TEST(PbrtScene, RoughDielectricsKeepTheirGgxAlpha) {
+    const PbrtTranslation t = translate(R"(Camera "perspective"
+WorldBegin
+Material "dielectric" "float roughness" 0.0625
+Shape "sphere"
+Material "dielectric" "float roughness" 0.0625 "bool remaproughness" false
+Translate 5 0 0
+Shape "sphere"
+Material "subsurface" "float roughness" 0.01 "rgb mfp" [1 1 1] "rgb reflectance" [0.5 0.5 0.5]
+Translate 5 0 0
+Shape "sphere"
+)");
+    EXPECT_NEAR(t.scene["shapes"][0]["material"]["roughness"].get<double>(), 0.5, 1e-12);   // alpha 0.25
+    EXPECT_NEAR(t.scene["shapes"][1]["material"]["roughness"].get<double>(), 0.25, 1e-12);  // alpha 0.0625
+    EXPECT_NEAR(t.scene["shapes"][2]["material"]["roughness"].get<double>(), std::sqrt(0.1), 1e-12);
+}
+
 TEST(PbrtScene, IncludesAreReadRelativeToTheIncludingFileGzippedOrNot) {
     const std::string dir = test::temp_path("include_dir");
     std::filesystem::create_directories(dir + "/parts");
@@ -229,7 +248,8 @@ TEST(PbrtScene, MistakesNameTheFileLineAndDirective) {
     EXPECT_NE(error_of("WorldBegin\nAreaLightSource \"diffuse\"\n").find("not supported: pivol has no area lights"),
               std::string::npos);
     EXPECT_NE(error_of("WorldBegin\nScale 1 2 1\nShape \"sphere\"\n").find("an ellipsoid"), std::string::npos);
-    EXPECT_NE(error_of("WorldBegin\nMaterial \"dielectric\" \"float roughness\" 0.1\n").find("smooth"),
+    EXPECT_NE(error_of("WorldBegin\nMaterial \"dielectric\" \"float uroughness\" 0.1 \"float vroughness\" 0.2\n")
+                  .find("pivol's rough surfaces are isotropic"),
               std::string::npos);
     EXPECT_NE(error_of("WorldBegin\nMaterial \"conductor\"\n").find("pivol's materials are"), std::string::npos);
     EXPECT_NE(error_of("WorldBegin\nMakeNamedMedium \"m\" \"string type\" \"homogeneous\" \"string preset\" "
@@ -354,7 +374,7 @@ TEST(PbrtScene, ShippedPbrtScenesRenderAsTheirJsonTwins) {
         }
         ++twins;
     }
-    EXPECT_GE(twins, 1);
+    EXPECT_GE(twins, 2);  // milk_sphere, jade_knot
 }
 
 // pbrt-v4's image infinite light: an equal-area square in the light's space, turned into the
@@ -456,6 +476,20 @@ Shape "trianglemesh" "point3 P" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] "integer indice
     EXPECT_NEAR(f.mean(13, 2).g, 0.3, 1e-5);
     EXPECT_NEAR(f.mean(2, 13).g, 0.5, 1e-5);
     EXPECT_NEAR(f.mean(13, 13).g, 0.7, 1e-5);
+    // A subsurface material's reflectance texture: a textured medium (its texture JSON as the
+    // diffuse one's) inside the dielectric.
+    const PbrtTranslation skin = translate(R"(WorldBegin
+Texture "quadrants" "spectrum" "imagemap" "string filename" "pbrt_quadrants.exr"
+Material "subsurface" "texture reflectance" "quadrants" "rgb mfp" [0.5 0.25 0.125]
+Shape "sphere"
+)",
+                                           "skin.pbrt");
+    const Json& medium = skin.scene["media"][0];
+    EXPECT_EQ(medium["reflectance"]["texture"].get<std::string>(), test::temp_path("pbrt_quadrants.exr"));
+    EXPECT_EQ(medium["mfp"], Json::parse("[0.5, 0.25, 0.125]"));
+    const Scene skin_scene = parse_scene(skin.scene.dump(), test::temp_path("skin.pbrt"));
+    EXPECT_TRUE(skin_scene.media[0].textured());
+    EXPECT_EQ(skin_scene.shapes[0].boundary(), BoundaryKind::dielectric);
     EXPECT_NE(error_of("Camera \"perspective\"\nWorldBegin\nTexture \"c\" \"spectrum\" \"checkerboard\"\n"
                        "Material \"diffuse\" \"texture reflectance\" \"c\"\n")
                   .find("pivol reads \"spectrum\" \"imagemap\" textures only"),

@@ -43,6 +43,7 @@ struct MaterialSpec {
     enum class Kind { interface, dielectric, diffuse, subsurface };
     Kind kind = Kind::diffuse;
     double ior = 1.0;
+    double roughness = 0.0;  // pivol's (alpha = roughness^2) of a dielectric surface
     RGB reflectance{0.5};
     Json reflectance_texture;  // a diffuse material's texture (pivol's {"texture": ...}), or null
     Json subsurface_medium;    // the medium a subsurface material holds inside its surface
@@ -645,6 +646,12 @@ private:
         return it->second.json;
     }
 
+    static Json dielectric_json(const MaterialSpec& m) {
+        Json material{{"type", "dielectric"}, {"ior", m.ior}};
+        if (m.roughness > 0.0) material["roughness"] = m.roughness;
+        return material;
+    }
+
     std::shared_ptr<MaterialSpec> read_material(const std::string& type, PbrtParameters& p) {
         auto spec = std::make_shared<MaterialSpec>();
         for (const char* k : {"displacement", "normalmap"})
@@ -654,7 +661,7 @@ private:
         } else if (type == "dielectric") {
             spec->kind = MaterialSpec::Kind::dielectric;
             spec->ior = p.index_of_refraction("eta", 1.5);
-            smooth_only(p);
+            spec->roughness = read_roughness(p);
         } else if (type == "diffuse") {
             spec->kind = MaterialSpec::Kind::diffuse;
             if (const std::optional<std::string> texture = p.texture("reflectance"))
@@ -665,7 +672,7 @@ private:
             spec->kind = MaterialSpec::Kind::subsurface;
             spec->ior = p.index_of_refraction("eta", 1.33);
             read_subsurface_medium(p, spec->subsurface_medium);
-            smooth_only(p);
+            spec->roughness = read_roughness(p);
         } else {
             p.unsupported_here("pivol's materials are \"interface\", \"dielectric\", \"diffuse\" and \"subsurface\"");
         }
@@ -678,13 +685,15 @@ private:
     // "mfp", or sigma_a and sigma_s (its defaults: a skin-like medium per mm), times "scale".
     // pivol renders its inside as a medium bounded by the dielectric surface, by exact
     // transport, where pbrt-v4 uses a diffusion BSSRDF (docs/pbrt-scenes.md).
-    static void read_subsurface_medium(PbrtParameters& p, Json& m) {
+    // A "reflectance" texture makes a textured medium (pivol's albedo at each path's entry point).
+    void read_subsurface_medium(PbrtParameters& p, Json& m) const {
         m = Json{{"type", "homogeneous"}};
         if (p.has("reflectance")) {
-            const RGB reflectance = *p.spectrum("reflectance", SpectrumRole::coefficient);
+            const std::optional<std::string> texture = p.texture("reflectance");
             const RGB mfp = p.spectrum("mfp", SpectrumRole::coefficient).value_or(RGB(1.0));
             const double scale = p.one_float("scale", 1.0);
-            m["reflectance"] = rgb_json(reflectance);
+            m["reflectance"] = texture ? texture_json(*texture, p, "reflectance")
+                                       : rgb_json(*p.spectrum("reflectance", SpectrumRole::coefficient));
             m["mfp"] = rgb_json(mfp * scale);
         } else if (p.has("name")) {
             read_scattering(p, m, "sigma_a", "sigma_s", "name", false);
@@ -700,10 +709,21 @@ private:
         set_phase(p, m);
     }
 
-    static void smooth_only(PbrtParameters& p) {
-        for (const char* k : {"roughness", "uroughness", "vroughness"})
-            if (p.one_float(k, 0.0) != 0.0) p.tolerate(k, "pivol's dielectric surfaces are smooth (roughness 0)");
-        p.ignore("remaproughness");
+    // pbrt-v4's GGX roughness (materials.cpp, TrowbridgeReitzDistribution): with "remaproughness"
+    // (its default) alpha = sqrt(roughness), else alpha = roughness; pivol's roughness is
+    // sqrt(alpha). pivol's microfacets are isotropic: unequal u and v roughness are refused (or,
+    // under --lenient, their geometric mean taken).
+    static double read_roughness(PbrtParameters& p) {
+        const double r = p.one_float("roughness", 0.0);
+        const double u = p.one_float("uroughness", r), v = p.one_float("vroughness", r);
+        if (!(u >= 0.0 && v >= 0.0)) p.fail(u >= 0.0 ? "vroughness" : "uroughness", "must not be negative");
+        if (u != v)
+            p.tolerate("uroughness",
+                       "differs from \"vroughness\": pivol's rough surfaces are isotropic (their geometric mean)");
+        const double mean = std::sqrt(u * v);
+        const double alpha = p.one_bool("remaproughness", true) ? std::sqrt(mean) : mean;
+        if (!(alpha <= 1.0)) p.fail("roughness", "gives a GGX alpha above 1, beyond pivol's roughness 1");
+        return std::sqrt(alpha);
     }
 
     void material(PbrtTokenizer& tokens, const PbrtToken& d) {
@@ -884,7 +904,7 @@ private:
                 return true;
             case MaterialSpec::Kind::dielectric:
                 if (!inside.empty()) s["interior"] = use_medium(inside, p);
-                s["material"] = Json{{"type", "dielectric"}, {"ior", m.ior}};
+                s["material"] = dielectric_json(m);
                 return true;
             case MaterialSpec::Kind::diffuse:
                 if (!inside.empty())
@@ -896,7 +916,7 @@ private:
                 return true;
             case MaterialSpec::Kind::subsurface:
                 s["interior"] = subsurface_medium(*m_state.material, p);
-                s["material"] = Json{{"type", "dielectric"}, {"ior", m.ior}};
+                s["material"] = dielectric_json(m);
                 return true;
         }
         return false;
