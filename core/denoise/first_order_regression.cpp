@@ -159,11 +159,11 @@ TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Pl
                          std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
     // Each offset's weights over the tile, stored per pixel so that a window's are contiguous.
     std::vector<float> weights(pixels * neighbours), offset_weights;
-    std::vector<double> distance_sums;
+    NlMeansScratch scratch;
     for (int dy = -R; dy <= R; ++dy)
         for (int dx = -R; dx <= R; ++dx) {
             nl_means_weights(guide, guide_variance, tile, dx, dy, window.patch_radius, window.k, offset_weights,
-                             distance_sums);
+                             scratch);
             const size_t offset = size_t(dy + R) * side + (dx + R);
             for (size_t p = 0; p < pixels; ++p) weights[p * neighbours + offset] = offset_weights[p];
         }

@@ -28,39 +28,48 @@ struct DistanceTables {
     }
 };
 
-void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy, float k, DistanceTables& t) {
+// Each row in two passes: the per-pixel distances over the row's pixels and channels at once
+// (their channels interleaved as in the planes, so the loop runs over contiguous floats and
+// vectorises), then the running sums.
+void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy, float k, DistanceTables& t,
+                          std::vector<float>& row_distances) {
     const int C = guide.channels, w = t.region.width() + 1, h = t.region.height() + 1;
+    const size_t n = size_t(t.region.width()) * C;
     t.sums.assign(size_t(w) * h * C, 0.0);
+    row_distances.resize(n);
+    float* d = row_distances.data();
+    const float k2 = k * k;
     for (int y = t.region.y0; y < t.region.y1; ++y) {
-        double row[k_max_channels] = {};
-        for (int x = t.region.x0; x < t.region.x1; ++x) {
-            const float *gp = guide.at(x, y), *gq = guide.at(x + dx, y + dy);
-            const float *vp = variance.at(x, y), *vq = variance.at(x + dx, y + dy);
-            const size_t out = (size_t(y - t.region.y0 + 1) * w + (x - t.region.x0 + 1)) * C;
-            const size_t above = out - size_t(w) * C;
-            for (int c = 0; c < C; ++c) {
-                const float diff = gp[c] - gq[c];
-                const float d =
-                    (diff * diff - (vp[c] + std::min(vp[c], vq[c]))) / (k_epsilon + k * k * (vp[c] + vq[c]));
-                row[c] += std::min(d, k_distance_clamp);
-                t.sums[out + c] = t.sums[above + c] + row[c];
-            }
+        const float *gp = guide.at(t.region.x0, y), *gq = guide.at(t.region.x0 + dx, y + dy);
+        const float *vp = variance.at(t.region.x0, y), *vq = variance.at(t.region.x0 + dx, y + dy);
+        for (size_t i = 0; i < n; ++i) {
+            const float diff = gp[i] - gq[i];
+            const float distance =
+                (diff * diff - (vp[i] + std::min(vp[i], vq[i]))) / (k_epsilon + k2 * (vp[i] + vq[i]));
+            d[i] = std::min(distance, k_distance_clamp);
         }
+        double row[k_max_channels] = {};
+        const size_t out = (size_t(y - t.region.y0 + 1) * w + 1) * C, above = out - size_t(w) * C;
+        for (size_t i = 0; i < n; i += C)
+            for (int c = 0; c < C; ++c) {
+                row[c] += d[i + c];
+                t.sums[out + i + c] = t.sums[above + i + c] + row[c];
+            }
     }
 }
 
 }  // namespace
 
 void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
-                      int patch_radius, float k, std::vector<float>& weights, std::vector<double>& distance_sums) {
+                      int patch_radius, float k, std::vector<float>& weights, NlMeansScratch& scratch) {
     const int W = guide.width, H = guide.height;
     if (guide.channels > k_max_channels) throw std::invalid_argument("an NL-means guide of more than 8 channels");
     weights.assign(size_t(rect.width()) * rect.height(), 0.0f);
     // Pixels u with u and u + (dx, dy) both in the image: where distances exist.
     const PixelRect valid = PixelRect{0, 0, W, H}.intersected(PixelRect{0, 0, W, H}.shifted(-dx, -dy));
-    DistanceTables tables{rect.grown(patch_radius).intersected(valid), guide.channels, distance_sums};
+    DistanceTables tables{rect.grown(patch_radius).intersected(valid), guide.channels, scratch.distance_sums};
     if (tables.region.empty()) return;
-    fill_distance_tables(guide, variance, dx, dy, k, tables);
+    fill_distance_tables(guide, variance, dx, dy, k, tables, scratch.row_distances);
     const PixelRect centres = rect.intersected(valid);
     for (int y = centres.y0; y < centres.y1; ++y)
         for (int x = centres.x0; x < centres.x1; ++x) {
@@ -79,11 +88,11 @@ Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& v
     parallel_for_index(0, tiles.count(), [&](int t) {
         const PixelRect tile = tile_rect(tiles, t);
         std::vector<float> weights, total(size_t(tile.width()) * tile.height(), 0.0f);
-        std::vector<double> distance_sums;
+        NlMeansScratch scratch;
         std::vector<double> sums(total.size() * image.channels, 0.0);
         for (int dy = -R; dy <= R; ++dy)
             for (int dx = -R; dx <= R; ++dx) {
-                nl_means_weights(guide, variance, tile, dx, dy, window.patch_radius, window.k, weights, distance_sums);
+                nl_means_weights(guide, variance, tile, dx, dy, window.patch_radius, window.k, weights, scratch);
                 for (int y = tile.y0; y < tile.y1; ++y)
                     for (int x = tile.x0; x < tile.x1; ++x) {
                         const size_t i = size_t(y - tile.y0) * tile.width() + (x - tile.x0);

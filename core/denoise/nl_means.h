@@ -17,11 +17,17 @@ struct NlMeansWindow {
     float k;            // the bandwidth: larger averages more
 };
 
+// The buffers nl_means_weights fills, kept by the caller from one offset to the next.
+struct NlMeansScratch {
+    std::vector<double> distance_sums;  // the summed-area tables
+    std::vector<float> row_distances;   // one row's per-channel distances
+};
+
 // w(p, p + (dx, dy)) for every pixel p of `rect`, row by row into `weights` (rect's size); 0
 // where p + (dx, dy) lies outside the image. `guide` and `variance` have the same channels, at
-// most 8; `distance_sums` is scratch, kept by the caller from one offset to the next.
+// most 8.
 void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
-                      int patch_radius, float k, std::vector<float>& weights, std::vector<double>& distance_sums);
+                      int patch_radius, float k, std::vector<float>& weights, NlMeansScratch& scratch);
 
 // The NL-means filter of `image` (any channels) with weights from `guide` and its variance:
 // each pixel becomes the weighted mean of its window's pixels. Parallel over tiles; the result

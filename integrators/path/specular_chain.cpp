@@ -74,6 +74,7 @@ EnvironmentPath follow_to_environment(const Scene& scene, const SceneAccel& acce
         }
         r = cross_interface(scene, r, path, out.throughput, stream).ray;
         out.crossed_interface = true;
+        if (out.throughput.is_black()) return out;  // a rough interface's sample that failed
     }
 }
 
@@ -97,6 +98,7 @@ RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const
         const bool entering = path.surface_from_outside;
         const Vec2 uv = path.surface_uv;
         r = cross_interface(scene, r, path, beta, stream).ray;
+        if (beta.is_black()) return L;  // a rough interface's sample that failed
         accel.trace(r, k_infinity, path);
         if (entering && glm::dot(r.dir, n) < 0.0) mark_refracted_entry(scene, shape, n, uv, path);
     }

@@ -39,7 +39,8 @@ inline bool entered_by_refraction(const Scene& scene, const MediumSegment& seg) 
 // by the Fresnel probability (one number of the stream); a refraction multiplies beta by the
 // radiance factor (n_here / n_beyond)^2; pdf 0 (a delta choice). Rough: a direction sampled from
 // the microfacet BSDF (core/scene/rough_dielectric.h), beta times f |cos| / pdf (the radiance
-// factor included; 0 where the sample fails), and that pdf, for multiple importance sampling.
+// factor included; 0 where the sample fails, and then no ray to trace), and that pdf, for multiple
+// importance sampling.
 struct InterfaceCrossing {
     Ray ray;
     double pdf;
