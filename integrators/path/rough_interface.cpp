@@ -19,18 +19,20 @@ RoughInterfaceFrame::RoughInterfaceFrame(const Ray& ray, const RayPath& path)
       wo(frame.to_local(-ray.dir)) {}
 
 RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,
-                                   TransmittanceMethod method, SampleStream& stream) {
+                                   TransmittanceMethod method, SampleStream& stream,
+                                   FunctionRef<double(size_t light)> weight) {
     const RoughInterfaceFrame frame(ray, path);
     const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric().microfacets();
     const Vec3 hit = ray.at(path.surface_t);
     RGB L;
-    for (const Light& light : scene.lights) {
-        const LightArrival a = light.arrival(hit);
-        if (a.irradiance.is_black()) continue;
+    for (size_t j = 0; j < scene.lights.size(); ++j) {
+        const LightArrival a = scene.lights[j].arrival(hit);
+        const double w = weight(j);
+        if (a.irradiance.is_black() || !(w > 0.0)) continue;
         const Vec3 wi = frame.to_local(a.to_light);
         const double f = bsdf.eval(frame.wo, wi);
         if (!(f > 0.0)) continue;
-        L += a.irradiance * (f * std::abs(wi.z)) *
+        L += a.irradiance * (w * f * std::abs(wi.z)) *
              scene_transmittance(scene, accel, Ray{leaving_point(ray, path, a.to_light), a.to_light}, a.distance,
                                  method, stream);
     }

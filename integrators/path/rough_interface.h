@@ -10,6 +10,7 @@
 // end at the interface (ManifoldNee's rough-interface rule).
 #pragma once
 #include "accel/scene_transmittance.h"
+#include "core/base/function_ref.h"
 
 namespace pivol {
 
@@ -23,9 +24,16 @@ struct RoughInterfaceFrame {
     Vec3 wo;
 };
 
-// Every delta light's share, scattered at the rough interface that `path` ends on into -ray.dir.
+// Every delta light's share, scattered at the rough interface that `path` ends on into -ray.dir,
+// each times weight(i) (i its index in Scene::lights: a multiple-importance weight against
+// another technique for the same path; 1 where there is none).
 RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,
-                                   TransmittanceMethod method, SampleStream& stream);
+                                   TransmittanceMethod method, SampleStream& stream,
+                                   FunctionRef<double(size_t light)> weight);
+inline RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ray& ray,
+                                          const RayPath& path, TransmittanceMethod method, SampleStream& stream) {
+    return rough_interface_delta_lighting(scene, accel, ray, path, method, stream, [](size_t) { return 1.0; });
+}
 
 // The environment-sampling half there (none without an environment).
 RGB rough_interface_environment_half(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,

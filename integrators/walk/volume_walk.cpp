@@ -78,7 +78,13 @@ VolumeWalk::VolumeWalk(Parameters& p)
                                "random) sample the next direction and free path towards the nearest surface "
                                "(Dwivedi sampling, steered by the medium's highest albedo), combined with the "
                                "classical half by MIS; media of albedo near 1 are left alone; off: classical "
-                               "sampling everywhere") == "on") {}
+                               "sampling everywhere") == "on"),
+      m_rough_segments(p.choice("rough_segments", {"on", "off"}, "on",
+                                "on: medium vertices inside a rough dielectric also send, per delta light, a "
+                                "direction around the light's refracted path to the surface and take the light "
+                                "transmitted there, combined with the path's own directions by MIS: no sparkles "
+                                "from a slightly rough surface in the sun; off: the light is found only where the "
+                                "path's own direction meets the surface") == "on") {}
 
 void VolumeWalk::prepare(const PrepareContext& context) {
     m_scene = &context.scene;
@@ -92,6 +98,17 @@ void VolumeWalk::prepare(const PrepareContext& context) {
         return s.boundary() == BoundaryKind::dielectric && s.dielectric().rough();
     });
     m_end_sees_shadow_rays_light = (m_manifold_nee_on && !rough) || m_scene->first_dielectric_shape() < 0;
+    m_rough_shape_of_region.assign(m_scene->regions.size(), -1);
+    m_refracted_guide.reset();
+    if (m_rough_segments && rough && !m_scene->lights.empty()) {
+        m_refracted_guide.emplace(*m_scene, *m_accel, TransmittanceMethod::ratio_tracking, RoughInterfaces::as_smooth);
+        for (size_t r = 0; r < m_scene->regions.size(); ++r) {
+            const int shape = m_scene->regions[r].shape;
+            if (shape >= 0 && m_scene->shapes[shape].boundary() == BoundaryKind::dielectric &&
+                m_scene->shapes[shape].dielectric().rough())
+                m_rough_shape_of_region[r] = shape;
+        }
+    }
     m_guides.assign(m_scene->regions.size(), std::nullopt);
     if (!m_zero_variance) return;
     for (size_t r = 0; r < m_scene->regions.size(); ++r) {
@@ -237,6 +254,46 @@ RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, d
     return L;
 }
 
+double VolumeWalk::InterfaceOrigin::partner_weight(size_t light, const Vec3& dir) const {
+    if (!phase || (*centres)[light] == Vec3(0.0)) return 1.0;
+    const double p = phase->eval(arrived, dir);
+    return p / (p + lobe.eval((*centres)[light], dir));
+}
+
+RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int region, double clear,
+                                         SampleStream& stream, InterfaceOrigin& origin) const {
+    thread_local RayPath path;
+    const Medium& medium = region_medium(region);
+    const int shape = m_rough_shape_of_region[region];
+    // A lobe about as wide as the interface's transmission lobe (alpha), never a spike.
+    const double alpha = ggx_alpha(m_scene->shapes[shape].dielectric().roughness);
+    origin.phase = &medium.phase();
+    origin.arrived = arrived;
+    origin.shape = shape;
+    origin.lobe = HenyeyGreensteinPhase{std::clamp(1.0 - alpha, 0.0, 0.95)};
+    origin.centres->assign(m_scene->lights.size(), Vec3(0.0));
+    // Deep inside, the segment crosses at least `clear` of the medium: played by Russian roulette.
+    const double survival = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
+    if (survival < 1.0 && stream.next() >= survival) return RGB(0.0);
+    RGB L;
+    for (size_t j = 0; j < m_scene->lights.size(); ++j) {
+        const LightArrival a = m_refracted_guide->arrival(x, m_scene->lights[j], stream);
+        if (a.irradiance.is_black()) continue;
+        (*origin.centres)[j] = a.to_light;
+        const PhaseSample q = origin.lobe.sample(a.to_light, stream.next2());
+        const double p = medium.phase().eval(arrived, q.dir);
+        const Ray ray{x, q.dir};
+        m_accel->trace(ray, k_infinity, path);
+        if (path.surface_shape != shape || path.surface_from_outside) continue;
+        const RGB T = path_transmittance(*m_scene, ray, path, TransmittanceMethod::ratio_tracking, stream);
+        if (T.is_black()) continue;
+        L += T * (p / (p + q.value)) *
+             rough_interface_delta_lighting(*m_scene, *m_accel, ray, path, TransmittanceMethod::ratio_tracking, stream,
+                                            [&](size_t i) { return i == j ? 1.0 : 0.0; });
+    }
+    return L / survival;
+}
+
 VolumeWalk::ClearBall VolumeWalk::ball_at(const Vec3& x) const {
     const SceneAccel::NearestSurface nearest = m_accel->nearest_surface(x, k_infinity);
     return {x, nearest.clearance, nearest.point};
@@ -328,6 +385,8 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
     thread_local CacheLineVector<Vec3> to_light;
     SegmentOrigin origin{nullptr, 0.0, &to_light};  // the last vertex's light segments, if it sent any
     std::optional<GuidedStep> guided;               // the ray's direction was chosen by the guide's MIS
+    thread_local CacheLineVector<Vec3> centres;
+    InterfaceOrigin rough_origin{nullptr, Vec3(0.0), -1, HenyeyGreensteinPhase{0.0}, &centres};
     for (int vertices = 0;;) {
         poll_stop_request();
         bool scattered = false;
@@ -381,6 +440,10 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
                 ps = medium.phase().sample(ray.dir, stream);
             }
             origin.phase = nullptr;
+            rough_origin.phase = nullptr;
+            if (m_refracted_guide && m_rough_shape_of_region[c.region] >= 0 &&
+                (m_max_depth < 0 || vertices < m_max_depth) && vertices + 1 < k_vertex_cap)
+                L += throughput() * rough_interface_segments(x, ray.dir, c.region, clear, stream, rough_origin);
             // Segments only where the vertex that the path reaches next takes its next-event
             // estimate, or a walk end its equal (their MIS partner): not past max_depth or the
             // cap, nor where an end may stop the walk with delta light that shadow rays do not see
@@ -399,11 +462,17 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             // has none: whatever the next ray reaches (the environment, after any chain of them)
             // counts in full there (its pdf 0).
             if (shape.dielectric().rough()) {
-                L += throughput() * rough_interface_delta_lighting(*m_scene, *m_accel, ray, path,
-                                                                   TransmittanceMethod::ratio_tracking, stream);
+                // Reached straight from a vertex that sent rough-interface segments to this surface.
+                const bool partnered =
+                    rough_origin.phase && rough_origin.shape == path.surface_shape && !path.surface_from_outside;
+                L += throughput() *
+                     rough_interface_delta_lighting(
+                         *m_scene, *m_accel, ray, path, TransmittanceMethod::ratio_tracking, stream,
+                         [&](size_t j) { return partnered ? rough_origin.partner_weight(j, ray.dir) : 1.0; });
                 L += throughput() * rough_interface_environment_half(*m_scene, *m_accel, ray, path,
                                                                      TransmittanceMethod::ratio_tracking, stream);
             }
+            rough_origin.phase = nullptr;
             const InterfaceCrossing next = cross_interface(*m_scene, ray, path, w.beta, stream);
             if (shape.interior_textured && path.surface_from_outside &&
                 glm::dot(next.ray.dir, path.surface_normal) < 0.0)
@@ -412,6 +481,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             lobe_pdf = next.pdf;
         } else {  // an opaque diffuse surface: its cosine lobe takes the phase function's place
             origin.phase = nullptr;
+            rough_origin.phase = nullptr;
             const Vec3 n = path.surface_normal, p = path.surface_point(ray);
             w.beta *= m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
             L += throughput() *

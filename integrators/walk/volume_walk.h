@@ -136,6 +136,30 @@ private:
         // vertex reached along `arrived` against this origin's segments (1 where it sent none).
         double partner_weight(size_t light, const Vec3& arrived) const;
     };
+    // Where the vertex just reached was sampled from, when that vertex lies inside a rough
+    // dielectric and sent rough-interface segments (below): the direction it was reached along,
+    // its phase function, and each delta light's refracted direction there (zero: none).
+    struct InterfaceOrigin {
+        const PhaseFunction* phase = nullptr;  // null: no segments, no weights
+        Vec3 arrived{0.0};
+        int shape = -1;  // the rough dielectric around the vertex
+        HenyeyGreensteinPhase lobe{0.0};
+        CacheLineVector<Vec3>* centres = nullptr;
+        // The balance heuristic's weight of the rough-interface next-event estimate of light
+        // `light` at the surface point reached straight from the vertex along `dir`, against the
+        // segment that would have found it (1 where the vertex sent none).
+        double partner_weight(size_t light, const Vec3& dir) const;
+    };
+    // Rough-interface segments from medium vertex x inside the rough dielectric of `region`,
+    // reached along `arrived` (`clear` its clearance): for each delta light, a direction sampled
+    // around the light's refracted path to x (manifold NEE through the smooth macro surface), a
+    // straight ray to the interface, and the light transmitted there (rough_interface.h), weighted
+    // by the balance heuristic against the path's own phase-sampled direction into the same
+    // surface point, whose next-event estimate there takes the partner weight. The sun through a
+    // slightly rough surface is a narrow lobe that the walk's own directions find by chance:
+    // sparkles, which this samples directly. Fills origin.
+    RGB rough_interface_segments(const Vec3& x, const Vec3& arrived, int region, double clear, SampleStream& stream,
+                                 InterfaceOrigin& origin) const;
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
     // With an origin, each delta light's share is weighted against the light segments that the
@@ -160,6 +184,9 @@ private:
     bool m_manifold_nee_on;
     bool m_light_segments;
     bool m_zero_variance;
+    bool m_rough_segments;
+    std::vector<int> m_rough_shape_of_region;                // the rough dielectric a region is the inside of, or -1
+    std::optional<ManifoldNee> m_refracted_guide;            // the segments' lobe centres (as through smooth surfaces)
     std::vector<std::optional<ZeroVarianceGuide>> m_guides;  // per region: homogeneous insides of shapes
     std::optional<ManifoldNee> m_manifold_nee;               // when on and the scene has a dielectric
     // Whether a walk end's unscattered delta light is what next-event estimation sees: not with

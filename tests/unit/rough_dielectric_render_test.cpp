@@ -4,6 +4,8 @@
 // interface's own next-event estimation, and every integrator renders it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 
@@ -67,6 +69,33 @@ TEST(RoughDielectricRender, NearlySmoothIsTheSmoothInterface) {
     const Film rough = render_film(prepare_scene(sphere_scene(0.05, sky, 0.9).dump(), scenes));
     const Estimate a = image_mean(smooth, 1), b = image_mean(rough, 1);
     EXPECT_NEAR(b.mean / a.mean, 1.0, 0.03) << a.mean << " " << b.mean;
+}
+
+// The rough-interface segments (volpath's rough_segments) change the estimate's noise, not its
+// mean: a sun through a slightly rough sphere, on and off, the same image mean within the noise,
+// and on, far less variance (the sparkles of light found only where a path's own direction meets
+// the narrow transmission lobe).
+TEST(RoughDielectricRender, RoughSegmentsKeepTheMeanAndTakeTheSparkles) {
+    const Json sun = {{"type", "directional"}, {"to_light", {0.3, 0.5, 1.0}}, {"irradiance", 3.0}};
+    Json scene = sphere_scene(0.3, sun, 0.95);
+    scene["film"]["spp"] = 32;
+    auto render = [&](const char* segments) {
+        Json s = scene;
+        s["integrator"]["rough_segments"] = segments;
+        return render_film(prepare_scene(s.dump()));
+    };
+    const Film on = render("on"), off = render("off");
+    double variance_on = 0.0, variance_off = 0.0;
+    for (int y = 0; y < on.height(); ++y)
+        for (int x = 0; x < on.width(); ++x) {
+            variance_on += on.variance_of_mean(x, y).g;
+            variance_off += off.variance_of_mean(x, y).g;
+        }
+    for (int c = 0; c < 3; ++c) {
+        const Estimate a = image_mean(on, c), b = image_mean(off, c);
+        EXPECT_NEAR(a.mean, b.mean, 4.0 * std::hypot(a.standard_error, b.standard_error)) << "channel " << c;
+    }
+    EXPECT_LT(variance_on, 0.5 * variance_off);
 }
 
 // A directional light reaches the medium inside only through the rough interface's own

@@ -31,10 +31,8 @@ TEST_P(ShippedScene, RendersFiniteAndLit) {
     EXPECT_GT(max_value, 1e-4) << "the image is black";
 }
 
-// The denoiser moves each channel's mean over the image by at most 1 % (its target, BENCHMARKS.md
-// "Denoising"; of the image's brightest channel mean, so that a nearly
-// black channel is not judged by its own tiny mean). Scenes with fireflies lose the most: the
-// sun's sparkles through jade_knot's rough surface, 0.5 % at 64x48 and 32 spp.
+// The denoiser moves each channel's mean over the image by at most 0.5 % (of the image's
+// brightest channel mean, so that a nearly black channel is not judged by its own tiny mean).
 TEST_P(ShippedScene, DenoisingKeepsTheImagesMean) {
     RenderSession session(GetParam(), {"/film/width=64", "/film/height=48", "/film/spp=32", "/film/aovs=true"}, "");
     session.prepare();
@@ -51,7 +49,7 @@ TEST_P(ShippedScene, DenoisingKeepsTheImagesMean) {
         after[i % 3] += denoised.values[i];
     }
     const double scale = std::max({before[0], before[1], before[2]});
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], before[c], 0.01 * scale) << "channel " << c;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], before[c], 0.005 * scale) << "channel " << c;
 }
 
 INSTANTIATE_TEST_SUITE_P(All, ShippedScene, ::testing::ValuesIn(test::scene_files({"/scenes", "/scenes/tests"})),
