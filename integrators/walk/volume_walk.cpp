@@ -264,6 +264,11 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
                                          SampleStream& stream, InterfaceOrigin& origin) const {
     thread_local RayPath path;
     const Medium& medium = region_medium(region);
+    // Deep inside, where a segment would cross so much of the medium that less than 1 % of the
+    // light could remain (the clear ball's bound), none is sent and the walk's own estimate counts
+    // in full: a partition of the paths decided by the path itself, so the sum stays exact.
+    origin.phase = nullptr;
+    if (shadow_survival(medium.unit().sigma_t(), clear, k_infinity) < 1.0) return RGB(0.0);
     const int shape = m_rough_shape_of_region[region];
     // A lobe about as wide as the interface's transmission lobe (alpha), never a spike.
     const double alpha = ggx_alpha(m_scene->shapes[shape].dielectric().roughness);
@@ -272,9 +277,6 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
     origin.shape = shape;
     origin.lobe = HenyeyGreensteinPhase{std::clamp(1.0 - alpha, 0.0, 0.95)};
     origin.centres->assign(m_scene->lights.size(), Vec3(0.0));
-    // Deep inside, the segment crosses at least `clear` of the medium: played by Russian roulette.
-    const double survival = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
-    if (survival < 1.0 && stream.next() >= survival) return RGB(0.0);
     RGB L;
     for (size_t j = 0; j < m_scene->lights.size(); ++j) {
         const LightArrival a = m_refracted_guide->arrival(x, m_scene->lights[j], stream);
@@ -291,7 +293,7 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
              rough_interface_delta_lighting(*m_scene, *m_accel, ray, path, TransmittanceMethod::ratio_tracking, stream,
                                             [&](size_t i) { return i == j ? 1.0 : 0.0; });
     }
-    return L / survival;
+    return L;
 }
 
 VolumeWalk::ClearBall VolumeWalk::ball_at(const Vec3& x) const {
