@@ -158,9 +158,9 @@ if(PIVOL_FUZZ)
     add_executable(${target} tests/fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(${target} PRIVATE pivol_core)
+    # pivol_app: tests/fuzz/untrusted_input.h reads the film state that merge and --resume read.
+    target_link_libraries(${target} PRIVATE pivol_app)
   endforeach()
-  target_link_libraries(fuzz_exr PRIVATE pivol_app)  # the film state that merge and --resume read
 endif()
 
 # --- tests -----------------------------------------------------------------------------------

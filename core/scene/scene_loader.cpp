@@ -184,7 +184,7 @@ private:
     // light (slab_reflectance.h), per channel, and sigma_t = 1 / mfp.
     Coefficients coefficients_from_reflectance(JsonReader& r, const PhaseFunction& phase) {
         check_invertible(r, phase);
-        if (r.json()["reflectance"].is_object())
+        if (r.has("reflectance") && r.json()["reflectance"].is_object())
             r.fail("reflectance", "a reflectance texture needs a homogeneous medium (a grid's albedo varies already)");
         const RGB reflectance = r.rgb("reflectance"), mfp = r.rgb("mfp");
         RGB albedo;

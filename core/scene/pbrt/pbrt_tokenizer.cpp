@@ -13,6 +13,31 @@
 
 namespace pivol {
 
+namespace {
+
+// The offset of the first byte of `text` that is not well-formed UTF-8 (RFC 3629: no overlong
+// forms, no surrogates, nothing above U+10FFFF), or npos. The scene's names and files become
+// JSON strings, which must be UTF-8.
+size_t first_invalid_utf8(const std::string& text) {
+    for (size_t i = 0; i < text.size();) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        const int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+        if (length == 0 || i + length > text.size()) return i;
+        unsigned code = length == 1 ? c : c & (0x7F >> length);
+        for (int k = 1; k < length; ++k) {
+            const unsigned char d = static_cast<unsigned char>(text[i + k]);
+            if ((d >> 6) != 0x2) return i;
+            code = (code << 6) | (d & 0x3F);
+        }
+        static constexpr unsigned k_smallest[5] = {0, 0, 0x80, 0x800, 0x10000};
+        if (code < k_smallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+        i += length;
+    }
+    return std::string::npos;
+}
+
+}  // namespace
+
 PbrtTokenizer::PbrtTokenizer(std::string text, std::string file) : m_text(std::move(text)), m_file(std::move(file)) {}
 
 std::optional<PbrtToken> PbrtTokenizer::next() {
@@ -100,6 +125,10 @@ PbrtToken PbrtTokenizer::scan_string(PbrtLocation where) {
                                  std::string(1, e) + " in a string");
         text += k_to[which];
     }
+    if (const size_t bad = first_invalid_utf8(text); bad != std::string::npos)
+        throw InputError(m_file, "",
+                         where.text() + ": the string is not valid UTF-8 (byte " + std::to_string(bad + 1) +
+                             " of it, " + std::to_string(static_cast<unsigned char>(text[bad])) + ")");
     return PbrtToken{PbrtToken::Kind::string, text, where};
 }
 
