@@ -52,8 +52,7 @@ PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, co
         albedo = shape.diffuse().reflectance_at(path.surface_uv);
     } else if (const int region = accel.region_of_shape(path.surface_shape); region >= 0 && path.surface_from_outside) {
         const Medium& medium = scene.media[scene.regions[region].medium];
-        albedo = single_scattering_albedo(
-            medium, medium.textured() ? std::optional<RGB>(medium.albedo_at(path.surface_uv)) : std::nullopt);
+        albedo = single_scattering_albedo(medium, medium.albedo_entering_at(path.surface_uv));
     }
     return {albedo, outward, path.surface_t};
 }

@@ -28,9 +28,7 @@ struct MediumSegment {
 inline std::optional<RGB> entry_albedo(const Scene& scene, const MediumSegment& seg) {
     const MediumRegion& region = scene.regions[seg.region];
     if (seg.entry_shape < 0 || seg.entry_shape != region.shape) return std::nullopt;
-    const Medium& medium = scene.media[region.medium];
-    if (!medium.textured()) return std::nullopt;
-    return medium.albedo_at(seg.entry_uv);
+    return scene.media[region.medium].albedo_entering_at(seg.entry_uv);
 }
 
 // What a ray meets up to its first surface that is not index-matched: an opaque one, where it

@@ -53,8 +53,11 @@ public:
     }
     // Whether the albedo comes from a texture at the entry point.
     bool textured() const { return m_albedo_texture != nullptr; }
-    // The single-scattering albedo a path takes that enters at texture coordinates uv.
-    RGB albedo_at(const Vec2& uv) const { return m_albedo_texture->lookup(uv); }
+    // The single-scattering albedo a path takes that enters at texture coordinates uv: the
+    // texture's, or none for an untextured medium.
+    std::optional<RGB> albedo_entering_at(const Vec2& uv) const {
+        return textured() ? std::optional<RGB>(m_albedo_texture->lookup(uv)) : std::nullopt;
+    }
     const ImageTexture& albedo_texture() const { return *m_albedo_texture; }
     // unit() for a path of this albedo (none: the medium's own, for a path that did not enter a
     // textured medium through its surface).

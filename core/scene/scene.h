@@ -79,6 +79,7 @@ struct Shape {
         return {phi / (2.0 * k_pi), 1.0 - theta / k_pi};
     }
     const DielectricMaterial& dielectric() const { return std::get<DielectricMaterial>(material); }
+    bool rough_dielectric() const { return boundary() == BoundaryKind::dielectric && dielectric().rough(); }
 };
 
 // A volume of space filled by one medium: the inside of a shape, or, for a grid medium that

@@ -127,9 +127,8 @@ RGB DiffusionBssrdf::entry_radiance(const Ray& ray, const MediumSegment& seg, Sa
 
 RGB DiffusionBssrdf::radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
-    const std::optional<RGB> albedo =
-        medium.textured() ? std::optional<RGB>(medium.albedo_at(path.surface_uv)) : std::nullopt;
-    return radiance(ray.at(path.surface_t), path.surface_normal, -ray.dir, region, albedo, stream);
+    return radiance(ray.at(path.surface_t), path.surface_normal, -ray.dir, region,
+                    medium.albedo_entering_at(path.surface_uv), stream);
 }
 
 RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,

@@ -182,7 +182,7 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
     }
     const Shape& shape = m_scene.shapes[path.surface_shape];
     const bool leaves_dielectric = !path.surface_from_outside && shape.boundary() == BoundaryKind::dielectric &&
-                                   (m_rough == RoughInterfaces::as_smooth || !shape.dielectric().rough());
+                                   (m_rough == RoughInterfaces::as_smooth || !shape.rough_dielectric());
     if (!leaves_dielectric) return {a.to_light, a.distance, RGB(0.0)};
     return refracted_arrival(x, a.to_light, path.surface_shape, light, stream);
 }

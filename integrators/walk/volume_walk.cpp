@@ -94,9 +94,8 @@ void VolumeWalk::prepare(const PrepareContext& context) {
         m_manifold_nee.emplace(*m_scene, *m_accel, TransmittanceMethod::ratio_tracking, RoughInterfaces::block);
     // A walk end's light refracts in through every interface (manifold NEE's as_smooth rule);
     // shadow rays' is blocked by a rough one, or by every one with manifold_nee off.
-    const bool rough = std::any_of(m_scene->shapes.begin(), m_scene->shapes.end(), [](const Shape& s) {
-        return s.boundary() == BoundaryKind::dielectric && s.dielectric().rough();
-    });
+    const bool rough = std::any_of(m_scene->shapes.begin(), m_scene->shapes.end(),
+                                   [](const Shape& s) { return s.rough_dielectric(); });
     m_end_sees_shadow_rays_light = (m_manifold_nee_on && !rough) || m_scene->first_dielectric_shape() < 0;
     m_rough_shape_of_region.assign(m_scene->regions.size(), -1);
     m_refracted_guide.reset();
@@ -104,9 +103,7 @@ void VolumeWalk::prepare(const PrepareContext& context) {
         m_refracted_guide.emplace(*m_scene, *m_accel, TransmittanceMethod::ratio_tracking, RoughInterfaces::as_smooth);
         for (size_t r = 0; r < m_scene->regions.size(); ++r) {
             const int shape = m_scene->regions[r].shape;
-            if (shape >= 0 && m_scene->shapes[shape].boundary() == BoundaryKind::dielectric &&
-                m_scene->shapes[shape].dielectric().rough())
-                m_rough_shape_of_region[r] = shape;
+            if (shape >= 0 && m_scene->shapes[shape].rough_dielectric()) m_rough_shape_of_region[r] = shape;
         }
     }
     m_guides.assign(m_scene->regions.size(), std::nullopt);
@@ -478,7 +475,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             const InterfaceCrossing next = cross_interface(*m_scene, ray, path, w.beta, stream);
             if (shape.interior_textured && path.surface_from_outside &&
                 glm::dot(next.ray.dir, path.surface_normal) < 0.0)
-                w.albedo = m_scene->media[shape.interior_medium].albedo_at(path.surface_uv);  // refracted in
+                w.albedo = m_scene->media[shape.interior_medium].albedo_entering_at(path.surface_uv);  // refracted in
             ray = next.ray;
             lobe_pdf = next.pdf;
         } else {  // an opaque diffuse surface: its cosine lobe takes the phase function's place
