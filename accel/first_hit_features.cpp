@@ -33,8 +33,9 @@ Vec3 box_face_normal(const Bounds3& box, const Vec3& p) {
 
 }  // namespace
 
-PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, const Ray& ray) {
-    thread_local RayPath path;  // the threads' scratch, as the integrators keep theirs (no allocation a sample)
+PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, const Ray& ray, Scratch& scratch) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     accel.trace(ray, k_infinity, path);
     if (!path.segments.empty()) {
         const MediumSegment& s = path.segments.front();

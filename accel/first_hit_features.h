@@ -11,6 +11,6 @@
 
 namespace pivol {
 
-PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, const Ray& ray);
+PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, const Ray& ray, Scratch& scratch);
 
 }  // namespace pivol

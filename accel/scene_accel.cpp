@@ -300,9 +300,11 @@ SceneAccel::NearestSurface SceneAccel::nearest_surface(const Vec3& p, double cap
     return {std::max(0.0, 2.0 * search.nearest - double(search.radius(search.nearest))), search.point};
 }
 
-void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, CacheLineVector<SurfaceHit>& out) const {
+void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, CacheLineVector<SurfaceHit>& out,
+                            Scratch& scratch) const {
     out.clear();
-    thread_local CacheLineVector<Crossing> crossings;
+    const auto lease = scratch.take<CacheLineVector<Crossing>>();
+    CacheLineVector<Crossing>& crossings = *lease;
     collect_crossings(ray, crossings);
     int last_entering = -1;  // a repeat of the same direction is one crossing reported twice
     for (const Crossing& c : crossings) {
@@ -313,8 +315,9 @@ void SceneAccel::shape_hits(const Ray& ray, double t_max, int shape, CacheLineVe
     }
 }
 
-std::optional<SceneAccel::SurfaceHit> SceneAccel::first_shape_hit(const Ray& ray, int shape) const {
-    thread_local CacheLineVector<Crossing> crossings;
+std::optional<SceneAccel::SurfaceHit> SceneAccel::first_shape_hit(const Ray& ray, int shape, Scratch& scratch) const {
+    const auto lease = scratch.take<CacheLineVector<Crossing>>();
+    CacheLineVector<Crossing>& crossings = *lease;
     collect_crossings(ray, crossings, shape);
     for (const Crossing& c : crossings)
         if (c.shape == shape && c.t > 0.0) return SurfaceHit{c.t, c.normal};
@@ -323,9 +326,9 @@ std::optional<SceneAccel::SurfaceHit> SceneAccel::first_shape_hit(const Ray& ray
 
 void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     out.clear();
-    thread_local CacheLineVector<Crossing> crossings;
-    thread_local CacheLineVector<int> stack;
-    thread_local CacheLineVector<signed char> last_state;  // per region: -1 unknown, 0 outside, 1 inside
+    CacheLineVector<Crossing>& crossings = out.lists.crossings;
+    CacheLineVector<int>& stack = out.lists.stack;
+    CacheLineVector<signed char>& last_state = out.lists.last_state;
     collect_crossings(ray, crossings);
     if (!crossings.empty() && crossings.back().region == -2) {
         ++thread_counters().truncated_rays;  // biased: reported after the render

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/base/cache_line_vector.h"
+#include "core/base/scratch.h"
 #include "core/scene/scene.h"
 
 namespace pivol {
@@ -30,6 +31,18 @@ inline std::optional<RGB> entry_albedo(const Scene& scene, const MediumSegment& 
     if (seg.entry_shape < 0 || seg.entry_shape != region.shape) return std::nullopt;
     return scene.media[region.medium].albedo_entering_at(seg.entry_uv);
 }
+
+// One crossing of a shape's boundary (or a standalone grid's box) along a ray, as SceneAccel
+// collects them.
+struct BoundaryCrossing {
+    double t;
+    int region;  // -1: none (an opaque surface, or a dielectric without interior)
+    int shape;
+    bool entering;
+    Vec3 normal;
+    unsigned triangle = 0;  // of a mesh, with the hit's barycentric coordinates
+    float b1 = 0.0f, b2 = 0.0f;
+};
 
 // What a ray meets up to its first surface that is not index-matched: an opaque one, where it
 // ends, or a dielectric, where it reflects or refracts (the media beyond are then the next
@@ -53,6 +66,15 @@ struct RayPath {
         surface_t = k_infinity;
         surface_shape = -1;
     }
+
+    // SceneAccel::trace's working lists, kept with the path they fill (a RayPath is its user's
+    // scratch already), so a warm path traces without allocating.
+    struct TraceLists {
+        CacheLineVector<BoundaryCrossing> crossings;
+        CacheLineVector<int> stack;
+        CacheLineVector<signed char> last_state;  // per region: -1 unknown, 0 outside, 1 inside
+    };
+    TraceLists lists;
 
 private:
     Vec3 off_surface(const Ray& ray, double side) const {
@@ -85,10 +107,10 @@ public:
     };
     // Where the ray crosses shape `shape`'s boundary for t in (0, t_max), in order (a shared
     // edge reported twice counts once): the surface probes of the diffusion integrator.
-    void shape_hits(const Ray& ray, double t_max, int shape, CacheLineVector<SurfaceHit>& out) const;
+    void shape_hits(const Ray& ray, double t_max, int shape, CacheLineVector<SurfaceHit>& out, Scratch& scratch) const;
     // The first of them (the same as shape_hits(...).front(), found with fewer Embree queries):
     // manifold NEE's walk on a mesh, which re-traces towards the interface at every Newton step.
-    std::optional<SurfaceHit> first_shape_hit(const Ray& ray, int shape) const;
+    std::optional<SurfaceHit> first_shape_hit(const Ray& ray, int shape, Scratch& scratch) const;
 
     // The distance from p to the nearest boundary of any shape, or to the box of a medium that
     // bounds itself (a grid without a shape; 0 inside such a box): no ray from p crosses a
@@ -111,15 +133,7 @@ public:
     size_t triangle_count() const { return m_triangles; }
 
 private:
-    struct Crossing {
-        double t;
-        int region;  // -1: none (an opaque surface, or a dielectric without interior)
-        int shape;
-        bool entering;
-        Vec3 normal;
-        unsigned triangle = 0;  // of a mesh, with the hit's barycentric coordinates
-        float b1 = 0.0f, b2 = 0.0f;
-    };
+    using Crossing = BoundaryCrossing;
     // Every crossing along the ray, or up to the first one of shape `stop_at` beyond the origin.
     void collect_crossings(const Ray& ray, CacheLineVector<Crossing>& out, int stop_at = -1) const;
 

@@ -3,8 +3,9 @@
 
 namespace pivol {
 
-RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max) {
-    thread_local RayPath path;
+RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max, Scratch& scratch) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     accel.trace(ray, t_max, path);
     if (path.surface_shape >= 0) return RGB(k_infinity);
     RGB tau;
@@ -14,8 +15,9 @@ RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& 
 }
 
 RGB scene_transmittance(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max,
-                        TransmittanceMethod method, SampleStream& stream) {
-    thread_local RayPath path;
+                        TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     accel.trace(ray, t_max, path);
     if (path.surface_shape >= 0) return RGB(0.0);
     return path_transmittance(scene, ray, path, method, stream);

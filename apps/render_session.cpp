@@ -65,12 +65,15 @@ ImageMetadata RenderSession::image_metadata(const RenderResult& r, uint64_t seed
 }
 
 RadianceFn RenderSession::radiance() const {
-    return [this](const Ray& ray, SampleStream& s) { return m_integrator->radiance(ray, s); };
+    return
+        [this](const Ray& ray, SampleStream& s, Scratch& scratch) { return m_integrator->radiance(ray, s, scratch); };
 }
 
 RenderOptions RenderSession::with_features(RenderOptions options, const Film& film) const {
     if (film.has_features())
-        options.features = [this](const Ray& ray) { return first_hit_features(m_scene, *m_accel, ray); };
+        options.features = [this](const Ray& ray, Scratch& scratch) {
+            return first_hit_features(m_scene, *m_accel, ray, scratch);
+        };
     return options;
 }
 

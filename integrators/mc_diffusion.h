@@ -16,7 +16,9 @@ public:
     explicit McDiffusionIntegrator(Parameters& params);
     std::string name() const override { return "mc-diffusion"; }
     void prepare(const PrepareContext& context) override;
-    RGB radiance(const Ray& ray, SampleStream& stream) const override { return m_walk.radiance(ray, stream, &m_tail); }
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const override {
+        return m_walk.radiance(ray, stream, scratch, &m_tail);
+    }
 
 private:
     VolumeWalk m_walk;

@@ -1,7 +1,6 @@
 // The paper's recursive Monte Carlo ray marcher; see mc_raymarch.h.
 #include "integrators/mc_raymarch.h"
 
-#include <deque>
 #include <sstream>
 
 #include "core/base/sampling.h"
@@ -36,42 +35,40 @@ void McRaymarchIntegrator::prepare(const PrepareContext& context) {
 }
 
 RGB McRaymarchIntegrator::gather(const Vec3& x, int region, const Vec3& dir, int depth_left,
-                                 const std::optional<RGB>& albedo, SampleStream& stream) const {
+                                 const std::optional<RGB>& albedo, SampleStream& stream, Scratch& scratch) const {
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     const Vec3 w_out = -dir;
-    RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
+    RGB L = m_lights.delta_inscatter(x, region, w_out, stream, scratch);
     if (depth_left <= 0) {
         // No recursion left: the environment still arrives unscattered (one MIS estimate).
         if (!m_scene->environment) return L;
-        return L +
-               environment_through_lobe(*m_scene, *m_accel, x, PhaseLobe(phase, dir), m_lights.shadow_method(), stream);
+        return L + environment_through_lobe(*m_scene, *m_accel, x, PhaseLobe(phase, dir), m_lights.shadow_method(),
+                                            stream, scratch);
     }
     RGB sum;
     for (int j = 0; j < m_directions; ++j) {
         if (m_phase_sampling) {
-            sum += march(Ray{x, phase.sample(dir, stream).dir}, depth_left - 1, albedo, stream);
+            sum += march(Ray{x, phase.sample(dir, stream).dir}, depth_left - 1, albedo, stream, scratch);
         } else {
             const Vec3 d = sample_uniform_sphere(stream.next2());
-            sum += march(Ray{x, d}, depth_left - 1, albedo, stream) * (phase.eval(-d, w_out) / uniform_sphere_pdf());
+            sum += march(Ray{x, d}, depth_left - 1, albedo, stream, scratch) *
+                   (phase.eval(-d, w_out) / uniform_sphere_pdf());
         }
     }
     return L + sum / double(m_directions);
 }
 
-RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, const std::optional<RGB>& albedo,
-                                SampleStream& stream) const {
-    // One path per recursion depth, kept by the thread: no allocation per ray once warm (a
-    // deque, so that growing it leaves the outer calls' paths where they are).
-    thread_local std::deque<RayPath> paths_by_depth;
-    if (paths_by_depth.size() <= size_t(depth_left)) paths_by_depth.resize(depth_left + 1);
-    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) {
-        return leg(r, p, depth_left, albedo, s);
+RGB McRaymarchIntegrator::march(const Ray& ray, int depth_left, const std::optional<RGB>& albedo, SampleStream& stream,
+                                Scratch& scratch) const {
+    // Each recursion level leases its own path from the scratch (scratch.h).
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s, Scratch& sc) {
+        return leg(r, p, depth_left, albedo, s, sc);
     };
-    return trace_through_dielectrics(*m_scene, *m_accel, ray, paths_by_depth[depth_left], stream, along);
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, stream, scratch, along);
 }
 
 ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth_left,
-                                  const std::optional<RGB>& path_albedo, SampleStream& stream) const {
+                                  const std::optional<RGB>& path_albedo, SampleStream& stream, Scratch& scratch) const {
     RGB L, T_view(1.0);
     std::optional<RGB> albedo = path_albedo;
     for (const MediumSegment& seg : path.segments) {
@@ -94,7 +91,7 @@ ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth
             const Vec3 x = ray.at(t);
             const RGB sigma_s = medium.unit_for(albedo).sigma_s * medium.density_at(x);
             if (!sigma_s.is_black())
-                L += T_view * sigma_s * h * gather(x, seg.region, ray.dir, depth_left, albedo, stream);
+                L += T_view * sigma_s * h * gather(x, seg.region, ray.dir, depth_left, albedo, stream, scratch);
         }
         T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
     }
@@ -102,7 +99,7 @@ ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth
     if (path.surface_shape >= 0)                                 // diffuse surfaces: direct lighting only, no recursion
         return {L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv) *
                         diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
-                                               m_lights.shadow_method(), stream),
+                                               m_lights.shadow_method(), stream, scratch),
                 T_view};
     return {L + T_view * m_scene->environment_radiance(ray.dir), T_view};
 }

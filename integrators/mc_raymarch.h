@@ -30,19 +30,20 @@ public:
     explicit McRaymarchIntegrator(Parameters& params);
     std::string name() const override { return "mc-raymarch"; }
     void prepare(const PrepareContext& context) override;
-    RGB radiance(const Ray& ray, SampleStream& stream) const override {
-        return march(ray, m_depth, std::nullopt, stream);
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const override {
+        return march(ray, m_depth, std::nullopt, stream, scratch);
     }
 
 private:
     // Radiance along a ray through any dielectrics (specular_chain.h), gathering `depth_left`
     // more levels at each step of each straight leg. `albedo` is the one the path took where it
     // last entered a textured medium (core/media/medium.h), until it enters one again.
-    RGB march(const Ray& ray, int depth_left, const std::optional<RGB>& albedo, SampleStream& stream) const;
+    RGB march(const Ray& ray, int depth_left, const std::optional<RGB>& albedo, SampleStream& stream,
+              Scratch& scratch) const;
     ViewLeg leg(const Ray& ray, const RayPath& path, int depth_left, const std::optional<RGB>& albedo,
-                SampleStream& stream) const;
+                SampleStream& stream, Scratch& scratch) const;
     RGB gather(const Vec3& x, int region, const Vec3& dir, int depth_left, const std::optional<RGB>& albedo,
-               SampleStream& stream) const;
+               SampleStream& stream, Scratch& scratch) const;
 
     LightTransmittance m_lights;
     double m_dx;

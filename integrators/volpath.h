@@ -13,7 +13,9 @@ public:
     explicit VolPathIntegrator(Parameters& params) : m_walk(params) {}
     std::string name() const override { return "volpath"; }
     void prepare(const PrepareContext& context) override { m_walk.prepare(context); }
-    RGB radiance(const Ray& ray, SampleStream& stream) const override { return m_walk.radiance(ray, stream, nullptr); }
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const override {
+        return m_walk.radiance(ray, stream, scratch, nullptr);
+    }
 
 private:
     VolumeWalk m_walk;

@@ -18,7 +18,7 @@
 namespace pivol {
 
 void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film, int x0, int x1,
-                int y, uint32_t target) {
+                int y, uint32_t target, Scratch& scratch) {
     const int W = film.width(), H = film.height();
     RenderCounters& counters = thread_counters();
     for (int x = x0; x < x1; ++x) {
@@ -30,7 +30,7 @@ void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOp
             const Ray ray = camera.generate_ray((x + jitter.x) / W, (y + jitter.y) / H);
             RGB L;
             try {
-                L = radiance(ray, stream);
+                L = radiance(ray, stream, scratch);
             } catch (const StopRequested&) {
                 return;  // the sample is dropped: taken again, from its own numbers, on resume
             }
@@ -41,7 +41,7 @@ void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOp
                 continue;
             }
             if (film.has_features())
-                film.add_sample(x, y, L, opt.features(ray));
+                film.add_sample(x, y, L, opt.features(ray, scratch));
             else
                 film.add_sample(x, y, L);
         }
@@ -51,9 +51,10 @@ void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOp
 void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderOptions& opt, Film& film, int tile,
                  uint32_t target) {
     const TileGrid grid(film.width(), film.height(), opt.tile_size);
+    Scratch scratch;
     for (int y = grid.y0(tile); y < grid.y1(tile); ++y) {
         if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return;
-        render_row(camera, radiance, opt, film, grid.x0(tile), grid.x1(tile), y, target);
+        render_row(camera, radiance, opt, film, grid.x0(tile), grid.x1(tile), y, target, scratch);
     }
 }
 
@@ -106,7 +107,8 @@ RenderResult render_adaptive(const Camera& camera, const RadianceFn& radiance, c
             progress.begin_pass(int(previous), int(target), int(rows.size()), active_pixels);
             parallel_for_index(0, int(rows.size()), [&](int i) {
                 const auto [block, y] = rows[i];
-                render_row(camera, radiance, opt, film, blocks.x0(block), blocks.x1(block), y, target);
+                Scratch scratch;
+                render_row(camera, radiance, opt, film, blocks.x0(block), blocks.x1(block), y, target, scratch);
                 progress.tile_done();
             });
             if (opt.stop && opt.stop->load()) return finish(true);

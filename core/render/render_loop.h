@@ -19,6 +19,7 @@
 
 #include "core/base/function_ref.h"
 #include "core/base/rng.h"
+#include "core/base/scratch.h"
 #include "core/base/tile_grid.h"
 #include "core/image/film.h"
 #include "core/scene/camera.h"
@@ -36,10 +37,11 @@ struct PassTiles {
 // Returns when every tile has reached the target, or early when the stop flag is raised.
 using PassRunner = std::function<void(const PassTiles&)>;
 
-using RadianceFn = std::function<RGB(const Ray&, SampleStream&)>;
+// The radiance along a camera ray from its stream of numbers, with the task's scratch (scratch.h).
+using RadianceFn = std::function<RGB(const Ray&, SampleStream&, Scratch&)>;
 // What a camera ray first meets, for a film with feature buffers (first_hit_features.h). It
 // draws no random numbers, so the colour is the same with feature buffers as without.
-using FeatureFn = std::function<PixelFeatures(const Ray&)>;
+using FeatureFn = std::function<PixelFeatures(const Ray&, Scratch&)>;
 
 struct RenderOptions {
     int spp = 1;               // samples per pixel, or the cap with a time budget
@@ -56,9 +58,9 @@ struct RenderOptions {
 
 // Every pixel of `tile` takes its samples in order from its own next sample index up to
 // `target`; returns early (the pixel being rendered keeps what it took) when options.stop rises.
-// render_row does the same for pixels [x0, x1) of row y.
+// render_row does the same for pixels [x0, x1) of row y, with the caller's scratch.
 void render_row(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film, int x0,
-                int x1, int y, uint32_t target);
+                int x1, int y, uint32_t target, Scratch& scratch);
 void render_tile(const Camera& camera, const RadianceFn& radiance, const RenderOptions& options, Film& film, int tile,
                  uint32_t target);
 

@@ -20,7 +20,7 @@ public:
     explicit DiffusionIntegrator(Parameters& params);
     std::string name() const override { return "diffusion"; }
     void prepare(const PrepareContext& context) override;
-    RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const override;
 
 private:
     DirectIntegrator m_direct;

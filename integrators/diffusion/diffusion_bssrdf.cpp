@@ -120,28 +120,33 @@ bool DiffusionBssrdf::serves_region(int region) const {
     return m_grids[region] != nullptr || m_profile_of_region[region] >= 0;
 }
 
-RGB DiffusionBssrdf::entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+RGB DiffusionBssrdf::entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream,
+                                    Scratch& scratch) const {
     if (!serves(seg) || entered_by_refraction(*m_scene, seg)) return RGB(0.0);
-    return radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, entry_albedo(*m_scene, seg), stream);
+    return radiance(ray.at(seg.t0), seg.entry_normal, -ray.dir, seg.region, entry_albedo(*m_scene, seg), stream,
+                    scratch);
 }
 
-RGB DiffusionBssrdf::radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream) const {
+RGB DiffusionBssrdf::radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream,
+                                     Scratch& scratch) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     return radiance(ray.at(path.surface_t), path.surface_normal, -ray.dir, region,
-                    medium.albedo_entering_at(path.surface_uv), stream);
+                    medium.albedo_entering_at(path.surface_uv), stream, scratch);
 }
 
 RGB DiffusionBssrdf::radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region,
-                              const std::optional<RGB>& albedo, SampleStream& stream) const {
+                              const std::optional<RGB>& albedo, SampleStream& stream, Scratch& scratch) const {
     const double mu = std::abs(glm::dot(n_o, w_o));
-    return m_grids[region] ? m_grids[region]->radiance(x_o, mu)
-                           : beam_radiance(x_o, n_o, region, albedo, stream) * m_boundaries[region].exit_weight(mu);
+    return m_grids[region]
+               ? m_grids[region]->radiance(x_o, mu)
+               : beam_radiance(x_o, n_o, region, albedo, stream, scratch) * m_boundaries[region].exit_weight(mu);
 }
 
 // (1/pi) integral of R(|x_o - x_i|) E(x_i) dA over the object's surface, by probe rays: M/pi.
 RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, const std::optional<RGB>& albedo,
-                                   SampleStream& stream) const {
-    thread_local CacheLineVector<SceneAccel::SurfaceHit> hits;
+                                   SampleStream& stream, Scratch& scratch) const {
+    const auto hits_lease = scratch.take<CacheLineVector<SceneAccel::SurfaceHit>>();
+    CacheLineVector<SceneAccel::SurfaceHit>& hits = *hits_lease;
     const int shape = m_scene->regions[region].shape;
     const BlendedProfile profile = m_profiles[m_profile_of_region[region]]->at(albedo);
     const DiffusionBoundary& boundary = m_boundaries[region];
@@ -158,7 +163,7 @@ RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region,
         const Vec3 &w = axes[a], &u = axes[(a + 1) % 3], &v = axes[(a + 2) % 3];
         const double half_length = std::sqrt(r_max * r_max - r * r);
         const Ray probe{x_o + r * (std::cos(phi) * u + std::sin(phi) * v) + half_length * w, -w};
-        m_accel->shape_hits(probe, 2.0 * half_length, shape, hits);
+        m_accel->shape_hits(probe, 2.0 * half_length, shape, hits, scratch);
         if (hits.empty()) continue;
         const size_t k = std::min(hits.size() - 1, size_t(stream.next() * hits.size()));
         const Vec3 x_i = probe.at(hits[k].t), n_i = hits[k].normal;
@@ -181,7 +186,7 @@ RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region,
         // index-matched boundary keeps its offset (the side changes nothing but ~1e-7 of depth).
         const double scale = max_abs_component(x_i) + 1e-3 + (boundary.index_matched() ? 0.0 : hits[k].t);
         const Vec3 p = x_i + n_i * (1e-6 * scale);
-        sum += profile.exitance(glm::length(d)) * irradiance(p, n_i, boundary, stream) / pdf;
+        sum += profile.exitance(glm::length(d)) * irradiance(p, n_i, boundary, stream, scratch) / pdf;
     }
     return sum / (k_pi * m_probe_samples);
 }
@@ -189,24 +194,25 @@ RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region,
 // Irradiance at p, just outside a surface point of outward normal n, from the delta lights and
 // the environment, through whatever lies between, times the boundary's transmittance 1 - F of
 // each direction: what enters.
-RGB DiffusionBssrdf::irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary,
-                                SampleStream& stream) const {
+RGB DiffusionBssrdf::irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream,
+                                Scratch& scratch) const {
     RGB E;
     for (const Light& light : m_scene->lights) {
         const LightArrival a = light.arrival(p);
         const double cosine = glm::dot(n, a.to_light);
         if (!(cosine > 0.0) || a.irradiance.is_black()) continue;
         E += a.irradiance * (cosine * boundary.transmittance(cosine)) *
-             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream);
+             scene_transmittance(*m_scene, *m_accel, Ray{p, a.to_light}, a.distance, m_shadow_method, stream, scratch);
     }
     if (!m_scene->environment) return E;
     // E = int L T cos dw = pi times the average of L T over the cosine lobe cos / pi; behind a
     // dielectric int L T (1 - F) cos dw = c pi times the average over (1 - F) cos / (c pi).
     if (boundary.index_matched())
-        return E + k_pi * environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_shadow_method, stream);
+        return E +
+               k_pi * environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_shadow_method, stream, scratch);
     return E + boundary.diffuse_transmittance() * k_pi *
                    environment_through_lobe(*m_scene, *m_accel, p, TransmittedCosineLobe(n, boundary), m_shadow_method,
-                                            stream);
+                                            stream, scratch);
 }
 
 }  // namespace pivol

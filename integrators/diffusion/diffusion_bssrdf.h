@@ -66,18 +66,19 @@ public:
     // L_msc leaving surface point x_o (outward normal n_o) of `region` in direction w_o, outside
     // the region's boundary; `albedo` is a textured medium's there (entry_albedo).
     RGB radiance(const Vec3& x_o, const Vec3& n_o, const Vec3& w_o, int region, const std::optional<RGB>& albedo,
-                 SampleStream& stream) const;
+                 SampleStream& stream, Scratch& scratch) const;
     // The same at the dielectric surface that `path` ends on, seen along `ray` from outside.
-    RGB radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream) const;
+    RGB radiance_behind(const Ray& ray, const RayPath& path, int region, SampleStream& stream, Scratch& scratch) const;
     // The same where `ray` enters segment `seg` of its path, seen along the ray: zero where the
     // segment is not one it serves, or where a refracted ray entered it (its exitance was
     // added at the interface).
-    RGB entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    RGB entry_radiance(const Ray& ray, const MediumSegment& seg, SampleStream& stream, Scratch& scratch) const;
 
 private:
-    RGB irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream) const;
+    RGB irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream,
+                   Scratch& scratch) const;
     RGB beam_radiance(const Vec3& x_o, const Vec3& n_o, int region, const std::optional<RGB>& albedo,
-                      SampleStream& stream) const;
+                      SampleStream& stream, Scratch& scratch) const;
     void prepare_profiles(const PrepareContext& context, const std::vector<bool>& wanted);
     void prepare_grids(const PrepareContext& context, const std::vector<bool>& wanted);
 

@@ -129,12 +129,12 @@ RGB DiffusionTail::scattered_arrival(const RGB& E, const Vec3& to_light, double 
     return L;
 }
 
-RGB DiffusionTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream,
+RGB DiffusionTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream, Scratch& scratch,
                                 FunctionRef<double(int light)> unscattered_weight) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     RGB reduced;
     const bool inside = m_light[region]->visit(
-        x, k_sky_directions, stream, [&](const RGB& E, const Vec3& to_light, double inside_length, int light) {
+        x, k_sky_directions, stream, scratch, [&](const RGB& E, const Vec3& to_light, double inside_length, int light) {
             const double weight = light >= 0 ? unscattered_weight(light) : 1.0;
             reduced += scattered_arrival(E, to_light, inside_length, w_out, medium, weight);
         });

@@ -66,7 +66,7 @@ public:
     // L_tail above at vertex x of `region`, each delta light's truly unscattered part E_i p times
     // unscattered_weight(i): it is what next-event estimation would have taken at x, so the
     // walk's light segments weigh it as they weigh that (volume_walk.h).
-    RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream,
+    RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream, Scratch& scratch,
                      FunctionRef<double(int light)> unscattered_weight) const override;
 
 private:

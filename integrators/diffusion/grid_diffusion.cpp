@@ -144,7 +144,8 @@ void GridDiffusion::find_crossings(const SceneAccel& accel, int shape) {
         AxisLines& lines = m_lines[a];
         lines.assign(size_t(lattice.n[u]) * lattice.n[v], {});
         parallel_for_index(0, lattice.n[v], [&](int jv) {
-            thread_local CacheLineVector<SceneAccel::SurfaceHit> hits;
+            Scratch scratch;
+            CacheLineVector<SceneAccel::SurfaceHit> hits;
             for (int ju = 0; ju < lattice.n[u]; ++ju) {
                 std::array<int, 3> cell{0, 0, 0};
                 cell[u] = ju;
@@ -153,7 +154,7 @@ void GridDiffusion::find_crossings(const SceneAccel& accel, int shape) {
                 origin[a] = lattice.origin[a];
                 Vec3 dir(0.0);
                 dir[a] = 1.0;
-                accel.shape_hits(Ray{origin, dir}, lattice.n[a] * lattice.h, shape, hits);
+                accel.shape_hits(Ray{origin, dir}, lattice.n[a] * lattice.h, shape, hits, scratch);
                 std::vector<Crossing>& line = lines[line_index(a, cell[0], cell[1], cell[2])];
                 for (const SceneAccel::SurfaceHit& hit : hits)
                     line.push_back({lattice.origin[a] + hit.t, hit.normal[a] < 0.0,
@@ -208,6 +209,7 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
     parallel_for_index(0, tasks, [&](int task) {
         const size_t end = std::min(Q.size(), size_t(task + 1) * k_cells_per_task);
         poll_stop_request();
+        Scratch scratch;
         for (size_t u = size_t(task) * k_cells_per_task; u < end; ++u) {
             const auto [i, j, k] = m_cells.cell_of_unknown[u];
             SampleStream stream(mix64(scene.seed) ^ mix64(uint64_t(region) << 40 ^ u));
@@ -223,7 +225,7 @@ std::vector<RGB> GridDiffusion::sources(const Scene& scene, const SceneAccel& ac
                 const Vec3 jitter = at_surface ? Vec3(stream.next(), stream.next(), stream.next()) : Vec3(0.5);
                 const Vec3 p = lattice.origin + lattice.h * (Vec3(i, j, k) + (stratum + jitter) / double(n));
                 bool inside = false;
-                const RGB E = light.fluence(p, k_environment_directions, stream, inside);
+                const RGB E = light.fluence(p, k_environment_directions, stream, scratch, inside);
                 if (!inside) continue;
                 sum += E;
                 ++inside_points;

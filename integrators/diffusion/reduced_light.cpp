@@ -37,8 +37,9 @@ double length_inside(const RayPath& path, int region) {
 // Transmittance of the light reaching the origin as reduced_depth counts it; opaque surfaces
 // block. `inside` says whether the origin lies in the region, `length` how much of the ray does.
 RGB reduced_transmittance(const Scene& scene, const SceneAccel& accel, int region, const RGB& sigma_t_reduced,
-                          const Ray& ray, double t_max, bool& inside, double& length) {
-    thread_local RayPath path;
+                          const Ray& ray, double t_max, bool& inside, double& length, Scratch& scratch) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     accel.trace(ray, t_max, path);
     inside = starts_in(path, region);
     length = length_inside(path, region);
@@ -66,15 +67,17 @@ ReducedLight::ReducedLight(const Scene& scene, const SceneAccel& accel, int regi
     m_boundary = region_boundary(scene, region);
 }
 
-bool ReducedLight::visit(const Vec3& p, int sky_directions, SampleStream& stream, ReducedArrivalVisitor visit) const {
-    return m_boundary.index_matched() ? visit_index_matched(p, sky_directions, stream, visit)
-                                      : visit_refracted(p, sky_directions, stream, visit);
+bool ReducedLight::visit(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
+                         ReducedArrivalVisitor visit) const {
+    return m_boundary.index_matched() ? visit_index_matched(p, sky_directions, stream, scratch, visit)
+                                      : visit_refracted(p, sky_directions, stream, scratch, visit);
 }
 
-RGB ReducedLight::fluence(const Vec3& p, int sky_directions, SampleStream& stream, bool& inside) const {
+RGB ReducedLight::fluence(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
+                          bool& inside) const {
     RGB E;
     bool any = false;
-    inside = visit(p, sky_directions, stream, [&](const RGB& e, const Vec3&, double, int) {
+    inside = visit(p, sky_directions, stream, scratch, [&](const RGB& e, const Vec3&, double, int) {
         E += e;
         any = true;
     });
@@ -82,7 +85,7 @@ RGB ReducedLight::fluence(const Vec3& p, int sky_directions, SampleStream& strea
     return inside ? E : RGB(0.0);
 }
 
-bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, SampleStream& stream,
+bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
                                        ReducedArrivalVisitor visit) const {
     bool inside = true;
     double length = 0.0;
@@ -90,7 +93,7 @@ bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, Sample
         const LightArrival a = m_scene.lights[j].arrival(p);
         if (a.distance == 0.0) continue;
         const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, a.to_light},
-                                            a.distance, inside, length);
+                                            a.distance, inside, length, scratch);
         if (!inside) return false;
         visit(a.irradiance * T, a.to_light, length, int(j));
     }
@@ -99,7 +102,7 @@ bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, Sample
         const EnvironmentSample w = m_scene.environment->sample(stream.next2());
         if (!(w.pdf > 0.0)) continue;
         const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, w.dir}, k_infinity,
-                                            inside, length);
+                                            inside, length, scratch);
         if (!inside) return false;
         visit(w.radiance * T / (w.pdf * sky_directions), w.dir, length, -1);
     }
@@ -109,12 +112,13 @@ bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, Sample
 // Delta lights by manifold NEE, whose irradiance holds the inside leg's e^{-sigma_t t}: restored
 // by e^{g sigma_s t}, which leaves the reduced e^{-sigma'_t t}. The environment: uniform
 // directions inside, refracted out where they meet the boundary (see environment_inside).
-bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStream& stream,
+bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
                                    ReducedArrivalVisitor visit) const {
-    thread_local RayPath path;
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     const ManifoldNee mnee(m_scene, m_accel);
     for (size_t j = 0; j < m_scene.lights.size(); ++j) {
-        const LightArrival a = mnee.arrival(p, m_scene.lights[j], stream);
+        const LightArrival a = mnee.arrival(p, m_scene.lights[j], stream, scratch);
         m_accel.trace(Ray{p, a.to_light}, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
         const double length = length_inside(path, m_region);
@@ -125,7 +129,7 @@ bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStre
         const Ray ray{p, sample_uniform_sphere(stream.next2())};
         m_accel.trace(ray, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
-        visit(environment_inside(ray, path, stream) / (uniform_sphere_pdf() * sky_directions), ray.dir,
+        visit(environment_inside(ray, path, stream, scratch) / (uniform_sphere_pdf() * sky_directions), ray.dir,
               length_inside(path, m_region), -1);
     }
     return true;
@@ -136,13 +140,14 @@ bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStre
 // probability 1 - F (the Fresnel weight over its probability is 1) and carries eta^2 times the
 // radiance outside (radiance over n^2 is conserved); internally reflected, it is dropped (light
 // reaching the point after internal reflections is left out), as is any other surface first.
-RGB ReducedLight::environment_inside(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+RGB ReducedLight::environment_inside(const Ray& ray, const RayPath& path, SampleStream& stream,
+                                     Scratch& scratch) const {
     if (path.surface_shape != m_shape || path.surface_from_outside) return RGB(0.0);
     const DielectricSample out = sample_dielectric(ray.dir, path.surface_normal, 1.0 / m_boundary.eta, stream.next());
     if (!out.refracted) return RGB(0.0);
     const Ray escape{path.surface_point_beyond(ray), out.dir};
     const RGB T_outside =
-        scene_transmittance(m_scene, m_accel, escape, k_infinity, TransmittanceMethod::quadrature, stream);
+        scene_transmittance(m_scene, m_accel, escape, k_infinity, TransmittanceMethod::quadrature, stream, scratch);
     return m_scene.environment->radiance(out.dir) * T_outside *
            exp_neg(reduced_depth(m_scene, m_region, m_sigma_t_reduced, ray, path)) * (m_boundary.eta * m_boundary.eta);
 }

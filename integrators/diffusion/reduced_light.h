@@ -31,15 +31,17 @@ public:
 
     // Visits every arrival at p, the sky's along `sky_directions` sampled directions; false
     // (and the visits so far are to be dropped) where p is not inside the region after all.
-    bool visit(const Vec3& p, int sky_directions, SampleStream& stream, ReducedArrivalVisitor visit) const;
+    bool visit(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
+               ReducedArrivalVisitor visit) const;
     // The sum of the arrivals' irradiance: the reduced fluence E_ri(p); 0 where p is outside.
-    RGB fluence(const Vec3& p, int sky_directions, SampleStream& stream, bool& inside) const;
+    RGB fluence(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch, bool& inside) const;
 
 private:
-    bool visit_index_matched(const Vec3& p, int sky_directions, SampleStream& stream,
+    bool visit_index_matched(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
                              ReducedArrivalVisitor visit) const;
-    bool visit_refracted(const Vec3& p, int sky_directions, SampleStream& stream, ReducedArrivalVisitor visit) const;
-    RGB environment_inside(const Ray& ray, const RayPath& path, SampleStream& stream) const;
+    bool visit_refracted(const Vec3& p, int sky_directions, SampleStream& stream, Scratch& scratch,
+                         ReducedArrivalVisitor visit) const;
+    RGB environment_inside(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch) const;
 
     const Scene& m_scene;
     const SceneAccel& m_accel;

@@ -33,22 +33,22 @@ void DirectIntegrator::prepare(const PrepareContext& context) {
 }
 
 RGB DirectIntegrator::in_scattered(const Vec3& x, int region, const Ray& ray, const RGB& env_share,
-                                   SampleStream& stream) const {
+                                   SampleStream& stream, Scratch& scratch) const {
     const Medium& medium = m_scene->media[m_scene->regions[region].medium];
     const Vec3 w_out = -ray.dir;  // towards the camera
-    RGB L = m_lights.delta_inscatter(x, region, w_out, stream);
+    RGB L = m_lights.delta_inscatter(x, region, w_out, stream, scratch);
     if (m_scene->environment && m_env_samples > 0 && !env_share.is_black()) {
         const PhaseLobe lobe(medium.phase(), ray.dir);
         RGB env;
         for (int i = 0; i < m_env_samples; ++i)
-            env += environment_through_lobe(*m_scene, *m_accel, x, lobe, m_lights.shadow_method(), stream);
+            env += environment_through_lobe(*m_scene, *m_accel, x, lobe, m_lights.shadow_method(), stream, scratch);
         L += env_share * env / double(m_env_samples);
     }
     return L;
 }
 
 RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share,
-                                          SampleStream& stream) const {
+                                          SampleStream& stream, Scratch& scratch) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const Coefficients sigma = medium.unit_for(entry_albedo(*m_scene, seg));  // the density is 1 everywhere
     if (sigma.sigma_s.is_black()) return RGB(0.0);
@@ -64,13 +64,14 @@ RGB DirectIntegrator::homogeneous_segment(const Ray& ray, const MediumSegment& s
         double pdf = 0.0;
         for (int c = 0; c < 3; ++c) pdf += truncated_exponential_pdf(sigma_t[c], length, t) / 3.0;
         const RGB T_view = exp_neg(sigma_t * t);
-        L += T_view * sigma.sigma_s * in_scattered(ray.at(seg.t0 + t), seg.region, ray, env_share, stream) / pdf;
+        L += T_view * sigma.sigma_s * in_scattered(ray.at(seg.t0 + t), seg.region, ray, env_share, stream, scratch) /
+             pdf;
     }
     return L / double(m_scatter_samples);
 }
 
 RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share,
-                                      SampleStream& stream) const {
+                                      SampleStream& stream, Scratch& scratch) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const Coefficients& unit = medium.unit();
     if (unit.sigma_s.is_black()) return RGB(0.0);
@@ -99,30 +100,31 @@ RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, 
             if (rho <= 0.0) continue;
             const RGB T_view = exp_neg(sigma_t_unit * tau_density);
             if (T_view.max() < 1e-12) return false;  // nothing further can be seen
-            L += T_view * unit.sigma_s * (rho * dt) * in_scattered(ray.at(t), seg.region, ray, env_share, stream);
+            L += T_view * unit.sigma_s * (rho * dt) *
+                 in_scattered(ray.at(t), seg.region, ray, env_share, stream, scratch);
         }
         return true;
     });
     return L;
 }
 
-RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const {
+RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream,
+                                       Scratch& scratch) const {
     const RGB albedo = m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
     const Vec3 n = path.surface_normal, p = path.surface_point(ray);
-    RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream);
+    RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream, scratch);
     // (albedo / pi) cos integrated against the environment: albedo times its cosine-lobe average.
     if (m_scene->environment)
-        L += environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_lights.shadow_method(), stream);
+        L += environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_lights.shadow_method(), stream, scratch);
     return albedo * L;
 }
 
-RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
-    thread_local RayPath path;
-    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, s); };
-    return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along);
+RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const {
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s, Scratch& sc) { return leg(r, p, s, sc); };
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, stream, scratch, along);
 }
 
-ViewLeg DirectIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream,
+ViewLeg DirectIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch,
                               const CacheLineVector<RGB>& environment_share) const {
     RGB L, T_view(1.0);
     for (size_t i = 0; i < path.segments.size(); ++i) {
@@ -130,14 +132,14 @@ ViewLeg DirectIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream&
         const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
         const RGB env_share = environment_share.empty() ? RGB(1.0) : environment_share[i];
         // A uniform medium has closed-form free flights: a deliberate fast path.
-        const RGB L_seg = medium.uniform() ? homogeneous_segment(ray, seg, env_share, stream)
-                                           : marched_segment(ray, seg, env_share, stream);
+        const RGB L_seg = medium.uniform() ? homogeneous_segment(ray, seg, env_share, stream, scratch)
+                                           : marched_segment(ray, seg, env_share, stream, scratch);
         L += T_view * L_seg;
         T_view *= exp_neg(optical_depth(medium, ray, seg.t0, seg.t1));
         if (T_view.max() < 1e-300) return {L, RGB(0.0)};
     }
     if (ends_on_dielectric(*m_scene, path)) return {L, T_view};  // what lies beyond is the next leg's
-    if (path.surface_shape >= 0) return {L + T_view * surface_radiance(ray, path, stream), T_view};
+    if (path.surface_shape >= 0) return {L + T_view * surface_radiance(ray, path, stream, scratch), T_view};
     return {L + T_view * m_scene->environment_radiance(ray.dir), T_view};  // eq. 15: background seen through the media
 }
 

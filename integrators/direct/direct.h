@@ -34,22 +34,25 @@ public:
     const LightTransmittance& lights() const { return m_lights; }
     std::string name() const override { return "direct"; }
     void prepare(const PrepareContext& context) override;
-    RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const override;
     // The same along one straight leg of a camera ray through dielectrics (specular_chain.h),
     // whose boundary crossings are already traced (pi-wkb and diffusion reuse them), with
     // environment_share[i] the part of the environment's single scattering added along segment
     // i of the path (empty: all of it everywhere).
-    ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream,
+    ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch,
                 const CacheLineVector<RGB>& environment_share = {}) const;
 
 private:
     // Single scattering gathered along one medium segment, seen from the segment's start.
-    RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share, SampleStream& stream) const;
-    RGB marched_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share, SampleStream& stream) const;
+    RGB homogeneous_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share, SampleStream& stream,
+                            Scratch& scratch) const;
+    RGB marched_segment(const Ray& ray, const MediumSegment& seg, const RGB& env_share, SampleStream& stream,
+                        Scratch& scratch) const;
     // Radiance scattered towards -ray.dir per unit sigma_s at x: lights and env_share of the
     // environment.
-    RGB in_scattered(const Vec3& x, int region, const Ray& ray, const RGB& env_share, SampleStream& stream) const;
-    RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream) const;
+    RGB in_scattered(const Vec3& x, int region, const Ray& ray, const RGB& env_share, SampleStream& stream,
+                     Scratch& scratch) const;
+    RGB surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch) const;
 
     LightTransmittance m_lights;
     int m_scatter_samples;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/base/rng.h"
+#include "core/base/scratch.h"
 #include "integrators/interface/parameters.h"
 #include "integrators/interface/prepare_context.h"
 
@@ -19,8 +20,9 @@ public:
     virtual ~Integrator() = default;
     virtual std::string name() const = 0;
     virtual void prepare(const PrepareContext& context) = 0;
-    // Radiance arriving at the ray origin from -ray.dir (pixel value L(x, -d_v)).
-    virtual RGB radiance(const Ray& ray, SampleStream& stream) const = 0;
+    // Radiance arriving at the ray origin from -ray.dir (pixel value L(x, -d_v)); the buffers it
+    // needs for the moment come from the calling task's scratch.
+    virtual RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const = 0;
     // "key=value" pairs of the parameters in effect (recorded in the EXR header).
     const std::string& parameter_summary() const { return m_parameter_summary; }
 

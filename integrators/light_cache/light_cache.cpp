@@ -39,10 +39,11 @@ LightCache::LightCache(const Bounds3& bounds, int resolution, const OpticalDepth
     m_tau.resize(size_t(m_res.x) * m_res.y * m_res.z * 3);
     parallel_for_index(0, m_res.z, [&](int k) {
         poll_stop_request();
+        Scratch scratch;
         for (int j = 0; j < m_res.y; ++j)
             for (int i = 0; i < m_res.x; ++i) {
                 const Vec3 p = m_bounds.lo + Vec3(i, j, k) / m_inv_spacing;
-                const RGB tau = tau_to_light(p);
+                const RGB tau = tau_to_light(p, scratch);
                 float* dst = &m_tau[((size_t(k) * m_res.y + j) * m_res.x + i) * 3];
                 // Blocked nodes hold a large finite depth so that interpolation stays finite.
                 for (int c = 0; c < 3; ++c) dst[c] = float(std::clamp(tau[c], -1e30, 1e30));

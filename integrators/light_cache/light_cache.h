@@ -13,13 +13,14 @@
 
 #include "core/base/color.h"
 #include "core/base/math.h"
+#include "core/base/scratch.h"
 
 namespace pivol {
 
 class LightCache {
 public:
-    using OpticalDepthFn = std::function<RGB(const Vec3& p)>;
-    // Evaluates `tau_to_light` at every node, in parallel (TBB).
+    using OpticalDepthFn = std::function<RGB(const Vec3& p, Scratch& scratch)>;
+    // Evaluates `tau_to_light` at every node, in parallel (TBB), with a scratch per slice of nodes.
     LightCache(const Bounds3& bounds, int resolution_longest_axis, const OpticalDepthFn& tau_to_light);
     // What such a cache holds, for checking before it is built; equals memory_bytes() then.
     static uint64_t estimate_bytes(const Bounds3& bounds, int resolution_longest_axis);

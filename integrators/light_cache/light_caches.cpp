@@ -21,13 +21,14 @@ const MediumSegment* first_segment_of(const RayPath& path, int region) {
 // point b, tau(b) -/+ sigma_t(b) * |p - b| (negative on the lit side), which makes trilinear
 // interpolation exact across flat faces of a homogeneous medium; lookups clamp at 0.
 RGB signed_optical_depth(const Scene& scene, const SceneAccel& accel, const Light& light, int region, const Vec3& p,
-                         double reach) {
+                         double reach, Scratch& scratch) {
     const LightArrival a = light.arrival(p);
     if (a.distance == 0.0) return RGB(0.0);
-    thread_local RayPath toward, away;
+    const auto toward_lease = scratch.take<RayPath>(), away_lease = scratch.take<RayPath>();
+    RayPath &toward = *toward_lease, &away = *away_lease;
     const Ray to_light{p, a.to_light}, from_light{p, -a.to_light};
     accel.trace(to_light, a.distance, toward);
-    const RGB tau = scene_optical_depth(scene, accel, to_light, a.distance);
+    const RGB tau = scene_optical_depth(scene, accel, to_light, a.distance, scratch);
     const MediumSegment* ahead = first_segment_of(toward, region);
     if (ahead && ahead->t0 <= 0.0) return tau;  // inside the region
     accel.trace(from_light, k_infinity, away);
@@ -69,7 +70,9 @@ LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolu
         const Light& light = scene.lights[p.light];
         const double reach =
             6.0 * max_component(scene.regions[p.region].bounds.extent()) / std::max(p.resolution - 1, 1);
-        auto tau = [&](const Vec3& x) { return signed_optical_depth(scene, accel, light, int(p.region), x, reach); };
+        auto tau = [&](const Vec3& x, Scratch& scratch) {
+            return signed_optical_depth(scene, accel, light, int(p.region), x, reach, scratch);
+        };
         m_caches[p.light * m_regions + p.region] =
             std::make_unique<LightCache>(scene.regions[p.region].bounds, p.resolution, tau);
     }

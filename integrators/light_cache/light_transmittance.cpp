@@ -66,44 +66,46 @@ void LightTransmittance::prepare(const PrepareContext& context) {
             m_caches->build_seconds(), m_caches->memory_bytes());
 }
 
-LightArrival LightTransmittance::arrival(int light, const Vec3& x, int region, SampleStream& stream) const {
-    if (m_manifold) return m_manifold->arrival(x, m_scene->lights[light], stream);
+LightArrival LightTransmittance::arrival(int light, const Vec3& x, int region, SampleStream& stream,
+                                         Scratch& scratch) const {
+    if (m_manifold) return m_manifold->arrival(x, m_scene->lights[light], stream, scratch);
     LightArrival a = m_scene->lights[light].arrival(x);
-    if (!a.irradiance.is_black()) a.irradiance *= towards(light, a, x, region, stream);
+    if (!a.irradiance.is_black()) a.irradiance *= towards(light, a, x, region, stream, scratch);
     return a;
 }
 
-RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region,
-                                SampleStream& stream) const {
+RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream,
+                                Scratch& scratch) const {
     if (m_manifold) {
-        const RGB through = m_manifold->arrival(x, m_scene->lights[light], stream).irradiance;
+        const RGB through = m_manifold->arrival(x, m_scene->lights[light], stream, scratch).irradiance;
         RGB factor;
         for (int c = 0; c < 3; ++c) factor[c] = a.irradiance[c] > 0.0 ? through[c] / a.irradiance[c] : 0.0;
         return factor;
     }
     if (m_caches)
         if (const LightCache* c = m_caches->get(light, region)) return c->transmittance(x);
-    return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream);
+    return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream, scratch);
 }
 
 RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
-                           TransmittanceMethod method, SampleStream& stream) {
+                           TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
     RGB L;
     for (const Light& light : scene.lights) {
         const LightArrival a = light.arrival(p);
         const double cos_theta = glm::dot(n, a.to_light);
         if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
         L += a.irradiance * (cos_theta * k_inv_pi) *
-             scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream);
+             scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream, scratch);
     }
     return L;
 }
 
-RGB LightTransmittance::delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const {
+RGB LightTransmittance::delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream,
+                                        Scratch& scratch) const {
     const PhaseFunction& phase = m_scene->media[m_scene->regions[region].medium].phase();
     RGB L;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
-        const LightArrival a = arrival(int(l), x, region, stream);
+        const LightArrival a = arrival(int(l), x, region, stream, scratch);
         if (!a.irradiance.is_black()) L += a.irradiance * phase.eval(-a.to_light, w_out);
     }
     return L;

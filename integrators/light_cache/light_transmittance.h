@@ -18,7 +18,7 @@ namespace pivol {
 // Radiance per unit albedo leaving a Lambertian surface point p (normal n) lit by the delta
 // lights: sum of E cos / pi times the transmittance of a shadow ray.
 RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
-                           TransmittanceMethod method, SampleStream& stream);
+                           TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
 class LightTransmittance {
 public:
@@ -30,13 +30,14 @@ public:
 
     // Light `light`'s arrival at x, in `region`, with the transmittance of the way folded into
     // its irradiance; inside a dielectric, along the refracted path (to_light is refracted).
-    LightArrival arrival(int light, const Vec3& x, int region, SampleStream& stream) const;
+    LightArrival arrival(int light, const Vec3& x, int region, SampleStream& stream, Scratch& scratch) const;
     // The same as a factor on a = the light's own arrival at x: its transmittance, and through a
     // dielectric the refracted irradiance over a's.
-    RGB towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream) const;
+    RGB towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream,
+                Scratch& scratch) const;
     // sum over delta lights of E * P(-to_light, w_out) * T: radiance per unit sigma_s scattered
     // at x towards w_out (a propagation direction).
-    RGB delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream) const;
+    RGB delta_inscatter(const Vec3& x, int region, const Vec3& w_out, SampleStream& stream, Scratch& scratch) const;
 
     TransmittanceMethod shadow_method() const { return m_shadow_method; }
     // Whether lights are reached through dielectric interfaces (the scene has one).

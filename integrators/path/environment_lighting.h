@@ -50,11 +50,11 @@ private:
 
 // Estimate of int L_env(w) T(x, w) lobe(w) dw: both halves below.
 RGB environment_through_lobe(const Scene& scene, const SceneAccel& accel, const Vec3& x, const DirectionLobe& lobe,
-                             TransmittanceMethod method, SampleStream& stream);
+                             TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
 // The environment-sampling half: L T lobe / pdf_env, weighted against the lobe's own sampling.
 RGB environment_sampled_half(const Scene& scene, const SceneAccel& accel, const Vec3& x, const DirectionLobe& lobe,
-                             TransmittanceMethod method, SampleStream& stream);
+                             TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
 // The weight of the lobe-sampling half for a lobe-sampled direction `dir` (density lobe_pdf)
 // along which the environment is reached.

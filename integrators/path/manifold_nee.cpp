@@ -170,8 +170,9 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
     return RefractedPath{ray.dir, ray.hit, ray.out_dir, s, ior * ior * (1.0 - fresnel) / det};
 }
 
-LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStream& stream) const {
-    thread_local RayPath path;
+LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStream& stream, Scratch& scratch) const {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     LightArrival a = light.arrival(x);
     if (a.irradiance.is_black()) return a;
     const Ray shadow{x, a.to_light};
@@ -184,15 +185,15 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
     const bool leaves_dielectric = !path.surface_from_outside && shape.boundary() == BoundaryKind::dielectric &&
                                    (m_rough == RoughInterfaces::as_smooth || !shape.rough_dielectric());
     if (!leaves_dielectric) return {a.to_light, a.distance, RGB(0.0)};
-    return refracted_arrival(x, a.to_light, path.surface_shape, light, stream);
+    return refracted_arrival(x, a.to_light, path.surface_shape, light, stream, scratch);
 }
 
 LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light,
-                                            SampleStream& stream) const {
+                                            SampleStream& stream, Scratch& scratch) const {
     const Shape& s = m_scene.shapes[shape];
     auto trace = [&](const Ray& ray) -> std::optional<InterfaceHit> {
         if (s.type == ShapeType::sphere) return sphere_exit(s, ray);  // analytic: Newton calls it a few times
-        const std::optional<SceneAccel::SurfaceHit> hit = m_accel.first_shape_hit(ray, shape);
+        const std::optional<SceneAccel::SurfaceHit> hit = m_accel.first_shape_hit(ray, shape, scratch);
         if (!hit) return std::nullopt;
         return InterfaceHit{hit->t, hit->normal, 0.0};  // meshes have flat faces
     };
@@ -201,13 +202,14 @@ LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int
     if (!p) return blocked;
     // The path's two straight legs through the media: inside up to the interface (which must
     // be the first surface on the way), and outside from it to the light.
-    thread_local RayPath path;
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     const Ray inside{x, p->dir};
     m_accel.trace(inside, k_infinity, path);
     if (path.surface_shape != shape || std::abs(path.surface_t - p->hit.t) > 1e-6 * (p->hit.t + 1e-3)) return blocked;
     const RGB T_inside = path_transmittance(m_scene, inside, path, m_method, stream);
     const Ray outside{path.surface_point_beyond(inside), p->out_dir};
-    const RGB T_outside = scene_transmittance(m_scene, m_accel, outside, p->out_distance, m_method, stream);
+    const RGB T_outside = scene_transmittance(m_scene, m_accel, outside, p->out_distance, m_method, stream, scratch);
     const RGB source = std::holds_alternative<DirectionalLight>(light.kind)
                            ? std::get<DirectionalLight>(light.kind).irradiance
                            : std::get<PointLight>(light.kind).intensity;

@@ -79,11 +79,11 @@ public:
         : m_scene(scene), m_accel(accel), m_method(method), m_rough(rough) {}
     // to_light: the direction at x along which the light arrives; irradiance includes the
     // media's transmittance (by `method`).
-    LightArrival arrival(const Vec3& x, const Light& light, SampleStream& stream) const;
+    LightArrival arrival(const Vec3& x, const Light& light, SampleStream& stream, Scratch& scratch) const;
 
 private:
-    LightArrival refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light,
-                                   SampleStream& stream) const;
+    LightArrival refracted_arrival(const Vec3& x, const Vec3& seed, int shape, const Light& light, SampleStream& stream,
+                                   Scratch& scratch) const;
 
     const Scene& m_scene;
     const SceneAccel& m_accel;

@@ -19,7 +19,7 @@ RoughInterfaceFrame::RoughInterfaceFrame(const Ray& ray, const RayPath& path)
       wo(frame.to_local(-ray.dir)) {}
 
 RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,
-                                   TransmittanceMethod method, SampleStream& stream,
+                                   TransmittanceMethod method, SampleStream& stream, Scratch& scratch,
                                    FunctionRef<double(size_t light)> weight) {
     const RoughInterfaceFrame frame(ray, path);
     const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric().microfacets();
@@ -34,13 +34,13 @@ RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, 
         if (!(f > 0.0)) continue;
         L += a.irradiance * (w * f * std::abs(wi.z)) *
              scene_transmittance(scene, accel, Ray{leaving_point(ray, path, a.to_light), a.to_light}, a.distance,
-                                 method, stream);
+                                 method, stream, scratch);
     }
     return L;
 }
 
 RGB rough_interface_environment_half(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,
-                                     TransmittanceMethod method, SampleStream& stream) {
+                                     TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
     if (!scene.environment) return RGB(0.0);
     const RoughInterfaceFrame frame(ray, path);
     const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric().microfacets();
@@ -49,8 +49,8 @@ RGB rough_interface_environment_half(const Scene& scene, const SceneAccel& accel
     const Vec3 wi = frame.to_local(s.dir);
     const double f = bsdf.eval(frame.wo, wi), pdf = bsdf.pdf(frame.wo, wi);
     if (!(f > 0.0) || !(pdf > 0.0)) return RGB(0.0);
-    const RGB T =
-        scene_transmittance(scene, accel, Ray{leaving_point(ray, path, s.dir), s.dir}, k_infinity, method, stream);
+    const RGB T = scene_transmittance(scene, accel, Ray{leaving_point(ray, path, s.dir), s.dir}, k_infinity, method,
+                                      stream, scratch);
     return s.radiance * T * (f * std::abs(wi.z) * balance_heuristic(s.pdf, pdf) / s.pdf);
 }
 

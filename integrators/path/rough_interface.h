@@ -28,15 +28,16 @@ struct RoughInterfaceFrame {
 // each times weight(i) (i its index in Scene::lights: a multiple-importance weight against
 // another technique for the same path; 1 where there is none).
 RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,
-                                   TransmittanceMethod method, SampleStream& stream,
+                                   TransmittanceMethod method, SampleStream& stream, Scratch& scratch,
                                    FunctionRef<double(size_t light)> weight);
 inline RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Ray& ray,
-                                          const RayPath& path, TransmittanceMethod method, SampleStream& stream) {
-    return rough_interface_delta_lighting(scene, accel, ray, path, method, stream, [](size_t) { return 1.0; });
+                                          const RayPath& path, TransmittanceMethod method, SampleStream& stream,
+                                          Scratch& scratch) {
+    return rough_interface_delta_lighting(scene, accel, ray, path, method, stream, scratch, [](size_t) { return 1.0; });
 }
 
 // The environment-sampling half there (none without an environment).
 RGB rough_interface_environment_half(const Scene& scene, const SceneAccel& accel, const Ray& ray, const RayPath& path,
-                                     TransmittanceMethod method, SampleStream& stream);
+                                     TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
 }  // namespace pivol

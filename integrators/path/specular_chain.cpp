@@ -51,8 +51,9 @@ InterfaceCrossing cross_interface(const Scene& scene, const Ray& ray, const RayP
 }
 
 EnvironmentPath follow_to_environment(const Scene& scene, const SceneAccel& accel, const Ray& ray,
-                                      TransmittanceMethod method, SampleStream& stream) {
-    thread_local RayPath path;
+                                      TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     EnvironmentPath out{RGB(1.0), ray.dir, false};
     Ray r = ray;
     for (int crossings = 0;; ++crossings) {
@@ -78,21 +79,23 @@ EnvironmentPath follow_to_environment(const Scene& scene, const SceneAccel& acce
     }
 }
 
-RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const Ray& ray, RayPath& path,
-                              SampleStream& stream, LegEstimator leg, InterfaceEstimator at_interface) {
+RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const Ray& ray, SampleStream& stream,
+                              Scratch& scratch, LegEstimator leg, InterfaceEstimator at_interface) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     RGB L, beta(1.0);
     Ray r = ray;
     accel.trace(r, k_infinity, path);
     for (int crossings = 0;; ++crossings) {
-        const ViewLeg v = leg(r, path, stream);
+        const ViewLeg v = leg(r, path, stream, scratch);
         L += beta * v.radiance;
         if (!ends_on_dielectric(scene, path) || crossings == k_max_interface_crossings) return L;
         beta *= v.transmittance;
         if (beta.is_black() || !survives_leg(crossings, v.transmittance, beta, stream)) return L;
-        if (path.surface_from_outside) L += beta * at_interface(r, path, stream);
+        if (path.surface_from_outside) L += beta * at_interface(r, path, stream, scratch);
         if (scene.shapes[path.surface_shape].dielectric().rough())
-            L += beta *
-                 rough_interface_delta_lighting(scene, accel, r, path, TransmittanceMethod::ratio_tracking, stream);
+            L += beta * rough_interface_delta_lighting(scene, accel, r, path, TransmittanceMethod::ratio_tracking,
+                                                       stream, scratch);
         const Vec3 n = path.surface_normal;  // facing the side the ray comes from
         const int shape = path.surface_shape;
         const bool entering = path.surface_from_outside;

@@ -54,7 +54,7 @@ struct EnvironmentPath {
     bool crossed_interface;  // whether it met one (then no light-sampling technique could find it)
 };
 EnvironmentPath follow_to_environment(const Scene& scene, const SceneAccel& accel, const Ray& ray,
-                                      TransmittanceMethod method, SampleStream& stream);
+                                      TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
 // One straight leg of a camera ray's chain: `path` holds what it crosses up to its first
 // opaque or dielectric surface. Where the leg starts by refraction into a shape's region, its
@@ -64,16 +64,19 @@ struct ViewLeg {
     RGB radiance;       // gathered along the leg, plus what it sees at its end unless that is a dielectric
     RGB transmittance;  // from the leg's start to its end
 };
-using LegEstimator = FunctionRef<ViewLeg(const Ray& ray, const RayPath& path, SampleStream& stream)>;
+using LegEstimator = FunctionRef<ViewLeg(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch)>;
 // Radiance leaving a dielectric surface that the camera ray meets from outside, other than
 // along the specular branches (the diffusion BSSRDF's exitance); added before the branch is
 // chosen.
-using InterfaceEstimator = FunctionRef<RGB(const Ray& ray, const RayPath& path, SampleStream& stream)>;
-inline constexpr auto k_no_interface_radiance = [](const Ray&, const RayPath&, SampleStream&) { return RGB(0.0); };
+using InterfaceEstimator =
+    FunctionRef<RGB(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch)>;
+inline constexpr auto k_no_interface_radiance = [](const Ray&, const RayPath&, SampleStream&, Scratch&) {
+    return RGB(0.0);
+};
 
-// The radiance along a camera ray (`path`: the caller's scratch for the legs).
-RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const Ray& ray, RayPath& path,
-                              SampleStream& stream, LegEstimator leg,
+// The radiance along a camera ray.
+RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const Ray& ray, SampleStream& stream,
+                              Scratch& scratch, LegEstimator leg,
                               InterfaceEstimator at_interface = k_no_interface_radiance);
 
 }  // namespace pivol

@@ -26,10 +26,11 @@ double region_density(const Scene& scene, int region, const Vec3& x) {
 }
 
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
-                  double depth_total, double sigma_s_max, const MppMarchParams& params, MppStepVisitor visit) {
+                  double depth_total, double sigma_s_max, const MppMarchParams& params, Scratch& scratch,
+                  MppStepVisitor visit) {
     return march_mpp(
         scene, accel, region, x_in, [&](const Vec3&, double t) { return dir.at(t); }, depth_total, sigma_s_max, params,
-        visit);
+        scratch, visit);
 }
 
 namespace {
@@ -52,8 +53,9 @@ std::optional<Vec3> reentry(const SceneAccel& accel, int region, const Vec3& x, 
 
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
                   MppDirectionField direction, double depth_total, double sigma_s_max, const MppMarchParams& params,
-                  MppStepVisitor visit) {
-    thread_local RayPath path;
+                  Scratch& scratch, MppStepVisitor visit) {
+    const auto lease = scratch.take<RayPath>();
+    RayPath& path = *lease;
     MppExit exit;
     exit.x = x_in;
     Vec3 x = x_in;

@@ -61,10 +61,11 @@ using MppDirectionField = FunctionRef<Vec3(const Vec3& x, double t)>;
 using MppStepVisitor = FunctionRef<bool(const MppStep&)>;
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in,
                   MppDirectionField direction, double depth_total, double sigma_s_max, const MppMarchParams& params,
-                  MppStepVisitor visit);
+                  Scratch& scratch, MppStepVisitor visit);
 // The same with one end direction for the whole path.
 MppExit march_mpp(const Scene& scene, const SceneAccel& accel, int region, const Vec3& x_in, const MppDirection& dir,
-                  double depth_total, double sigma_s_max, const MppMarchParams& params, MppStepVisitor visit);
+                  double depth_total, double sigma_s_max, const MppMarchParams& params, Scratch& scratch,
+                  MppStepVisitor visit);
 
 // Density at x of the medium filling `region` (1 everywhere for a homogeneous medium).
 double region_density(const Scene& scene, int region, const Vec3& x);

@@ -212,6 +212,7 @@ struct PiWkbIntegrator::SegmentContext {
     double alpha;  // curvature constant of the action
     double sigma_a_mean;
     SampleStream& stream;
+    Scratch& scratch;
     double view_depth;  // density optical depth of the camera ray's segment, entry to exit
 
     // w = exp(-tau_a) (1 - e^{-l}) per channel (eq. 19 in the stable form of docs/physics.md 2),
@@ -243,7 +244,7 @@ RGB PiWkbIntegrator::source(const SegmentContext& ctx, int light, const Vec3& x,
 }
 
 RGB PiWkbIntegrator::light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const {
-    return m_direct.lights().towards(light, m_scene->lights[light].arrival(x), x, ctx.region, ctx.stream);
+    return m_direct.lights().towards(light, m_scene->lights[light].arrival(x), x, ctx.region, ctx.stream, ctx.scratch);
 }
 
 namespace {
@@ -272,7 +273,7 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_a(const SegmentContext& ctx, i
     PathResult r;
     Vec3 last_end(k_infinity);
     RGB T_last;  // T_L at last_end: consecutive steps share their end points
-    r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, total, ctx.sigma_s_max, ctx.march,
+    r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, total, ctx.sigma_s_max, ctx.march, ctx.scratch,
                        [&](const MppStep& s) {
                            if (light < 0 || s.density <= 0.0) return true;
                            const RGB w = ctx.w(s.depth);
@@ -303,7 +304,7 @@ PiWkbIntegrator::PathResult PiWkbIntegrator::path_b(const SegmentContext& ctx, i
         const double next =
             std::min(cap, depth + std::max(m_dl, m_dl_growth * ctx.sigma_s_max * depth) / ctx.sigma_s_max);
         r.exit = march_mpp(*m_scene, *m_accel, ctx.region, ctx.x_in, dir, next, ctx.sigma_s_max, to_the_end,
-                           [](const MppStep&) { return true; });
+                           ctx.scratch, [](const MppStep&) { return true; });
         const double reached = std::min(r.exit.depth, next), mid = 0.5 * (depth + reached);
         const RGB w = ctx.w(mid);
         if (w.max() < m_epsilon && mid * ctx.sigma_s_max > 1.0) break;
@@ -337,7 +338,8 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
         if (collect_sky && r.exit.left_region) sky.push_back({ctx.w(r.exit.depth), ctx.unit.sigma_s * r.exit.depth});
         return;
     }
-    thread_local BundleScratch scratch;
+    const auto lease = ctx.scratch.take<BundleScratch>();
+    BundleScratch& scratch = *lease;
     CacheLineVector<PathResult>& paths = scratch.paths;
     paths.clear();
     scratch.action.clear();
@@ -355,7 +357,8 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
     }
 }
 
-RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const {
+RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream,
+                                         Scratch& scratch) const {
     const Medium& medium = m_scene->media[m_scene->regions[seg.region].medium];
     const MsAngularTable* table = m_tables[m_scene->regions[seg.region].medium].get();
     if (!table) return RGB(0.0);
@@ -374,9 +377,11 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
                              m_alpha > 0.0 ? m_alpha : 0.25 / (1.0 - medium.phase().mean_cosine()),
                              (unit.sigma_a.r + unit.sigma_a.g + unit.sigma_a.b) / 3.0,
                              stream,
+                             scratch,
                              view_depth};
     RGB L_msc;
-    thread_local CacheLineVector<SkyExit> exits;
+    const auto exits_lease = scratch.take<CacheLineVector<SkyExit>>();
+    CacheLineVector<SkyExit>& exits = *exits_lease;
     exits.clear();
     const bool sky = m_scene->environment != nullptr;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
@@ -385,14 +390,14 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
         // Inside a dielectric the paths turn towards the light's refracted direction at the entry
         // (docs/physics.md section 13); everywhere else this is the light's own direction.
         if (m_direct.lights().refracts())
-            if (const LightArrival refracted = m_direct.lights().arrival(int(l), ctx.x_in, seg.region, stream);
+            if (const LightArrival refracted = m_direct.lights().arrival(int(l), ctx.x_in, seg.region, stream, scratch);
                 !refracted.irradiance.is_black())
                 a.to_light = refracted.to_light;
         add_bundle(ctx, int(l), a.to_light, sky && l == 0, L_msc, exits);
     }
     if (sky && m_scene->lights.empty()) add_bundle(ctx, -1, ray.dir, true, L_msc, exits);
     if (!sky) return L_msc;
-    return L_msc + m_sky[m_scene->regions[seg.region].medium]->radiance(ray.dir, exits, stream);
+    return L_msc + m_sky[m_scene->regions[seg.region].medium]->radiance(ray.dir, exits, stream, scratch);
 }
 
 // Each region's share of diffusion (ms_regime.h), and the profiles of the media that have one.
@@ -419,28 +424,29 @@ RGB PiWkbIntegrator::segment_diffusion_share(const MediumSegment& seg) const {
     return !share.is_black() && m_bssrdf.serves(seg) ? share : RGB(0.0);
 }
 
-RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream) const {
-    thread_local RayPath path;
-    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s) { return leg(r, p, s); };
+RGB PiWkbIntegrator::radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const {
+    const auto along = [&](const Ray& r, const RayPath& p, SampleStream& s, Scratch& sc) { return leg(r, p, s, sc); };
     // Behind a dielectric the diffusion exitance leaves through the interface (diffusion_bssrdf.h).
-    const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s) {
+    const auto through_interface = [&](const Ray& r, const RayPath& p, SampleStream& s, Scratch& sc) {
         if (m_ms == MsModel::wkb) return RGB(0.0);  // no diffusion model was prepared
         const int region = m_bssrdf.served_region_behind(p);
         if (region < 0 || m_diffusion_share[region].is_black()) return RGB(0.0);
-        return m_diffusion_share[region] * m_bssrdf.radiance_behind(r, p, region, s);
+        return m_diffusion_share[region] * m_bssrdf.radiance_behind(r, p, region, s, sc);
     };
-    return trace_through_dielectrics(*m_scene, *m_accel, ray, path, stream, along, through_interface);
+    return trace_through_dielectrics(*m_scene, *m_accel, ray, stream, scratch, along, through_interface);
 }
 
-ViewLeg PiWkbIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream) const {
-    thread_local CacheLineVector<RGB> shares;
+ViewLeg PiWkbIntegrator::leg(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch) const {
+    const auto shares_lease = scratch.take<CacheLineVector<RGB>>();
+    CacheLineVector<RGB>& shares = *shares_lease;
     shares.clear();
     for (const MediumSegment& seg : path.segments) shares.push_back(segment_diffusion_share(seg));
-    ViewLeg v = m_direct.leg(ray, path, stream, shares);
+    ViewLeg v = m_direct.leg(ray, path, stream, scratch, shares);
     for_each_view_segment(*m_scene, ray, path, [&](size_t i, const MediumSegment& seg, const RGB& T_view) {
         const RGB& share = shares[i];
-        if (share.min() < 1.0) v.radiance += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream);
-        if (!share.is_black()) v.radiance += T_view * share * m_bssrdf.entry_radiance(ray, seg, stream);
+        if (share.min() < 1.0)
+            v.radiance += T_view * (RGB(1.0) - share) * multiple_scattering(ray, seg, stream, scratch);
+        if (!share.is_black()) v.radiance += T_view * share * m_bssrdf.entry_radiance(ray, seg, stream, scratch);
     });
     return v;
 }

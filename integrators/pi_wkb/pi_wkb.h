@@ -54,17 +54,17 @@ public:
     PiWkbIntegrator(Parameters& params, std::string name);
     std::string name() const override { return m_name; }
     void prepare(const PrepareContext& context) override;
-    RGB radiance(const Ray& ray, SampleStream& stream) const override;
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const override;
 
 private:
-    ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream) const;  // specular_chain.h
+    ViewLeg leg(const Ray& ray, const RayPath& path, SampleStream& stream, Scratch& scratch) const;  // specular_chain.h
     struct SegmentContext;
     struct PathResult {
         RGB msc;  // sum over the path of b E T_L w C ds
         MppExit exit;
         double action = 0.0;
     };
-    RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream) const;
+    RGB multiple_scattering(const Ray& ray, const MediumSegment& seg, SampleStream& stream, Scratch& scratch) const;
     void prepare_diffusion(const PrepareContext& context);
     void prepare_path_integral(const PrepareContext& context);
     RGB segment_diffusion_share(const MediumSegment& seg) const;  // of the segment's multiple scattering
@@ -77,8 +77,8 @@ private:
                const RGB& T) const;
     RGB light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const;
     double probe_density_depth(int region, const Vec3& x, const Vec3& d, double length) const;
-    // One thread's reusable buffers for a bundle of paths (add_bundle runs for every camera ray
-    // and light): owned by add_bundle, filled by the helpers below, never allocated per ray.
+    // A bundle of paths' buffers (add_bundle runs for every camera ray and light): leased by
+    // add_bundle from the scratch, filled by the helpers below, never allocated per ray once warm.
     struct BundleScratch {
         RayPath probe;
         CacheLineVector<Vec3> probe_dirs;

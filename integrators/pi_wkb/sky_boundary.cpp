@@ -23,15 +23,18 @@ RGB SkyBoundaryTerm::lobes(const Vec3& w, const Vec3& d_v, const CacheLineVector
     return sum;
 }
 
-RGB SkyBoundaryTerm::radiance(const Vec3& d_v, const CacheLineVector<SkyExit>& exits, SampleStream& stream) const {
+RGB SkyBoundaryTerm::radiance(const Vec3& d_v, const CacheLineVector<SkyExit>& exits, SampleStream& stream,
+                              Scratch& scratch) const {
     const Environment& env = m_env;
     RGB total_weight;
     for (const SkyExit& e : exits) total_weight += e.weight;
     if (total_weight.is_black() || !m_p_ms) return total_weight * env.mean();
     // The lobe technique: pick an exit by its share of the weight, then a direction around d_v
     // from a lobe with that exit's P_MS mean cosine (at its largest depth: the broadest lobe).
-    thread_local CacheLineVector<QuadratureLobe> lobe;  // per thread: no allocation per camera ray
-    thread_local CacheLineVector<double> share;
+    const auto lobe_lease = scratch.take<CacheLineVector<QuadratureLobe>>();
+    const auto share_lease = scratch.take<CacheLineVector<double>>();
+    CacheLineVector<QuadratureLobe>& lobe = *lobe_lease;
+    CacheLineVector<double>& share = *share_lease;
     lobe.clear();
     share.clear();
     for (const SkyExit& e : exits) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/base/cache_line_vector.h"
+#include "core/base/scratch.h"
 #include "core/scene/environment.h"
 #include "integrators/multiple_scattering/ms_phase.h"
 
@@ -34,7 +35,7 @@ struct SkyExit {
 class SkyBoundaryTerm {
 public:
     SkyBoundaryTerm(const Environment& env, const PhaseFunction& single, MsPhaseMode mode);
-    RGB radiance(const Vec3& d_v, const CacheLineVector<SkyExit>& exits, SampleStream& stream) const;
+    RGB radiance(const Vec3& d_v, const CacheLineVector<SkyExit>& exits, SampleStream& stream, Scratch& scratch) const;
 
 private:
     // sum_i W_i w_b,i P_MS(w . d_v; l_b,i) per channel.

@@ -183,7 +183,7 @@ bool VolumeWalk::flight_in_ball(const Medium& medium, double clear, PathWeights&
 }
 
 RGB VolumeWalk::delta_light(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, const Light& light,
-                            SampleStream& stream) const {
+                            SampleStream& stream, Scratch& scratch) const {
     const LightArrival a = light.arrival(x);
     if (a.irradiance.is_black()) return RGB(0.0);
     const double p = shadow_survival(medium.unit().sigma_t(), clear, a.distance);
@@ -191,34 +191,34 @@ RGB VolumeWalk::delta_light(const Vec3& x, const Vec3& w_out, const Medium& medi
     // Through a dielectric around x as well (manifold_nee.h): the refracted path is no shorter
     // than the straight one, so the same survival bound holds.
     if (m_manifold_nee) {
-        const LightArrival refracted = m_manifold_nee->arrival(x, light, stream);
+        const LightArrival refracted = m_manifold_nee->arrival(x, light, stream, scratch);
         return refracted.irradiance * medium.phase().eval(-refracted.to_light, w_out) / p;
     }
     const RGB T = scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance,
-                                      TransmittanceMethod::ratio_tracking, stream);
+                                      TransmittanceMethod::ratio_tracking, stream, scratch);
     return a.irradiance * medium.phase().eval(-a.to_light, w_out) * T / p;
 }
 
 RGB VolumeWalk::next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream,
-                           const SegmentOrigin& origin, const Vec3& arrived) const {
+                           Scratch& scratch, const SegmentOrigin& origin, const Vec3& arrived) const {
     const Medium& medium = region_medium(region);
     RGB L;
     for (size_t j = 0; j < m_scene->lights.size(); ++j)
-        L += origin.partner_weight(j, arrived) * delta_light(x, w_out, medium, clear, m_scene->lights[j], stream);
+        L += origin.partner_weight(j, arrived) *
+             delta_light(x, w_out, medium, clear, m_scene->lights[j], stream, scratch);
     const double p = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
     if (m_scene->environment && (p >= 1.0 || stream.next() < p))
         // The environment-sampling half; the phase-sampled half is the path's next ray.
         L += environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(medium.phase(), -w_out),
-                                      TransmittanceMethod::ratio_tracking, stream) /
+                                      TransmittanceMethod::ratio_tracking, stream, scratch) /
              p;
     return L;
 }
 
 RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, double clear, const PathWeights& w,
-                               SampleStream& stream, SegmentOrigin& origin) const {
+                               SampleStream& stream, Scratch& scratch, RayPath& path, SegmentOrigin& origin) const {
     const Medium& medium = region_medium(region);
     const PhaseFunction& phase = medium.phase();
-    thread_local RayPath path;
     RGB L;
     origin.to_light->assign(m_scene->lights.size(), Vec3(0.0));
     for (size_t j = 0; j < m_scene->lights.size(); ++j) {
@@ -246,7 +246,7 @@ RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, d
         }
         if (segment.beta.is_black()) continue;
         L += segment.beta / segment.ratio.mean() * (q.value / (p + k_segment_share * q.value)) *
-             delta_light(ray.at(c.t), -q.dir, region_medium(c.region), left, light, stream);
+             delta_light(ray.at(c.t), -q.dir, region_medium(c.region), left, light, stream, scratch);
     }
     return L;
 }
@@ -258,8 +258,8 @@ double VolumeWalk::InterfaceOrigin::partner_weight(size_t light, const Vec3& dir
 }
 
 RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int region, double clear,
-                                         SampleStream& stream, InterfaceOrigin& origin) const {
-    thread_local RayPath path;
+                                         SampleStream& stream, Scratch& scratch, RayPath& path,
+                                         InterfaceOrigin& origin) const {
     const Medium& medium = region_medium(region);
     // Deep inside, where a segment would cross so much of the medium that less than 1 % of the
     // light could remain (the clear ball's bound), none is sent and the walk's own estimate counts
@@ -276,7 +276,7 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
     origin.centres->assign(m_scene->lights.size(), Vec3(0.0));
     RGB L;
     for (size_t j = 0; j < m_scene->lights.size(); ++j) {
-        const LightArrival a = m_refracted_guide->arrival(x, m_scene->lights[j], stream);
+        const LightArrival a = m_refracted_guide->arrival(x, m_scene->lights[j], stream, scratch);
         if (a.irradiance.is_black()) continue;
         (*origin.centres)[j] = a.to_light;
         const PhaseSample q = origin.lobe.sample(a.to_light, stream.next2());
@@ -288,7 +288,7 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
         if (T.is_black()) continue;
         L += T * (p / (p + q.value)) *
              rough_interface_delta_lighting(*m_scene, *m_accel, ray, path, TransmittanceMethod::ratio_tracking, stream,
-                                            [&](size_t i) { return i == j ? 1.0 : 0.0; });
+                                            scratch, [&](size_t i) { return i == j ? 1.0 : 0.0; });
     }
     return L;
 }
@@ -368,8 +368,10 @@ bool VolumeWalk::deeper_than(const Vec3& x, double depth, ClearBall& ball) const
     return ball.radius >= depth;
 }
 
-RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const WalkEnd* end) const {
-    thread_local RayPath path;
+RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end) const {
+    // The walk's own path, and a second one for the traces of its vertices' segments.
+    const auto path_lease = scratch.take<RayPath>(), side_lease = scratch.take<RayPath>();
+    RayPath &path = *path_lease, &side = *side_lease;
     RGB L;
     // Spectral MIS (Wilkie et al. 2014; Miller et al. 2019): distances are sampled with one
     // "hero" channel per path; the path's value per channel is beta / mean(ratio), the one-
@@ -381,11 +383,11 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
     ClearBall ball;         // the last one found, free of surfaces (none yet)
     Collision c{};
     double clear = 0.0;  // > 0: the ray starts at a vertex of region c.region that far from any surface
-    thread_local CacheLineVector<Vec3> to_light;
-    SegmentOrigin origin{nullptr, 0.0, &to_light};  // the last vertex's light segments, if it sent any
-    std::optional<GuidedStep> guided;               // the ray's direction was chosen by the guide's MIS
-    thread_local CacheLineVector<Vec3> centres;
-    InterfaceOrigin rough_origin{nullptr, Vec3(0.0), -1, HenyeyGreensteinPhase{0.0}, &centres};
+    const auto to_light = scratch.take<CacheLineVector<Vec3>>();
+    SegmentOrigin origin{nullptr, 0.0, &*to_light};  // the last vertex's light segments, if it sent any
+    std::optional<GuidedStep> guided;                // the ray's direction was chosen by the guide's MIS
+    const auto centres = scratch.take<CacheLineVector<Vec3>>();
+    InterfaceOrigin rough_origin{nullptr, Vec3(0.0), -1, HenyeyGreensteinPhase{0.0}, &*centres};
     for (int vertices = 0;;) {
         poll_stop_request();
         bool scattered = false;
@@ -412,7 +414,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
         if (m_max_depth >= 0 && vertices >= m_max_depth) break;
         if (scattered && end &&
             end->ends_walk(c.region, vertices, [&](double depth) { return deeper_than(ray.at(c.t), depth, ball); })) {
-            L += throughput() * end->in_scattered(ray.at(c.t), -ray.dir, c.region, stream, [&](int light) {
+            L += throughput() * end->in_scattered(ray.at(c.t), -ray.dir, c.region, stream, scratch, [&](int light) {
                 return origin.partner_weight(size_t(light), ray.dir);
             });
             break;
@@ -425,7 +427,7 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             const Vec3 x = ray.at(c.t), w_out = -ray.dir;
             const Medium& medium = region_medium(c.region);
             clear = clearance(x, medium, w.hero, ball, m_guides[c.region].has_value());
-            L += throughput() * next_event(x, w_out, c.region, clear, stream, origin, ray.dir);
+            L += throughput() * next_event(x, w_out, c.region, clear, stream, scratch, origin, ray.dir);
             // Continue along a direction sampled from the phase function around the ray (the
             // adjoint direction; phase/pdf = 1), or by the guide's mixture, whose weights the
             // flight records. MIS weights against light segments and environment sampling stay
@@ -442,15 +444,16 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             rough_origin.phase = nullptr;
             if (m_refracted_guide && m_rough_shape_of_region[c.region] >= 0 &&
                 (m_max_depth < 0 || vertices < m_max_depth) && vertices + 1 < k_vertex_cap)
-                L += throughput() * rough_interface_segments(x, ray.dir, c.region, clear, stream, rough_origin);
+                L += throughput() *
+                     rough_interface_segments(x, ray.dir, c.region, clear, stream, scratch, side, rough_origin);
             // Segments only where the vertex that the path reaches next takes its next-event
             // estimate, or a walk end its equal (their MIS partner): not past max_depth or the
             // cap, nor where an end may stop the walk with delta light that shadow rays do not see
             // (manifold_nee off behind a dielectric: a diffusion tail's light refracts in).
             if (m_light_segments && (!end || m_end_sees_shadow_rays_light || vertices < end->fewest_orders()) &&
                 (m_max_depth < 0 || vertices < m_max_depth) && vertices + 1 < k_vertex_cap) {
-                L += light_segments(x, ray.dir, c.region, clear, w, stream, origin);
-                origin = {&medium.phase(), ps.value, &to_light};
+                L += light_segments(x, ray.dir, c.region, clear, w, stream, scratch, side, origin);
+                origin = {&medium.phase(), ps.value, &*to_light};
             }
             ray = Ray{x, ps.dir};
             lobe_pdf = ps.value;
@@ -466,10 +469,11 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
                     rough_origin.phase && rough_origin.shape == path.surface_shape && !path.surface_from_outside;
                 L += throughput() *
                      rough_interface_delta_lighting(
-                         *m_scene, *m_accel, ray, path, TransmittanceMethod::ratio_tracking, stream,
+                         *m_scene, *m_accel, ray, path, TransmittanceMethod::ratio_tracking, stream, scratch,
                          [&](size_t j) { return partnered ? rough_origin.partner_weight(j, ray.dir) : 1.0; });
                 L += throughput() * rough_interface_environment_half(*m_scene, *m_accel, ray, path,
-                                                                     TransmittanceMethod::ratio_tracking, stream);
+                                                                     TransmittanceMethod::ratio_tracking, stream,
+                                                                     scratch);
             }
             rough_origin.phase = nullptr;
             const InterfaceCrossing next = cross_interface(*m_scene, ray, path, w.beta, stream);
@@ -484,11 +488,11 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, const Walk
             const Vec3 n = path.surface_normal, p = path.surface_point(ray);
             w.beta *= m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
             L += throughput() *
-                 diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream);
+                 diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream, scratch);
             const CosineLobe lobe(n);
             if (m_scene->environment)
-                L += throughput() *
-                     environment_sampled_half(*m_scene, *m_accel, p, lobe, TransmittanceMethod::ratio_tracking, stream);
+                L += throughput() * environment_sampled_half(*m_scene, *m_accel, p, lobe,
+                                                             TransmittanceMethod::ratio_tracking, stream, scratch);
             const LobeSample next = lobe.sample(stream);  // albedo cos/pi over pdf: the albedo, already in beta
             ray = Ray{p, next.dir};
             lobe_pdf = next.pdf;

@@ -62,7 +62,7 @@ public:
     void prepare(const PrepareContext& context);
     // Radiance along the camera ray by one walk; with an `end`, the walk stops where the end
     // says and takes the rest of its light from it.
-    RGB radiance(const Ray& ray, SampleStream& stream, const WalkEnd* end) const;
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end) const;
 
 private:
     struct Collision;
@@ -158,25 +158,27 @@ private:
     // surface point, whose next-event estimate there takes the partner weight. The sun through a
     // slightly rough surface is a narrow lobe that the walk's own directions find by chance:
     // sparkles, which this samples directly. Fills origin.
+    // `path` is the caller's, for the segments' traces.
     RGB rough_interface_segments(const Vec3& x, const Vec3& arrived, int region, double clear, SampleStream& stream,
-                                 InterfaceOrigin& origin) const;
+                                 Scratch& scratch, RayPath& path, InterfaceOrigin& origin) const;
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
     // With an origin, each delta light's share is weighted against the light segments that the
     // origin sent (the balance heuristic over the direction `arrived` that reached x).
-    RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream,
+    RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream, Scratch& scratch,
                    const SegmentOrigin& origin, const Vec3& arrived) const;
     // One delta light's share of next_event (without the weight).
     RGB delta_light(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, const Light& light,
-                    SampleStream& stream) const;
+                    SampleStream& stream, Scratch& scratch) const;
     // Light segments from medium vertex x of `region` (`clear` its clearance), reached along
     // `arrived`: with probability k_segment_share, for each delta light a direction sampled from
     // the phase function around the light's direction, a free flight along it and that light's
     // share at the collision, weighted by the balance heuristic against the same vertex reached by
     // the path's own phase-sampled direction (docs/physics.md 3.1). It takes the forward peak's
     // spike out of next-event estimation where a path heads for the light. Fills origin.to_light.
+    // `path` is the caller's, for the segments' traces.
     RGB light_segments(const Vec3& x, const Vec3& arrived, int region, double clear, const PathWeights& w,
-                       SampleStream& stream, SegmentOrigin& origin) const;
+                       SampleStream& stream, Scratch& scratch, RayPath& path, SegmentOrigin& origin) const;
 
     int m_max_depth;
     int m_rr_depth;

@@ -23,7 +23,7 @@ public:
     // Each delta light's unscattered part, which is what next-event estimation would have taken
     // at x, is weighted by unscattered_weight(i) (i its index in Scene::lights), as the walk
     // weighs that estimate against its light segments.
-    virtual RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream,
+    virtual RGB in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream, Scratch& scratch,
                              FunctionRef<double(int light)> unscattered_weight) const = 0;
 };
 

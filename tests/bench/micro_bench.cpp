@@ -93,10 +93,11 @@ static void BM_MppMarchThroughCloud(benchmark::State& state) {
     params.max_step = 2.0 * scene.media[0].density().feature_size();
     const MppDirection dir(Vec3(0, 0, -1), Vec3(1, 0, 0));
     int64_t steps = 0;
+    Scratch scratch;
     for (auto _ : state)
-        steps += march_mpp(scene, accel, 0, Vec3(0.01, 0.02, 0.03), dir, 20.0 / 19.8, 19.8, params, [](const MppStep&) {
-                     return true;
-                 }).steps;
+        steps += march_mpp(scene, accel, 0, Vec3(0.01, 0.02, 0.03), dir, 20.0 / 19.8, 19.8, params, scratch,
+                           [](const MppStep&) { return true; })
+                     .steps;
     state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_MppMarchThroughCloud);

@@ -134,9 +134,9 @@ TEST(AdaptiveSampling, InterruptedOrContinuedRendersEqualOneRender) {
         Film film = empty_film(s);
         const RenderResult r = render_image(
             camera,
-            [&](const Ray& ray, SampleStream& stream) {
+            [&](const Ray& ray, SampleStream& stream, Scratch& scratch) {
                 if (++samples == stop_after) stop = true;
-                return integrator.radiance(ray, stream);
+                return integrator.radiance(ray, stream, scratch);
             },
             interrupted, film);
         EXPECT_TRUE(r.interrupted) << stop_after;

@@ -1,7 +1,7 @@
 // No integrator (nor the feature buffers' first hit) allocates per camera sample: allocation on the per-sample path is
 // a shared hot spot (the allocator's locks and caches) that keeps threads from scaling. Counted here by replacing the
 // global operator new for this test binary: a render of 4 spp must allocate no more than one of 1 spp of the same
-// scene, once the threads' scratch buffers are warm.
+// scene: a task's scratch (core/base/scratch.h) is filled by its first samples and reused by the rest.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -96,7 +96,7 @@ TEST(Allocation, NoIntegratorAllocatesPerSample) {
         const PreparedScene session =
             std::make_unique<RenderSession>(load_scene(scenes + c.scene, overrides, c.integrator));
         session->prepare();
-        allocations_of_render(session, 1);  // warms the threads' buffers
+        allocations_of_render(session, 1);  // the first render's one-off allocations (oneTBB's threads)
         const uint64_t one = allocations_of_render(session, 1), four = allocations_of_render(session, 4);
         // The render loop's own allocations (tiles, threads) do not depend on the sample count.
         EXPECT_LE(four, one + 8) << c.scene << " " << c.integrator << ": " << one << " for 1 spp, " << four

@@ -123,16 +123,19 @@ TEST(DielectricRender, ShadowRaysThroughTheInterfaceAreBlocked) {
     const Scene scene = parse_scene(sphere_scene(dielectric(1.35), true).dump(), "test.json");
     const SceneAccel accel(scene);
     SampleStream stream(1);
+    Scratch scratch;
     const Ray inside{Vec3(0.0), Vec3(0, 0, 1)}, outside{Vec3(0, 0, 2), Vec3(0, 1, 0)};
-    EXPECT_EQ(scene_transmittance(scene, accel, inside, k_infinity, TransmittanceMethod::ratio_tracking, stream),
-              RGB(0.0));
-    EXPECT_EQ(scene_transmittance(scene, accel, outside, k_infinity, TransmittanceMethod::ratio_tracking, stream),
-              RGB(1.0));
-    EXPECT_EQ(scene_optical_depth(scene, accel, inside, k_infinity), RGB(k_infinity));
+    EXPECT_EQ(
+        scene_transmittance(scene, accel, inside, k_infinity, TransmittanceMethod::ratio_tracking, stream, scratch),
+        RGB(0.0));
+    EXPECT_EQ(
+        scene_transmittance(scene, accel, outside, k_infinity, TransmittanceMethod::ratio_tracking, stream, scratch),
+        RGB(1.0));
+    EXPECT_EQ(scene_optical_depth(scene, accel, inside, k_infinity, scratch), RGB(k_infinity));
     // Index-matched, the same ray inside sees the medium's optical depth out to the boundary.
     const Scene matched = parse_scene(sphere_scene(dielectric(1.0), true).dump(), "test.json");
     const SceneAccel matched_accel(matched);
-    EXPECT_NEAR(scene_optical_depth(matched, matched_accel, inside, k_infinity)[0], 2.0, 1e-9);
+    EXPECT_NEAR(scene_optical_depth(matched, matched_accel, inside, k_infinity, scratch)[0], 2.0, 1e-9);
 }
 
 // Every other integrator follows camera rays through interfaces with the same Fresnel choice

@@ -257,8 +257,9 @@ TEST(DiffusionDielectric, WhiteFurnaceNeverGainsEnergy) {
                 const int n = model == "grid" ? 1 : 20000;
                 double sum = 0.0, sum2 = 0.0;
                 SampleStream stream(11);
+                Scratch scratch;
                 for (int i = 0; i < n; ++i) {
-                    const double L = bssrdf.radiance(x_o, n_o, n_o, 0, std::nullopt, stream).g;
+                    const double L = bssrdf.radiance(x_o, n_o, n_o, 0, std::nullopt, stream, scratch).g;
                     sum += L;
                     sum2 += L * L;
                 }
@@ -290,8 +291,9 @@ TEST(DiffusionDielectric, BeamLitSlabTransmitsAndLeavesThroughFresnel) {
             const int n = 20000;
             double sum = 0.0, sum2 = 0.0;
             SampleStream stream(5);
+            Scratch scratch;
             for (int i = 0; i < n; ++i) {
-                const double L = bssrdf.radiance(Vec3(0.0), n_o, w_o, 0, std::nullopt, stream).g;
+                const double L = bssrdf.radiance(Vec3(0.0), n_o, w_o, 0, std::nullopt, stream, scratch).g;
                 sum += L;
                 sum2 += L * L;
             }

@@ -133,12 +133,13 @@ TEST(LightCache, MatchesBruteForceTransmittance) {
     double max_err = 0.0, sum_err = 0.0;
     std::vector<double> errs;  // |T_cache - T_exact| per channel
     int n = 0;
+    Scratch scratch;
     for (int i = 0; i < 4000; ++i) {
         const Vec3 p = Vec3(rng.next(), rng.next(), rng.next()) * 2.0 - 1.0;
         if (glm::length(p) > 0.999) continue;
         for (int l = 0; l < 2; ++l) {
             const LightArrival a = s.lights[l].arrival(p);
-            const RGB exact = exp_neg(scene_optical_depth(s, accel, Ray{p, a.to_light}, a.distance));
+            const RGB exact = exp_neg(scene_optical_depth(s, accel, Ray{p, a.to_light}, a.distance, scratch));
             const RGB cached = caches.get(l, 0)->transmittance(p);
             for (int c = 0; c < 3; ++c) {
                 const double e = std::abs(cached[c] - exact[c]);

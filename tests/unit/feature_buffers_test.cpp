@@ -28,7 +28,8 @@ TEST(FeatureBuffers, FirstHitOfASphereMediumAndAnOpaqueBox) {
     const test::PreparedScene s = test::prepare_scene(k_sphere_scene);
     // Towards the sphere off its centre: the analytic entry point.
     const Vec3 origin(0, 0, 40), dir = glm::normalize(Vec3(0.1, 0.05, -1));
-    const PixelFeatures f = first_hit_features(s->scene(), s->accel(), {origin, dir});
+    Scratch scratch;
+    const PixelFeatures f = first_hit_features(s->scene(), s->accel(), {origin, dir}, scratch);
     const double b = glm::dot(origin, dir), t = -b - std::sqrt(b * b - (glm::dot(origin, origin) - 100.0));
     EXPECT_NEAR(f.depth, t, 1e-9);
     const Vec3 normal = origin + t * dir;
@@ -36,13 +37,13 @@ TEST(FeatureBuffers, FirstHitOfASphereMediumAndAnOpaqueBox) {
     for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(f.albedo[c], 1.0 / 1.01);
     // Past the sphere, the box's top face: its reflectance, its outward normal +z.
     const Vec3 past = glm::normalize(Vec3(0.6, 0.0, -1));
-    const PixelFeatures g = first_hit_features(s->scene(), s->accel(), {origin, past});
+    const PixelFeatures g = first_hit_features(s->scene(), s->accel(), {origin, past}, scratch);
     EXPECT_NEAR(g.depth, 60.0 / -past.z, 1e-6 * 70.0);  // boxes are Embree triangles, in float
     EXPECT_NEAR(g.normal.z, 1.0, 1e-12);
     EXPECT_EQ(g.albedo.r, 0.2);
     EXPECT_EQ(g.albedo.b, 0.6);
     // Away from everything: zeros.
-    const PixelFeatures none = first_hit_features(s->scene(), s->accel(), {origin, Vec3(0, 0, 1)});
+    const PixelFeatures none = first_hit_features(s->scene(), s->accel(), {origin, Vec3(0, 0, 1)}, scratch);
     EXPECT_EQ(none.depth, 0.0);
     EXPECT_EQ(none.albedo.g, 0.0);
     EXPECT_EQ(glm::length(none.normal), 0.0);

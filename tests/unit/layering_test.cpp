@@ -3,6 +3,8 @@
 // integrators <- apps), so that, for example, no medium learns about scenes or integrators.
 // Inside integrators/ the sub-folders are layers too, in the order of k_integrator_layers: a loop
 // between two of them (pi-wkb and the diffusion family once included each other) breaks it.
+// And what a thread owns is in the arguments: no hidden per-thread buffers in accel/ or
+// integrators/ (core/base/scratch.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -102,4 +104,25 @@ TEST(Layering, EveryFolderIncludesOnlyTheLayersBelowIt) {
             }
         }
     EXPECT_GT(files, 50);
+}
+
+// A function-static thread_local buffer is state that no caller can see or give: the scratch that
+// the render loop passes beside the SampleStream (core/base/scratch.h) holds them instead.
+TEST(Layering, NoThreadLocalBuffersInAccelOrIntegrators) {
+    const fs::path root = PIVOL_SOURCE_DIR;
+    const std::regex thread_local_use(R"re(^[^/]*\bthread_local\b)re");  // code, not a comment
+    int files = 0;
+    for (const char* top : {"accel", "integrators"})
+        for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+            const std::string ext = entry.path().extension().string();
+            if (ext != ".h" && ext != ".cpp") continue;
+            ++files;
+            std::ifstream in(entry.path());
+            std::string line;
+            for (int number = 1; std::getline(in, line); ++number)
+                EXPECT_FALSE(std::regex_search(line, thread_local_use))
+                    << fs::relative(entry.path(), root).generic_string() << ":" << number
+                    << " keeps a thread_local; lease it from the Scratch instead";
+        }
+    EXPECT_GT(files, 30);
 }

@@ -416,12 +416,13 @@ TEST(ManifoldNee, FacetedSphereWalksOntoTheFaceThatRefractsTowardsTheLight) {
     const SceneAccel accel(s);
     const ManifoldNee mnee(s, accel);
     SampleStream stream(3);
+    Scratch scratch;
     const TriangleMesh& mesh = s.shapes[0].mesh;
     int walks = 0, lit = 0;
     for (int i = 0; i < 5; ++i)
         for (int j = 0; j < 5; ++j) {
             const Vec3 x(-0.4 + 0.2 * i, -0.4 + 0.2 * j, 0.1 * (i - j));
-            const LightArrival a = mnee.arrival(x, s.lights[0], stream);
+            const LightArrival a = mnee.arrival(x, s.lights[0], stream, scratch);
             if (a.irradiance.is_black()) continue;  // between the faces' beams, or Newton stalled at an edge
             ++lit;
             const auto [t, N] = first_face(mesh, Ray{x, a.to_light});

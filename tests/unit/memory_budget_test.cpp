@@ -59,7 +59,7 @@ TEST(MemoryBudget, GridsTooLargeForTheCapAreRefusedBeforeAllocation) {
 TEST(MemoryBudget, LightCacheEstimatesEqualTheReportedMemory) {
     for (const Bounds3 bounds : {Bounds3{Vec3(-1.0), Vec3(1.0)}, Bounds3{Vec3(0.0), Vec3(3.0, 0.2, 1.0)}})
         for (int resolution : {2, 17, 64}) {
-            const LightCache cache(bounds, resolution, [](const Vec3&) { return RGB(0.5); });
+            const LightCache cache(bounds, resolution, [](const Vec3&, Scratch&) { return RGB(0.5); });
             EXPECT_EQ(LightCache::estimate_bytes(bounds, resolution), cache.memory_bytes());
         }
 }

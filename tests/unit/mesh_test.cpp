@@ -232,13 +232,14 @@ TEST(Accel, FirstShapeHitIsTheFirstOfTheShapesHits) {
     const SceneAccel accel(s);
     SampleStream rng(7);
     CacheLineVector<SceneAccel::SurfaceHit> hits;
+    Scratch scratch;
     int found = 0;
     for (int i = 0; i < 2000; ++i) {
         const Vec3 origin = (i % 2 ? 0.5 : 3.0) * sample_uniform_sphere(rng.next2());
         const Ray ray{origin, sample_uniform_sphere(rng.next2())};
         for (int shape : {0, 1}) {
-            accel.shape_hits(ray, k_infinity, shape, hits);
-            const std::optional<SceneAccel::SurfaceHit> first = accel.first_shape_hit(ray, shape);
+            accel.shape_hits(ray, k_infinity, shape, hits, scratch);
+            const std::optional<SceneAccel::SurfaceHit> first = accel.first_shape_hit(ray, shape, scratch);
             ASSERT_EQ(first.has_value(), !hits.empty()) << i;
             if (!first) continue;
             EXPECT_EQ(first->t, hits.front().t);

@@ -55,7 +55,8 @@ TEST(Mpp, HomogeneousPathIsAnArcOfRadiusSOverTheta) {
     MppMarchParams params;
     params.dl = 0.01;
     params.max_step = 0.5;
-    march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, [&](const MppStep& st) {
+    Scratch scratch;
+    march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, scratch, [&](const MppStep& st) {
         if (st.depth < total_depth) points.push_back(st.x);
         return st.depth < total_depth + 1.0;
     });
@@ -79,7 +80,8 @@ TEST(Mpp, StraightThroughEmptySpace) {
     std::vector<MppStep> steps;
     MppMarchParams params;
     params.max_step = 0.01;
-    march_mpp(s, accel, 0, Vec3(0.3, 0.2, 0.99), dir, 1.0, 10.0, params, [&](const MppStep& st) {
+    Scratch scratch;
+    march_mpp(s, accel, 0, Vec3(0.3, 0.2, 0.99), dir, 1.0, 10.0, params, scratch, [&](const MppStep& st) {
         steps.push_back(st);
         return st.x.z > 0.91;  // stay inside the empty shell |z| > 0.9
     });
@@ -204,7 +206,8 @@ Json slab_scene(double D, double sigma_a, double sigma_s, const Json& phase, con
 RGB radiance_down(const Json& scene) {
     const PreparedScene r = prepare_scene(scene.dump());
     SampleStream stream(0, 0, 0);
-    return r->integrator().radiance(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)}, stream);
+    Scratch scratch;
+    return r->integrator().radiance(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)}, stream, scratch);
 }
 
 const Json k_iso = {{"phase", "isotropic"}};
@@ -281,7 +284,8 @@ TEST(PiWkb, GrazingViewRayScattersNoMoreThanItsChordAllows) {
         j["shapes"][0] = {{"type", "sphere"}, {"center", {0, 0, -2}}, {"radius", 1}, {"interior", "m"}};
         const PreparedScene p = prepare_scene(j.dump());
         SampleStream stream(0, 0, 0);
-        return p->integrator().radiance(Ray{Vec3(x, 0, 5), Vec3(0, 0, -1)}, stream).g;
+        Scratch scratch;
+        return p->integrator().radiance(Ray{Vec3(x, 0, 5), Vec3(0, 0, -1)}, stream, scratch).g;
     };
     const double centre = ball("pi-wkb", 0.0) - ball("direct", 0.0);
     const double limb = ball("pi-wkb", -r) - ball("direct", -r);
@@ -313,9 +317,10 @@ TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
     params.dl = 0.005;
     params.max_step = 0.5;
     params.stop_at_total = true;
+    Scratch scratch;
     for (double total_depth : {0.3, 1.0, 4.0}) {
-        const MppExit end =
-            march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, [](const MppStep&) { return true; });
+        const MppExit end = march_mpp(s, accel, 0, Vec3(0), dir, total_depth, 2.0, params, scratch,
+                                      [](const MppStep&) { return true; });
         ASSERT_TRUE(end.reached_total);
         EXPECT_NEAR(end.depth, total_depth, 1e-6 * total_depth);
         const double theta = dir.angle(), chord = 2.0 * total_depth * std::sin(theta / 2.0) / theta;
@@ -337,7 +342,8 @@ TEST(Mpp, PathsTurnTowardsAPointLightSeenFromWhereTheyAre) {
     params.dl = 0.01;
     params.max_step = 0.05;
     std::vector<Vec3> after_turn;
-    march_mpp(s, accel, 0, Vec3(0), towards_lamp, 0.5, 1.0, params, [&](const MppStep& st) {
+    Scratch scratch;
+    march_mpp(s, accel, 0, Vec3(0), towards_lamp, 0.5, 1.0, params, scratch, [&](const MppStep& st) {
         if (st.depth > 0.6) after_turn.push_back(st.x);
         return glm::length(st.x - Vec3(3, 4, 0)) > 0.5;
     });

@@ -68,9 +68,9 @@ TEST(RenderLoop, InterruptedAndResumedThroughAPartialExrEqualsUninterrupted) {
         Film first(16, 12);
         const RenderResult interrupted = render_image(
             camera,
-            [&](const Ray& ray, SampleStream& s) {
+            [&](const Ray& ray, SampleStream& s, Scratch& scratch) {
                 if (++samples >= stop_after) stop = true;
-                return r->integrator().radiance(ray, s);
+                return r->integrator().radiance(ray, s, scratch);
             },
             o, first);
         ASSERT_TRUE(interrupted.interrupted);

@@ -142,21 +142,22 @@ TEST(StressScene, FarFromTheOriginRendersAsAtTheOrigin) {
 TEST_P(StressScene, TransmittanceIsInZeroOneAndMonotone) {
     const PreparedScene r = prepare_scene(read_scene_json(GetParam()).dump(), GetParam());
     const Camera camera(r->scene().camera, 4, 4);
+    Scratch scratch;
     for (int p = 0; p < 16; ++p) {
         const Ray ray = camera.generate_ray((p % 4 + 0.5) / 4.0, (p / 4 + 0.5) / 4.0);
         const double far = 4.0 * glm::length(r->scene().camera.eye - r->scene().camera.look_at) + 1.0;
         RGB previous(0.0);
         for (int k = 0; k <= 64; ++k) {
             const double t = far * k / 64.0;
-            const RGB tau = scene_optical_depth(r->scene(), r->accel(), ray, t);
+            const RGB tau = scene_optical_depth(r->scene(), r->accel(), ray, t, scratch);
             for (int c = 0; c < 3; ++c) {
                 ASSERT_TRUE(std::isfinite(tau[c]) || tau[c] == k_infinity) << "pixel " << p << " t " << t;
                 ASSERT_GE(tau[c], previous[c] * (1.0 - 1e-12)) << "pixel " << p << " t " << t;
             }
             previous = tau;
             SampleStream stream(7, uint64_t(p), uint64_t(k));
-            const RGB T =
-                scene_transmittance(r->scene(), r->accel(), ray, t, TransmittanceMethod::ratio_tracking, stream);
+            const RGB T = scene_transmittance(r->scene(), r->accel(), ray, t, TransmittanceMethod::ratio_tracking,
+                                              stream, scratch);
             ASSERT_GE(T.min(), 0.0);
             ASSERT_LE(T.max(), 1.0);
         }
