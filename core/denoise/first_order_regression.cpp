@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/base/parallel.h"
+#include "core/base/vector_clones.h"
 
 namespace pivol {
 
@@ -70,6 +71,7 @@ struct WindowColumns {
     size_t n = 0;
     std::vector<double> x, weighted_x;  // d columns of n
     std::vector<double> colour;         // 3 columns of n
+    std::vector<double> prediction;     // 3 columns of n: the fit at each neighbour
     std::vector<double> weight;
     std::vector<size_t> target;  // index into the tile's accumulation
     void reserve(int d_, size_t capacity) {
@@ -77,6 +79,7 @@ struct WindowColumns {
         x.resize(size_t(d) * capacity);
         weighted_x.resize(size_t(d) * capacity);
         colour.resize(3 * capacity);
+        prediction.resize(3 * capacity);
         weight.resize(capacity);
         target.resize(capacity);
     }
@@ -86,8 +89,8 @@ struct WindowColumns {
 };
 
 // `weights`: per pixel of the tile, its (2R+1)^2 neighbours' weights in row order.
-void gather_window(const Planes& image, const Planes& features, const float* weights, int x, int y, int R,
-                   const PixelRect& area, WindowColumns& w) {
+PIVOL_VECTOR_CLONES void gather_window(const Planes& image, const Planes& features, const float* weights, int x, int y,
+                                       int R, const PixelRect& area, WindowColumns& w) {
     const PixelRect win = PixelRect{x, y, x + 1, y + 1}.grown(R).clipped(image.width, image.height);
     const int side = 2 * R + 1;
     const float* fp = features.at(x, y);
@@ -117,7 +120,7 @@ void gather_window(const Planes& image, const Planes& features, const float* wei
 
 // Four partial sums: independent chains of additions, which the processor overlaps (one chain
 // waits out every addition's latency; reordering the additions is the compiler's to refuse).
-double dot(const double* a, const double* b, size_t n) {
+[[gnu::always_inline]] inline double dot(const double* a, const double* b, size_t n) {
     double s[4] = {0.0, 0.0, 0.0, 0.0};
     size_t k = 0;
     for (; k + 4 <= n; k += 4)
@@ -127,7 +130,7 @@ double dot(const double* a, const double* b, size_t n) {
 }
 
 // The normal equations of the window's weighted least squares: A = X^T W X, b = X^T W Y.
-void normal_equations(const WindowColumns& w, std::vector<double>& A, std::vector<double>& b) {
+PIVOL_VECTOR_CLONES void normal_equations(const WindowColumns& w, std::vector<double>& A, std::vector<double>& b) {
     const int d = w.d;
     for (int i = 0; i < d; ++i) {
         const double* wxi = w.column(w.weighted_x, i);
@@ -136,16 +139,23 @@ void normal_equations(const WindowColumns& w, std::vector<double>& A, std::vecto
     }
 }
 
-// Adds the fit's weighted prediction at every neighbour to the tile's accumulation.
-void accumulate_predictions(const WindowColumns& w, const std::vector<double>& beta, TileAccumulation& acc) {
-    for (size_t k = 0; k < w.n; ++k) {
-        double predicted[3] = {0.0, 0.0, 0.0};
+// Adds the fit's weighted prediction at every neighbour to the tile's accumulation: the
+// predictions column by column (contiguous, so the loop runs over several neighbours at once),
+// each a sum over the regressors in their order, then their weighted sums into the tile.
+PIVOL_VECTOR_CLONES void accumulate_predictions(WindowColumns& w, const std::vector<double>& beta,
+                                                TileAccumulation& acc) {
+    for (int c = 0; c < 3; ++c) {
+        double* predicted = w.column(w.prediction, c);
+        std::fill(predicted, predicted + w.n, 0.0);
         for (int i = 0; i < w.d; ++i) {
-            const double x = w.column(w.x, i)[k];
-            for (int c = 0; c < 3; ++c) predicted[c] += x * beta[i * 3 + c];
+            const double* x = w.column(w.x, i);
+            const double b = beta[i * 3 + c];
+            for (size_t k = 0; k < w.n; ++k) predicted[k] += x[k] * b;
         }
+    }
+    for (size_t k = 0; k < w.n; ++k) {
         const size_t out = w.target[k];
-        for (int c = 0; c < 3; ++c) acc.colour[out * 3 + c] += w.weight[k] * predicted[c];
+        for (int c = 0; c < 3; ++c) acc.colour[out * 3 + c] += w.weight[k] * w.column(w.prediction, c)[k];
         acc.weight[out] += w.weight[k];
     }
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/base/parallel.h"
+#include "core/base/vector_clones.h"
 
 namespace pivol {
 
@@ -31,8 +32,8 @@ struct DistanceTables {
 // Each row in two passes: the per-pixel distances over the row's pixels and channels at once
 // (their channels interleaved as in the planes, so the loop runs over contiguous floats and
 // vectorises), then the running sums.
-void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy, float k, DistanceTables& t,
-                          std::vector<float>& row_distances) {
+PIVOL_VECTOR_CLONES void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy, float k,
+                                              DistanceTables& t, std::vector<float>& row_distances) {
     const int C = guide.channels, w = t.region.width() + 1, h = t.region.height() + 1;
     const size_t n = size_t(t.region.width()) * C;
     t.sums.assign(size_t(w) * h * C, 0.0);
@@ -60,8 +61,9 @@ void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, i
 
 }  // namespace
 
-void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
-                      int patch_radius, float k, std::vector<float>& weights, NlMeansScratch& scratch) {
+PIVOL_VECTOR_CLONES void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx,
+                                          int dy, int patch_radius, float k, std::vector<float>& weights,
+                                          NlMeansScratch& scratch) {
     const int W = guide.width, H = guide.height;
     if (guide.channels > k_max_channels) throw std::invalid_argument("an NL-means guide of more than 8 channels");
     weights.assign(size_t(rect.width()) * rect.height(), 0.0f);
@@ -77,7 +79,8 @@ void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRe
             const double area = double(patch.width()) * patch.height();
             double distance = 0.0;
             for (int c = 0; c < guide.channels; ++c) distance = std::max(distance, tables.box(patch, c) / area);
-            weights[size_t(y - rect.y0) * rect.width() + (x - rect.x0)] = float(std::exp(-std::max(distance, 0.0)));
+            // In float, the weight's own precision (std::exp of a double cost twice as much).
+            weights[size_t(y - rect.y0) * rect.width() + (x - rect.x0)] = std::exp(-float(std::max(distance, 0.0)));
         }
 }
 
