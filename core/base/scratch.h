@@ -18,13 +18,22 @@
 #include <utility>
 #include <vector>
 
+#include "core/base/cache_line_vector.h"
+
 namespace pivol {
 
 class Scratch {
+    // Each object on cache lines of its own, as each pool's counter: two threads' scratch objects
+    // side by side on the heap would bounce every write between their cores
+    // (cache_line_vector.h).
+    template <typename T>
+    struct alignas(k_cache_line_bytes) Slot {
+        T value;
+    };
     // One type's objects: those below `in_use` are leased, the rest wait, warm.
     template <typename T>
-    struct Pool {
-        std::vector<std::unique_ptr<T>> items;
+    struct alignas(k_cache_line_bytes) Pool {
+        std::vector<std::unique_ptr<Slot<T>>> items;
         size_t in_use = 0;
     };
 
@@ -34,8 +43,8 @@ public:
     public:
         explicit Lease(Pool<T>& pool) : m_pool(pool) {
             if (pool.in_use == pool.items.size()) [[unlikely]]
-                pool.items.push_back(std::make_unique<T>());
-            m_item = pool.items[pool.in_use++].get();
+                pool.items.push_back(std::make_unique<Slot<T>>());
+            m_item = &pool.items[pool.in_use++]->value;
         }
         Lease(const Lease&) = delete;
         Lease& operator=(const Lease&) = delete;
@@ -43,7 +52,7 @@ public:
         // ending is the last one taken; one that is not would leave its object marked free while
         // another lease still holds it, which is a bug to stop at, not an image to compute.
         ~Lease() {
-            if (m_pool.items[m_pool.in_use - 1].get() != m_item) [[unlikely]] {
+            if (&m_pool.items[m_pool.in_use - 1]->value != m_item) [[unlikely]] {
                 std::fputs("pivol: internal error: a scratch lease ended out of order\n", stderr);
                 std::abort();
             }
