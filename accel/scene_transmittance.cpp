@@ -7,6 +7,10 @@ RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& 
     const auto lease = scratch.take<RayPath>();
     RayPath& path = *lease;
     accel.trace(ray, t_max, path);
+    return path_optical_depth(scene, ray, path);
+}
+
+RGB path_optical_depth(const Scene& scene, const Ray& ray, const RayPath& path) {
     if (path.surface_shape >= 0) return RGB(k_infinity);
     RGB tau;
     for (const MediumSegment& s : path.segments)

@@ -13,6 +13,9 @@ RGB scene_optical_depth(const Scene& scene, const SceneAccel& accel, const Ray& 
 RGB scene_transmittance(const Scene& scene, const SceneAccel& accel, const Ray& ray, double t_max,
                         TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
+// The optical depth along a ray already traced into `path` (as scene_optical_depth).
+RGB path_optical_depth(const Scene& scene, const Ray& ray, const RayPath& path);
+
 // The same along a ray already traced into `path`, up to its first surface (not included).
 RGB path_transmittance(const Scene& scene, const Ray& ray, const RayPath& path, TransmittanceMethod method,
                        SampleStream& stream);

@@ -1,4 +1,4 @@
-// Per-thread scratch: the lists and traced paths a sample needs while it runs, kept with their
+// Per-task scratch: the lists and traced paths a sample needs while it runs, kept with their
 // capacity from one sample to the next, so that a warm render allocates nothing per sample. The
 // render loop makes one per task and passes it beside the SampleStream (pbrt-v4 passes its
 // ScratchBuffer so; Tungsten gives each thread a tracer of its own), so what a thread owns is in
@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <utility>
 #include <vector>
 
 #include "core/base/cache_line_vector.h"

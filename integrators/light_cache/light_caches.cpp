@@ -28,7 +28,7 @@ RGB signed_optical_depth(const Scene& scene, const SceneAccel& accel, const Ligh
     RayPath &toward = *toward_lease, &away = *away_lease;
     const Ray to_light{p, a.to_light}, from_light{p, -a.to_light};
     accel.trace(to_light, a.distance, toward);
-    const RGB tau = scene_optical_depth(scene, accel, to_light, a.distance, scratch);
+    const RGB tau = path_optical_depth(scene, to_light, toward);
     const MediumSegment* ahead = first_segment_of(toward, region);
     if (ahead && ahead->t0 <= 0.0) return tau;  // inside the region
     accel.trace(from_light, k_infinity, away);
