@@ -49,8 +49,8 @@ PixelFeatures first_hit_features(const Scene& scene, const SceneAccel& accel, co
     const Shape& shape = scene.shapes[path.surface_shape];
     const Vec3 outward = path.surface_from_outside ? path.surface_normal : -path.surface_normal;
     RGB albedo(1.0);
-    if (shape.boundary() == BoundaryKind::opaque) {
-        albedo = shape.diffuse().reflectance_at(path.surface_uv);
+    if (const OpaqueSurface* surface = shape.opaque()) {
+        albedo = surface->reflectance({path.surface_normal, -ray.dir, path.surface_uv});
     } else if (const int region = accel.region_of_shape(path.surface_shape); region >= 0 && path.surface_from_outside) {
         const Medium& medium = scene.media[scene.regions[region].medium];
         albedo = single_scattering_albedo(medium, medium.albedo_entering_at(path.surface_uv));

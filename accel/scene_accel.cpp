@@ -254,7 +254,7 @@ bool clearance_candidate(RTCPointQueryFunctionArguments* args) {
     const int shape = (*search->shape_of_geometry)[args->geomID];
     const Shape& sh = search->scene->shapes[shape];
     // A shape of index 1 without interior is no boundary at all (SceneAccel::trace ignores it).
-    if ((*search->region_of_shape)[shape] < 0 && sh.boundary() == BoundaryKind::index_matched) return false;
+    if ((*search->region_of_shape)[shape] < 0 && sh.index_matched()) return false;
     Vec3 q;
     if (sh.type == ShapeType::sphere) {
         q = closest_point_on_sphere_surface(search->p, sh.center, sh.radius);
@@ -348,7 +348,7 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
     stack.clear();
     size_t kept = 0;
     for (const Crossing& c : crossings) {
-        const bool inert = c.region < 0 && m_scene.shapes[c.shape].boundary() == BoundaryKind::index_matched;
+        const bool inert = c.region < 0 && m_scene.shapes[c.shape].index_matched();
         if (inert) continue;  // a shape of ior 1 without interior: no boundary at all
         if (c.region >= 0) {
             signed char& s = last_state[c.region];
@@ -377,7 +377,7 @@ void SceneAccel::trace(const Ray& ray, double t_max, RayPath& out) const {
         emit(c.t);
         t_prev = c.t;
         start = &c;
-        if (c.shape >= 0 && m_scene.shapes[c.shape].boundary() != BoundaryKind::index_matched) {
+        if (c.shape >= 0 && !m_scene.shapes[c.shape].index_matched()) {
             out.surface_t = c.t;
             out.surface_shape = c.shape;
             out.surface_normal = glm::dot(c.normal, ray.dir) < 0.0 ? c.normal : -c.normal;

@@ -96,11 +96,14 @@ ViewLeg McRaymarchIntegrator::leg(const Ray& ray, const RayPath& path, int depth
         T_view *= exp_neg(optical_depth(medium, ray, t_prev, seg.t1));
     }
     if (ends_on_dielectric(*m_scene, path)) return {L, T_view};  // the next leg's business
-    if (path.surface_shape >= 0)                                 // diffuse surfaces: direct lighting only, no recursion
-        return {L + T_view * m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv) *
-                        diffuse_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), path.surface_normal,
+    if (path.surface_shape >= 0) {                               // opaque surfaces: direct lighting only, no recursion
+        const OpaqueSurface& surface = *m_scene->shapes[path.surface_shape].opaque();
+        const SurfaceView at{path.surface_normal, -ray.dir, path.surface_uv};
+        return {L + T_view * surface.reflectance(at) *
+                        surface_delta_lighting(*m_scene, *m_accel, path.surface_point(ray), SurfaceLobe(surface, at),
                                                m_lights.shadow_method(), stream, scratch),
                 T_view};
+    }
     return {L + T_view * m_scene->environment_radiance(ray.dir), T_view};
 }
 

@@ -1,8 +1,9 @@
-// Delta lights. Directional: irradiance E measured perpendicular to `to_light`
-// (docs/reference-scenes.md); point: radiant intensity I, irradiance I/r^2. The environment,
-// seen by every ray that leaves the scene, is environment.h.
+// A delta light: what every integrator asks of one, behind one interface. The kinds are one
+// file each in core/scene/lights/ plus their line in the scene loader; integrators never ask
+// which kind a light is. The environment, seen by every ray that leaves the scene, is
+// environment.h.
 #pragma once
-#include <variant>
+#include <optional>
 
 #include "core/base/color.h"
 #include "core/base/math.h"
@@ -15,37 +16,27 @@ namespace pivol {
 // reported and not written (render_command.cpp).
 constexpr double k_max_light_value = 1e15;
 
-struct DirectionalLight {
-    Vec3 to_light;  // unit, from the scene towards the light
-    RGB irradiance;
-};
-
-struct PointLight {
-    Vec3 position;
-    RGB intensity;  // W/sr per channel
-};
-
 // Light arriving at a point from a delta light: the unit direction towards it, the distance
-// (infinite for directional lights) and the irradiance perpendicular to that direction,
-// before any attenuation by media.
+// (infinite for a light infinitely far away) and the irradiance perpendicular to that
+// direction, before any attenuation by media.
 struct LightArrival {
     Vec3 to_light;
     double distance;
     RGB irradiance;
 };
 
-struct Light {
-    std::variant<DirectionalLight, PointLight> kind;
-
-    LightArrival arrival(const Vec3& p) const {
-        if (const auto* d = std::get_if<DirectionalLight>(&kind)) return {d->to_light, k_infinity, d->irradiance};
-        const auto& pl = std::get<PointLight>(kind);
-        const Vec3 delta = pl.position - p;
-        const double r2 = glm::dot(delta, delta);
-        const double r = std::sqrt(r2);
-        if (!(r > 0.0)) return {Vec3(0, 0, 1), 0.0, RGB(0.0)};  // at the light itself: undefined, no contribution
-        return {delta / r, r, pl.intensity / r2};
-    }
+class Light {
+public:
+    virtual ~Light() = default;
+    virtual LightArrival arrival(const Vec3& p) const = 0;
+    // Where it is, for paths that must end on it exactly (manifold_nee.cpp's refracted paths,
+    // pi-wkb's bundles turning towards it): a point, or none for a light infinitely far away,
+    // which every point sees along the same arrival().to_light.
+    virtual std::optional<Vec3> position() const = 0;
+    // What leaves it along the unit direction `dir` (away from it): a light at a point, its
+    // radiant intensity (arrival()'s irradiance is this over r^2); one infinitely far away, its
+    // irradiance (arrival()'s itself). Refracted paths scale it by how they spread or focus.
+    virtual RGB emitted(const Vec3& dir) const = 0;
 };
 
 }  // namespace pivol

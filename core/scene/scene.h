@@ -7,37 +7,15 @@
 #include <vector>
 
 #include "core/base/json_reader.h"
-#include "core/image/image_texture.h"
 #include "core/media/medium.h"
 #include "core/scene/camera.h"
 #include "core/scene/environment.h"
 #include "core/scene/light.h"
+#include "core/scene/materials/dielectric_material.h"
 #include "core/scene/mesh.h"
-#include "core/scene/rough_dielectric.h"
+#include "core/scene/opaque_surface.h"
 
 namespace pivol {
-
-// An opaque Lambertian surface: a constant reflectance, or a texture over the shape's texture
-// coordinates.
-struct DiffuseMaterial {
-    RGB reflectance;
-    std::shared_ptr<const ImageTexture> texture;
-    RGB reflectance_at(const Vec2& uv) const { return texture ? texture->lookup(uv) : reflectance; }
-};
-
-// A refractive interface; ior is the inside's index of refraction over the outside's. Smooth
-// (core/scene/dielectric.h) at roughness 0, else rough (core/scene/rough_dielectric.h: GGX of
-// alpha = roughness^2).
-struct DielectricMaterial {
-    double ior;
-    double roughness = 0.0;
-    bool rough() const { return roughness > 0.0; }
-    RoughDielectric microfacets() const { return RoughDielectric(ggx_alpha(roughness), ior); }
-};
-
-// What a shape's boundary does to light: nothing (index-matched), stop it (opaque) or reflect
-// and refract it (dielectric).
-enum class BoundaryKind { index_matched, opaque, dielectric };
 
 // How far from the origin any position of a scene may lie (camera, shapes after their
 // transforms, point lights, grid boxes). Embree traces single-precision rays and asserts that
@@ -55,18 +33,23 @@ struct Shape {
     Mat3 sphere_rotation{1.0};       // sphere: its own axes in the world, for its texture coordinates
     int interior_medium = -1;        // index into Scene::media, or -1
     bool interior_textured = false;  // the interior medium takes its albedo from a texture (medium.h)
-    std::variant<std::monostate, DiffuseMaterial, DielectricMaterial> material;  // monostate: index-matched
+    // What its boundary does to light: nothing (monostate: index-matched, it only separates
+    // media), reflect what it does not absorb (an opaque surface, opaque_surface.h), or reflect
+    // and refract it between two media (a dielectric). Integrators treat the three by different
+    // physics (only refraction has specular chains, manifold next-event estimation and a
+    // diffusion boundary condition), so they ask which of the three it does, never which material.
+    std::variant<std::monostate, std::shared_ptr<const OpaqueSurface>, DielectricMaterial> material;
     Bounds3 bounds;
 
-    BoundaryKind boundary() const {
-        return std::holds_alternative<DiffuseMaterial>(material)      ? BoundaryKind::opaque
-               : std::holds_alternative<DielectricMaterial>(material) ? BoundaryKind::dielectric
-                                                                      : BoundaryKind::index_matched;
+    bool index_matched() const { return std::holds_alternative<std::monostate>(material); }
+    const OpaqueSurface* opaque() const {
+        const auto* surface = std::get_if<std::shared_ptr<const OpaqueSurface>>(&material);
+        return surface ? surface->get() : nullptr;
     }
-    const DiffuseMaterial& diffuse() const { return std::get<DiffuseMaterial>(material); }
-    // Whether a hit on it needs texture coordinates: a textured diffuse surface, or the boundary of
+    const DielectricMaterial* dielectric() const { return std::get_if<DielectricMaterial>(&material); }
+    // Whether a hit on it needs texture coordinates: a textured opaque surface, or the boundary of
     // a textured medium.
-    bool textured() const { return interior_textured || (boundary() == BoundaryKind::opaque && diffuse().texture); }
+    bool textured() const { return interior_textured || (opaque() && opaque()->textured()); }
     // Texture coordinates at point p of the surface, on triangle `triangle` at barycentric
     // (b1, b2) of a mesh. A sphere's are pbrt-v4's: u = phi / 2 pi about its +z, v = 1 - theta / pi
     // from +z.
@@ -78,8 +61,7 @@ struct Shape {
         const double theta = std::acos(std::clamp(d.z / glm::length(d), -1.0, 1.0));
         return {phi / (2.0 * k_pi), 1.0 - theta / k_pi};
     }
-    const DielectricMaterial& dielectric() const { return std::get<DielectricMaterial>(material); }
-    bool rough_dielectric() const { return boundary() == BoundaryKind::dielectric && dielectric().rough(); }
+    bool rough_dielectric() const { return dielectric() && dielectric()->rough(); }
 };
 
 // A volume of space filled by one medium: the inside of a shape, or, for a grid medium that
@@ -122,7 +104,7 @@ struct Scene {
     std::vector<Medium> media;
     std::vector<Shape> shapes;
     std::vector<MediumRegion> regions;
-    std::vector<Light> lights;
+    std::vector<std::shared_ptr<const Light>> lights;
     std::shared_ptr<const Environment> environment;  // none: black; shared by copies of the scene
     IntegratorSettings integrator;
     uint64_t seed = 0;
@@ -138,7 +120,7 @@ struct Scene {
     // The first shape with a dielectric boundary, or -1.
     int first_dielectric_shape() const {
         for (size_t i = 0; i < shapes.size(); ++i)
-            if (shapes[i].boundary() == BoundaryKind::dielectric) return int(i);
+            if (shapes[i].dielectric()) return int(i);
         return -1;
     }
 };

@@ -20,6 +20,9 @@
 #include "core/media/grid_sources.h"
 #include "core/media/measured_media.h"
 #include "core/media/slab_reflectance.h"
+#include "core/scene/lights/directional_light.h"
+#include "core/scene/lights/point_light.h"
+#include "core/scene/materials/diffuse_material.h"
 #include "core/scene/pbrt/pbrt_scene_reader.h"
 
 namespace pivol {
@@ -413,37 +416,43 @@ private:
         r.fail(key, "no medium named \"" + name + "\"; media defined: " + (names.empty() ? "none" : names));
     }
 
-    // A diffuse (opaque) or dielectric surface. A dielectric of ior 1 is no interface at all:
-    // it is kept as an index-matched boundary, so that it renders exactly as one.
-    std::variant<std::monostate, DiffuseMaterial, DielectricMaterial> parse_material(JsonReader& shape,
-                                                                                     bool has_interior) {
+    using Material = decltype(Shape::material);
+
+    // A surface's material: one line per type. An opaque surface cannot bound a medium.
+    Material parse_material(JsonReader& shape, bool has_interior) {
         JsonReader m = shape.object("material");
         const std::string type = m.choice("type", {"diffuse", "dielectric"});
-        if (type == "dielectric") {
-            const double ior = m.positive("ior");  // finite: every number read is
-            const double roughness = m.number("roughness", 0.0, 0.0, 1.0);
-            m.finish();
-            if (ior == 1.0) return std::monostate{};
-            return DielectricMaterial{ior, roughness};
-        }
-        DiffuseMaterial diffuse{RGB(0.5), nullptr};
+        Material material = type == "dielectric" ? parse_dielectric(m) : Material(parse_diffuse(m));
+        m.finish();
+        if (has_interior && std::holds_alternative<std::shared_ptr<const OpaqueSurface>>(material))
+            shape.fail("material", "an opaque (" + type +
+                                       ") surface cannot bound a medium; remove \"material\" to make the "
+                                       "boundary index-matched");
+        return material;
+    }
+
+    // A dielectric of ior 1 is no interface at all: it is kept as an index-matched boundary, so
+    // that it renders exactly as one.
+    Material parse_dielectric(JsonReader& m) {
+        const double ior = m.positive("ior");  // finite: every number read is
+        const double roughness = m.number("roughness", 0.0, 0.0, 1.0);
+        if (ior == 1.0) return std::monostate{};
+        return DielectricMaterial{ior, roughness};
+    }
+
+    std::shared_ptr<const OpaqueSurface> parse_diffuse(JsonReader& m) {
         if (m.has("reflectance") && m.json()["reflectance"].is_object()) {
             JsonReader t = m.object("reflectance");
-            diffuse.texture = parse_texture(t);
-            if (diffuse.texture->max_value().max() > 1.0)
-                t.fail("texture", "the texture's reflectance exceeds 1 (" +
-                                      number_text(diffuse.texture->max_value().max()) + "); scale it below 1");
-        } else {
-            diffuse.reflectance = m.rgb("reflectance", RGB(0.5));
-            for (int c = 0; c < 3; ++c)
-                if (diffuse.reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
+            std::shared_ptr<const ImageTexture> texture = parse_texture(t);
+            if (texture->max_value().max() > 1.0)
+                t.fail("texture", "the texture's reflectance exceeds 1 (" + number_text(texture->max_value().max()) +
+                                      "); scale it below 1");
+            return std::make_shared<DiffuseMaterial>(RGB(0.5), std::move(texture));
         }
-        m.finish();
-        if (has_interior)
-            shape.fail("material",
-                       "an opaque (diffuse) surface cannot bound a medium; remove \"material\" to make the "
-                       "boundary index-matched");
-        return diffuse;
+        const RGB reflectance = m.rgb("reflectance", RGB(0.5));
+        for (int c = 0; c < 3; ++c)
+            if (reflectance[c] > 1.0) m.fail("reflectance", "reflectance must lie in [0, 1]");
+        return std::make_shared<DiffuseMaterial>(reflectance, nullptr);
     }
 
     // {"texture": FILE, "wrap": "repeat" | "clamp", "scale": s}: an image over the shape's
@@ -464,9 +473,7 @@ private:
     void check_dielectrics_apart(const Scene& s) {
         for (size_t i = 0; i < s.shapes.size(); ++i)
             for (size_t j = 0; j < i; ++j) {
-                if (s.shapes[i].boundary() != BoundaryKind::dielectric ||
-                    s.shapes[j].boundary() != BoundaryKind::dielectric)
-                    continue;
+                if (!s.shapes[i].dielectric() || !s.shapes[j].dielectric()) continue;
                 const Bounds3& a = s.shapes[i].bounds;
                 const Bounds3& b = s.shapes[j].bounds;
                 if (!(glm::all(glm::lessThan(a.lo, b.hi)) && glm::all(glm::lessThan(b.lo, a.hi)))) continue;
@@ -514,7 +521,7 @@ private:
             within_reach(r, r.has("transform") ? "transform" : mesh_key, s.bounds, "the shape's bounding box");
             // A medium's or a dielectric's inside must be closed, and its normals face outwards
             // so that a crossing tells entering from leaving.
-            if (s.interior_medium >= 0 || s.boundary() == BoundaryKind::dielectric)
+            if (s.interior_medium >= 0 || s.dielectric())
                 prepare_medium_boundary(s.mesh, m_file, r.pointer(mesh_key), mesh_name,
                                         s.interior_medium >= 0 ? "a medium" : "a dielectric");
         }
@@ -532,7 +539,7 @@ private:
                     (s.type == ShapeType::box ? std::string("a box has none")
                      : r.has("file")          ? "mesh \"" + r.string("file") + "\" has none (OBJ vt, PLY u v)"
                                               : std::string("the mesh gives no \"uvs\"")));
-        if (s.interior_medium < 0 && s.boundary() == BoundaryKind::index_matched && !r.has("material"))
+        if (s.interior_medium < 0 && s.index_matched() && !r.has("material"))
             r.fail("", "the shape has neither an interior medium nor a material, so it would be invisible and inert");
         r.finish();
         return s;
@@ -593,10 +600,11 @@ private:
     void parse_light(JsonReader& r, Scene& s) {
         const std::string type = r.choice("type", {"directional", "point", "environment"});
         if (type == "directional") {
-            s.lights.push_back({DirectionalLight{r.unit_vec3("to_light"), light_value(r, "irradiance")}});
-        } else if (type == "point") {
             s.lights.push_back(
-                {PointLight{within_reach(r, "position", r.vec3("position")), light_value(r, "intensity")}});
+                std::make_shared<DirectionalLight>(r.unit_vec3("to_light"), light_value(r, "irradiance")));
+        } else if (type == "point") {
+            s.lights.push_back(std::make_shared<PointLight>(within_reach(r, "position", r.vec3("position")),
+                                                            light_value(r, "intensity")));
         } else {
             if (s.environment) r.fail("type", "only one environment light is allowed");
             s.environment = parse_environment(r);

@@ -40,8 +40,9 @@ double DiffusionBoundary::inside_cosine(double mu_outside) const {
 
 DiffusionBoundary region_boundary(const Scene& scene, int region) {
     const int shape = scene.regions[region].shape;
-    if (shape < 0 || scene.shapes[shape].boundary() != BoundaryKind::dielectric) return {};
-    const double ior = scene.shapes[shape].dielectric().ior;
+    const DielectricMaterial* interface = shape >= 0 ? scene.shapes[shape].dielectric() : nullptr;
+    if (!interface) return {};
+    const double ior = interface->ior;
     return ior == 1.0 ? DiffusionBoundary{} : DiffusionBoundary::dielectric(ior);
 }
 

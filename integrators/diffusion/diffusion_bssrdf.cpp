@@ -197,8 +197,8 @@ RGB DiffusionBssrdf::beam_radiance(const Vec3& x_o, const Vec3& n_o, int region,
 RGB DiffusionBssrdf::irradiance(const Vec3& p, const Vec3& n, const DiffusionBoundary& boundary, SampleStream& stream,
                                 Scratch& scratch) const {
     RGB E;
-    for (const Light& light : m_scene->lights) {
-        const LightArrival a = light.arrival(p);
+    for (const auto& light : m_scene->lights) {
+        const LightArrival a = light->arrival(p);
         const double cosine = glm::dot(n, a.to_light);
         if (!(cosine > 0.0) || a.irradiance.is_black()) continue;
         E += a.irradiance * (cosine * boundary.transmittance(cosine)) *

@@ -90,7 +90,7 @@ bool ReducedLight::visit_index_matched(const Vec3& p, int sky_directions, Sample
     bool inside = true;
     double length = 0.0;
     for (size_t j = 0; j < m_scene.lights.size(); ++j) {
-        const LightArrival a = m_scene.lights[j].arrival(p);
+        const LightArrival a = m_scene.lights[j]->arrival(p);
         if (a.distance == 0.0) continue;
         const RGB T = reduced_transmittance(m_scene, m_accel, m_region, m_sigma_t_reduced, Ray{p, a.to_light},
                                             a.distance, inside, length, scratch);
@@ -118,7 +118,7 @@ bool ReducedLight::visit_refracted(const Vec3& p, int sky_directions, SampleStre
     RayPath& path = *lease;
     const ManifoldNee mnee(m_scene, m_accel);
     for (size_t j = 0; j < m_scene.lights.size(); ++j) {
-        const LightArrival a = mnee.arrival(p, m_scene.lights[j], stream, scratch);
+        const LightArrival a = mnee.arrival(p, *m_scene.lights[j], stream, scratch);
         m_accel.trace(Ray{p, a.to_light}, k_infinity, path);
         if (!starts_in(path, m_region)) return false;
         const double length = length_inside(path, m_region);

@@ -110,13 +110,15 @@ RGB DirectIntegrator::marched_segment(const Ray& ray, const MediumSegment& seg, 
 
 RGB DirectIntegrator::surface_radiance(const Ray& ray, const RayPath& path, SampleStream& stream,
                                        Scratch& scratch) const {
-    const RGB albedo = m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
-    const Vec3 n = path.surface_normal, p = path.surface_point(ray);
-    RGB L = diffuse_delta_lighting(*m_scene, *m_accel, p, n, m_lights.shadow_method(), stream, scratch);
-    // (albedo / pi) cos integrated against the environment: albedo times its cosine-lobe average.
+    const OpaqueSurface& surface = *m_scene->shapes[path.surface_shape].opaque();
+    const SurfaceView at{path.surface_normal, -ray.dir, path.surface_uv};
+    const SurfaceLobe lobe(surface, at);
+    const Vec3 p = path.surface_point(ray);
+    RGB L = surface_delta_lighting(*m_scene, *m_accel, p, lobe, m_lights.shadow_method(), stream, scratch);
+    // f cos integrated against the environment: the reflectance times the lobe's average.
     if (m_scene->environment)
-        L += environment_through_lobe(*m_scene, *m_accel, p, CosineLobe(n), m_lights.shadow_method(), stream, scratch);
-    return albedo * L;
+        L += environment_through_lobe(*m_scene, *m_accel, p, lobe, m_lights.shadow_method(), stream, scratch);
+    return surface.reflectance(at) * L;
 }
 
 RGB DirectIntegrator::radiance(const Ray& ray, SampleStream& stream, Scratch& scratch) const {

@@ -67,7 +67,7 @@ LightCaches::LightCaches(const Scene& scene, const SceneAccel& accel, int resolu
                      " light cache(s) (one per light and scattering region)",
                  bytes);
     for (const Planned& p : plan) {
-        const Light& light = scene.lights[p.light];
+        const Light& light = *scene.lights[p.light];
         const double reach =
             6.0 * max_component(scene.regions[p.region].bounds.extent()) / std::max(p.resolution - 1, 1);
         auto tau = [&](const Vec3& x, Scratch& scratch) {

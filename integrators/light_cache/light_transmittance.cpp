@@ -68,8 +68,8 @@ void LightTransmittance::prepare(const PrepareContext& context) {
 
 LightArrival LightTransmittance::arrival(int light, const Vec3& x, int region, SampleStream& stream,
                                          Scratch& scratch) const {
-    if (m_manifold) return m_manifold->arrival(x, m_scene->lights[light], stream, scratch);
-    LightArrival a = m_scene->lights[light].arrival(x);
+    if (m_manifold) return m_manifold->arrival(x, *m_scene->lights[light], stream, scratch);
+    LightArrival a = m_scene->lights[light]->arrival(x);
     if (!a.irradiance.is_black()) a.irradiance *= towards(light, a, x, region, stream, scratch);
     return a;
 }
@@ -77,7 +77,7 @@ LightArrival LightTransmittance::arrival(int light, const Vec3& x, int region, S
 RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x, int region, SampleStream& stream,
                                 Scratch& scratch) const {
     if (m_manifold) {
-        const RGB through = m_manifold->arrival(x, m_scene->lights[light], stream, scratch).irradiance;
+        const RGB through = m_manifold->arrival(x, *m_scene->lights[light], stream, scratch).irradiance;
         RGB factor;
         for (int c = 0; c < 3; ++c) factor[c] = a.irradiance[c] > 0.0 ? through[c] / a.irradiance[c] : 0.0;
         return factor;
@@ -87,14 +87,14 @@ RGB LightTransmittance::towards(int light, const LightArrival& a, const Vec3& x,
     return scene_transmittance(*m_scene, *m_accel, Ray{x, a.to_light}, a.distance, m_shadow_method, stream, scratch);
 }
 
-RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
+RGB surface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const DirectionLobe& lobe,
                            TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
     RGB L;
-    for (const Light& light : scene.lights) {
-        const LightArrival a = light.arrival(p);
-        const double cos_theta = glm::dot(n, a.to_light);
-        if (cos_theta <= 0.0 || a.irradiance.is_black()) continue;
-        L += a.irradiance * (cos_theta * k_inv_pi) *
+    for (const auto& light : scene.lights) {
+        const LightArrival a = light->arrival(p);
+        const double density = lobe.pdf(a.to_light);
+        if (!(density > 0.0) || a.irradiance.is_black()) continue;
+        L += a.irradiance * density *
              scene_transmittance(scene, accel, Ray{p, a.to_light}, a.distance, method, stream, scratch);
     }
     return L;

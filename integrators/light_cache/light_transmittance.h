@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/base/direction_lobe.h"
 #include "integrators/interface/parameters.h"
 #include "integrators/interface/prepare_context.h"
 #include "integrators/light_cache/light_caches.h"
@@ -15,9 +16,9 @@
 
 namespace pivol {
 
-// Radiance per unit albedo leaving a Lambertian surface point p (normal n) lit by the delta
-// lights: sum of E cos / pi times the transmittance of a shadow ray.
-RGB diffuse_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const Vec3& n,
+// Radiance per unit reflectance leaving an opaque surface point p (core/scene/opaque_surface.h)
+// lit by the delta lights: sum of E lobe(to_light) times the transmittance of a shadow ray.
+RGB surface_delta_lighting(const Scene& scene, const SceneAccel& accel, const Vec3& p, const DirectionLobe& lobe,
                            TransmittanceMethod method, SampleStream& stream, Scratch& scratch);
 
 class LightTransmittance {

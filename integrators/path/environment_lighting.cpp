@@ -11,11 +11,6 @@ LobeSample PhaseLobe::sample(SampleStream& stream) const {
     return {ps.dir, ps.value};
 }
 
-LobeSample CosineLobe::sample(SampleStream& stream) const {
-    const Vec3 local = sample_cosine_hemisphere(stream.next2());
-    return {Frame::from_normal(m_n).to_world(local), local.z * k_inv_pi};
-}
-
 RGB environment_sampled_half(const Scene& scene, const SceneAccel& accel, const Vec3& x, const DirectionLobe& lobe,
                              TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
     const EnvironmentSample s = scene.environment->sample(stream.next2());

@@ -1,28 +1,16 @@
-// The environment's light at a point, integrated against a normalised lobe of directions (a
-// phase function, or a Lambertian surface's cosine lobe) through whatever lies between:
+// The environment's light at a point, integrated against a normalised lobe of directions
+// (core/base/direction_lobe.h: a phase function, an opaque surface's reflection) through
+// whatever lies between:
 // multiple importance sampling of the environment's own distribution (Environment::sample)
 // and of the lobe, one sample each, balance heuristic (Veach 1997, eq. 9.11). Every integrator
 // that lights a point by the environment goes through here; volpath uses the two halves apart,
 // as its lobe sample is the path's next direction.
 #pragma once
 #include "accel/scene_transmittance.h"
-#include "core/base/sampling.h"
+#include "core/base/direction_lobe.h"
 #include "core/media/phase.h"
 
 namespace pivol {
-
-struct LobeSample {
-    Vec3 dir;  // looking away from the point, towards the environment
-    double pdf;
-};
-
-// A normalised density of looking directions that can be sampled exactly.
-class DirectionLobe {
-public:
-    virtual ~DirectionLobe() = default;
-    virtual LobeSample sample(SampleStream& stream) const = 0;
-    virtual double pdf(const Vec3& dir) const = 0;
-};
 
 // The phase function at a point seen along `ray_dir`: light arriving from `dir` scattered back
 // towards the viewer, p(-dir, -ray_dir).
@@ -35,17 +23,6 @@ public:
 private:
     const PhaseFunction& m_phase;
     Vec3 m_ray_dir;
-};
-
-// cos(theta) / pi about the unit normal n (zero below the surface).
-class CosineLobe : public DirectionLobe {
-public:
-    explicit CosineLobe(const Vec3& n) : m_n(n) {}
-    LobeSample sample(SampleStream& stream) const override;
-    double pdf(const Vec3& dir) const override { return std::max(0.0, glm::dot(m_n, dir)) * k_inv_pi; }
-
-private:
-    Vec3 m_n;
 };
 
 // Estimate of int L_env(w) T(x, w) lobe(w) dw: both halves below.

@@ -60,9 +60,9 @@ struct Constraint {
 };
 
 Constraint constraint(const DifferentialRay& r, const Light& light) {
-    if (const auto* d = std::get_if<DirectionalLight>(&light.kind))
-        return {r.out_dir - d->to_light, {r.dw[0], r.dw[1]}, 1.0};
-    const Vec3& p = std::get<PointLight>(light.kind).position;
+    const std::optional<Vec3> at = light.position();
+    if (!at) return {r.out_dir - light.arrival(r.y).to_light, {r.dw[0], r.dw[1]}, 1.0};
+    const Vec3& p = *at;
     const Vec3& w = r.out_dir;
     const double s = glm::dot(p - r.y, w);
     auto across = [&w](const Vec3& v) { return v - w * glm::dot(w, v); };
@@ -93,9 +93,9 @@ std::optional<Vec3> first_guess(const Vec3& x, const Vec3& seed, const Light& li
     const std::optional<InterfaceHit> hit = trace(Ray{x, seed});
     if (!hit) return std::nullopt;
     const Vec3& N = hit->normal;
-    const Vec3 out = std::holds_alternative<DirectionalLight>(light.kind)
-                         ? std::get<DirectionalLight>(light.kind).to_light
-                         : glm::normalize(std::get<PointLight>(light.kind).position - (x + hit->t * seed));
+    const Vec3 y0 = x + hit->t * seed;
+    const std::optional<Vec3> at = light.position();
+    const Vec3 out = at ? glm::normalize(*at - y0) : light.arrival(y0).to_light;
     if (!(glm::dot(out, N) > 0.0)) return std::nullopt;          // the light is below the tangent plane
     const Vec3 tangential = (out - N * glm::dot(out, N)) / ior;  // Snell: n sin(theta_in) = sin(theta_out)
     return glm::normalize(tangential + N * std::sqrt(std::max(0.0, 1.0 - glm::dot(tangential, tangential))));
@@ -157,9 +157,8 @@ std::optional<RefractedPath> solve_refracted_path(const Vec3& x, const Vec3& see
     }
     if (!solved) return std::nullopt;
     const auto& [ray, c] = *solved;
-    const double s = std::holds_alternative<PointLight>(light.kind)
-                         ? glm::dot(std::get<PointLight>(light.kind).position - ray.y, ray.out_dir)
-                         : k_infinity;
+    const std::optional<Vec3> at = light.position();
+    const double s = at ? glm::dot(*at - ray.y, ray.out_dir) : k_infinity;
     if (!(s > 0.0)) return std::nullopt;  // the light is behind the interface point
     // Generalised geometry term (docs/physics.md): by conservation of etendue, the irradiance
     // at x is n^2 (1 - F) times the light's irradiance (intensity) over the area that the
@@ -182,7 +181,7 @@ LightArrival ManifoldNee::arrival(const Vec3& x, const Light& light, SampleStrea
         return a;
     }
     const Shape& shape = m_scene.shapes[path.surface_shape];
-    const bool leaves_dielectric = !path.surface_from_outside && shape.boundary() == BoundaryKind::dielectric &&
+    const bool leaves_dielectric = !path.surface_from_outside && shape.dielectric() &&
                                    (m_rough == RoughInterfaces::as_smooth || !shape.rough_dielectric());
     if (!leaves_dielectric) return {a.to_light, a.distance, RGB(0.0)};
     return refracted_arrival(x, a.to_light, path.surface_shape, light, stream, scratch);
@@ -198,7 +197,7 @@ LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int
         return InterfaceHit{hit->t, hit->normal, 0.0};  // meshes have flat faces
     };
     const LightArrival blocked{seed, 0.0, RGB(0.0)};
-    const std::optional<RefractedPath> p = solve_refracted_path(x, seed, light, s.dielectric().ior, trace);
+    const std::optional<RefractedPath> p = solve_refracted_path(x, seed, light, s.dielectric()->ior, trace);
     if (!p) return blocked;
     // The path's two straight legs through the media: inside up to the interface (which must
     // be the first surface on the way), and outside from it to the light.
@@ -210,10 +209,8 @@ LightArrival ManifoldNee::refracted_arrival(const Vec3& x, const Vec3& seed, int
     const RGB T_inside = path_transmittance(m_scene, inside, path, m_method, stream);
     const Ray outside{path.surface_point_beyond(inside), p->out_dir};
     const RGB T_outside = scene_transmittance(m_scene, m_accel, outside, p->out_distance, m_method, stream, scratch);
-    const RGB source = std::holds_alternative<DirectionalLight>(light.kind)
-                           ? std::get<DirectionalLight>(light.kind).irradiance
-                           : std::get<PointLight>(light.kind).intensity;
-    return {p->dir, p->hit.t + p->out_distance, source * (p->irradiance_factor * T_inside * T_outside)};
+    return {p->dir, p->hit.t + p->out_distance,
+            light.emitted(-p->out_dir) * (p->irradiance_factor * T_inside * T_outside)};
 }
 
 }  // namespace pivol

@@ -22,11 +22,11 @@ RGB rough_interface_delta_lighting(const Scene& scene, const SceneAccel& accel, 
                                    TransmittanceMethod method, SampleStream& stream, Scratch& scratch,
                                    FunctionRef<double(size_t light)> weight) {
     const RoughInterfaceFrame frame(ray, path);
-    const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric().microfacets();
+    const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric()->microfacets();
     const Vec3 hit = ray.at(path.surface_t);
     RGB L;
     for (size_t j = 0; j < scene.lights.size(); ++j) {
-        const LightArrival a = scene.lights[j].arrival(hit);
+        const LightArrival a = scene.lights[j]->arrival(hit);
         const double w = weight(j);
         if (a.irradiance.is_black() || !(w > 0.0)) continue;
         const Vec3 wi = frame.to_local(a.to_light);
@@ -43,7 +43,7 @@ RGB rough_interface_environment_half(const Scene& scene, const SceneAccel& accel
                                      TransmittanceMethod method, SampleStream& stream, Scratch& scratch) {
     if (!scene.environment) return RGB(0.0);
     const RoughInterfaceFrame frame(ray, path);
-    const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric().microfacets();
+    const RoughDielectric bsdf = scene.shapes[path.surface_shape].dielectric()->microfacets();
     const EnvironmentSample s = scene.environment->sample(stream.next2());
     if (!(s.pdf > 0.0) || s.radiance.is_black()) return RGB(0.0);
     const Vec3 wi = frame.to_local(s.dir);

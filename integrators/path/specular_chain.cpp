@@ -33,7 +33,7 @@ void mark_refracted_entry(const Scene& scene, int shape, const Vec3& outward_nor
 
 InterfaceCrossing cross_interface(const Scene& scene, const Ray& ray, const RayPath& path, RGB& beta,
                                   SampleStream& stream) {
-    const DielectricMaterial& material = scene.shapes[path.surface_shape].dielectric();
+    const DielectricMaterial& material = *scene.shapes[path.surface_shape].dielectric();
     if (material.rough()) {
         const RoughInterfaceFrame frame(ray, path);
         const RoughDielectric::Sample s = material.microfacets().sample(frame.wo, stream.next(), stream.next2());
@@ -93,7 +93,7 @@ RGB trace_through_dielectrics(const Scene& scene, const SceneAccel& accel, const
         beta *= v.transmittance;
         if (beta.is_black() || !survives_leg(crossings, v.transmittance, beta, stream)) return L;
         if (path.surface_from_outside) L += beta * at_interface(r, path, stream, scratch);
-        if (scene.shapes[path.surface_shape].dielectric().rough())
+        if (scene.shapes[path.surface_shape].dielectric()->rough())
             L += beta * rough_interface_delta_lighting(scene, accel, r, path, TransmittanceMethod::ratio_tracking,
                                                        stream, scratch);
         const Vec3 n = path.surface_normal;  // facing the side the ray comes from

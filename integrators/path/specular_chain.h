@@ -26,13 +26,13 @@ constexpr int k_max_interface_crossings = 64;
 
 // Whether the ray in `path` ends on a dielectric surface.
 inline bool ends_on_dielectric(const Scene& scene, const RayPath& path) {
-    return path.surface_shape >= 0 && scene.shapes[path.surface_shape].boundary() == BoundaryKind::dielectric;
+    return path.surface_shape >= 0 && scene.shapes[path.surface_shape].dielectric();
 }
 
 // Whether the segment starts where a refracted ray entered its region's shape (a mark the
 // chain below sets): the diffusion exitance there was added at the interface.
 inline bool entered_by_refraction(const Scene& scene, const MediumSegment& seg) {
-    return seg.entry_shape >= 0 && scene.shapes[seg.entry_shape].boundary() == BoundaryKind::dielectric;
+    return seg.entry_shape >= 0 && scene.shapes[seg.entry_shape].dielectric();
 }
 
 // The next ray of `ray`, whose traced path ends on a dielectric. Smooth: reflected or refracted

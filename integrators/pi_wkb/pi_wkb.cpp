@@ -238,13 +238,13 @@ struct PiWkbIntegrator::SegmentContext {
 RGB PiWkbIntegrator::source(const SegmentContext& ctx, int light, const Vec3& x, double depth, double d_depth,
                             const RGB& w, const RGB& T) const {
     if (T.max() <= 0.0) return RGB(0.0);
-    const LightArrival a = m_scene->lights[light].arrival(x);
+    const LightArrival a = m_scene->lights[light]->arrival(x);
     const RGB C = ctx.table.eval(glm::dot(a.to_light, ctx.ray.dir), ctx.unit.sigma_s * depth);
     return ctx.unit.sigma_s * d_depth * a.irradiance * T * w * C;
 }
 
 RGB PiWkbIntegrator::light_transmittance(const SegmentContext& ctx, int light, const Vec3& x) const {
-    return m_direct.lights().towards(light, m_scene->lights[light].arrival(x), x, ctx.region, ctx.stream, ctx.scratch);
+    return m_direct.lights().towards(light, m_scene->lights[light]->arrival(x), x, ctx.region, ctx.stream, ctx.scratch);
 }
 
 namespace {
@@ -325,9 +325,7 @@ void PiWkbIntegrator::add_bundle(const SegmentContext& ctx, int light, const Vec
                                  RGB& L_msc, CacheLineVector<SkyExit>& sky) const {
     const Vec3 d_v = ctx.ray.dir;
     const MppDirection fixed(d_v, to_light);
-    const Light* point = light >= 0 && std::holds_alternative<PointLight>(m_scene->lights[light].kind)
-                             ? &m_scene->lights[light]
-                             : nullptr;
+    const Light* point = light >= 0 && m_scene->lights[light]->position() ? m_scene->lights[light].get() : nullptr;
     const auto direction = [&](const Vec3& x, double t) {
         return point ? MppDirection(d_v, point->arrival(x).to_light).at(t) : fixed.at(t);
     };
@@ -385,7 +383,7 @@ RGB PiWkbIntegrator::multiple_scattering(const Ray& ray, const MediumSegment& se
     exits.clear();
     const bool sky = m_scene->environment != nullptr;
     for (size_t l = 0; l < m_scene->lights.size(); ++l) {
-        LightArrival a = m_scene->lights[l].arrival(ctx.x_in);
+        LightArrival a = m_scene->lights[l]->arrival(ctx.x_in);
         if (a.distance == 0.0) continue;
         // Inside a dielectric the paths turn towards the light's refracted direction at the entry
         // (docs/physics.md section 13); everywhere else this is the light's own direction.

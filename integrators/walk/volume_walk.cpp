@@ -205,7 +205,7 @@ RGB VolumeWalk::next_event(const Vec3& x, const Vec3& w_out, int region, double 
     RGB L;
     for (size_t j = 0; j < m_scene->lights.size(); ++j)
         L += origin.partner_weight(j, arrived) *
-             delta_light(x, w_out, medium, clear, m_scene->lights[j], stream, scratch);
+             delta_light(x, w_out, medium, clear, *m_scene->lights[j], stream, scratch);
     const double p = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
     if (m_scene->environment && (p >= 1.0 || stream.next() < p))
         // The environment-sampling half; the phase-sampled half is the path's next ray.
@@ -222,12 +222,12 @@ RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, d
     RGB L;
     origin.to_light->assign(m_scene->lights.size(), Vec3(0.0));
     for (size_t j = 0; j < m_scene->lights.size(); ++j) {
-        const LightArrival a = m_scene->lights[j].arrival(x);
+        const LightArrival a = m_scene->lights[j]->arrival(x);
         if (!a.irradiance.is_black()) (*origin.to_light)[j] = a.to_light;
     }
     if (stream.next() >= k_segment_share) return L;  // the partner's weights count the share either way
     for (size_t j = 0; j < m_scene->lights.size(); ++j) {
-        const Light& light = m_scene->lights[j];
+        const Light& light = *m_scene->lights[j];
         if ((*origin.to_light)[j] == Vec3(0.0)) continue;
         const PhaseSample q = phase.sample((*origin.to_light)[j], stream);  // q(dir) = p(to_light, dir)
         const double p = phase.eval(arrived, q.dir);                        // the path's own pdf of that direction
@@ -268,7 +268,7 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
     if (shadow_survival(medium.unit().sigma_t(), clear, k_infinity) < 1.0) return RGB(0.0);
     const int shape = m_rough_shape_of_region[region];
     // A lobe about as wide as the interface's transmission lobe (alpha), never a spike.
-    const double alpha = ggx_alpha(m_scene->shapes[shape].dielectric().roughness);
+    const double alpha = ggx_alpha(m_scene->shapes[shape].dielectric()->roughness);
     origin.phase = &medium.phase();
     origin.arrived = arrived;
     origin.shape = shape;
@@ -276,7 +276,7 @@ RGB VolumeWalk::rough_interface_segments(const Vec3& x, const Vec3& arrived, int
     origin.centres->assign(m_scene->lights.size(), Vec3(0.0));
     RGB L;
     for (size_t j = 0; j < m_scene->lights.size(); ++j) {
-        const LightArrival a = m_refracted_guide->arrival(x, m_scene->lights[j], stream, scratch);
+        const LightArrival a = m_refracted_guide->arrival(x, *m_scene->lights[j], stream, scratch);
         if (a.irradiance.is_black()) continue;
         (*origin.centres)[j] = a.to_light;
         const PhaseSample q = origin.lobe.sample(a.to_light, stream.next2());
@@ -457,13 +457,12 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& s
             }
             ray = Ray{x, ps.dir};
             lobe_pdf = ps.value;
-        } else if (const Shape& shape = m_scene->shapes[path.surface_shape];
-                   shape.boundary() == BoundaryKind::dielectric) {
+        } else if (const Shape& shape = m_scene->shapes[path.surface_shape]; shape.dielectric()) {
             origin.phase = nullptr;
             // A rough interface is a vertex with light sampling (rough_interface.h); a smooth one
             // has none: whatever the next ray reaches (the environment, after any chain of them)
             // counts in full there (its pdf 0).
-            if (shape.dielectric().rough()) {
+            if (shape.dielectric()->rough()) {
                 // Reached straight from a vertex that sent rough-interface segments to this surface.
                 const bool partnered =
                     rough_origin.phase && rough_origin.shape == path.surface_shape && !path.surface_from_outside;
@@ -482,18 +481,20 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& s
                 w.albedo = m_scene->media[shape.interior_medium].albedo_entering_at(path.surface_uv);  // refracted in
             ray = next.ray;
             lobe_pdf = next.pdf;
-        } else {  // an opaque diffuse surface: its cosine lobe takes the phase function's place
+        } else {  // an opaque surface: its lobe takes the phase function's place
             origin.phase = nullptr;
             rough_origin.phase = nullptr;
-            const Vec3 n = path.surface_normal, p = path.surface_point(ray);
-            w.beta *= m_scene->shapes[path.surface_shape].diffuse().reflectance_at(path.surface_uv);
-            L += throughput() *
-                 diffuse_delta_lighting(*m_scene, *m_accel, p, n, TransmittanceMethod::ratio_tracking, stream, scratch);
-            const CosineLobe lobe(n);
+            const Vec3 p = path.surface_point(ray);
+            const OpaqueSurface& surface = *m_scene->shapes[path.surface_shape].opaque();
+            const SurfaceView at{path.surface_normal, -ray.dir, path.surface_uv};
+            const SurfaceLobe lobe(surface, at);
+            w.beta *= surface.reflectance(at);
+            L += throughput() * surface_delta_lighting(*m_scene, *m_accel, p, lobe, TransmittanceMethod::ratio_tracking,
+                                                       stream, scratch);
             if (m_scene->environment)
                 L += throughput() * environment_sampled_half(*m_scene, *m_accel, p, lobe,
                                                              TransmittanceMethod::ratio_tracking, stream, scratch);
-            const LobeSample next = lobe.sample(stream);  // albedo cos/pi over pdf: the albedo, already in beta
+            const LobeSample next = lobe.sample(stream);  // f cos over pdf: the reflectance, already in beta
             ray = Ray{p, next.dir};
             lobe_pdf = next.pdf;
         }

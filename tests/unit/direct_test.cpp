@@ -138,7 +138,7 @@ TEST(LightCache, MatchesBruteForceTransmittance) {
         const Vec3 p = Vec3(rng.next(), rng.next(), rng.next()) * 2.0 - 1.0;
         if (glm::length(p) > 0.999) continue;
         for (int l = 0; l < 2; ++l) {
-            const LightArrival a = s.lights[l].arrival(p);
+            const LightArrival a = s.lights[l]->arrival(p);
             const RGB exact = exp_neg(scene_optical_depth(s, accel, Ray{p, a.to_light}, a.distance, scratch));
             const RGB cached = caches.get(l, 0)->transmittance(p);
             for (int c = 0; c < 3; ++c) {

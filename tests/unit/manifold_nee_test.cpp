@@ -11,6 +11,8 @@
 #include <functional>
 
 #include "core/scene/dielectric.h"
+#include "core/scene/lights/directional_light.h"
+#include "core/scene/lights/point_light.h"
 #include "tests/unit/render_harness.h"
 #include "tests/unit/test_scenes.h"
 
@@ -32,8 +34,10 @@ const auto unit_sphere = [](const Ray& r) -> std::optional<InterfaceHit> {
     return InterfaceHit{t, glm::normalize(r.at(t)), 1.0};
 };
 
-Light point_light(const Vec3& p) { return Light{PointLight{p, RGB(1.0)}}; }
-Light directional_light(const Vec3& to_light) { return Light{DirectionalLight{glm::normalize(to_light), RGB(1.0)}}; }
+PointLight point_light(const Vec3& p) { return PointLight(p, RGB(1.0)); }
+DirectionalLight directional_light(const Vec3& to_light) {
+    return DirectionalLight(glm::normalize(to_light), RGB(1.0));
+}
 
 // Sine of the refracted angle inside index n for light arriving at angle alpha outside.
 double inner_sin(double alpha, double n) { return std::sin(alpha) / n; }
@@ -64,7 +68,7 @@ TEST(ManifoldNee, FlatInterfacePointLightMatchesTheRefractedBeamsCrossSection) {
                     const double expected = (1 - F) * std::sin(alpha) / (cos_t * X * dX);
 
                     const Vec3 x(X, 0, -z);
-                    const Light light = point_light(Vec3(0, 0, h));
+                    const PointLight light = point_light(Vec3(0, 0, h));
                     const auto p = solve_refracted_path(x, glm::normalize(Vec3(0, 0, h) - x), light, n, flat_interface);
                     ASSERT_TRUE(p) << n << " " << h << " " << z << " " << X;
                     EXPECT_NEAR(p->irradiance_factor / expected, 1.0, 1e-7) << n << " " << h << " " << z << " " << X;
@@ -87,10 +91,9 @@ TEST(ManifoldNee, FlatInterfaceDirectionalLightIsTheBeamsCompression) {
     // spread over a cross-section cos(theta) per unit area: E_x / E = (1 - F) cos(alpha) / cos(theta).
     for (const double n : {1.33, 1.5})
         for (const double alpha : {0.0, 0.3, 1.0, 1.5}) {
-            const Light light = directional_light(Vec3(std::sin(alpha), 0, std::cos(alpha)));
+            const DirectionalLight light = directional_light(Vec3(std::sin(alpha), 0, std::cos(alpha)));
             const Vec3 x(0.2, -0.4, -0.7);
-            const auto p =
-                solve_refracted_path(x, std::get<DirectionalLight>(light.kind).to_light, light, n, flat_interface);
+            const auto p = solve_refracted_path(x, light.arrival(x).to_light, light, n, flat_interface);
             ASSERT_TRUE(p) << n << " " << alpha;
             const double s = inner_sin(alpha, n), cos_t = std::sqrt(1 - s * s);
             const double F = fresnel_dielectric(std::cos(alpha), n);
@@ -146,7 +149,7 @@ TEST(ManifoldNee, SphereAgreesWithTheDensityOfForwardTracedRays) {
     const double n = 1.35, radius = 2e-3, window = 8 * radius;
     const int grid = 1200;
     for (const Vec3& x : {Vec3(0, 0, 0), Vec3(0.3, 0.1, 0.2), Vec3(-0.5, 0.2, 0.6), Vec3(0.2, -0.1, -0.4)}) {
-        const Light sun = directional_light(Vec3(0, 0, 1));
+        const DirectionalLight sun = directional_light(Vec3(0, 0, 1));
         const auto p = solve_refracted_path(x, Vec3(0, 0, 1), sun, n, unit_sphere);
         ASSERT_TRUE(p);
         const Vec3 y = x + p->hit.t * p->dir;
@@ -207,7 +210,7 @@ TEST(ManifoldNee, SphereSolutionsBeyondTheSeedsAreMeasured) {
     // share of the delta light's irradiance (summed over all paths) that the seeded solution
     // misses in each case. At the centre, by symmetry, the axial path is the only one.
     const double n = 1.35;
-    const Light sun = directional_light(Vec3(0, 0, 1));
+    const DirectionalLight sun = directional_light(Vec3(0, 0, 1));
     EXPECT_EQ(all_refracted_paths(Vec3(0.0), sun, n).size(), 1u);
     double volume = 0.0, unlit = 0.0, several = 0.0, stalled = 0.0;
     double total = 0.0, missed_several = 0.0, missed_stalled = 0.0;
@@ -412,7 +415,7 @@ TEST(ManifoldNee, FacetedSphereWalksOntoTheFaceThatRefractsTowardsTheLight) {
     glass.material = DielectricMaterial{n};
     add_bounded_shape(s, glass, 0);
     const Vec3 to_light = glm::normalize(Vec3(0.6, 0.2, 1.0));
-    s.lights.push_back(Light{DirectionalLight{to_light, RGB(2.0)}});
+    s.lights.push_back(std::make_shared<DirectionalLight>(to_light, RGB(2.0)));
     const SceneAccel accel(s);
     const ManifoldNee mnee(s, accel);
     SampleStream stream(3);
@@ -422,7 +425,7 @@ TEST(ManifoldNee, FacetedSphereWalksOntoTheFaceThatRefractsTowardsTheLight) {
     for (int i = 0; i < 5; ++i)
         for (int j = 0; j < 5; ++j) {
             const Vec3 x(-0.4 + 0.2 * i, -0.4 + 0.2 * j, 0.1 * (i - j));
-            const LightArrival a = mnee.arrival(x, s.lights[0], stream, scratch);
+            const LightArrival a = mnee.arrival(x, *s.lights[0], stream, scratch);
             if (a.irradiance.is_black()) continue;  // between the faces' beams, or Newton stalled at an edge
             ++lit;
             const auto [t, N] = first_face(mesh, Ray{x, a.to_light});

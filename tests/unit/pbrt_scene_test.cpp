@@ -489,7 +489,7 @@ Shape "sphere"
     EXPECT_EQ(medium["mfp"], Json::parse("[0.5, 0.25, 0.125]"));
     const Scene skin_scene = parse_scene(skin.scene.dump(), test::temp_path("skin.pbrt"));
     EXPECT_TRUE(skin_scene.media[0].textured());
-    EXPECT_EQ(skin_scene.shapes[0].boundary(), BoundaryKind::dielectric);
+    EXPECT_TRUE(skin_scene.shapes[0].dielectric());
     EXPECT_NE(error_of("Camera \"perspective\"\nWorldBegin\nTexture \"c\" \"spectrum\" \"checkerboard\"\n"
                        "Material \"diffuse\" \"texture reflectance\" \"c\"\n")
                   .find("pivol reads \"spectrum\" \"imagemap\" textures only"),

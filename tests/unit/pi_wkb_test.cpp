@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "core/scene/camera.h"
+#include "core/scene/lights/directional_light.h"
+#include "core/scene/lights/point_light.h"
 #include "core/scene/scene_loader.h"
 #include "integrators/multiple_scattering/ms_phase.h"
 #include "integrators/pi_wkb/mpp.h"
@@ -333,7 +335,7 @@ TEST(Mpp, EndPointsOfReadingBLieOnTheBisector) {
 TEST(Mpp, PathsTurnTowardsAPointLightSeenFromWhereTheyAre) {
     const Scene s = wide_medium(1.0);
     const SceneAccel accel(s);
-    const Light lamp{PointLight{Vec3(3, 4, 0), RGB(1.0)}};
+    const PointLight lamp(Vec3(3, 4, 0), RGB(1.0));
     const Vec3 d_v(0, 0, -1);
     const auto towards_lamp = [&](const Vec3& x, double t) {
         return MppDirection(d_v, lamp.arrival(x).to_light).at(t);

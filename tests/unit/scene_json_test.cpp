@@ -45,8 +45,9 @@ TEST(SceneJson, ParsesTheBaseScene) {
     EXPECT_DOUBLE_EQ(s.media[0].phase().mean_cosine(), 0.5);
     ASSERT_EQ(s.regions.size(), 1u);
     EXPECT_EQ(s.regions[0].shape, 0);
-    const auto& d = std::get<DirectionalLight>(s.lights[0].kind);
-    EXPECT_NEAR(glm::length(d.to_light - Vec3(0, 1, 0)), 0.0, 1e-15);  // normalised
+    ASSERT_EQ(s.lights.size(), 1u);
+    EXPECT_FALSE(s.lights[0]->position());  // directional: infinitely far away
+    EXPECT_NEAR(glm::length(s.lights[0]->arrival(Vec3(0.0)).to_light - Vec3(0, 1, 0)), 0.0, 1e-15);  // normalised
     EXPECT_EQ(s.film.width, 8);
     EXPECT_EQ(s.integrator.name, "direct");
 }
@@ -277,19 +278,19 @@ TEST(SceneJson, InlineMeshesAndMatricesPlaceTheTriangles) {
 
 TEST(SceneJson, ParsesDielectricMaterials) {
     const Scene glass = parse_scene(k_base, "test.json", {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1.35}"});
-    ASSERT_EQ(glass.shapes[0].boundary(), BoundaryKind::dielectric);
-    EXPECT_EQ(glass.shapes[0].dielectric().ior, 1.35);
+    ASSERT_TRUE(glass.shapes[0].dielectric());
+    EXPECT_EQ(glass.shapes[0].dielectric()->ior, 1.35);
     EXPECT_EQ(glass.first_dielectric_shape(), 0);
     EXPECT_EQ(glass.regions.size(), 1u);  // the medium inside stays
     // Index 1 is no interface: kept as an index-matched boundary, with or without interior.
     const Scene matched = parse_scene(k_base, "test.json", {"/shapes/0/material={\"type\":\"dielectric\",\"ior\":1}"});
-    EXPECT_EQ(matched.shapes[0].boundary(), BoundaryKind::index_matched);
+    EXPECT_TRUE(matched.shapes[0].index_matched());
     EXPECT_EQ(matched.first_dielectric_shape(), -1);
     const Scene empty = parse_scene(k_base, "test.json",
                                     {"/shapes/0/interior=\"m\"",
                                      "/shapes/1={\"type\":\"sphere\",\"center\":[3,0,0],"
                                      "\"radius\":1,\"material\":{\"type\":\"dielectric\",\"ior\":1.5}}"});
-    EXPECT_EQ(empty.shapes[1].boundary(), BoundaryKind::dielectric);
+    EXPECT_TRUE(empty.shapes[1].dielectric());
     EXPECT_EQ(empty.regions.size(), 1u);  // glass without interior adds no region
 }
 
