@@ -4,7 +4,8 @@
 // Inside integrators/ the sub-folders are layers too, in the order of k_integrator_layers: a loop
 // between two of them (pi-wkb and the diffusion family once included each other) breaks it.
 // And what a thread owns is in the arguments: no hidden per-thread buffers in accel/ or
-// integrators/ (core/base/scratch.h).
+// integrators/ (core/base/scratch.h). And only the scene loader knows which kinds of light and
+// of opaque surface there are.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -125,4 +126,27 @@ TEST(Layering, NoThreadLocalBuffersInAccelOrIntegrators) {
                     << " keeps a thread_local; lease it from the Scratch instead";
         }
     EXPECT_GT(files, 30);
+}
+
+// A light or an opaque material is one file plus its line in the scene loader
+// (docs/architecture.md): nothing else names a kind of light or of opaque surface, so that no
+// integrator can treat one apart from the rest.
+TEST(Layering, OnlyTheLoaderKnowsTheKindsOfLightAndOpaqueSurface) {
+    const fs::path root = PIVOL_SOURCE_DIR;
+    const std::regex kind_include(R"re(^\s*#\s*include\s+"core/scene/(lights/|materials/diffuse))re");
+    int files = 0;
+    for (const char* top : {"core", "accel", "integrators", "apps", "python"})
+        for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+            const std::string ext = entry.path().extension().string();
+            const std::string name = fs::relative(entry.path(), root).generic_string();
+            if ((ext != ".h" && ext != ".cpp") || name == "core/scene/scene_loader.cpp") continue;
+            ++files;
+            std::ifstream in(entry.path());
+            std::string line;
+            for (int number = 1; std::getline(in, line); ++number)
+                EXPECT_FALSE(std::regex_search(line, kind_include))
+                    << name << ":" << number << " includes a kind of light or opaque surface; ask its interface "
+                    << "(core/scene/light.h, core/scene/opaque_surface.h) instead";
+        }
+    EXPECT_GT(files, 100);
 }
