@@ -161,44 +161,51 @@ PIVOL_VECTOR_CLONES void accumulate_predictions(WindowColumns& w, const std::vec
 }
 
 TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                              const Planes& features, const NlMeansWindow& window, const PixelRect& tile) {
+                              const Planes& features, const NlMeansWindow& window, int stride, const PixelRect& tile) {
     const int R = window.search_radius, side = 2 * R + 1, d = 3 + features.channels;
-    const size_t neighbours = size_t(side) * side, pixels = size_t(tile.width()) * tile.height();
+    const size_t neighbours = size_t(side) * side;
     const PixelRect area = tile.grown(R).clipped(image.width, image.height);
     TileAccumulation acc{area, std::vector<double>(size_t(area.width()) * area.height() * 3, 0.0),
                          std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
-    // Each offset's weights over the tile, stored per pixel so that a window's are contiguous.
-    std::vector<float> weights(pixels * neighbours), offset_weights;
+    struct Centre {
+        int x, y;
+        size_t in_tile;  // its index among the tile's pixels
+    };
+    std::vector<Centre> centres;
+    for (int y = tile.first_y(stride); y < tile.y1; y += stride)
+        for (int x = tile.first_x(stride); x < tile.x1; x += stride)
+            centres.push_back({x, y, size_t(y - tile.y0) * tile.width() + (x - tile.x0)});
+    // Each offset's weights at the centres, stored per centre so that a window's are contiguous.
+    std::vector<float> weights(centres.size() * neighbours), offset_weights;
     NlMeansScratch scratch;
     for (int dy = -R; dy <= R; ++dy)
         for (int dx = -R; dx <= R; ++dx) {
-            nl_means_weights(guide, guide_variance, tile, dx, dy, window.patch_radius, window.k, offset_weights,
+            nl_means_weights(guide, guide_variance, tile, stride, dx, dy, window.patch_radius, window.k, offset_weights,
                              scratch);
             const size_t offset = size_t(dy + R) * side + (dx + R);
-            for (size_t p = 0; p < pixels; ++p) weights[p * neighbours + offset] = offset_weights[p];
+            for (size_t c = 0; c < centres.size(); ++c)
+                weights[c * neighbours + offset] = offset_weights[centres[c].in_tile];
         }
     std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta;
     WindowColumns columns;
     columns.reserve(d, neighbours);
-    for (int y = tile.y0; y < tile.y1; ++y)
-        for (int x = tile.x0; x < tile.x1; ++x) {
-            const size_t p = size_t(y - tile.y0) * tile.width() + (x - tile.x0);
-            gather_window(image, features, &weights[p * neighbours], x, y, R, area, columns);
-            normal_equations(columns, A, b);
-            solve_normal_equations(A, b, d, beta);
-            accumulate_predictions(columns, beta, acc);
-        }
+    for (size_t c = 0; c < centres.size(); ++c) {
+        gather_window(image, features, &weights[c * neighbours], centres[c].x, centres[c].y, R, area, columns);
+        normal_equations(columns, A, b);
+        solve_normal_equations(A, b, d, beta);
+        accumulate_predictions(columns, beta, acc);
+    }
     return acc;
 }
 
 }  // namespace
 
 Planes collaborative_regression(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                                const Planes& features, const NlMeansWindow& window) {
+                                const Planes& features, const NlMeansWindow& window, int centre_stride) {
     const TileGrid tiles(image.width, image.height, k_denoiser_tile);
     std::vector<TileAccumulation> parts(tiles.count());
     parallel_for_index(0, tiles.count(), [&](int t) {
-        parts[t] = regress_tile(image, guide, guide_variance, features, window, tile_rect(tiles, t));
+        parts[t] = regress_tile(image, guide, guide_variance, features, window, centre_stride, tile_rect(tiles, t));
     });
     std::vector<double> colour(size_t(image.width) * image.height * 3, 0.0),
         weight(size_t(image.width) * image.height, 0.0);
@@ -211,8 +218,13 @@ Planes collaborative_regression(const Planes& image, const Planes& guide, const 
                 weight[to] += part.weight[from];
             }
     Planes result(image.width, image.height, 3);
-    for (size_t i = 0; i < weight.size(); ++i)
-        for (int c = 0; c < 3; ++c) result.values[i * 3 + c] = float(colour[i * 3 + c] / weight[i]);
+    for (size_t i = 0; i < weight.size(); ++i) {
+        const double own = 1.0 - weight[i];
+        for (int c = 0; c < 3; ++c)
+            result.values[i * 3 + c] =
+                own > 0.0 ? float((colour[i * 3 + c] + own * image.values[i * 3 + c]) / (weight[i] + own))
+                          : float(colour[i * 3 + c] / weight[i]);
+    }
     return result;
 }
 

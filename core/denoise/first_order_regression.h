@@ -12,10 +12,13 @@
 namespace pivol {
 
 // `image` (RGB) regressed on `features` (any channels), with weights from `guide` and its
-// `guide_variance` (RGB). Parallel over tiles, each accumulating into its own buffer, gathered
-// in tile order: the result does not depend on the number of threads.
+// `guide_variance` (RGB), in the windows around the pixels whose coordinates are both multiples
+// of `centre_stride` (1: every pixel). A pixel whose weights from all windows sum to less than 1
+// (its own window's weight of itself: sparse windows that all but ignore an outlier) is topped
+// up to 1 with its own colour, so that sparse windows do not erase what its own would keep. Parallel over tiles, each
+// accumulating into its own buffer, gathered in tile order: the result does not depend on the number of threads.
 Planes collaborative_regression(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                                const Planes& features, const NlMeansWindow& window);
+                                const Planes& features, const NlMeansWindow& window, int centre_stride);
 
 // The weighted least-squares coefficients beta minimising sum_i w_i |X_i beta - y_i|^2, from the
 // normal equations A beta = b (A = X^T W X, d x d, row-major; b = X^T W Y, d x 3): a Cholesky

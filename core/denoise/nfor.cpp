@@ -16,6 +16,13 @@ namespace {
 constexpr int k_patch_radius = 3, k_window_radius = 9;
 constexpr float k_bandwidths[2] = {0.5f, 1.0f};
 constexpr NlMeansWindow k_map_smoothing{1, 9, 1.0f};
+// The stride of each bandwidth's first-pass windows. The wide one's estimates, chosen where the
+// image is smooth and only an input to the second pass (which regresses around every pixel),
+// come from windows around every second pixel in x and y (each pixel still lies in about 90): a
+// quarter of the windows for the same error. The narrow one's, chosen along edges, keep every
+// pixel's window: sparser, they moved the mean of small edge-dominated images (BENCHMARKS.md,
+// "Denoising: a sparser wide pass").
+constexpr int k_first_pass_strides[2] = {1, 2};
 
 template <typename PerValue>
 Planes combine(const Planes& a, PerValue&& f) {
@@ -29,11 +36,12 @@ struct HalfEstimates {
     Planes error;      // the estimated squared error of their mean, smoothed
 };
 
-HalfEstimates regress_halves(const DenoiserInput& in, const Planes& mean, const Planes& mean_variance, float k) {
-    const NlMeansWindow window{k_patch_radius, k_window_radius, k};
+HalfEstimates regress_halves(const DenoiserInput& in, const Planes& mean, const Planes& mean_variance, int bandwidth) {
+    const NlMeansWindow window{k_patch_radius, k_window_radius, k_bandwidths[bandwidth]};
+    const int stride = k_first_pass_strides[bandwidth];
     HalfEstimates h;
-    h.even = collaborative_regression(in.even, in.odd, in.odd_variance, in.features, window);
-    h.odd = collaborative_regression(in.odd, in.even, in.even_variance, in.features, window);
+    h.even = collaborative_regression(in.even, in.odd, in.odd_variance, in.features, window, stride);
+    h.odd = collaborative_regression(in.odd, in.even, in.even_variance, in.features, window, stride);
     // Each half's error against the other, whose noise is independent of it, less that noise,
     // and less the halves' own disagreement (section 5.3).
     const Planes noisy_error = combine(in.even, [&](size_t i) {
@@ -51,8 +59,8 @@ Planes nfor_denoise(const DenoiserInput& in) {
     const Planes mean = combine(in.even, [&](size_t i) { return 0.5f * (in.even.values[i] + in.odd.values[i]); });
     const Planes mean_variance =
         combine(in.even, [&](size_t i) { return 0.25f * (in.even_variance.values[i] + in.odd_variance.values[i]); });
-    const HalfEstimates narrow = regress_halves(in, mean, mean_variance, k_bandwidths[0]);
-    const HalfEstimates wide = regress_halves(in, mean, mean_variance, k_bandwidths[1]);
+    const HalfEstimates narrow = regress_halves(in, mean, mean_variance, 0);
+    const HalfEstimates wide = regress_halves(in, mean, mean_variance, 1);
     const Planes choice = nl_means_filter(
         combine(mean, [&](size_t i) { return narrow.error.values[i] < wide.error.values[i] ? 0.0f : 1.0f; }), mean,
         mean_variance, k_map_smoothing);
@@ -67,7 +75,7 @@ Planes nfor_denoise(const DenoiserInput& in) {
         return 0.25f * d * d;
     });
     Planes result = collaborative_regression(both, both, both_variance, in.features,
-                                             {k_patch_radius, k_window_radius, k_bandwidths[1]});
+                                             {k_patch_radius, k_window_radius, k_bandwidths[1]}, 1);
     for (size_t i = 0; i < result.values.size(); ++i)
         result.values[i] = std::isfinite(result.values[i]) ? std::max(result.values[i], 0.0f) : mean.values[i];
     return result;
@@ -76,9 +84,10 @@ Planes nfor_denoise(const DenoiserInput& in) {
 std::string nfor_description() {
     return "NFOR (Bitterli et al. 2016) without feature prefiltering: patch radius " + std::to_string(k_patch_radius) +
            ", window radius " + std::to_string(k_window_radius) + ", bandwidths " + number_text(k_bandwidths[0]) +
-           " and " + number_text(k_bandwidths[1]) + ", error maps smoothed with NL-means (patch " +
-           std::to_string(k_map_smoothing.patch_radius) + ", window " + std::to_string(k_map_smoothing.search_radius) +
-           ", k " + number_text(k_map_smoothing.k) + ")";
+           " and " + number_text(k_bandwidths[1]) + " (the first pass's windows at strides of " +
+           std::to_string(k_first_pass_strides[0]) + " and " + std::to_string(k_first_pass_strides[1]) +
+           " pixels), error maps smoothed with NL-means (patch " + std::to_string(k_map_smoothing.patch_radius) +
+           ", window " + std::to_string(k_map_smoothing.search_radius) + ", k " + number_text(k_map_smoothing.k) + ")";
 }
 
 }  // namespace pivol

@@ -61,9 +61,9 @@ PIVOL_VECTOR_CLONES void fill_distance_tables(const Planes& guide, const Planes&
 
 }  // namespace
 
-PIVOL_VECTOR_CLONES void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx,
-                                          int dy, int patch_radius, float k, std::vector<float>& weights,
-                                          NlMeansScratch& scratch) {
+PIVOL_VECTOR_CLONES void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect,
+                                          int stride, int dx, int dy, int patch_radius, float k,
+                                          std::vector<float>& weights, NlMeansScratch& scratch) {
     const int W = guide.width, H = guide.height;
     if (guide.channels > k_max_channels) throw std::invalid_argument("an NL-means guide of more than 8 channels");
     weights.assign(size_t(rect.width()) * rect.height(), 0.0f);
@@ -73,8 +73,8 @@ PIVOL_VECTOR_CLONES void nl_means_weights(const Planes& guide, const Planes& var
     if (tables.region.empty()) return;
     fill_distance_tables(guide, variance, dx, dy, k, tables, scratch.row_distances);
     const PixelRect centres = rect.intersected(valid);
-    for (int y = centres.y0; y < centres.y1; ++y)
-        for (int x = centres.x0; x < centres.x1; ++x) {
+    for (int y = centres.first_y(stride); y < centres.y1; y += stride)
+        for (int x = centres.first_x(stride); x < centres.x1; x += stride) {
             const PixelRect patch = PixelRect{x, y, x + 1, y + 1}.grown(patch_radius).intersected(tables.region);
             const double area = double(patch.width()) * patch.height();
             double distance = 0.0;
@@ -95,7 +95,7 @@ Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& v
         std::vector<double> sums(total.size() * image.channels, 0.0);
         for (int dy = -R; dy <= R; ++dy)
             for (int dx = -R; dx <= R; ++dx) {
-                nl_means_weights(guide, variance, tile, dx, dy, window.patch_radius, window.k, weights, scratch);
+                nl_means_weights(guide, variance, tile, 1, dx, dy, window.patch_radius, window.k, weights, scratch);
                 for (int y = tile.y0; y < tile.y1; ++y)
                     for (int x = tile.x0; x < tile.x1; ++x) {
                         const size_t i = size_t(y - tile.y0) * tile.width() + (x - tile.x0);

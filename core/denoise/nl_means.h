@@ -23,10 +23,10 @@ struct NlMeansScratch {
     std::vector<float> row_distances;   // one row's per-channel distances
 };
 
-// w(p, p + (dx, dy)) for every pixel p of `rect`, row by row into `weights` (rect's size); 0
-// where p + (dx, dy) lies outside the image. `guide` and `variance` have the same channels, at
-// most 8.
-void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int dx, int dy,
+// w(p, p + (dx, dy)) for every pixel p of `rect` whose coordinates are both multiples of
+// `stride`, row by row into `weights` (rect's size); 0 at the other pixels and where p + (dx, dy)
+// lies outside the image. `guide` and `variance` have the same channels, at most 8.
+void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int stride, int dx, int dy,
                       int patch_radius, float k, std::vector<float>& weights, NlMeansScratch& scratch);
 
 // The NL-means filter of `image` (any channels) with weights from `guide` and its variance:

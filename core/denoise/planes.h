@@ -35,6 +35,9 @@ struct PixelRect {
     PixelRect intersected(const PixelRect& o) const {
         return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
     }
+    // The first of its columns (rows) at or after x0 (y0) that is a multiple of `stride`; x0, y0 >= 0.
+    int first_x(int stride) const { return (x0 + stride - 1) / stride * stride; }
+    int first_y(int stride) const { return (y0 + stride - 1) / stride * stride; }
 };
 
 // Tile `tile` of `grid` as a rectangle. The denoiser's passes run over the tiles of edge

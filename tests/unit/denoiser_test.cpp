@@ -151,3 +151,27 @@ TEST(Denoiser, LeastSquaresIsExactAndDropsWhatTheWindowCannotDetermine) {
         EXPECT_EQ(beta[3 * 3 + c], 0.0);
     }
 }
+
+TEST(Denoiser, SparseWindowsReproduceALinearImageAndKeepAnOutlierNoneWeighs) {
+    // A linear ramp in x and y with a flat feature: every window's first-order fit is exact, at
+    // any stride of the windows. One outlier at odd coordinates, which the windows around its
+    // neighbours all but ignore, keeps its own colour at stride 2 as its own window keeps it at 1.
+    Planes image(k_size, k_size, 3), variance(k_size, k_size, 3), features(k_size, k_size, 7);
+    for (int y = 0; y < k_size; ++y)
+        for (int x = 0; x < k_size; ++x)
+            for (int c = 0; c < 3; ++c) {
+                image.at(x, y)[c] = 0.1f + 0.01f * x + 0.02f * y;
+                variance.at(x, y)[c] = 1e-2f;
+            }
+    const NlMeansWindow window{3, 9, 1.0f};
+    for (const int stride : {1, 2}) {
+        const Planes fit = collaborative_regression(image, image, variance, features, window, stride);
+        for (size_t i = 0; i < fit.values.size(); ++i) ASSERT_NEAR(fit.values[i], image.values[i], 1e-4) << stride;
+    }
+    Planes outlier = image;
+    for (int c = 0; c < 3; ++c) outlier.at(21, 13)[c] = 50.0f;
+    for (const int stride : {1, 2}) {
+        const Planes fit = collaborative_regression(outlier, outlier, variance, features, window, stride);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(fit.at(21, 13)[c], 50.0f, 0.5f) << stride;
+    }
+}
