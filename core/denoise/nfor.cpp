@@ -33,10 +33,20 @@ Planes combine(const Planes& a, PerValue&& f) {
 
 struct HalfEstimates {
     Planes even, odd;  // each half regressed with weights from the other
-    Planes error;      // the estimated squared error of their mean, smoothed
+    Planes error;      // the estimated squared error of their mean, before smoothing
 };
 
-HalfEstimates regress_halves(const DenoiserInput& in, const Planes& mean, const Planes& mean_variance, int bandwidth) {
+// a's channels then b's, per pixel.
+Planes side_by_side(const Planes& a, const Planes& b) {
+    Planes out(a.width, a.height, a.channels + b.channels);
+    for (size_t p = 0; p < size_t(a.width) * a.height; ++p) {
+        std::copy_n(&a.values[p * a.channels], a.channels, &out.values[p * out.channels]);
+        std::copy_n(&b.values[p * b.channels], b.channels, &out.values[p * out.channels + a.channels]);
+    }
+    return out;
+}
+
+HalfEstimates regress_halves(const DenoiserInput& in, int bandwidth) {
     const NlMeansWindow window{k_patch_radius, k_window_radius, k_bandwidths[bandwidth]};
     const int stride = k_first_pass_strides[bandwidth];
     HalfEstimates h;
@@ -44,12 +54,11 @@ HalfEstimates regress_halves(const DenoiserInput& in, const Planes& mean, const 
     h.odd = collaborative_regression(in.odd, in.even, in.even_variance, in.features, window, stride);
     // Each half's error against the other, whose noise is independent of it, less that noise,
     // and less the halves' own disagreement (section 5.3).
-    const Planes noisy_error = combine(in.even, [&](size_t i) {
+    h.error = combine(in.even, [&](size_t i) {
         const float e = in.odd.values[i] - h.even.values[i], o = in.even.values[i] - h.odd.values[i];
         const float residual = 0.25f * (h.even.values[i] - h.odd.values[i]) * (h.even.values[i] - h.odd.values[i]);
         return 0.5f * ((e * e - in.odd_variance.values[i]) + (o * o - in.even_variance.values[i])) - residual;
     });
-    h.error = nl_means_filter(noisy_error, mean, mean_variance, k_map_smoothing);
     return h;
 }
 
@@ -59,11 +68,17 @@ Planes nfor_denoise(const DenoiserInput& in) {
     const Planes mean = combine(in.even, [&](size_t i) { return 0.5f * (in.even.values[i] + in.odd.values[i]); });
     const Planes mean_variance =
         combine(in.even, [&](size_t i) { return 0.25f * (in.even_variance.values[i] + in.odd_variance.values[i]); });
-    const HalfEstimates narrow = regress_halves(in, mean, mean_variance, 0);
-    const HalfEstimates wide = regress_halves(in, mean, mean_variance, 1);
-    const Planes choice = nl_means_filter(
-        combine(mean, [&](size_t i) { return narrow.error.values[i] < wide.error.values[i] ? 0.0f : 1.0f; }), mean,
-        mean_variance, k_map_smoothing);
+    const HalfEstimates narrow = regress_halves(in, 0);
+    const HalfEstimates wide = regress_halves(in, 1);
+    // Both error maps smoothed in one filter: its weights (the guide's) serve both.
+    const Planes errors = nl_means_filter(side_by_side(narrow.error, wide.error), mean, mean_variance, k_map_smoothing);
+    const Planes choice =
+        nl_means_filter(combine(mean,
+                                [&](size_t i) {
+                                    const size_t p = i / 3, c = i % 3;
+                                    return errors.values[p * 6 + c] < errors.values[p * 6 + 3 + c] ? 0.0f : 1.0f;
+                                }),
+                        mean, mean_variance, k_map_smoothing);
     auto blend = [&](const Planes& a, const Planes& b) {
         return combine(a, [&](size_t i) { return a.values[i] + choice.values[i] * (b.values[i] - a.values[i]); });
     };
