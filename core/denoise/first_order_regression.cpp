@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "core/base/parallel.h"
 #include "core/base/vector_clones.h"
@@ -160,56 +161,71 @@ PIVOL_VECTOR_CLONES void accumulate_predictions(WindowColumns& w, const std::vec
     }
 }
 
-TileAccumulation regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                              const Planes& features, const NlMeansWindow& window, int stride, const PixelRect& tile) {
-    const int R = window.search_radius, side = 2 * R + 1, d = 3 + features.channels;
-    const size_t neighbours = size_t(side) * side;
-    const PixelRect area = tile.grown(R).clipped(image.width, image.height);
-    TileAccumulation acc{area, std::vector<double>(size_t(area.width()) * area.height() * 3, 0.0),
-                         std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
+// A pass's windows in one tile: their centres, and each one's weights of its (2R+1)^2
+// neighbours in row order (contiguous).
+struct PassWindows {
     struct Centre {
         int x, y;
         size_t in_tile;  // its index among the tile's pixels
     };
     std::vector<Centre> centres;
-    for (int y = tile.first_y(stride); y < tile.y1; y += stride)
-        for (int x = tile.first_x(stride); x < tile.x1; x += stride)
-            centres.push_back({x, y, size_t(y - tile.y0) * tile.width() + (x - tile.x0)});
-    // Each offset's weights at the centres, stored per centre so that a window's are contiguous.
-    std::vector<float> weights(centres.size() * neighbours), offset_weights;
+    std::vector<float> weights;
+};
+
+// Each pass's accumulation over the tile.
+std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
+                                           const Planes& features, int patch_radius, int R,
+                                           const std::vector<RegressionPass>& passes, const PixelRect& tile) {
+    const int side = 2 * R + 1, d = 3 + features.channels;
+    const size_t neighbours = size_t(side) * side;
+    const PixelRect area = tile.grown(R).clipped(image.width, image.height);
+    int every = 0;  // the distances are needed at the multiples of every pass's stride
+    std::vector<PassWindows> windows(passes.size());
+    for (size_t i = 0; i < passes.size(); ++i) {
+        const int stride = passes[i].centre_stride;
+        every = std::gcd(every, stride);
+        for (int y = tile.first_y(stride); y < tile.y1; y += stride)
+            for (int x = tile.first_x(stride); x < tile.x1; x += stride)
+                windows[i].centres.push_back({x, y, size_t(y - tile.y0) * tile.width() + (x - tile.x0)});
+        windows[i].weights.resize(windows[i].centres.size() * neighbours);
+    }
+    std::vector<float> distances;
     NlMeansScratch scratch;
     for (int dy = -R; dy <= R; ++dy)
         for (int dx = -R; dx <= R; ++dx) {
-            nl_means_weights(guide, guide_variance, tile, stride, dx, dy, window.patch_radius, window.k, offset_weights,
-                             scratch);
+            nl_means_distances(guide, guide_variance, tile, every, dx, dy, patch_radius, distances, scratch);
             const size_t offset = size_t(dy + R) * side + (dx + R);
-            for (size_t c = 0; c < centres.size(); ++c)
-                weights[c * neighbours + offset] = offset_weights[centres[c].in_tile];
+            for (size_t i = 0; i < passes.size(); ++i)
+                for (size_t c = 0; c < windows[i].centres.size(); ++c)
+                    windows[i].weights[c * neighbours + offset] =
+                        nl_means_weight(distances[windows[i].centres[c].in_tile], passes[i].k);
         }
     std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta;
     WindowColumns columns;
     columns.reserve(d, neighbours);
-    for (size_t c = 0; c < centres.size(); ++c) {
-        gather_window(image, features, &weights[c * neighbours], centres[c].x, centres[c].y, R, area, columns);
-        normal_equations(columns, A, b);
-        solve_normal_equations(A, b, d, beta);
-        accumulate_predictions(columns, beta, acc);
+    std::vector<TileAccumulation> out;
+    for (const PassWindows& pass : windows) {
+        TileAccumulation acc{area, std::vector<double>(size_t(area.width()) * area.height() * 3, 0.0),
+                             std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
+        for (size_t c = 0; c < pass.centres.size(); ++c) {
+            gather_window(image, features, &pass.weights[c * neighbours], pass.centres[c].x, pass.centres[c].y, R, area,
+                          columns);
+            normal_equations(columns, A, b);
+            solve_normal_equations(A, b, d, beta);
+            accumulate_predictions(columns, beta, acc);
+        }
+        out.push_back(std::move(acc));
     }
-    return acc;
+    return out;
 }
 
-}  // namespace
-
-Planes collaborative_regression(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                                const Planes& features, const NlMeansWindow& window, int centre_stride) {
-    const TileGrid tiles(image.width, image.height, k_denoiser_tile);
-    std::vector<TileAccumulation> parts(tiles.count());
-    parallel_for_index(0, tiles.count(), [&](int t) {
-        parts[t] = regress_tile(image, guide, guide_variance, features, window, centre_stride, tile_rect(tiles, t));
-    });
+// The tiles' accumulations of one pass summed in tile order, each pixel's predictions over its
+// weights (topped up to 1 with its own colour).
+Planes gathered(const Planes& image, const std::vector<std::vector<TileAccumulation>>& tiles, size_t pass) {
     std::vector<double> colour(size_t(image.width) * image.height * 3, 0.0),
         weight(size_t(image.width) * image.height, 0.0);
-    for (const TileAccumulation& part : parts)
+    for (const std::vector<TileAccumulation>& tile : tiles) {
+        const TileAccumulation& part = tile[pass];
         for (int y = part.area.y0; y < part.area.y1; ++y)
             for (int x = part.area.x0; x < part.area.x1; ++x) {
                 const size_t from = size_t(y - part.area.y0) * part.area.width() + (x - part.area.x0);
@@ -217,6 +233,7 @@ Planes collaborative_regression(const Planes& image, const Planes& guide, const 
                 for (int c = 0; c < 3; ++c) colour[to * 3 + c] += part.colour[from * 3 + c];
                 weight[to] += part.weight[from];
             }
+    }
     Planes result(image.width, image.height, 3);
     for (size_t i = 0; i < weight.size(); ++i) {
         const double own = 1.0 - weight[i];
@@ -226,6 +243,22 @@ Planes collaborative_regression(const Planes& image, const Planes& guide, const 
                           : float(colour[i * 3 + c] / weight[i]);
     }
     return result;
+}
+
+}  // namespace
+
+std::vector<Planes> collaborative_regressions(const Planes& image, const Planes& guide, const Planes& guide_variance,
+                                              const Planes& features, int patch_radius, int search_radius,
+                                              const std::vector<RegressionPass>& passes) {
+    const TileGrid tiles(image.width, image.height, k_denoiser_tile);
+    std::vector<std::vector<TileAccumulation>> parts(tiles.count());
+    parallel_for_index(0, tiles.count(), [&](int t) {
+        parts[t] = regress_tile(image, guide, guide_variance, features, patch_radius, search_radius, passes,
+                                tile_rect(tiles, t));
+    });
+    std::vector<Planes> results;
+    for (size_t pass = 0; pass < passes.size(); ++pass) results.push_back(gathered(image, parts, pass));
+    return results;
 }
 
 }  // namespace pivol

@@ -2,6 +2,7 @@
 #include "core/denoise/nfor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/base/number_text.h"
@@ -21,7 +22,7 @@ constexpr NlMeansWindow k_map_smoothing{1, 9, 1.0f};
 // come from windows around every second pixel in x and y (each pixel still lies in about 90): a
 // quarter of the windows for the same error. The narrow one's, chosen along edges, keep every
 // pixel's window: sparser, they moved the mean of small edge-dominated images (BENCHMARKS.md,
-// "Denoising: a sparser wide pass").
+// "Denoising: a sparser wide pass, one filter for both maps, shared distances").
 constexpr int k_first_pass_strides[2] = {1, 2};
 
 template <typename PerValue>
@@ -46,19 +47,30 @@ Planes side_by_side(const Planes& a, const Planes& b) {
     return out;
 }
 
-HalfEstimates regress_halves(const DenoiserInput& in, int bandwidth) {
-    const NlMeansWindow window{k_patch_radius, k_window_radius, k_bandwidths[bandwidth]};
-    const int stride = k_first_pass_strides[bandwidth];
-    HalfEstimates h;
-    h.even = collaborative_regression(in.even, in.odd, in.odd_variance, in.features, window, stride);
-    h.odd = collaborative_regression(in.odd, in.even, in.even_variance, in.features, window, stride);
-    // Each half's error against the other, whose noise is independent of it, less that noise,
-    // and less the halves' own disagreement (section 5.3).
-    h.error = combine(in.even, [&](size_t i) {
-        const float e = in.odd.values[i] - h.even.values[i], o = in.even.values[i] - h.odd.values[i];
-        const float residual = 0.25f * (h.even.values[i] - h.odd.values[i]) * (h.even.values[i] - h.odd.values[i]);
-        return 0.5f * ((e * e - in.odd_variance.values[i]) + (o * o - in.even_variance.values[i])) - residual;
-    });
+// Each half's error against the other, whose noise is independent of it, less that noise, and
+// less the halves' own disagreement (section 5.3).
+Planes estimated_error(const DenoiserInput& in, const Planes& even, const Planes& odd) {
+    Planes error(in.even.width, in.even.height, in.even.channels);
+    for (size_t i = 0; i < error.values.size(); ++i) {
+        const float e = in.odd.values[i] - even.values[i], o = in.even.values[i] - odd.values[i];
+        const float residual = 0.25f * (even.values[i] - odd.values[i]) * (even.values[i] - odd.values[i]);
+        error.values[i] =
+            0.5f * ((e * e - in.odd_variance.values[i]) + (o * o - in.even_variance.values[i])) - residual;
+    }
+    return error;
+}
+
+// The first pass: each half regressed at both bandwidths with weights from the other half,
+// whose NL-means distances the two bandwidths share.
+std::array<HalfEstimates, 2> regress_halves(const DenoiserInput& in) {
+    const std::vector<RegressionPass> passes = {{k_bandwidths[0], k_first_pass_strides[0]},
+                                                {k_bandwidths[1], k_first_pass_strides[1]}};
+    const std::vector<Planes> even = collaborative_regressions(in.even, in.odd, in.odd_variance, in.features,
+                                                               k_patch_radius, k_window_radius, passes);
+    const std::vector<Planes> odd = collaborative_regressions(in.odd, in.even, in.even_variance, in.features,
+                                                              k_patch_radius, k_window_radius, passes);
+    std::array<HalfEstimates, 2> h;
+    for (size_t b = 0; b < 2; ++b) h[b] = {even[b], odd[b], estimated_error(in, even[b], odd[b])};
     return h;
 }
 
@@ -68,8 +80,7 @@ Planes nfor_denoise(const DenoiserInput& in) {
     const Planes mean = combine(in.even, [&](size_t i) { return 0.5f * (in.even.values[i] + in.odd.values[i]); });
     const Planes mean_variance =
         combine(in.even, [&](size_t i) { return 0.25f * (in.even_variance.values[i] + in.odd_variance.values[i]); });
-    const HalfEstimates narrow = regress_halves(in, 0);
-    const HalfEstimates wide = regress_halves(in, 1);
+    const auto [narrow, wide] = regress_halves(in);
     // Both error maps smoothed in one filter: its weights (the guide's) serve both.
     const Planes errors = nl_means_filter(side_by_side(narrow.error, wide.error), mean, mean_variance, k_map_smoothing);
     const Planes choice =

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/base/parallel.h"
@@ -15,6 +16,7 @@ namespace {
 constexpr float k_epsilon = 1e-10f;       // keeps noise-free pixels' distances finite
 constexpr float k_distance_clamp = 1e4f;  // beyond it the weight is 0 in float anyway
 constexpr int k_max_channels = 8;
+constexpr float k_infinity_f = std::numeric_limits<float>::infinity();
 
 // Summed-area tables of each channel's distance over `region`, one row and column of zeros
 // first, so that a box's sum is four lookups; `sums` is the caller's, reused offset after offset.
@@ -32,21 +34,19 @@ struct DistanceTables {
 // Each row in two passes: the per-pixel distances over the row's pixels and channels at once
 // (their channels interleaved as in the planes, so the loop runs over contiguous floats and
 // vectorises), then the running sums.
-PIVOL_VECTOR_CLONES void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy, float k,
+PIVOL_VECTOR_CLONES void fill_distance_tables(const Planes& guide, const Planes& variance, int dx, int dy,
                                               DistanceTables& t, std::vector<float>& row_distances) {
     const int C = guide.channels, w = t.region.width() + 1, h = t.region.height() + 1;
     const size_t n = size_t(t.region.width()) * C;
     t.sums.assign(size_t(w) * h * C, 0.0);
     row_distances.resize(n);
     float* d = row_distances.data();
-    const float k2 = k * k;
     for (int y = t.region.y0; y < t.region.y1; ++y) {
         const float *gp = guide.at(t.region.x0, y), *gq = guide.at(t.region.x0 + dx, y + dy);
         const float *vp = variance.at(t.region.x0, y), *vq = variance.at(t.region.x0 + dx, y + dy);
         for (size_t i = 0; i < n; ++i) {
             const float diff = gp[i] - gq[i];
-            const float distance =
-                (diff * diff - (vp[i] + std::min(vp[i], vq[i]))) / (k_epsilon + k2 * (vp[i] + vq[i]));
+            const float distance = (diff * diff - (vp[i] + std::min(vp[i], vq[i]))) / (k_epsilon + (vp[i] + vq[i]));
             d[i] = std::min(distance, k_distance_clamp);
         }
         double row[k_max_channels] = {};
@@ -61,17 +61,17 @@ PIVOL_VECTOR_CLONES void fill_distance_tables(const Planes& guide, const Planes&
 
 }  // namespace
 
-PIVOL_VECTOR_CLONES void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect,
-                                          int stride, int dx, int dy, int patch_radius, float k,
-                                          std::vector<float>& weights, NlMeansScratch& scratch) {
+PIVOL_VECTOR_CLONES void nl_means_distances(const Planes& guide, const Planes& variance, const PixelRect& rect,
+                                            int stride, int dx, int dy, int patch_radius, std::vector<float>& distances,
+                                            NlMeansScratch& scratch) {
     const int W = guide.width, H = guide.height;
     if (guide.channels > k_max_channels) throw std::invalid_argument("an NL-means guide of more than 8 channels");
-    weights.assign(size_t(rect.width()) * rect.height(), 0.0f);
+    distances.assign(size_t(rect.width()) * rect.height(), k_infinity_f);
     // Pixels u with u and u + (dx, dy) both in the image: where distances exist.
     const PixelRect valid = PixelRect{0, 0, W, H}.intersected(PixelRect{0, 0, W, H}.shifted(-dx, -dy));
     DistanceTables tables{rect.grown(patch_radius).intersected(valid), guide.channels, scratch.distance_sums};
     if (tables.region.empty()) return;
-    fill_distance_tables(guide, variance, dx, dy, k, tables, scratch.row_distances);
+    fill_distance_tables(guide, variance, dx, dy, tables, scratch.row_distances);
     const PixelRect centres = rect.intersected(valid);
     for (int y = centres.first_y(stride); y < centres.y1; y += stride)
         for (int x = centres.first_x(stride); x < centres.x1; x += stride) {
@@ -79,8 +79,7 @@ PIVOL_VECTOR_CLONES void nl_means_weights(const Planes& guide, const Planes& var
             const double area = double(patch.width()) * patch.height();
             double distance = 0.0;
             for (int c = 0; c < guide.channels; ++c) distance = std::max(distance, tables.box(patch, c) / area);
-            // In float, the weight's own precision (std::exp of a double cost twice as much).
-            weights[size_t(y - rect.y0) * rect.width() + (x - rect.x0)] = std::exp(-float(std::max(distance, 0.0)));
+            distances[size_t(y - rect.y0) * rect.width() + (x - rect.x0)] = float(std::max(distance, 0.0));
         }
 }
 
@@ -90,19 +89,21 @@ Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& v
     const TileGrid tiles(image.width, image.height, k_denoiser_tile);
     parallel_for_index(0, tiles.count(), [&](int t) {
         const PixelRect tile = tile_rect(tiles, t);
-        std::vector<float> weights, total(size_t(tile.width()) * tile.height(), 0.0f);
+        std::vector<float> distances, total(size_t(tile.width()) * tile.height(), 0.0f);
         NlMeansScratch scratch;
         std::vector<double> sums(total.size() * image.channels, 0.0);
         for (int dy = -R; dy <= R; ++dy)
             for (int dx = -R; dx <= R; ++dx) {
-                nl_means_weights(guide, variance, tile, 1, dx, dy, window.patch_radius, window.k, weights, scratch);
+                nl_means_distances(guide, variance, tile, 1, dx, dy, window.patch_radius, distances, scratch);
                 for (int y = tile.y0; y < tile.y1; ++y)
                     for (int x = tile.x0; x < tile.x1; ++x) {
                         const size_t i = size_t(y - tile.y0) * tile.width() + (x - tile.x0);
-                        if (weights[i] == 0.0f) continue;
-                        total[i] += weights[i];
+                        // In float, the weight's own precision (std::exp of a double cost twice as much).
+                        const float weight = nl_means_weight(distances[i], window.k);
+                        if (weight == 0.0f) continue;
+                        total[i] += weight;
                         const float* q = image.at(x + dx, y + dy);
-                        for (int c = 0; c < image.channels; ++c) sums[i * image.channels + c] += weights[i] * q[c];
+                        for (int c = 0; c < image.channels; ++c) sums[i * image.channels + c] += weight * q[c];
                     }
             }
         for (int y = tile.y0; y < tile.y1; ++y)

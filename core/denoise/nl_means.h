@@ -5,6 +5,7 @@
 // alone would give (var_p + min(var_p, var_q)), over k^2 (var_p + var_q); per channel, and the
 // largest channel's distance counts, so that an edge seen in any channel is kept.
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include "core/denoise/planes.h"
@@ -17,17 +18,21 @@ struct NlMeansWindow {
     float k;            // the bandwidth: larger averages more
 };
 
-// The buffers nl_means_weights fills, kept by the caller from one offset to the next.
+// The buffers nl_means_distances fills, kept by the caller from one offset to the next.
 struct NlMeansScratch {
     std::vector<double> distance_sums;  // the summed-area tables
     std::vector<float> row_distances;   // one row's per-channel distances
 };
 
-// w(p, p + (dx, dy)) for every pixel p of `rect` whose coordinates are both multiples of
-// `stride`, row by row into `weights` (rect's size); 0 at the other pixels and where p + (dx, dy)
-// lies outside the image. `guide` and `variance` have the same channels, at most 8.
-void nl_means_weights(const Planes& guide, const Planes& variance, const PixelRect& rect, int stride, int dx, int dy,
-                      int patch_radius, float k, std::vector<float>& weights, NlMeansScratch& scratch);
+// The NL-means distance d^2(p, p + (dx, dy)) at bandwidth k = 1, at least 0, for every pixel p
+// of `rect` whose coordinates are both multiples of `stride`, row by row into `distances` (rect's
+// size); the weight at bandwidth k is exp(-d^2 / k^2) (nl_means_weight). Infinite at the other
+// pixels and where p + (dx, dy) lies outside the image (a weight of 0). `guide` and `variance`
+// have the same channels, at most 8.
+void nl_means_distances(const Planes& guide, const Planes& variance, const PixelRect& rect, int stride, int dx, int dy,
+                        int patch_radius, std::vector<float>& distances, NlMeansScratch& scratch);
+
+inline float nl_means_weight(float distance, float k) { return std::exp(-distance / (k * k)); }
 
 // The NL-means filter of `image` (any channels) with weights from `guide` and its variance:
 // each pixel becomes the weighted mean of its window's pixels. Parallel over tiles; the result
