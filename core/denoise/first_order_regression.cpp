@@ -68,17 +68,18 @@ struct TileAccumulation {
 // contiguous): their regressors (1, the offset, the features' differences from the centre's),
 // the same times their weights, their colours, and where their predictions go.
 struct WindowColumns {
-    int d = 0;
+    int all = 0;  // regressors: 1, the offset's two and the features
+    int d = 0;    // of which the window's system keeps the first d
     size_t n = 0;
-    std::vector<double> x, weighted_x;  // d columns of n
+    std::vector<double> x, weighted_x;  // `all` columns of n
     std::vector<double> colour;         // 3 columns of n
     std::vector<double> prediction;     // 3 columns of n: the fit at each neighbour
     std::vector<double> weight;
     std::vector<size_t> target;  // index into the tile's accumulation
-    void reserve(int d_, size_t capacity) {
-        d = d_;
-        x.resize(size_t(d) * capacity);
-        weighted_x.resize(size_t(d) * capacity);
+    void reserve(int regressors, size_t capacity) {
+        all = regressors;
+        x.resize(size_t(all) * capacity);
+        weighted_x.resize(size_t(all) * capacity);
         colour.resize(3 * capacity);
         prediction.resize(3 * capacity);
         weight.resize(capacity);
@@ -112,6 +113,16 @@ PIVOL_VECTOR_CLONES void gather_window(const Planes& image, const Planes& featur
             ++n;
         }
     w.n = n;
+    // A feature equal to the centre's at every neighbour (an albedo constant over a medium, every
+    // feature on a background) is a column of zeros, which the solve would drop: leaving it out
+    // of the system gives the same fit at a fraction of the sums.
+    w.d = 3;
+    for (int i = 3; i < w.all; ++i) {
+        const double* xi = w.column(w.x, i);
+        if (std::all_of(xi, xi + n, [](double v) { return v == 0.0; })) continue;
+        if (i != w.d) std::copy_n(xi, n, w.column(w.x, w.d));
+        ++w.d;
+    }
     for (int i = 0; i < w.d; ++i) {
         const double* xi = w.column(w.x, i);
         double* wxi = w.column(w.weighted_x, i);
@@ -211,7 +222,7 @@ std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& gu
             gather_window(image, features, &pass.weights[c * neighbours], pass.centres[c].x, pass.centres[c].y, R, area,
                           columns);
             normal_equations(columns, A, b);
-            solve_normal_equations(A, b, d, beta);
+            solve_normal_equations(A, b, columns.d, beta);
             accumulate_predictions(columns, beta, acc);
         }
         out.push_back(std::move(acc));
