@@ -75,6 +75,7 @@ struct WindowColumns {
     std::vector<double> colour;         // 3 columns of n
     std::vector<double> prediction;     // 3 columns of n: the fit at each neighbour
     std::vector<double> weight;
+    std::vector<size_t> pixel;   // index into the image
     std::vector<size_t> target;  // index into the tile's accumulation
     void reserve(int regressors, size_t capacity) {
         all = regressors;
@@ -83,6 +84,7 @@ struct WindowColumns {
         colour.resize(3 * capacity);
         prediction.resize(3 * capacity);
         weight.resize(capacity);
+        pixel.resize(capacity);
         target.resize(capacity);
     }
     size_t capacity() const { return weight.size(); }
@@ -95,20 +97,16 @@ PIVOL_VECTOR_CLONES void gather_window(const Planes& image, const Planes& featur
                                        int R, const PixelRect& area, WindowColumns& w) {
     const PixelRect win = PixelRect{x, y, x + 1, y + 1}.grown(R).clipped(image.width, image.height);
     const int side = 2 * R + 1;
-    const float* fp = features.at(x, y);
     size_t n = 0;
     for (int qy = win.y0; qy < win.y1; ++qy)
         for (int qx = win.x0; qx < win.x1; ++qx) {
             const float weight = weights[size_t(qy - y + R) * side + (qx - x + R)];
             if (weight == 0.0f) continue;
             w.weight[n] = weight;
+            w.pixel[n] = size_t(qy) * image.width + qx;
             w.column(w.x, 0)[n] = 1.0;
             w.column(w.x, 1)[n] = qx - x;
             w.column(w.x, 2)[n] = qy - y;
-            const float* fq = features.at(qx, qy);
-            for (int c = 0; c < features.channels; ++c) w.column(w.x, 3 + c)[n] = double(fq[c]) - fp[c];
-            const float* colour = image.at(qx, qy);
-            for (int c = 0; c < 3; ++c) w.column(w.colour, c)[n] = colour[c];
             w.target[n] = size_t(qy - area.y0) * area.width() + (qx - area.x0);
             ++n;
         }
@@ -116,12 +114,21 @@ PIVOL_VECTOR_CLONES void gather_window(const Planes& image, const Planes& featur
     // A feature equal to the centre's at every neighbour (an albedo constant over a medium, every
     // feature on a background) is a column of zeros, which the solve would drop: leaving it out
     // of the system gives the same fit at a fraction of the sums.
+    const int C = features.channels;
+    const float* fp = features.at(x, y);
     w.d = 3;
-    for (int i = 3; i < w.all; ++i) {
-        const double* xi = w.column(w.x, i);
-        if (std::all_of(xi, xi + n, [](double v) { return v == 0.0; })) continue;
-        if (i != w.d) std::copy_n(xi, n, w.column(w.x, w.d));
-        ++w.d;
+    for (int c = 0; c < C; ++c) {
+        double* column = w.column(w.x, w.d);
+        bool varies = false;
+        for (size_t k = 0; k < n; ++k) {
+            column[k] = double(features.values[w.pixel[k] * C + c]) - fp[c];
+            varies |= column[k] != 0.0;
+        }
+        w.d += varies;
+    }
+    for (int c = 0; c < 3; ++c) {
+        double* column = w.column(w.colour, c);
+        for (size_t k = 0; k < n; ++k) column[k] = image.values[w.pixel[k] * 3 + c];
     }
     for (int i = 0; i < w.d; ++i) {
         const double* xi = w.column(w.x, i);
