@@ -59,6 +59,36 @@ PIVOL_VECTOR_CLONES void fill_distance_tables(const Planes& guide, const Planes&
     }
 }
 
+// The distance at centre (x, y): the largest channel's mean over its patch, clipped to the tables.
+float patch_distance(const DistanceTables& tables, int x, int y, int F) {
+    const PixelRect patch = PixelRect{x, y, x + 1, y + 1}.grown(F).intersected(tables.region);
+    const double area = double(patch.width()) * patch.height();
+    double distance = 0.0;
+    for (int c = 0; c < tables.channels; ++c) distance = std::max(distance, tables.box(patch, c) / area);
+    return float(std::max(distance, 0.0));
+}
+
+// patch_distance for the centres x0 <= x < x1 of row y, whose patches lie whole in the tables:
+// the boxes of a row of centres, every channel, in one loop over contiguous sums (the same
+// additions in the same order), then each centre's largest over the patch's area.
+PIVOL_VECTOR_CLONES void interior_distances(const DistanceTables& tables, int x0, int x1, int y, int F, float* row,
+                                            std::vector<double>& boxes) {
+    const int C = tables.channels, w = tables.region.width() + 1;
+    const size_t n = size_t(x1 - x0) * C;
+    boxes.resize(n);
+    const size_t first = size_t(x0 - F - tables.region.x0) * C, across = size_t(2 * F + 1) * C;
+    const double* below = &tables.sums[size_t(y + F + 1 - tables.region.y0) * w * C + first];
+    const double* above = &tables.sums[size_t(y - F - tables.region.y0) * w * C + first];
+    for (size_t i = 0; i < n; ++i) boxes[i] = below[i + across] - below[i] - above[i + across] + above[i];
+    const double area = double(2 * F + 1) * (2 * F + 1);
+    for (int x = x0; x < x1; ++x) {
+        const double* b = &boxes[size_t(x - x0) * C];
+        double largest = b[0];
+        for (int c = 1; c < C; ++c) largest = std::max(largest, b[c]);
+        row[x] = float(std::max(0.0, largest / area));
+    }
+}
+
 }  // namespace
 
 PIVOL_VECTOR_CLONES void nl_means_distances(const Planes& guide, const Planes& variance, const PixelRect& rect,
@@ -73,14 +103,22 @@ PIVOL_VECTOR_CLONES void nl_means_distances(const Planes& guide, const Planes& v
     if (tables.region.empty()) return;
     fill_distance_tables(guide, variance, dx, dy, tables, scratch.row_distances);
     const PixelRect centres = rect.intersected(valid);
-    for (int y = centres.first_y(stride); y < centres.y1; y += stride)
-        for (int x = centres.first_x(stride); x < centres.x1; x += stride) {
-            const PixelRect patch = PixelRect{x, y, x + 1, y + 1}.grown(patch_radius).intersected(tables.region);
-            const double area = double(patch.width()) * patch.height();
-            double distance = 0.0;
-            for (int c = 0; c < guide.channels; ++c) distance = std::max(distance, tables.box(patch, c) / area);
-            distances[size_t(y - rect.y0) * rect.width() + (x - rect.x0)] = float(std::max(distance, 0.0));
+    const int F = patch_radius;
+    const PixelRect& region = tables.region;
+    for (int y = centres.first_y(stride); y < centres.y1; y += stride) {
+        float* row = &distances[size_t(y - rect.y0) * rect.width() - rect.x0];
+        int x = centres.first_x(stride);
+        // The centres whose patches lie whole in the tables, all at once (stride 1).
+        if (stride == 1 && y - F >= region.y0 && y + F + 1 <= region.y1) {
+            const int inner0 = std::max(x, region.x0 + F), inner1 = std::min(centres.x1, region.x1 - F);
+            for (; x < inner0; ++x) row[x] = patch_distance(tables, x, y, F);
+            if (inner0 < inner1) {
+                interior_distances(tables, inner0, inner1, y, F, row, scratch.row_boxes);
+                x = inner1;
+            }
         }
+        for (; x < centres.x1; x += stride) row[x] = patch_distance(tables, x, y, F);
+    }
 }
 
 Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& variance, const NlMeansWindow& window) {

@@ -22,6 +22,7 @@ struct NlMeansWindow {
 struct NlMeansScratch {
     std::vector<double> distance_sums;  // the summed-area tables
     std::vector<float> row_distances;   // one row's per-channel distances
+    std::vector<double> row_boxes;      // one row's per-channel patch sums
 };
 
 // The NL-means distance d^2(p, p + (dx, dy)) at bandwidth k = 1, at least 0, for every pixel p
