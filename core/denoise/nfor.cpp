@@ -50,14 +50,11 @@ Planes side_by_side(const Planes& a, const Planes& b) {
 // Each half's error against the other, whose noise is independent of it, less that noise, and
 // less the halves' own disagreement (section 5.3).
 Planes estimated_error(const DenoiserInput& in, const Planes& even, const Planes& odd) {
-    Planes error(in.even.width, in.even.height, in.even.channels);
-    for (size_t i = 0; i < error.values.size(); ++i) {
+    return combine(in.even, [&](size_t i) {
         const float e = in.odd.values[i] - even.values[i], o = in.even.values[i] - odd.values[i];
         const float residual = 0.25f * (even.values[i] - odd.values[i]) * (even.values[i] - odd.values[i]);
-        error.values[i] =
-            0.5f * ((e * e - in.odd_variance.values[i]) + (o * o - in.even_variance.values[i])) - residual;
-    }
-    return error;
+        return 0.5f * ((e * e - in.odd_variance.values[i]) + (o * o - in.even_variance.values[i])) - residual;
+    });
 }
 
 // The first pass: each half regressed at both bandwidths with weights from the other half,
@@ -65,12 +62,16 @@ Planes estimated_error(const DenoiserInput& in, const Planes& even, const Planes
 std::array<HalfEstimates, 2> regress_halves(const DenoiserInput& in) {
     const std::vector<RegressionPass> passes = {{k_bandwidths[0], k_first_pass_strides[0]},
                                                 {k_bandwidths[1], k_first_pass_strides[1]}};
-    const std::vector<Planes> even = collaborative_regressions(in.even, in.odd, in.odd_variance, in.features,
-                                                               k_patch_radius, k_window_radius, passes);
-    const std::vector<Planes> odd = collaborative_regressions(in.odd, in.even, in.even_variance, in.features,
-                                                              k_patch_radius, k_window_radius, passes);
+    std::vector<Planes> even = collaborative_regressions(in.even, in.odd, in.odd_variance, in.features, k_patch_radius,
+                                                         k_window_radius, passes);
+    std::vector<Planes> odd = collaborative_regressions(in.odd, in.even, in.even_variance, in.features, k_patch_radius,
+                                                        k_window_radius, passes);
     std::array<HalfEstimates, 2> h;
-    for (size_t b = 0; b < 2; ++b) h[b] = {even[b], odd[b], estimated_error(in, even[b], odd[b])};
+    for (size_t b = 0; b < 2; ++b) {
+        h[b].error = estimated_error(in, even[b], odd[b]);
+        h[b].even = std::move(even[b]);
+        h[b].odd = std::move(odd[b]);
+    }
     return h;
 }
 
