@@ -7,6 +7,7 @@
 
 #include "core/base/parallel.h"
 #include "core/base/vector_clones.h"
+#include "core/denoise/flat_neighbourhoods.h"
 
 namespace pivol {
 
@@ -179,12 +180,26 @@ PIVOL_VECTOR_CLONES void accumulate_predictions(WindowColumns& w, const std::vec
     }
 }
 
-// A pass's windows in one tile: their centres, and each one's weights of its (2R+1)^2
+// A window whose weights are all 1 and whose colour is one value (FlatNeighbourhoods): its fit is
+// that colour, which it adds with weight 1 at each of its pixels.
+void accumulate_flat_window(const Planes& image, int x, int y, int R, TileAccumulation& acc) {
+    const PixelRect win = PixelRect{x, y, x + 1, y + 1}.grown(R).clipped(image.width, image.height);
+    const float* colour = image.at(x, y);
+    for (int qy = win.y0; qy < win.y1; ++qy)
+        for (int qx = win.x0; qx < win.x1; ++qx) {
+            const size_t out = size_t(qy - acc.area.y0) * acc.area.width() + (qx - acc.area.x0);
+            for (int c = 0; c < 3; ++c) acc.colour[out * 3 + c] += colour[c];
+            acc.weight[out] += 1.0;
+        }
+}
+
+// A pass's windows in one tile: their centres, and each fitted one's weights of its (2R+1)^2
 // neighbours in row order (contiguous).
 struct PassWindows {
     struct Centre {
         int x, y;
-        size_t in_tile;  // its index among the tile's pixels
+        bool flat;
+        size_t fitted;  // a fitted centre's index among them
     };
     std::vector<Centre> centres;
     std::vector<float> weights;
@@ -192,31 +207,40 @@ struct PassWindows {
 
 // Each pass's accumulation over the tile.
 std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                                           const Planes& features, int patch_radius, int R,
-                                           const std::vector<RegressionPass>& passes, const PixelRect& tile) {
+                                           const Planes& features, const FlatNeighbourhoods& flat, int patch_radius,
+                                           int R, const std::vector<RegressionPass>& passes, const PixelRect& tile) {
     const int side = 2 * R + 1, d = 3 + features.channels;
     const size_t neighbours = size_t(side) * side;
     const PixelRect area = tile.grown(R).clipped(image.width, image.height);
-    int every = 0;  // the distances are needed at the multiples of every pass's stride
+    int every = 0;                                 // the distances are needed at the multiples of every pass's stride
+    PixelRect fitted_area = PixelRect::nothing();  // the fitted centres' bounds
     std::vector<PassWindows> windows(passes.size());
     for (size_t i = 0; i < passes.size(); ++i) {
         const int stride = passes[i].centre_stride;
         every = std::gcd(every, stride);
+        size_t fitted = 0;
         for (int y = tile.first_y(stride); y < tile.y1; y += stride)
-            for (int x = tile.first_x(stride); x < tile.x1; x += stride)
-                windows[i].centres.push_back({x, y, size_t(y - tile.y0) * tile.width() + (x - tile.x0)});
-        windows[i].weights.resize(windows[i].centres.size() * neighbours);
+            for (int x = tile.first_x(stride); x < tile.x1; x += stride) {
+                const bool is_flat = flat.flat(x, y);
+                windows[i].centres.push_back({x, y, is_flat, fitted});
+                if (is_flat) continue;
+                ++fitted;
+                fitted_area = fitted_area.including(x, y);
+            }
+        windows[i].weights.resize(fitted * neighbours);
     }
     std::vector<float> distances;
     NlMeansScratch scratch;
-    for (int dy = -R; dy <= R; ++dy)
+    for (int dy = -R; dy <= R && !fitted_area.empty(); ++dy)
         for (int dx = -R; dx <= R; ++dx) {
-            nl_means_distances(guide, guide_variance, tile, every, dx, dy, patch_radius, distances, scratch);
+            nl_means_distances(guide, guide_variance, fitted_area, every, dx, dy, patch_radius, distances, scratch);
             const size_t offset = size_t(dy + R) * side + (dx + R);
             for (size_t i = 0; i < passes.size(); ++i)
-                for (size_t c = 0; c < windows[i].centres.size(); ++c)
-                    windows[i].weights[c * neighbours + offset] =
-                        nl_means_weight(distances[windows[i].centres[c].in_tile], passes[i].k);
+                for (const PassWindows::Centre& c : windows[i].centres)
+                    if (!c.flat)
+                        windows[i].weights[c.fitted * neighbours + offset] = nl_means_weight(
+                            distances[size_t(c.y - fitted_area.y0) * fitted_area.width() + (c.x - fitted_area.x0)],
+                            passes[i].k);
         }
     std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta;
     WindowColumns columns;
@@ -225,9 +249,12 @@ std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& gu
     for (const PassWindows& pass : windows) {
         TileAccumulation acc{area, std::vector<double>(size_t(area.width()) * area.height() * 3, 0.0),
                              std::vector<double>(size_t(area.width()) * area.height(), 0.0)};
-        for (size_t c = 0; c < pass.centres.size(); ++c) {
-            gather_window(image, features, &pass.weights[c * neighbours], pass.centres[c].x, pass.centres[c].y, R, area,
-                          columns);
+        for (const PassWindows::Centre& c : pass.centres) {
+            if (c.flat) {
+                accumulate_flat_window(image, c.x, c.y, R, acc);
+                continue;
+            }
+            gather_window(image, features, &pass.weights[c.fitted * neighbours], c.x, c.y, R, area, columns);
             normal_equations(columns, A, b);
             solve_normal_equations(A, b, columns.d, beta);
             accumulate_predictions(columns, beta, acc);
@@ -269,9 +296,10 @@ std::vector<Planes> collaborative_regressions(const Planes& image, const Planes&
                                               const Planes& features, int patch_radius, int search_radius,
                                               const std::vector<RegressionPass>& passes) {
     const TileGrid tiles(image.width, image.height, k_denoiser_tile);
+    const FlatNeighbourhoods flat(image, guide, guide_variance, patch_radius, search_radius);
     std::vector<std::vector<TileAccumulation>> parts(tiles.count());
     parallel_for_index(0, tiles.count(), [&](int t) {
-        parts[t] = regress_tile(image, guide, guide_variance, features, patch_radius, search_radius, passes,
+        parts[t] = regress_tile(image, guide, guide_variance, features, flat, patch_radius, search_radius, passes,
                                 tile_rect(tiles, t));
     });
     std::vector<Planes> results;

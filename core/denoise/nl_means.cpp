@@ -8,6 +8,7 @@
 
 #include "core/base/parallel.h"
 #include "core/base/vector_clones.h"
+#include "core/denoise/flat_neighbourhoods.h"
 
 namespace pivol {
 
@@ -124,18 +125,29 @@ PIVOL_VECTOR_CLONES void nl_means_distances(const Planes& guide, const Planes& v
 Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& variance, const NlMeansWindow& window) {
     const int R = window.search_radius;
     Planes result(image.width, image.height, image.channels);
+    const FlatNeighbourhoods flat(image, guide, variance, window.patch_radius, R);
     const TileGrid tiles(image.width, image.height, k_denoiser_tile);
     parallel_for_index(0, tiles.count(), [&](int t) {
         const PixelRect tile = tile_rect(tiles, t);
-        std::vector<float> distances, total(size_t(tile.width()) * tile.height(), 0.0f);
+        // A flat pixel keeps its value; the others' bounds are where distances are needed.
+        PixelRect filtered = PixelRect::nothing();
+        for (int y = tile.y0; y < tile.y1; ++y)
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                if (flat.flat(x, y))
+                    std::copy_n(image.at(x, y), image.channels, result.at(x, y));
+                else
+                    filtered = filtered.including(x, y);
+            }
+        if (filtered.empty()) return;
+        std::vector<float> distances, total(size_t(filtered.width()) * filtered.height(), 0.0f);
         NlMeansScratch scratch;
         std::vector<double> sums(total.size() * image.channels, 0.0);
         for (int dy = -R; dy <= R; ++dy)
             for (int dx = -R; dx <= R; ++dx) {
-                nl_means_distances(guide, variance, tile, 1, dx, dy, window.patch_radius, distances, scratch);
-                for (int y = tile.y0; y < tile.y1; ++y)
-                    for (int x = tile.x0; x < tile.x1; ++x) {
-                        const size_t i = size_t(y - tile.y0) * tile.width() + (x - tile.x0);
+                nl_means_distances(guide, variance, filtered, 1, dx, dy, window.patch_radius, distances, scratch);
+                for (int y = filtered.y0; y < filtered.y1; ++y)
+                    for (int x = filtered.x0; x < filtered.x1; ++x) {
+                        const size_t i = size_t(y - filtered.y0) * filtered.width() + (x - filtered.x0);
                         // In float, the weight's own precision (std::exp of a double cost twice as much).
                         const float weight = nl_means_weight(distances[i], window.k);
                         if (weight == 0.0f) continue;
@@ -144,9 +156,10 @@ Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& v
                         for (int c = 0; c < image.channels; ++c) sums[i * image.channels + c] += weight * q[c];
                     }
             }
-        for (int y = tile.y0; y < tile.y1; ++y)
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                const size_t i = size_t(y - tile.y0) * tile.width() + (x - tile.x0);
+        for (int y = filtered.y0; y < filtered.y1; ++y)
+            for (int x = filtered.x0; x < filtered.x1; ++x) {
+                if (flat.flat(x, y)) continue;
+                const size_t i = size_t(y - filtered.y0) * filtered.width() + (x - filtered.x0);
                 for (int c = 0; c < image.channels; ++c)
                     result.at(x, y)[c] = float(sums[i * image.channels + c] / total[i]);
             }

@@ -35,6 +35,12 @@ struct PixelRect {
     PixelRect intersected(const PixelRect& o) const {
         return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
     }
+    // The smallest rectangle holding it and pixel (x, y); an empty one (`nothing()`) becomes the pixel.
+    PixelRect including(int x, int y) const {
+        if (empty()) return {x, y, x + 1, y + 1};
+        return {std::min(x0, x), std::min(y0, y), std::max(x1, x + 1), std::max(y1, y + 1)};
+    }
+    static PixelRect nothing() { return {0, 0, 0, 0}; }
     // The first of its columns (rows) at or after x0 (y0) that is a multiple of `stride`; x0, y0 >= 0.
     int first_x(int stride) const { return (x0 + stride - 1) / stride * stride; }
     int first_y(int stride) const { return (y0 + stride - 1) / stride * stride; }
