@@ -42,6 +42,7 @@ bool vdb_index_to_world(const openvdb::math::Transform& xf, Mat4& m) {
 openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::string& grid_name,
                                         const std::string& scene_file, const std::string& pointer) {
     openvdb::GridBase::Ptr base;
+    bool is_other_type = false;
     std::string names;
     {
         // OpenVDB trusts the data inside a grid, which pivol does not check: bound the read.
@@ -57,7 +58,12 @@ openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::stri
             file.open(/*delayLoad=*/false);
             for (auto it = file.beginName(); it != file.endName(); ++it)
                 names += (names.empty() ? "" : ", ") + it.gridName();
-            if (file.hasGrid(grid_name)) base = file.readGrid(grid_name);
+            // Only float trees are checked node by node (vdb_tree_check.h) and only they are
+            // rendered: another type's tree is not read at all.
+            if (file.hasGrid(grid_name) && file.readGridMetadata(grid_name)->isType<openvdb::FloatGrid>())
+                base = file.readGrid(grid_name);
+            else if (file.hasGrid(grid_name))
+                is_other_type = true;
             file.close();
         } catch (const std::bad_alloc&) {  // a buffer size read from damaged data
             throw InputError(
@@ -67,7 +73,7 @@ openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::stri
             throw InputError(scene_file, pointer, "cannot read VDB file \"" + path + "\": " + e.what());
         }
     }
-    if (!base)
+    if (!base && !is_other_type)
         throw InputError(scene_file, pointer,
                          "VDB file \"" + path + "\" has no grid named \"" + grid_name +
                              "\"; grids present: " + (names.empty() ? "none" : names));

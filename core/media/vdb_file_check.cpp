@@ -15,67 +15,15 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/media/vdb_bounded_reader.h"
+#include "core/media/vdb_tree_check.h"
+
 namespace pivol {
 
 namespace {
 
 constexpr int64_t k_vdb_magic = 0x56444220;
 constexpr uint32_t k_oldest_version = 222;  // per-grid compression flags (OpenVDB 3 and later)
-
-// Reads a file front to back, refusing every read that would pass `m_end` (the file's end, or
-// a grid's end once inside it).
-class BoundedReader {
-public:
-    explicit BoundedReader(const std::string& path)
-        : m_in(path, std::ios::binary), m_size(std::filesystem::file_size(path)), m_end(m_size) {
-        if (!m_in) throw std::runtime_error("cannot open the file");
-    }
-    uint64_t position() const { return m_pos; }
-    uint64_t size() const { return m_size; }
-    void set_end(uint64_t end) { m_end = end; }
-
-    void need(uint64_t bytes, const std::string& what) const {
-        if (m_pos > m_end || bytes > m_end - m_pos)
-            throw std::runtime_error(
-                what + " at byte " + std::to_string(m_pos) + " needs " + std::to_string(bytes) + " bytes but only " +
-                std::to_string(m_pos > m_end ? 0 : m_end - m_pos) + " remain" +
-                (m_end == m_size ? " in the file (" + std::to_string(m_size) + " bytes; truncated?)" : " in its grid"));
-    }
-    template <typename T>
-    T read(const std::string& what) {
-        need(sizeof(T), what);
-        T value;
-        m_in.read(reinterpret_cast<char*>(&value), sizeof(T));
-        if (!m_in) throw std::runtime_error("cannot read " + what + " at byte " + std::to_string(m_pos));
-        m_pos += sizeof(T);
-        return value;
-    }
-    std::string read_string(const std::string& what) {
-        const uint32_t length = read<uint32_t>("the length of " + what);
-        need(length, what);
-        std::string s(length, '\0');
-        m_in.read(s.data(), length);
-        m_pos += length;
-        return s;
-    }
-    void skip(uint64_t bytes, const std::string& what) {
-        need(bytes, what);
-        seek(m_pos + bytes, what);
-    }
-    void seek(uint64_t offset, const std::string& what) {
-        if (offset > m_size)
-            throw std::runtime_error(what + " points to byte " + std::to_string(offset) +
-                                     ", past the end of the file (" + std::to_string(m_size) + " bytes; truncated?)");
-        m_in.clear();
-        m_in.seekg(std::streamoff(offset));
-        m_pos = offset;
-    }
-
-private:
-    std::ifstream m_in;
-    uint64_t m_size, m_end;
-    uint64_t m_pos = 0;
-};
 
 // The value sizes of OpenVDB's fixed-size metadata types (Metadata.h); other types carry
 // their own length, which is checked against the file.
@@ -151,10 +99,10 @@ uint64_t map_payload_bytes(const std::string& type, const std::string& grid) {
     return it->second;
 }
 
-// The start of one grid: compression flags, metadata, transform and, for float trees that are
-// not instances of another grid, the root node's tile and child counts (the counts OpenVDB loops
-// over first).
-void check_grid(BoundedReader& in, const std::string& grid, const std::string& type, bool instance, uint64_t blocks) {
+// One grid: compression flags, metadata, transform and, for float trees that are not instances
+// of another grid, the tree.
+void check_grid(BoundedReader& in, const std::string& grid, const std::string& type, bool instance, uint64_t blocks,
+                uint64_t end) {
     const std::string where = "grid \"" + grid + "\"";
     const uint32_t compression = in.read<uint32_t>("the compression flags of " + where);
     if (compression > 7)  // zip, active mask, blosc (io/Compression.h)
@@ -163,15 +111,7 @@ void check_grid(BoundedReader& in, const std::string& grid, const std::string& t
     const std::string map = in.read_string("the transform type of " + where);
     in.skip(map_payload_bytes(map, grid), "the transform of " + where);
     if (instance || (type != "Tree_float_5_4_3" && type != "Tree_float_5_4_3_HalfFloat")) return;
-    in.set_end(blocks);  // the topology lies before the voxel blocks
-    in.read<int32_t>("the buffer count of " + where);
-    in.read<float>("the background value of " + where);
-    const uint64_t tiles = in.read<uint32_t>("the root tile count of " + where);
-    const uint64_t children = in.read<uint32_t>("the root child count of " + where);
-    // A root tile is a coordinate, a value and an active flag; a child starts with its coordinate.
-    in.need(tiles * (12 + 4 + 1) + children * 12,
-            "the " + std::to_string(tiles) + " root tiles and " + std::to_string(children) + " children of " + where);
-    in.set_end(in.size());
+    check_float_tree(in, where, type == "Tree_float_5_4_3_HalfFloat", compression, blocks, end);
 }
 
 void check_header(BoundedReader& in) {
@@ -217,7 +157,7 @@ void check_vdb_file_structure(const std::string& path) {
                                      " but the file has " + std::to_string(in.size()) + " bytes (truncated?)");
         in.seek(uint64_t(grid_pos), "the offset of grid \"" + name + "\"");
         in.set_end(uint64_t(end_pos));
-        check_grid(in, name, type, !parent.empty(), uint64_t(block_pos));
+        check_grid(in, name, type, !parent.empty(), uint64_t(block_pos), uint64_t(end_pos));
         in.set_end(in.size());
         in.seek(uint64_t(end_pos), "the end offset of grid \"" + name + "\"");
     }
