@@ -37,7 +37,7 @@ struct TreeWalk {
     // A node mask of 2^(3 log2dim) bits: its count of bits on, and (if asked) the bits.
     uint64_t read_mask(int log2dim, const char* what, std::vector<uint64_t>* bits = nullptr) {
         std::vector<uint64_t> words((uint64_t(1) << (3 * log2dim)) / 64);
-        in.read_bytes(words.data(), words.size() * 8, std::string(what) + " in " + where);
+        in.read_bytes(words.data(), words.size() * 8, [&] { return std::string(what) + " in " + where; });
         uint64_t on = 0;
         for (uint64_t w : words) on += uint64_t(std::popcount(w));
         if (bits) *bits = std::move(words);
@@ -46,28 +46,29 @@ struct TreeWalk {
 
     // readCompressedValues for a node of `count` values, `active` of them on in its value mask.
     void node_values(uint64_t count, uint64_t active, const char* node) {
-        const std::string values = std::string("values of ") + node + " in " + where, what = "the " + values;
-        const int8_t metadata = in.read<int8_t>("the compression metadata of " + what);
+        const auto values = [&] { return std::string("values of ") + node + " in " + where; };
+        const auto the = [&](const char* part) { return [&values, part] { return part + values(); }; };
+        const int8_t metadata = in.read<int8_t>(the("the compression metadata of the "));
         if (metadata < no_mask_or_inactive_values || metadata > no_mask_and_all_values)
-            throw std::runtime_error("the compression metadata of " + what + " is " + std::to_string(int(metadata)) +
-                                     ", which OpenVDB does not write (damaged)");
+            throw std::runtime_error("the compression metadata of the " + values() + " is " +
+                                     std::to_string(int(metadata)) + ", which OpenVDB does not write (damaged)");
         if (metadata == no_mask_and_one_inactive_value || metadata == mask_and_one_inactive_value ||
             metadata == mask_and_two_inactive_values)
-            in.skip(metadata == mask_and_two_inactive_values ? 8 : 4, "the inactive values of " + what);
+            in.skip(metadata == mask_and_two_inactive_values ? 8 : 4, the("the inactive values of the "));
         if (metadata >= mask_and_no_inactive_values && metadata <= mask_and_two_inactive_values)
-            in.skip(count / 8, "the selection mask of " + what);
+            in.skip(count / 8, the("the selection mask of the "));
         const uint64_t stored = (compression & k_active_mask) && metadata != no_mask_and_all_values ? active : count;
         if (half && stored == 0) return;  // OpenVDB's half reader reads nothing then
         const uint64_t bytes = stored * (half ? 2 : 4);
-        if (!(compression & (k_zip | k_blosc))) return in.skip(bytes, what);
+        if (!(compression & (k_zip | k_blosc))) return in.skip(bytes, the("the "));
         // A chunk: its size, negative for values stored uncompressed, which must then be the node's.
-        const int64_t chunk = in.read<int64_t>("the chunk size of " + what);
-        if (chunk > 0) return in.skip(uint64_t(chunk), "the compressed " + values);
+        const int64_t chunk = in.read<int64_t>(the("the chunk size of the "));
+        if (chunk > 0) return in.skip(uint64_t(chunk), the("the compressed "));
         const uint64_t raw = uint64_t(0) - uint64_t(chunk);
         if (raw != bytes)
-            throw std::runtime_error(what + " are an uncompressed chunk of " + std::to_string(raw) +
+            throw std::runtime_error("the " + values() + " are an uncompressed chunk of " + std::to_string(raw) +
                                      " bytes where the node holds " + std::to_string(bytes) + " (damaged)");
-        in.skip(raw, what);
+        in.skip(raw, the("the "));
     }
 
     // InternalNode::readTopology of 2^log2dim nodes a side (5, then 4), and its children.
