@@ -205,15 +205,13 @@ struct PassWindows {
     std::vector<float> weights;
 };
 
-// Each pass's accumulation over the tile.
-std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
-                                           const Planes& features, const FlatNeighbourhoods& flat, int patch_radius,
-                                           int R, const std::vector<RegressionPass>& passes, const PixelRect& tile) {
-    const int side = 2 * R + 1, d = 3 + features.channels;
-    const size_t neighbours = size_t(side) * side;
-    const PixelRect area = tile.grown(R).clipped(image.width, image.height);
-    int every = 0;                                 // the distances are needed at the multiples of every pass's stride
-    PixelRect fitted_area = PixelRect::nothing();  // the fitted centres' bounds
+// Each pass's windows over the tile: their centres, the flat ones marked, with room for the
+// fitted ones' weights; `fitted_area` the fitted centres' bounds, `every` the gcd of the strides
+// (the distances are needed at its multiples).
+std::vector<PassWindows> plan_windows(const FlatNeighbourhoods& flat, const std::vector<RegressionPass>& passes,
+                                      const PixelRect& tile, size_t neighbours, PixelRect& fitted_area, int& every) {
+    fitted_area = PixelRect::nothing();
+    every = 0;
     std::vector<PassWindows> windows(passes.size());
     for (size_t i = 0; i < passes.size(); ++i) {
         const int stride = passes[i].centre_stride;
@@ -229,6 +227,15 @@ std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& gu
             }
         windows[i].weights.resize(fitted * neighbours);
     }
+    return windows;
+}
+
+// The fitted windows' NL-means weights, every pass's from one set of distances per offset.
+void weigh_windows(const Planes& guide, const Planes& guide_variance, int patch_radius, int R,
+                   const std::vector<RegressionPass>& passes, const PixelRect& fitted_area, int every,
+                   std::vector<PassWindows>& windows) {
+    const int side = 2 * R + 1;
+    const size_t neighbours = size_t(side) * side;
     std::vector<float> distances;
     NlMeansScratch scratch;
     for (int dy = -R; dy <= R && !fitted_area.empty(); ++dy)
@@ -242,6 +249,19 @@ std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& gu
                             distances[size_t(c.y - fitted_area.y0) * fitted_area.width() + (c.x - fitted_area.x0)],
                             passes[i].k);
         }
+}
+
+// Each pass's accumulation over the tile.
+std::vector<TileAccumulation> regress_tile(const Planes& image, const Planes& guide, const Planes& guide_variance,
+                                           const Planes& features, const FlatNeighbourhoods& flat, int patch_radius,
+                                           int R, const std::vector<RegressionPass>& passes, const PixelRect& tile) {
+    const int side = 2 * R + 1, d = 3 + features.channels;
+    const size_t neighbours = size_t(side) * side;
+    const PixelRect area = tile.grown(R).clipped(image.width, image.height);
+    PixelRect fitted_area;
+    int every;
+    std::vector<PassWindows> windows = plan_windows(flat, passes, tile, neighbours, fitted_area, every);
+    weigh_windows(guide, guide_variance, patch_radius, R, passes, fitted_area, every, windows);
     std::vector<double> A(size_t(d) * d), b(size_t(d) * 3), beta;
     WindowColumns columns;
     columns.reserve(d, neighbours);

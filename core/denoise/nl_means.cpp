@@ -90,6 +90,20 @@ PIVOL_VECTOR_CLONES void interior_distances(const DistanceTables& tables, int x0
     }
 }
 
+// A flat pixel of the tile keeps its value (FlatNeighbourhoods); the others' bounds, where the
+// distances are needed.
+PixelRect keep_flat_pixels(const FlatNeighbourhoods& flat, const Planes& image, const PixelRect& tile, Planes& result) {
+    PixelRect filtered = PixelRect::nothing();
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            if (flat.flat(x, y))
+                std::copy_n(image.at(x, y), image.channels, result.at(x, y));
+            else
+                filtered = filtered.including(x, y);
+        }
+    return filtered;
+}
+
 }  // namespace
 
 PIVOL_VECTOR_CLONES void nl_means_distances(const Planes& guide, const Planes& variance, const PixelRect& rect,
@@ -129,15 +143,7 @@ Planes nl_means_filter(const Planes& image, const Planes& guide, const Planes& v
     const TileGrid tiles(image.width, image.height, k_denoiser_tile);
     parallel_for_index(0, tiles.count(), [&](int t) {
         const PixelRect tile = tile_rect(tiles, t);
-        // A flat pixel keeps its value; the others' bounds are where distances are needed.
-        PixelRect filtered = PixelRect::nothing();
-        for (int y = tile.y0; y < tile.y1; ++y)
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                if (flat.flat(x, y))
-                    std::copy_n(image.at(x, y), image.channels, result.at(x, y));
-                else
-                    filtered = filtered.including(x, y);
-            }
+        const PixelRect filtered = keep_flat_pixels(flat, image, tile, result);
         if (filtered.empty()) return;
         std::vector<float> distances, total(size_t(filtered.width()) * filtered.height(), 0.0f);
         NlMeansScratch scratch;
