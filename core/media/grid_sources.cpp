@@ -60,10 +60,12 @@ openvdb::FloatGrid::Ptr read_float_grid(const std::string& path, const std::stri
                 names += (names.empty() ? "" : ", ") + it.gridName();
             // Only float trees are checked node by node (vdb_tree_check.h) and only they are
             // rendered: another type's tree is not read at all.
-            if (file.hasGrid(grid_name) && file.readGridMetadata(grid_name)->isType<openvdb::FloatGrid>())
-                base = file.readGrid(grid_name);
-            else if (file.hasGrid(grid_name))
-                is_other_type = true;
+            if (file.hasGrid(grid_name)) {
+                if (file.readGridMetadata(grid_name)->isType<openvdb::FloatGrid>())
+                    base = file.readGrid(grid_name);
+                else
+                    is_other_type = true;
+            }
             file.close();
         } catch (const std::bad_alloc&) {  // a buffer size read from damaged data
             throw InputError(

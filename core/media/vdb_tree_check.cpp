@@ -5,7 +5,6 @@
 #include <array>
 #include <bit>
 #include <stdexcept>
-#include <tuple>
 #include <vector>
 
 namespace pivol {
@@ -33,14 +32,15 @@ struct TreeWalk {
     bool half;
     uint32_t compression;
     std::vector<uint16_t> leaf_active_counts;  // in the order of the voxel blocks
+    std::vector<uint64_t> words;               // the mask being read
 
-    // A node mask of 2^(3 log2dim) bits: its count of bits on, and (if asked) the bits.
-    uint64_t read_mask(int log2dim, const char* what, std::vector<uint64_t>* bits = nullptr) {
-        std::vector<uint64_t> words((uint64_t(1) << (3 * log2dim)) / 64);
+    // A node mask of 2^(3 log2dim) bits: its count of bits on (which bits does not matter here:
+    // the counts say how many children follow and how many values a chunk holds).
+    uint64_t read_mask(int log2dim, const char* what) {
+        words.resize((uint64_t(1) << (3 * log2dim)) / 64);
         in.read_bytes(words.data(), words.size() * 8, [&] { return std::string(what) + " in " + where; });
         uint64_t on = 0;
         for (uint64_t w : words) on += uint64_t(std::popcount(w));
-        if (bits) *bits = std::move(words);
         return on;
     }
 
@@ -74,17 +74,15 @@ struct TreeWalk {
     // InternalNode::readTopology of 2^log2dim nodes a side (5, then 4), and its children.
     void internal_node(int log2dim) {
         const char* node = log2dim == 5 ? "an upper internal node" : "a lower internal node";
-        std::vector<uint64_t> children;
-        read_mask(log2dim, "the child mask of an internal node", &children);
+        const uint64_t children = read_mask(log2dim, "the child mask of an internal node");
         const uint64_t active = read_mask(log2dim, "the value mask of an internal node");
         node_values(uint64_t(1) << (3 * log2dim), active, node);
-        for (uint64_t w : children)
-            for (int b = 0; b < std::popcount(w); ++b) {
-                if (log2dim == 5)
-                    internal_node(4);
-                else
-                    leaf_active_counts.push_back(uint16_t(read_mask(k_leaf_log2, "the value mask of a leaf")));
-            }
+        for (uint64_t c = 0; c < children; ++c) {
+            if (log2dim == 5)
+                internal_node(4);
+            else
+                leaf_active_counts.push_back(uint16_t(read_mask(k_leaf_log2, "the value mask of a leaf")));
+        }
     }
 };
 
@@ -101,7 +99,7 @@ void check_float_tree(BoundedReader& in, const std::string& where, bool half, ui
     in.need(tiles * (12 + 4 + 1) + children * 12,
             "the " + std::to_string(tiles) + " root tiles and " + std::to_string(children) + " children of " + where);
     in.skip(tiles * (12 + 4 + 1), "the root tiles of " + where);
-    TreeWalk walk{in, where, half, compression, {}};
+    TreeWalk walk{in, where, half, compression, {}, {}};
     // OpenVDB keeps the root's children in a map ordered by origin and reads their voxel blocks
     // in that order: children out of that order, or two at one origin, would pair blocks with
     // the wrong leaves.
@@ -109,7 +107,7 @@ void check_float_tree(BoundedReader& in, const std::string& where, bool half, ui
     for (uint64_t c = 0; c < children; ++c) {
         std::array<int32_t, 3> origin;
         in.read_bytes(origin.data(), sizeof(origin), "the origin of a root child of " + where);
-        if (c > 0 && !(std::tie(previous[0], previous[1], previous[2]) < std::tie(origin[0], origin[1], origin[2])))
+        if (c > 0 && !(previous < origin))  // lexicographic, as openvdb::Coord's operator<
             throw std::runtime_error("the root children of " + where +
                                      " are not in the order of their origins, or two share one (damaged)");
         previous = origin;
