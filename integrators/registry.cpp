@@ -9,6 +9,7 @@
 #include "integrators/interface/integrator.h"
 #include "integrators/mc_diffusion.h"
 #include "integrators/mc_raymarch.h"
+#include "integrators/mc_similarity.h"
 #include "integrators/pi_wkb/pi_wkb.h"
 #include "integrators/volpath.h"
 
@@ -33,6 +34,8 @@ const std::vector<Entry>& entries() {
         {"hybrid", [](Parameters& p) { return std::make_unique<PiWkbIntegrator>(p, "hybrid"); }, Compared::always},
         // Where nothing diffuses, mc-diffusion is volpath itself, which would only be rendered twice.
         {"mc-diffusion", [](Parameters& p) { return std::make_unique<McDiffusionIntegrator>(p); },
+         Compared::where_an_object_diffuses},
+        {"mc-similarity", [](Parameters& p) { return std::make_unique<McSimilarityIntegrator>(p); },
          Compared::where_an_object_diffuses},
         {"volpath", [](Parameters& p) { return std::make_unique<VolPathIntegrator>(p); }, Compared::always},
         {"mc-raymarch", [](Parameters& p) { return std::make_unique<McRaymarchIntegrator>(p); }, Compared::always},

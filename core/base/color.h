@@ -50,6 +50,7 @@ struct RGB {
 };
 
 // Transmittance exp(-tau) per channel.
+inline RGB max(const RGB& a, const RGB& b) { return {std::max(a.r, b.r), std::max(a.g, b.g), std::max(a.b, b.b)}; }
 inline RGB exp_neg(const RGB& tau) { return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)}; }
 
 }  // namespace pivol

@@ -36,6 +36,13 @@ public:
           m_density(std::move(density)),
           m_albedo_texture(std::move(albedo_texture)) {}
 
+    // The same medium (name, density, albedo texture) with another phase function and unit().
+    Medium with(PhaseFunction phase, Coefficients unit) const {
+        Medium m = *this;
+        m.m_phase = phase;
+        m.m_unit = unit;
+        return m;
+    }
     const std::string& name() const { return m_name; }
     const PhaseFunction& phase() const { return m_phase; }
     // The coefficients where the density is 1 (everywhere, for a homogeneous medium).

@@ -199,20 +199,36 @@ RGB VolumeWalk::delta_light(const Vec3& x, const Vec3& w_out, const Medium& medi
     return a.irradiance * medium.phase().eval(-a.to_light, w_out) * T / p;
 }
 
-RGB VolumeWalk::next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream,
-                           Scratch& scratch, const SegmentOrigin& origin, const Vec3& arrived) const {
-    const Medium& medium = region_medium(region);
+RGB VolumeWalk::delta_lights_through(const Vec3& x, const Vec3& w_out, const Medium& scatterer, SampleStream& stream,
+                                     Scratch& scratch, FunctionRef<double(size_t light)> weight) const {
     RGB L;
     for (size_t j = 0; j < m_scene->lights.size(); ++j)
-        L += origin.partner_weight(j, arrived) *
-             delta_light(x, w_out, medium, clear, *m_scene->lights[j], stream, scratch);
-    const double p = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
-    if (m_scene->environment && (p >= 1.0 || stream.next() < p))
-        // The environment-sampling half; the phase-sampled half is the path's next ray.
-        L += environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(medium.phase(), -w_out),
-                                      TransmittanceMethod::ratio_tracking, stream, scratch) /
-             p;
+        if (const double w = weight(j); w > 0.0)
+            L += w * delta_light(x, w_out, scatterer, 0.0, *m_scene->lights[j], stream, scratch);
     return L;
+}
+
+RGB VolumeWalk::environment_through(const Vec3& x, const Vec3& w_out, const Medium& scatterer, SampleStream& stream,
+                                    Scratch& scratch) const {
+    return environment_half(x, w_out, scatterer, 0.0, stream, scratch);
+}
+
+RGB VolumeWalk::environment_half(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear,
+                                 SampleStream& stream, Scratch& scratch) const {
+    const double p = shadow_survival(medium.unit().sigma_t(), clear, k_infinity);
+    if (!m_scene->environment || (p < 1.0 && stream.next() >= p)) return RGB(0.0);
+    // The environment-sampling half; the phase-sampled half is the path's next ray.
+    return environment_sampled_half(*m_scene, *m_accel, x, PhaseLobe(medium.phase(), -w_out),
+                                    TransmittanceMethod::ratio_tracking, stream, scratch) /
+           p;
+}
+
+RGB VolumeWalk::next_event(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, SampleStream& stream,
+                           Scratch& scratch, FunctionRef<double(size_t light)> weight) const {
+    RGB L;
+    for (size_t j = 0; j < m_scene->lights.size(); ++j)
+        L += weight(j) * delta_light(x, w_out, medium, clear, *m_scene->lights[j], stream, scratch);
+    return L + environment_half(x, w_out, medium, clear, stream, scratch);
 }
 
 RGB VolumeWalk::light_segments(const Vec3& x, const Vec3& arrived, int region, double clear, const PathWeights& w,
@@ -368,7 +384,8 @@ bool VolumeWalk::deeper_than(const Vec3& x, double depth, ClearBall& ball) const
     return ball.radius >= depth;
 }
 
-RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end) const {
+RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end,
+                         double lobe_pdf) const {
     // The walk's own path, and a second one for the traces of its vertices' segments.
     const auto path_lease = scratch.take<RayPath>(), side_lease = scratch.take<RayPath>();
     RayPath &path = *path_lease, &side = *side_lease;
@@ -378,9 +395,8 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& s
     // sample balance heuristic over the three channels' path densities.
     PathWeights w{RGB(1.0), RGB(1.0), std::min(2, int(stream.next() * 3.0)), std::nullopt};
     auto throughput = [&w] { return w.beta / w.ratio.mean(); };
-    Ray ray = camera_ray;
-    double lobe_pdf = 0.0;  // > 0: the ray was sampled from a lobe, so escaping is MIS-weighted
-    ClearBall ball;         // the last one found, free of surfaces (none yet)
+    Ray ray = camera_ray;  // lobe_pdf > 0: the ray was sampled from a lobe, so escaping is MIS-weighted
+    ClearBall ball;        // the last one found, free of surfaces (none yet)
     Collision c{};
     double clear = 0.0;  // > 0: the ray starts at a vertex of region c.region that far from any surface
     const auto to_light = scratch.take<CacheLineVector<Vec3>>();
@@ -427,7 +443,8 @@ RGB VolumeWalk::radiance(const Ray& camera_ray, SampleStream& stream, Scratch& s
             const Vec3 x = ray.at(c.t), w_out = -ray.dir;
             const Medium& medium = region_medium(c.region);
             clear = clearance(x, medium, w.hero, ball, m_guides[c.region].has_value());
-            L += throughput() * next_event(x, w_out, c.region, clear, stream, scratch, origin, ray.dir);
+            L += throughput() * next_event(x, w_out, medium, clear, stream, scratch,
+                                           [&](size_t j) { return origin.partner_weight(j, ray.dir); });
             // Continue along a direction sampled from the phase function around the ray (the
             // adjoint direction; phase/pdf = 1), or by the guide's mixture, whose weights the
             // flight records. MIS weights against light segments and environment sampling stay

@@ -62,7 +62,17 @@ public:
     void prepare(const PrepareContext& context);
     // Radiance along the camera ray by one walk; with an `end`, the walk stops where the end
     // says and takes the rest of its light from it.
-    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end) const;
+    // lobe_pdf > 0: the ray leaves a vertex, which has sampled the environment, along a direction
+    // drawn from a lobe of that density (an escape is weighed against the environment's samples).
+    RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end,
+                 double lobe_pdf = 0.0) const;
+    // Next-event estimates at x of light scattered towards w_out by `scatterer`'s phase function,
+    // through this walk's scene, every shadow ray traced: each delta light's times weight(light)
+    // (none traced where it is 0), and the environment's sampled half.
+    RGB delta_lights_through(const Vec3& x, const Vec3& w_out, const Medium& scatterer, SampleStream& stream,
+                             Scratch& scratch, FunctionRef<double(size_t light)> weight) const;
+    RGB environment_through(const Vec3& x, const Vec3& w_out, const Medium& scatterer, SampleStream& stream,
+                            Scratch& scratch) const;
 
 private:
     struct Collision;
@@ -163,10 +173,13 @@ private:
                                  Scratch& scratch, RayPath& path, InterfaceOrigin& origin) const;
     // Light arriving at medium vertex x by delta lights and environment sampling; `clear` > 0 is
     // the vertex's clearance in its homogeneous medium (shadow rays then cross at least that).
-    // With an origin, each delta light's share is weighted against the light segments that the
-    // origin sent (the balance heuristic over the direction `arrived` that reached x).
-    RGB next_event(const Vec3& x, const Vec3& w_out, int region, double clear, SampleStream& stream, Scratch& scratch,
-                   const SegmentOrigin& origin, const Vec3& arrived) const;
+    // Each delta light's share is multiplied by weight(light): its balance heuristic against the
+    // light segments that the vertex before sent (SegmentOrigin::partner_weight).
+    RGB next_event(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, SampleStream& stream,
+                   Scratch& scratch, FunctionRef<double(size_t light)> weight) const;
+    // The environment's share of next_event.
+    RGB environment_half(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, SampleStream& stream,
+                         Scratch& scratch) const;
     // One delta light's share of next_event (without the weight).
     RGB delta_light(const Vec3& x, const Vec3& w_out, const Medium& medium, double clear, const Light& light,
                     SampleStream& stream, Scratch& scratch) const;

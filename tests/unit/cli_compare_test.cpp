@@ -49,13 +49,14 @@ TinyCompare compare_tiny(const std::string& name, const std::string& args) {
 
 }  // namespace
 
-// Without --integrators compare measures the answer for translucent objects, mc-diffusion, where
-// an object diffuses, and leaves it out where it would be volpath again (nothing scatters).
+// Without --integrators compare measures the answers for translucent objects, mc-diffusion and
+// mc-similarity, where an object diffuses, and leaves them out where they would be volpath again
+// (nothing scatters).
 TEST(CliCompare, ListsMcDiffusionByDefaultWhereAnObjectDiffuses) {
     const TinyCompare c = compare_tiny("compare_default", "--budgets 0.05 --reference-budget 0.2 --width 4 --height 3");
     ASSERT_EQ(c.result.exit_code, 0) << c.result.output;
     const std::string csv = read_text(c.dir + "/results.csv");
-    for (const char* name : {"direct", "pi-wkb", "hybrid", "mc-diffusion", "volpath", "mc-raymarch"})
+    for (const char* name : {"direct", "pi-wkb", "hybrid", "mc-diffusion", "mc-similarity", "volpath", "mc-raymarch"})
         EXPECT_NE(csv.find(std::string("\n") + name + ","), std::string::npos) << name << " missing:\n" << csv;
 
     Scene absorbing;
@@ -63,6 +64,7 @@ TEST(CliCompare, ListsMcDiffusionByDefaultWhereAnObjectDiffuses) {
     add_bounded_shape(absorbing, sphere_shape(Vec3(0.0), 1.0), 0);
     const std::vector<std::string> names = compared_by_default(absorbing);
     EXPECT_EQ(std::count(names.begin(), names.end(), "mc-diffusion"), 0);
+    EXPECT_EQ(std::count(names.begin(), names.end(), "mc-similarity"), 0);
     EXPECT_EQ(std::count(names.begin(), names.end(), "volpath"), 1);
 }
 
