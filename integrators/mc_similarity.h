@@ -1,11 +1,11 @@
 // `mc-similarity`: volpath's walk (walk/volume_walk.h) that, inside homogeneous forward-scattering
-// objects, scatters K times exactly and then goes on in the object's delta-Eddington medium
-// (walk/similarity_tail.h, a WalkEnd). Orders up to K, and the scattering that leaves the K-th
-// vertex's successor, are volpath's; the rest follows the similarity relation, which is right
-// where light has forgotten its direction. Elsewhere (grids, textured or isotropic media) the
-// walk goes on as volpath's.
+// objects, scatters at least K times exactly and, once a transport mean free path inside the
+// surface, goes on in the object's delta-Eddington medium (walk/similarity_tail.h, a WalkEnd).
+// Everything nearer the surface, and the scattering at the handover vertex, is volpath's; the
+// rest follows the similarity relation, which is right where light has forgotten its direction.
+// Elsewhere (grids, textured or isotropic media) the walk goes on as volpath's.
 //
-// Parameters (all of volpath's, then similarity_orders): docs/integrators.md.
+// Parameters (all of volpath's, then similarity_orders and similarity_depth): docs/integrators.md.
 #pragma once
 #include "integrators/walk/similarity_tail.h"
 #include "integrators/walk/volume_walk.h"

@@ -1,9 +1,10 @@
 // Where a volume walk (volume_walk.h) continues in the similar, reduced medium: after K exact
-// scattering vertices inside a homogeneous forward-scattering object, the walk goes on in the
+// scattering vertices inside a homogeneous forward-scattering object, at a vertex at least
+// `similarity_depth` transport mean free paths inside its surface, the walk goes on in the
 // delta-Eddington medium of core/media/delta_eddington.h (the `mc-similarity` integrator,
 // mc_similarity.h; docs/physics.md 7.5).
 //
-// At its (K+1)-th vertex x the walk scatters once more by the medium's own phase function p,
+// At that vertex x (its (K+1)-th or later) the walk scatters once more by the medium's own phase function p,
 // and takes every light from there on in the reduced medium M*:
 //
 //   L_tail(x, w_out) = sum_i E_i T*(x, light i) p(-w_i, w_out) + int p(-w, w_out) L*(x, w) dw,
@@ -13,8 +14,8 @@
 // counts as unscattered), the second a direction drawn from p at x and a walk in M* from there
 // (L* the light M* brings back along it, by volpath's own estimator in the reduced scene). The
 // orders 1..K and the scattering at x are exact; the rest is the similarity relation's, which
-// holds where the light has forgotten its direction: its error falls as K grows (measured:
-// BENCHMARKS.md, "mc-similarity"). What it buys: M*'s walks take 1 - g^2 as many vertices (0.36
+// holds where the light has forgotten its direction: deeper than about a transport mean free
+// path (measured: BENCHMARKS.md, "mc-similarity"). What it buys: M*'s walks take 1 - g^2 as many vertices (0.36
 // at g = 0.8, 0.19 at 0.9), and their next-event estimates lose the forward peak of p (g* =
 // 0.44 and 0.47), which is where volpath's variance comes from (docs/physics.md 3.1).
 //
@@ -39,7 +40,8 @@ public:
     // The reduced scene (every medium a tail serves replaced by its delta-Eddington one) and a
     // copy of `walk`, whose settings the tail's walks share, prepared over it.
     void prepare(const PrepareContext& context, const VolumeWalk& walk);
-    // A walk ends in a region whose medium has a reduced form, at its (K+1)-th vertex there.
+    // A walk ends in a region whose medium has a reduced form, at its (K+1)-th vertex or later,
+    // the first that lies the handover depth inside the surface.
     bool ends_walk(int region, int vertices, FunctionRef<bool(double depth)> deeper_than) const override {
         return m_handover_depth[region] >= 0.0 && vertices >= m_orders && deeper_than(m_handover_depth[region]);
     }

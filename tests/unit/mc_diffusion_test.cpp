@@ -7,6 +7,7 @@
 #include "core/base/json_reader.h"
 #include "tests/unit/light_segments_check.h"
 #include "tests/unit/render_harness.h"
+#include "tests/unit/walk_end_scenes.h"
 
 using namespace pivol;
 using namespace pivol::test;
@@ -26,23 +27,6 @@ Json half_space(const std::string& integrator) {
       "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": [3.14159, 3.14159, 3.14159]}],
       "integrator": {"type": ")" +
                        integrator + R"(", "grid_resolution": 100}
-    })");
-}
-
-// A forward-scattering half-space (g = 0.8, reduced albedo 0.95 as skin's red) lit and seen
-// along its normal: a box 3 diffusion lengths (1 / sigma_tr = 3.2) from the pixels seen to its
-// sides, 2.5 deep.
-Json forward_half_space(const std::string& integrator) {
-    return Json::parse(R"({
-      "version": 1,
-      "camera": {"type": "orthographic", "eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "view_height": 2},
-      "film": {"width": 8, "height": 8, "spp": 1024},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": 0.04, "sigma_s": 4,
-                 "phase": "henyey_greenstein", "g": 0.8}],
-      "shapes": [{"name": "slab", "type": "box", "min": [-10, -10, -8], "max": [10, 10, 0], "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": 3.14159}],
-      "integrator": {"type": ")" +
-                       integrator + R"("}
     })");
 }
 
@@ -102,8 +86,8 @@ TEST(McDiffusion, IsotropicHalfSpaceApproachesVolpathAsOrdersGrow) {
 // deep (issue 11)").
 // Handed over only two transport mean free paths inside (the default) they agree with volpath.
 TEST(McDiffusion, ForwardScatteringHalfSpaceMatchesVolpathWhenWalksHandOverDeep) {
-    const Film reference = render_film(prepare_scene(forward_half_space("volpath").dump()));
-    const Film f = render_film(prepare_scene(forward_half_space("mc-diffusion").dump()), 3);
+    const Film reference = render_film(prepare_scene(forward_half_space({{"type", "volpath"}}).dump()));
+    const Film f = render_film(prepare_scene(forward_half_space({{"type", "mc-diffusion"}}).dump()), 3);
     const Estimate e = image_mean(f, 0), r = image_mean(reference, 0);
     const double noise = std::hypot(e.standard_error, r.standard_error) / r.mean;
     EXPECT_LT(std::abs(e.mean / r.mean - 1.0), 0.02 + 4.0 * noise) << e.mean << " against " << r.mean;
@@ -114,17 +98,7 @@ TEST(McDiffusion, ForwardScatteringHalfSpaceMatchesVolpathWhenWalksHandOverDeep)
 TEST(McDiffusion, NeverExceedsTheWhiteFurnace) {
     for (const double g : {0.0, 0.8}) {
         SCOPED_TRACE("g = " + std::to_string(g));
-        const Json j = Json::parse(R"({
-          "version": 1,
-          "camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 35},
-          "film": {"width": 16, "height": 16, "spp": 64},
-          "media": [{"name": "white", "type": "homogeneous", "sigma_a": 0, "sigma_s": 10,
-                     "phase": "henyey_greenstein", "g": )" +
-                                   std::to_string(g) + R"(}],
-          "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "interior": "white"}],
-          "lights": [{"type": "environment", "radiance": 1}],
-          "integrator": {"type": "mc-diffusion", "grid_resolution": 48}
-        })");
+        const Json j = white_furnace(g, {{"type", "mc-diffusion"}, {"grid_resolution", 48}});
         const Film f = render_film(prepare_scene(j.dump()));
         const Estimate mean = image_mean(f, 0);
         EXPECT_LE(mean.mean, 1.0 + 4.0 * mean.standard_error);
@@ -141,16 +115,7 @@ TEST(McDiffusion, NeverExceedsTheWhiteFurnace) {
 // next-event estimation would be. A forward-scattering sphere handing over after one scattering
 // wherever the walk is, lit by a directional and a point light.
 TEST(McDiffusion, LightSegmentsPastTheHandoverKeepTheMean) {
-    const Json j = Json::parse(R"({
-      "version": 1,
-      "camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 30},
-      "film": {"width": 12, "height": 12, "spp": 1024},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.05, 0.1, 0.2], "sigma_s": [15, 20, 25],
-                 "phase": "henyey_greenstein", "g": 0.9}],
-      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0.3, 1, 0.4], "irradiance": 2},
-                 {"type": "point", "position": [-1.5, 0.5, 1.0], "intensity": 1}],
-      "integrator": {"type": "mc-diffusion", "mc_orders": 1, "mc_depth": 0, "grid_resolution": 32}
-    })");
+    const Json j =
+        lit_forward_sphere({{"type", "mc-diffusion"}, {"mc_orders", 1}, {"mc_depth", 0}, {"grid_resolution", 32}});
     expect_segments_keep_the_mean_and_lower_the_variance(j, "mc-diffusion");
 }

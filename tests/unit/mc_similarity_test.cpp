@@ -10,6 +10,7 @@
 #include "core/media/delta_eddington.h"
 #include "tests/unit/light_segments_check.h"
 #include "tests/unit/render_harness.h"
+#include "tests/unit/walk_end_scenes.h"
 
 using namespace pivol;
 using namespace pivol::test;
@@ -19,22 +20,6 @@ namespace {
 Medium homogeneous(PhaseFunction phase) {
     return Medium("m", phase, Coefficients{RGB(0.03, 0.2, 0.5), RGB(3.7, 4.4, 5.0)},
                   std::make_shared<ConstantDensity>());
-}
-
-// A forward-scattering half-space (g = 0.8, reduced albedo 0.95 as skin's red) lit and seen
-// along its normal, 3 diffusion lengths from the pixels seen to its sides, 2.5 deep.
-Json forward_half_space(const std::string& integrator) {
-    return Json::parse(R"({
-      "version": 1,
-      "camera": {"type": "orthographic", "eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "view_height": 2},
-      "film": {"width": 8, "height": 8, "spp": 1024},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": 0.04, "sigma_s": 4,
-                 "phase": "henyey_greenstein", "g": 0.8}],
-      "shapes": [{"name": "slab", "type": "box", "min": [-10, -10, -8], "max": [10, 10, 0], "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0, 0, 1], "irradiance": 3.14159}],
-      "integrator": {"type": ")" +
-                       integrator + R"("}
-    })");
 }
 
 }  // namespace
@@ -58,7 +43,7 @@ TEST(DeltaEddington, KeepsTheReducedScatteringAndTheFirstMoment) {
 }
 
 TEST(McSimilarity, BeyondEveryPathsLengthItIsVolpath) {
-    Json tail = forward_half_space("mc-similarity");
+    Json tail = forward_half_space({{"type", "mc-similarity"}});
     tail["film"]["spp"] = 16;
     tail["integrator"]["similarity_orders"] = 1000000;
     Json walk = tail;
@@ -74,17 +59,8 @@ TEST(McSimilarity, BeyondEveryPathsLengthItIsVolpath) {
 TEST(McSimilarity, KeepsTheWhiteFurnace) {
     for (const int K : {0, 2}) {
         SCOPED_TRACE("K = " + std::to_string(K));
-        const Json j = Json::parse(R"({
-          "version": 1,
-          "camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 35},
-          "film": {"width": 16, "height": 16, "spp": 64},
-          "media": [{"name": "white", "type": "homogeneous", "sigma_a": 0, "sigma_s": 10,
-                     "phase": "henyey_greenstein", "g": 0.8}],
-          "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "interior": "white"}],
-          "lights": [{"type": "environment", "radiance": 1}],
-          "integrator": {"type": "mc-similarity", "similarity_depth": 0, "similarity_orders": )" +
-                                   std::to_string(K) + R"(}
-        })");
+        const Json j =
+            white_furnace(0.8, {{"type", "mc-similarity"}, {"similarity_depth", 0}, {"similarity_orders", K}});
         const Film f = render_film(prepare_scene(j.dump()));
         const Estimate mean = image_mean(f, 0);
         EXPECT_NEAR(mean.mean, 1.0, 4.0 * mean.standard_error + 1e-9);
@@ -101,17 +77,8 @@ TEST(McSimilarity, KeepsTheWhiteFurnace) {
 // this sample count). A sphere handing over after one scattering wherever the walk
 // is, lit by a directional and a point light.
 TEST(McSimilarity, LightSegmentsBeforeTheHandoverKeepTheMean) {
-    const Json j = Json::parse(R"({
-      "version": 1,
-      "camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 30},
-      "film": {"width": 12, "height": 12, "spp": 4096},
-      "media": [{"name": "m", "type": "homogeneous", "sigma_a": [0.05, 0.1, 0.2], "sigma_s": [15, 20, 25],
-                 "phase": "henyey_greenstein", "g": 0.9}],
-      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "interior": "m"}],
-      "lights": [{"type": "directional", "to_light": [0.3, 1, 0.4], "irradiance": 2},
-                 {"type": "point", "position": [-1.5, 0.5, 1.0], "intensity": 1}],
-      "integrator": {"type": "mc-similarity", "similarity_orders": 1, "similarity_depth": 0}
-    })");
+    Json j = lit_forward_sphere({{"type", "mc-similarity"}, {"similarity_orders", 1}, {"similarity_depth", 0}});
+    j["film"]["spp"] = 4096;
     expect_segments_keep_the_mean_and_lower_the_variance(j, "mc-similarity");
 }
 
@@ -119,8 +86,8 @@ TEST(McSimilarity, LightSegmentsBeforeTheHandoverKeepTheMean) {
 // reflectance is volpath's within 1.5 % (measured on the shipped scenes: BENCHMARKS.md,
 // "mc-similarity").
 TEST(McSimilarity, ForwardScatteringHalfSpaceMatchesVolpath) {
-    const Film reference = render_film(prepare_scene(forward_half_space("volpath").dump()));
-    const Film f = render_film(prepare_scene(forward_half_space("mc-similarity").dump()), 3);
+    const Film reference = render_film(prepare_scene(forward_half_space({{"type", "volpath"}}).dump()));
+    const Film f = render_film(prepare_scene(forward_half_space({{"type", "mc-similarity"}}).dump()), 3);
     const Estimate e = image_mean(f, 0), r = image_mean(reference, 0);
     const double noise = std::hypot(e.standard_error, r.standard_error) / r.mean;
     EXPECT_LT(std::abs(e.mean / r.mean - 1.0), 0.015 + 4.0 * noise) << e.mean << " against " << r.mean;
