@@ -49,8 +49,9 @@ struct RGB {
     bool is_finite() const { return std::isfinite(r) && std::isfinite(g) && std::isfinite(b); }
 };
 
-// Transmittance exp(-tau) per channel.
+// The larger of a and b per channel.
 inline RGB max(const RGB& a, const RGB& b) { return {std::max(a.r, b.r), std::max(a.g, b.g), std::max(a.b, b.b)}; }
+// Transmittance exp(-tau) per channel.
 inline RGB exp_neg(const RGB& tau) { return {std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b)}; }
 
 }  // namespace pivol

@@ -32,7 +32,7 @@ void SimilarityTail::prepare(const PrepareContext& context, const VolumeWalk& wa
     const auto start = std::chrono::steady_clock::now();
     m_scene = &context.scene;
     m_walk = &walk;
-    m_reduced_scene = std::make_unique<Scene>(context.scene);
+    std::vector<Medium> media = context.scene.media;
     m_handover_depth.assign(context.scene.regions.size(), -1.0);
     int served = 0;
     for (size_t r = 0; r < context.scene.regions.size(); ++r) {
@@ -41,18 +41,25 @@ void SimilarityTail::prepare(const PrepareContext& context, const VolumeWalk& wa
         // Textured media keep their walks: a tail's walk would not know the albedo they entered by.
         if (region.shape < 0 || !medium.uniform() || medium.textured() || !medium.scatters()) continue;
         if (const std::optional<Medium> reduced = delta_eddington(medium)) {
-            m_reduced_scene->media[region.medium] = *reduced;
+            media[region.medium] = *reduced;
             m_handover_depth[r] = m_depth_in_paths / (medium.unit().sigma_a + medium.reduced_sigma_s()).min();
             ++served;
         }
     }
-    m_reduced_walk.emplace(walk);
-    m_reduced_walk->prepare(PrepareContext{*m_reduced_scene, context.accel, context.log});
+    m_reduced_walk.reset();
+    m_reduced_scene.reset();
+    if (served > 0) {  // a scene with nothing to reduce pays for no copy
+        m_reduced_scene = std::make_unique<Scene>(context.scene);
+        m_reduced_scene->media = std::move(media);
+        m_reduced_walk.emplace(walk);
+        m_reduced_walk->prepare(PrepareContext{*m_reduced_scene, context.accel, context.log});
+    }
     context.log.add("similarity",
                     std::to_string(served) + " region(s) go on in their delta-Eddington medium after " +
-                        std::to_string(m_orders) + " scattering vertices (a copy of the scene)",
+                        std::to_string(m_orders) + " scattering vertices" +
+                        (served > 0 ? " (a copy of the scene)" : ""),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                    sizeof(Scene) + mesh_bytes(*m_reduced_scene));
+                    m_reduced_scene ? sizeof(Scene) + mesh_bytes(*m_reduced_scene) : 0);
 }
 
 RGB SimilarityTail::in_scattered(const Vec3& x, const Vec3& w_out, int region, SampleStream& stream, Scratch& scratch,

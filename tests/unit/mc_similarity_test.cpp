@@ -2,7 +2,8 @@
 // medium after K exact scatterings. The reduced medium keeps the similarity relation's invariants;
 // beyond every path's length the integrator is volpath itself; albedo 1 under a sky of 1 stays
 // 1 (the tail's environment light and its MIS weight); the light segments before the handover
-// keep the mean; and in a forward-scattering half-space it agrees with volpath.
+// keep the mean; in a forward-scattering half-space it agrees with volpath; where no medium has a
+// reduced form it is volpath.
 #include <gtest/gtest.h>
 
 #include "core/base/json_reader.h"
@@ -20,6 +21,15 @@ namespace {
 Medium homogeneous(PhaseFunction phase) {
     return Medium("m", phase, Coefficients{RGB(0.03, 0.2, 0.5), RGB(3.7, 4.4, 5.0)},
                   std::make_shared<ConstantDensity>());
+}
+
+// The scene rendered by its integrator and by volpath (same seed) gives the same image, bit for bit.
+void expect_volpaths_image(const Json& scene) {
+    Json walk = scene;
+    walk["integrator"] = {{"type", "volpath"}};
+    const Film a = render_film(prepare_scene(scene.dump()), 7), b = render_film(prepare_scene(walk.dump()), 7);
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) ASSERT_EQ(a.mean(x, y), b.mean(x, y)) << x << ", " << y;
 }
 
 }  // namespace
@@ -43,14 +53,17 @@ TEST(DeltaEddington, KeepsTheReducedScatteringAndTheFirstMoment) {
 }
 
 TEST(McSimilarity, BeyondEveryPathsLengthItIsVolpath) {
-    Json tail = forward_half_space({{"type", "mc-similarity"}});
+    Json tail = forward_half_space({{"type", "mc-similarity"}, {"similarity_orders", 1000000}});
     tail["film"]["spp"] = 16;
-    tail["integrator"]["similarity_orders"] = 1000000;
-    Json walk = tail;
-    walk["integrator"] = {{"type", "volpath"}};
-    const Film a = render_film(prepare_scene(tail.dump()), 7), b = render_film(prepare_scene(walk.dump()), 7);
-    for (int y = 0; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x) ASSERT_EQ(a.mean(x, y), b.mean(x, y)) << x << ", " << y;
+    expect_volpaths_image(tail);
+}
+
+// An isotropic medium has no reduced form: nothing is served, and the image is volpath's.
+TEST(McSimilarity, WhereNothingIsServedItIsVolpath) {
+    Json tail = forward_half_space({{"type", "mc-similarity"}, {"similarity_depth", 0}});
+    tail["film"]["spp"] = 16;
+    tail["media"][0]["g"] = 0.0;
+    expect_volpaths_image(tail);
 }
 
 // Albedo 1 under a uniform sky of 1: every pixel 1, also where every walk goes on in the reduced
