@@ -50,6 +50,8 @@ public:
     // The similarity relation's reduced scattering coefficient where the density is 1,
     // (1 - g) sigma_s: forward scattering counted as none (docs/physics.md 7.2).
     RGB reduced_sigma_s() const { return m_unit.sigma_s * (1.0 - m_phase.mean_cosine()); }
+    // 1 / sigma'_t = 1 / (sigma_a + (1 - g) sigma_s) in the most penetrating channel, at density 1.
+    double longest_transport_mean_free_path() const { return 1.0 / (m_unit.sigma_a + reduced_sigma_s()).min(); }
     const DensityField& density() const { return *m_density; }
     bool uniform() const { return m_density->uniform(); }
 

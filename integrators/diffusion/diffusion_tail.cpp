@@ -49,11 +49,6 @@ int automatic_orders(const Scene& scene, int region) {
     return int(std::lround(std::exp((1.0 - s) * std::log(thin) + s * std::log(thick))));
 }
 
-// 1 / sigma'_t of the region's medium in its most penetrating channel.
-double longest_transport_mean_free_path(const Scene& scene, int region) {
-    const Medium& medium = scene.media[scene.regions[region].medium];
-    return 1.0 / (medium.unit().sigma_a + medium.reduced_sigma_s()).min();
-}
 }  // namespace
 
 DiffusionTail::DiffusionTail(Parameters& p)
@@ -89,7 +84,9 @@ void DiffusionTail::prepare(const PrepareContext& context) {
         m_fewest_orders = std::min(m_fewest_orders, m_orders_of_region[i]);
         // 0 x infinity (a channel neither scattering nor absorbing) is "no depth asked".
         if (m_depth_in_paths > 0.0)
-            m_handover_depth[i] = m_depth_in_paths * longest_transport_mean_free_path(context.scene, int(i));
+            m_handover_depth[i] =
+                m_depth_in_paths *
+                context.scene.media[context.scene.regions[i].medium].longest_transport_mean_free_path();
         char depth[32];
         std::snprintf(depth, sizeof depth, "%.3g", m_handover_depth[i]);
         context.log.add("diffusion",

@@ -42,7 +42,7 @@ void SimilarityTail::prepare(const PrepareContext& context, const VolumeWalk& wa
         if (region.shape < 0 || !medium.uniform() || medium.textured() || !medium.scatters()) continue;
         if (const std::optional<Medium> reduced = delta_eddington(medium)) {
             media[region.medium] = *reduced;
-            m_handover_depth[r] = m_depth_in_paths / (medium.unit().sigma_a + medium.reduced_sigma_s()).min();
+            m_handover_depth[r] = m_depth_in_paths * medium.longest_transport_mean_free_path();
             ++served;
         }
     }

@@ -67,8 +67,8 @@ public:
     RGB radiance(const Ray& ray, SampleStream& stream, Scratch& scratch, const WalkEnd* end,
                  double lobe_pdf = 0.0) const;
     // Next-event estimates at x of light scattered towards w_out by `scatterer`'s phase function,
-    // through this walk's scene, every shadow ray traced: each delta light's times weight(light)
-    // (none traced where it is 0), and the environment's sampled half.
+    // through this walk's scene, every shadow ray traced: the delta lights', each times
+    // weight(light) (none traced where it is 0), and the environment's sampled half.
     RGB delta_lights_through(const Vec3& x, const Vec3& w_out, const Medium& scatterer, SampleStream& stream,
                              Scratch& scratch, FunctionRef<double(size_t light)> weight) const;
     RGB environment_through(const Vec3& x, const Vec3& w_out, const Medium& scatterer, SampleStream& stream,
