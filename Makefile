@@ -14,7 +14,7 @@ build: deps
 	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release > /dev/null
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# Renders the default scene (skim milk sphere, paper Fig. 4 setting) with mc-diffusion, the
+# Renders the default scene (skim milk sphere, paper Fig. 4 setting) with mc-similarity, the
 # integrator for translucent objects, for DEMO_SECONDS at exposure 0 and half the scene's size,
 # and writes its denoised image beside the unbiased one (--denoise).
 # The scene's own integrator stays `direct`, single scattering: the paper's comparison and the
@@ -22,7 +22,7 @@ build: deps
 DEMO_SECONDS ?= 40
 demo: build
 	@mkdir -p out
-	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --integrator mc-diffusion --time-budget $(DEMO_SECONDS) \
+	@$(BUILD_DIR)/bin/pivol render scenes/milk_sphere.json --integrator mc-similarity --time-budget $(DEMO_SECONDS) \
 		--width 256 --height 192 --exposure 0 --denoise -o out/milk_sphere.exr --png out/milk_sphere.png
 	@echo "Images: $(CURDIR)/out/milk_sphere.exr (linear float, unbiased) and $(CURDIR)/out/milk_sphere.png (sRGB preview);"
 	@echo "denoised: $(CURDIR)/out/milk_sphere.denoised.exr and $(CURDIR)/out/milk_sphere.denoised.png"

@@ -5,7 +5,8 @@ reference scene: sigma_s' r = 7, diffusive), lit from the camera's side (the ref
 light: light must turn by 125 degrees towards the viewer) and from behind (transmission: 35
 degrees). For each configuration every estimator (pi-wkb's readings A and B, diffusion and
 hybrid, which is pi-wkb with ms = auto, each with the grid solve and the beam profile, and
-mc-diffusion, volpath ending in diffusion) is measured against volpath; volpath is run twice with different seeds for half
+mc-diffusion, volpath ending in diffusion, and mc-similarity, volpath going on in the
+delta-Eddington medium) is measured against volpath; volpath is run twice with different seeds for half
 the budget each, and the reference is their average, so the table states how far the
 reference's own mean is known.
 
@@ -40,8 +41,8 @@ def render(out, width, height, defines, extra):
 
 
 # The estimators compared, in the table's column order: name -> (integrator, extra defines,
-# samples per pixel). The deterministic ones (per camera ray) need few samples; mc-diffusion is
-# Monte Carlo, and its image mean needs more.
+# samples per pixel). The deterministic ones (per camera ray) need few samples; mc-diffusion and
+# mc-similarity are Monte Carlo, and their image means need more.
 ESTIMATORS = {
     "pi-wkb A": ("pi-wkb", [], 4),
     "pi-wkb B": ("pi-wkb", ["integrator/path=B"], 4),
@@ -50,6 +51,7 @@ ESTIMATORS = {
     "hybrid": ("hybrid", [], 4),
     "hybrid beam": ("hybrid", ["integrator/diffusion_model=beam"], 4),
     "mc-diffusion": ("mc-diffusion", [], 512),
+    "mc-similarity": ("mc-similarity", [], 512),
 }
 
 
