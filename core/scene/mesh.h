@@ -22,6 +22,10 @@ struct TriangleMesh {
         const std::array<Vec2, 3>& c = corner_uvs[t];
         return (1.0 - b1 - b2) * c[0] + b1 * c[1] + b2 * c[2];
     }
+    size_t memory_bytes() const {
+        return positions.size() * sizeof(Vec3) + triangles.size() * sizeof(glm::uvec3) +
+               corner_uvs.size() * sizeof(std::array<Vec2, 3>);
+    }
 };
 
 // OBJ (tinyobjloader) or PLY (ASCII or binary, our reader), chosen by the file extension.

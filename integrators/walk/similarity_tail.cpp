@@ -1,7 +1,6 @@
 // The similarity tail; see similarity_tail.h for the estimator.
 #include "integrators/walk/similarity_tail.h"
 
-#include <array>
 #include <chrono>
 
 #include "core/media/delta_eddington.h"
@@ -21,9 +20,7 @@ namespace {
 // What a copy of the scene holds beyond the media: its meshes.
 size_t mesh_bytes(const Scene& scene) {
     size_t bytes = 0;
-    for (const Shape& s : scene.shapes)
-        bytes += s.mesh.positions.size() * sizeof(Vec3) + s.mesh.triangles.size() * sizeof(glm::uvec3) +
-                 s.mesh.corner_uvs.size() * sizeof(std::array<Vec2, 3>);
+    for (const Shape& s : scene.shapes) bytes += s.mesh.memory_bytes();
     return bytes;
 }
 }  // namespace
